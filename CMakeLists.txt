@@ -1,0 +1,67 @@
+cmake_minimum_required(VERSION 3.18)
+project(hertzmorph VERSION 0.1.0 LANGUAGES CXX)
+
+# Release unless the user asks otherwise.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(HERTZMORPH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(HERTZMORPH_BUILD_TESTS "Build the Catch2 tests" ON)
+option(HERTZMORPH_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+# Stable artefact paths that scripts rely on: build/bin/harness and
+# build/lib/contactmodelmechanical3dhertzmorph.so
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+foreach(cfg ${CMAKE_CONFIGURATION_TYPES})
+  string(TOUPPER ${cfg} CFG)
+  set(CMAKE_RUNTIME_OUTPUT_DIRECTORY_${CFG} ${CMAKE_BINARY_DIR}/bin)
+  set(CMAKE_LIBRARY_OUTPUT_DIRECTORY_${CFG} ${CMAKE_BINARY_DIR}/lib)
+endforeach()
+
+if(MSVC)
+  add_compile_options(/W4)
+else()
+  add_compile_options(-Wall -Wextra -Wpedantic)
+endif()
+
+if(HERTZMORPH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3.2 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# Layer 1 and the shared plugin interface: header-only, pure functions.
+add_library(hertzmorph_physics INTERFACE)
+target_include_directories(hertzmorph_physics INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(hertzmorph_physics INTERFACE Eigen3::Eigen)
+
+add_subdirectory(contactmodel)
+add_subdirectory(harness)
+
+if(HERTZMORPH_BUILD_TESTS)
+  enable_testing()
+  find_package(Catch2 2 REQUIRED)
+  add_subdirectory(tests)
+endif()
+
+if(HERTZMORPH_BUILD_BENCH)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  else()
+    message(STATUS "Google Benchmark not found: bench/ is not built")
+  endif()
+endif()

@@ -1,0 +1,463 @@
+#include "hertzmorph_model.h"
+
+#include <array>
+#include <cmath>
+#include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
+
+#include "hertzmorph/input_error.h"
+
+namespace hertzmorph::plugin {
+namespace {
+
+// Property indices (1-based, PFC style). The order is the order of getProperties().
+enum Property : unsigned {
+  kConvention = 1,
+  kYoungModulus1,
+  kPoissonRatio1,
+  kYoungModulus2,
+  kPoissonRatio2,
+  kFriction,
+  kNormalDampingRatio,
+  kShearDampingRatio,
+  kDashpotMode,
+  kReferenceGap,
+  kAspectRatio1,
+  kSphericity1,
+  kEquivalentDiameter1,
+  kAspectRatio2,
+  kSphericity2,
+  kEquivalentDiameter2,
+  kFirstReadOnly,
+  kForce = kFirstReadOnly,
+  kNormalForce,
+  kHertzForce,
+  kNormalDashpotForce,
+  kShearForce,
+  kShearDashpotForce,
+  kEffectiveRadius,
+  kNormalStiffness,
+  kShearStiffness,
+  kOverlap,
+  kSlip,
+  kPropertyCount = kSlip
+};
+
+constexpr std::array<const char*, kPropertyCount> kPropertyNames = {
+    "convention",           "young_modulus_1",       "poisson_ratio_1",    "young_modulus_2",
+    "poisson_ratio_2",      "friction",              "normal_damping_ratio", "shear_damping_ratio",
+    "dashpot_mode",         "reference_gap",         "aspect_ratio_1",     "sphericity_1",
+    "equivalent_diameter_1", "aspect_ratio_2",       "sphericity_2",       "equivalent_diameter_2",
+    "force",                "normal_force",          "hertz_force",        "normal_dashpot_force",
+    "shear_force",          "shear_dashpot_force",   "effective_radius",   "normal_stiffness",
+    "shear_stiffness",      "overlap",               "slip"};
+
+const char* property_name(unsigned index) { return kPropertyNames[index - 1]; }
+
+void check_index(unsigned index) {
+  if (index < 1 || index > kPropertyCount)
+    throw InputError("property index " + std::to_string(index) + " is unknown; valid range is [1, " +
+                     std::to_string(kPropertyCount) + "]");
+}
+
+// A number from a property value: double or integer; anything else is a type error.
+double as_number(unsigned index, const PropertyValue& value, const Range& range) {
+  double number = 0.0;
+  if (const auto* d = std::get_if<double>(&value)) {
+    number = *d;
+  } else if (const auto* i = std::get_if<long long>(&value)) {
+    number = static_cast<double>(*i);
+  } else {
+    throw InputError(std::string(property_name(index)) + " expects a number in " + range.to_string() + ", got a " +
+                     type_name(value));
+  }
+  return require(property_name(index), number, range);
+}
+
+const Range kFrictionRange = non_negative();
+const Range kDampingRange = closed_closed(0.0, 1.0);
+const Range kReferenceGapRange = any_finite("m");
+const Range kDiameterOrUnset = non_negative("m (0 = no shape: use the host's curvatures)");
+
+// Minimal rotation taking unit vector from onto unit vector to, applied to v (Rodrigues).
+Eigen::Vector3d rotate_between(const Eigen::Vector3d& from, const Eigen::Vector3d& to, const Eigen::Vector3d& v) {
+  const Eigen::Vector3d axis = from.cross(to);
+  const double sine = axis.norm();
+  const double cosine = from.dot(to);
+  if (sine < 1e-15) {
+    if (cosine > 0.0) return v;
+    // Antiparallel normals: a half turn about any axis normal to `from` flips the normal;
+    // the shear vector (normal to `from`) is reflected through that axis.
+    Eigen::Vector3d ortho = from.unitOrthogonal();
+    return 2.0 * ortho * ortho.dot(v) - v;
+  }
+  const Eigen::Vector3d k = axis / sine;
+  return v * cosine + k.cross(v) * sine + k * k.dot(v) * (1.0 - cosine);
+}
+
+}  // namespace
+
+void HertzMorphModel::copy(const ContactModelMechanical& from) {
+  const auto* other = dynamic_cast<const HertzMorphModel*>(&from);
+  if (other == nullptr)
+    throw InputError("copy: the source model is '" + from.getName() + "', expected 'hertzmorph'");
+  properties_ = other->properties_;
+  derived_.current = false;
+}
+
+std::string HertzMorphModel::getProperties() const {
+  std::string list;
+  for (unsigned i = 1; i <= kPropertyCount; ++i) {
+    if (i > 1) list += ',';
+    list += property_name(i);
+  }
+  return list;
+}
+
+unsigned HertzMorphModel::getPropertyIndex(std::string_view name) const {
+  for (unsigned i = 1; i <= kPropertyCount; ++i)
+    if (name == property_name(i)) return i;
+  return 0;
+}
+
+bool HertzMorphModel::getPropertyReadOnly(unsigned index) const {
+  check_index(index);
+  return index >= kFirstReadOnly;
+}
+
+PropertyValue HertzMorphModel::getProperty(unsigned index) const {
+  check_index(index);
+  const ModelProperties& p = properties_;
+  const ContactResults& r = results_;
+  switch (index) {
+    case kConvention: return std::string(convention_name(p.convention));
+    case kYoungModulus1: return p.material[0].young_modulus;
+    case kPoissonRatio1: return p.material[0].poisson_ratio;
+    case kYoungModulus2: return p.material[1].young_modulus;
+    case kPoissonRatio2: return p.material[1].poisson_ratio;
+    case kFriction: return p.friction;
+    case kNormalDampingRatio: return p.normal_damping_ratio;
+    case kShearDampingRatio: return p.shear_damping_ratio;
+    case kDashpotMode: return p.dashpot_mode;
+    case kReferenceGap: return p.reference_gap;
+    case kAspectRatio1: return p.shape[0].aspect_ratio;
+    case kSphericity1: return p.shape[0].sphericity_index;
+    case kEquivalentDiameter1: return p.shape[0].equivalent_diameter;
+    case kAspectRatio2: return p.shape[1].aspect_ratio;
+    case kSphericity2: return p.shape[1].sphericity_index;
+    case kEquivalentDiameter2: return p.shape[1].equivalent_diameter;
+    case kForce: return getForce();
+    case kNormalForce: return r.hertz_force + r.normal_dashpot_force;
+    case kHertzForce: return r.hertz_force;
+    case kNormalDashpotForce: return r.normal_dashpot_force;
+    case kShearForce: return Eigen::Vector3d(0.0, r.shear_force.x(), r.shear_force.y());
+    case kShearDashpotForce: return Eigen::Vector3d(0.0, r.shear_dashpot_force.x(), r.shear_dashpot_force.y());
+    case kEffectiveRadius: return r.effective_radius;
+    case kNormalStiffness: return r.normal_stiffness;
+    case kShearStiffness: return r.shear_stiffness;
+    case kOverlap: return r.overlap;
+    case kSlip: return r.slipping;
+    default: break;
+  }
+  return 0.0;  // unreachable: check_index bounds the switch
+}
+
+bool HertzMorphModel::setProperty(unsigned index, const PropertyValue& value) {
+  check_index(index);
+  if (index >= kFirstReadOnly)
+    throw InputError(std::string(property_name(index)) + " is read-only; it cannot be set");
+  ModelProperties next = properties_;  // all checks happen on a copy: a throw leaves *this unchanged
+  switch (index) {
+    case kConvention: {
+      const auto* text = std::get_if<std::string>(&value);
+      if (text == nullptr)
+        throw InputError(std::string("convention expects a string (one of ") + kConventionChoices + "), got a " +
+                         type_name(value));
+      const auto parsed = parse_convention(*text);
+      if (!parsed)
+        throw InputError("convention = '" + *text + "' is unknown; valid values are " + kConventionChoices);
+      next.convention = *parsed;
+      break;
+    }
+    case kYoungModulus1: next.material[0].young_modulus = as_number(index, value, young_modulus_range()); break;
+    case kPoissonRatio1: next.material[0].poisson_ratio = as_number(index, value, poisson_ratio_range()); break;
+    case kYoungModulus2: next.material[1].young_modulus = as_number(index, value, young_modulus_range()); break;
+    case kPoissonRatio2: next.material[1].poisson_ratio = as_number(index, value, poisson_ratio_range()); break;
+    case kFriction: next.friction = as_number(index, value, kFrictionRange); break;
+    case kNormalDampingRatio: next.normal_damping_ratio = as_number(index, value, kDampingRange); break;
+    case kShearDampingRatio: next.shear_damping_ratio = as_number(index, value, kDampingRange); break;
+    case kDashpotMode: {
+      const auto* mode = std::get_if<long long>(&value);
+      if (mode == nullptr || (*mode != 0 && *mode != 1))
+        throw InputError("dashpot_mode expects the integer 0 (full dashpots) or 1 (no tension from the normal "
+                         "dashpot), got " +
+                         (mode ? std::to_string(*mode) : std::string("a ") + type_name(value)));
+      next.dashpot_mode = *mode;
+      break;
+    }
+    case kReferenceGap: next.reference_gap = as_number(index, value, kReferenceGapRange); break;
+    case kAspectRatio1: next.shape[0].aspect_ratio = as_number(index, value, aspect_ratio_range()); break;
+    case kSphericity1: next.shape[0].sphericity_index = as_number(index, value, sphericity_index_range()); break;
+    case kEquivalentDiameter1: next.shape[0].equivalent_diameter = as_number(index, value, kDiameterOrUnset); break;
+    case kAspectRatio2: next.shape[1].aspect_ratio = as_number(index, value, aspect_ratio_range()); break;
+    case kSphericity2: next.shape[1].sphericity_index = as_number(index, value, sphericity_index_range()); break;
+    case kEquivalentDiameter2: next.shape[1].equivalent_diameter = as_number(index, value, kDiameterOrUnset); break;
+    default: break;
+  }
+  properties_ = next;
+  derived_.current = false;
+  // Everything but friction and the reference gap changes a stiffness or a dashpot.
+  return index != kFriction && index != kReferenceGap;
+}
+
+void HertzMorphModel::update_derived() {
+  for (int end = 0; end < 2; ++end) {
+    const ElasticMaterial& m = properties_.material[end];
+    if (!(m.young_modulus > 0.0))
+      throw InputError("young_modulus_" + std::to_string(end + 1) + " is not set (" +
+                       format_number(m.young_modulus) + "); valid range is " + young_modulus_range().to_string());
+  }
+  DerivedCoefficients d;
+  d.effective_modulus = effective_young_modulus_eq14(properties_.material[0], properties_.material[1]);
+  d.shear = effective_shear_eq22(properties_.material[0], properties_.material[1]);
+  for (int end = 0; end < 2; ++end) {
+    const ShapeParameters& shape = properties_.shape[end];
+    auto& e = d.end[end];
+    e.has_shape = shape.equivalent_diameter > 0.0;
+    if (!e.has_shape) continue;
+    e.axes = semi_axes_eq5(shape);
+    e.is_sphere = e.axes.is_sphere();
+    e.sphere_curvature_sum = 2.0 / e.axes.a;
+  }
+  d.current = true;
+  derived_ = d;
+}
+
+bool HertzMorphModel::validate(ContactState& state, double /*timestep*/) {
+  update_derived();
+  return checkActivity(state.gap);
+}
+
+// Sum of the two principal curvatures of one end at the contact (1/R_x + 1/R_y of Eq 13).
+// With a shape for this end and a body-frame surface point from the host, the article's way:
+// the ellipsoid's own curvature there (2H, closed form). Otherwise the host's curvatures.
+double HertzMorphModel::curvature_sum(int end, const EndGeometry& geometry) const {
+  const auto& e = derived_.end[end];
+  if (e.has_shape) {
+    if (e.is_sphere) return e.sphere_curvature_sum;
+    if (geometry.has_surface_point) return 2.0 * mean_curvature(e.axes, geometry.surface_point_body);
+  }
+  return geometry.principal_curvature[0] + geometry.principal_curvature[1];
+}
+
+bool HertzMorphModel::forceDisplacementLaw(ContactState& state, double timestep) {
+  if (!derived_.current) update_derived();
+  if (!checkActivity(state.gap)) {
+    resetForcesAndMoments();
+    return false;
+  }
+  ContactResults& r = results_;
+  const ModelProperties& p = properties_;
+  const Eigen::Vector3d& du = state.relative_translation_increment;
+  const Eigen::Vector2d shear_increment = du.tail<2>();
+
+  r.overlap = p.reference_gap - state.gap;
+  const double curvature_total = curvature_sum(0, state.end1) + curvature_sum(1, state.end2);
+  if (!(curvature_total > 0.0) || !std::isfinite(curvature_total))
+    throw InputError("contact curvature: the two ends' curvature sums add to " + format_number(curvature_total) +
+                     " 1/m; valid range is (0, inf) (two flat ends have no effective radius)");
+  r.effective_radius = 4.0 / curvature_total;  // Eq 13 (effective_radius_eq13, inlined on the sum)
+  r.hertz_force = hertz_normal_force_eq15(p.convention, derived_.effective_modulus, r.effective_radius, r.overlap);
+  r.normal_stiffness = normal_stiffness_eq18(derived_.effective_modulus, r.effective_radius, r.overlap);
+  r.shear_stiffness =
+      shear_stiffness_eq21(derived_.shear.shear_modulus, derived_.shear.poisson_ratio, r.effective_radius, r.hertz_force);
+
+  // Dashpots (Eqs 19, 26) cost nothing when their ratio is zero.
+  const bool damped = p.normal_damping_ratio > 0.0 || p.shear_damping_ratio > 0.0;
+  if (damped && !(timestep > 0.0 && std::isfinite(timestep)))
+    throw_out_of_range("timestep", timestep, positive("s"));
+  r.normal_dashpot_force = 0.0;
+  if (p.normal_damping_ratio > 0.0) {
+    r.normal_dashpot_force = normal_dashpot_force_eq19(p.normal_damping_ratio, state.effective_mass,
+                                                       r.normal_stiffness, -du.x() / timestep);
+    if (p.dashpot_mode == 1 && r.hertz_force + r.normal_dashpot_force < 0.0)
+      r.normal_dashpot_force = -r.hertz_force;
+  }
+
+  const Eigen::Vector2d previous_shear = r.shear_force;
+  if (p.friction > 0.0) {
+    const ShearUpdate update =
+        shear_force_eq23(r.shear_force, shear_increment, r.shear_stiffness, p.friction, r.hertz_force);
+    r.shear_force = update.force;
+    r.slipping = update.slipping;
+  } else {
+    r.shear_force.setZero();
+    r.slipping = false;
+  }
+  r.shear_dashpot_force.setZero();
+  if (p.shear_damping_ratio > 0.0) {
+    const double coefficient = dashpot_coefficient_eq17(p.shear_damping_ratio, state.effective_mass, r.shear_stiffness);
+    r.shear_dashpot_force = -coefficient / timestep * shear_increment;  // Eq 26, opposing the shear rate
+  }
+
+  if (state.energy_tracking) {
+    if (!energies_) energies_ = std::make_unique<ContactEnergies>();
+    ContactEnergies& e = *energies_;
+    e.strain = normal_strain_energy(r.hertz_force, r.overlap) + shear_strain_energy(r.shear_force, r.shear_stiffness);
+    e.dashpot -= r.normal_dashpot_force * du.x() + r.shear_dashpot_force.dot(shear_increment);
+    if (r.slipping && r.shear_stiffness > 0.0) {
+      // Shear displacement not taken up elastically is slip; it dissipates the mean force times it.
+      const Eigen::Vector2d elastic_increment = -(r.shear_force - previous_shear) / r.shear_stiffness;
+      const Eigen::Vector2d slip_increment = shear_increment - elastic_increment;
+      e.slip -= 0.5 * (previous_shear + r.shear_force).dot(slip_increment);
+    }
+  }
+  return true;
+}
+
+void HertzMorphModel::resetForcesAndMoments() {
+  results_.hertz_force = 0.0;
+  results_.normal_dashpot_force = 0.0;
+  results_.shear_force.setZero();
+  results_.shear_dashpot_force.setZero();
+  results_.slipping = false;
+  results_.overlap = 0.0;
+  if (energies_) energies_->strain = 0.0;
+}
+
+Eigen::Vector3d HertzMorphModel::getForce() const {
+  const ContactResults& r = results_;
+  return {r.hertz_force + r.normal_dashpot_force, r.shear_force.x() + r.shear_dashpot_force.x(),
+          r.shear_force.y() + r.shear_dashpot_force.y()};
+}
+
+EffectiveStiffness HertzMorphModel::getEffectiveTranslationalStiffness() const {
+  return {results_.normal_stiffness, results_.shear_stiffness};
+}
+
+void HertzMorphModel::propagateStateInformation(const ContactModelMechanical& old_model, const LocalAxes& old_axes,
+                                                const LocalAxes& new_axes) {
+  const auto* old = dynamic_cast<const HertzMorphModel*>(&old_model);
+  if (old == nullptr)
+    throw InputError("propagateStateInformation: the old model is '" + old_model.getName() +
+                     "', expected 'hertzmorph'");
+  // The old elastic shear force, in global axes; turn it with the normal, then read it in the
+  // new shear axes.
+  const Eigen::Vector3d old_shear =
+      old->results_.shear_force.x() * old_axes.shear_s + old->results_.shear_force.y() * old_axes.shear_t;
+  const Eigen::Vector3d turned = rotate_between(old_axes.normal, new_axes.normal, old_shear);
+  results_.shear_force = Eigen::Vector2d(new_axes.shear_s.dot(turned), new_axes.shear_t.dot(turned));
+  results_.slipping = old->results_.slipping;
+  if (old->energies_) energies_ = std::make_unique<ContactEnergies>(*old->energies_);
+}
+
+namespace {
+void check_energy_index(unsigned index) {
+  if (index < 1 || index > 3)
+    throw InputError("energy index " + std::to_string(index) + " is unknown; valid range is [1, 3]");
+}
+}  // namespace
+
+double HertzMorphModel::getEnergy(unsigned index) const {
+  check_energy_index(index);
+  if (!energies_) return 0.0;
+  return index == 1 ? energies_->strain : index == 2 ? energies_->slip : energies_->dashpot;
+}
+
+bool HertzMorphModel::getEnergyAccumulate(unsigned index) const {
+  check_energy_index(index);
+  return index != 1;
+}
+
+void HertzMorphModel::setEnergy(unsigned index, double value) {
+  check_energy_index(index);
+  require("energy", value, any_finite("J"));
+  if (!energies_) energies_ = std::make_unique<ContactEnergies>();
+  (index == 1 ? energies_->strain : index == 2 ? energies_->slip : energies_->dashpot) = value;
+}
+
+std::string HertzMorphModel::archive() const {
+  nlohmann::json properties = nlohmann::json::object();
+  for (unsigned i = 1; i < kFirstReadOnly; ++i) {
+    const PropertyValue value = getProperty(i);
+    std::visit(
+        [&](const auto& v) {
+          using T = std::decay_t<decltype(v)>;
+          if constexpr (std::is_same_v<T, Eigen::Vector3d>)
+            properties[property_name(i)] = {v.x(), v.y(), v.z()};
+          else
+            properties[property_name(i)] = v;
+        },
+        value);
+  }
+  nlohmann::json history = {{"shear_force", {results_.shear_force.x(), results_.shear_force.y()}},
+                            {"slip", results_.slipping}};
+  if (energies_)
+    history["energies"] = {{"strain", energies_->strain}, {"slip", energies_->slip}, {"dashpot", energies_->dashpot}};
+  nlohmann::json out = {{"model", getName()},
+                        {"archive_version", kArchiveVersion},
+                        {"plugin_version", {kInterfaceMajorVersion, kModelMinorVersion}},
+                        {"properties", properties},
+                        {"history", history}};
+  return out.dump();
+}
+
+void HertzMorphModel::restore(const std::string& archived) {
+  nlohmann::json in;
+  try {
+    in = nlohmann::json::parse(archived);
+  } catch (const std::exception& error) {
+    throw InputError(std::string("restore: the archive is not valid JSON: ") + error.what());
+  }
+  try {
+    if (!in.is_object() || in.value("model", std::string()) != getName())
+      throw InputError("restore: the archive is not a hertzmorph model archive");
+    const int version = in.at("archive_version").get<int>();
+    if (version != kArchiveVersion)
+      throw InputError("restore: archive_version = " + std::to_string(version) + " is not supported; valid value is " +
+                       std::to_string(kArchiveVersion));
+    // Rebuild on a scratch model so that a bad archive leaves *this unchanged.
+    HertzMorphModel* scratch = new HertzMorphModel();
+    struct Destroyer {
+      HertzMorphModel* model;
+      ~Destroyer() { model->destroy(); }
+    } guard{scratch};
+    const nlohmann::json& properties = in.at("properties");
+    if (!properties.is_object()) throw InputError("restore: 'properties' must be an object");
+    for (auto it = properties.begin(); it != properties.end(); ++it) {
+      const unsigned index = getPropertyIndex(it.key());
+      if (index == 0 || index >= kFirstReadOnly)
+        throw InputError("restore: property '" + it.key() + "' is not a settable property");
+      const nlohmann::json& v = it.value();
+      PropertyValue value;
+      if (v.is_string()) value = v.get<std::string>();
+      else if (v.is_boolean()) value = v.get<bool>();
+      else if (v.is_number_integer()) value = v.get<long long>();
+      else if (v.is_number()) value = v.get<double>();
+      else throw InputError("restore: property '" + it.key() + "' has an unsupported JSON type");
+      scratch->setProperty(index, value);
+    }
+    const nlohmann::json& history = in.at("history");
+    const auto shear = history.at("shear_force").get<std::array<double, 2>>();
+    for (double component : shear) require("restore: shear_force", component, any_finite("N"));
+    scratch->results_.shear_force = Eigen::Vector2d(shear[0], shear[1]);
+    scratch->results_.slipping = history.at("slip").get<bool>();
+    if (history.contains("energies")) {
+      const nlohmann::json& e = history.at("energies");
+      scratch->energies_ = std::make_unique<ContactEnergies>();
+      scratch->energies_->strain = require("restore: strain energy", e.at("strain").get<double>(), any_finite("J"));
+      scratch->energies_->slip = require("restore: slip energy", e.at("slip").get<double>(), any_finite("J"));
+      scratch->energies_->dashpot = require("restore: dashpot energy", e.at("dashpot").get<double>(), any_finite("J"));
+    }
+    properties_ = scratch->properties_;
+    derived_ = DerivedCoefficients{};
+    results_ = scratch->results_;
+    energies_ = std::move(scratch->energies_);
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& error) {
+    throw InputError(std::string("restore: the archive is malformed: ") + error.what());
+  }
+}
+
+}  // namespace hertzmorph::plugin

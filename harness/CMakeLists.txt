@@ -1,0 +1,20 @@
+configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/version.h @ONLY)
+
+# The host machinery and experiments as a static library, so tests can drive them directly.
+# It is NOT linked against the plugin: the plugin is loaded at run time with dlopen.
+add_library(harness_core STATIC
+  host/plugin_library.cpp
+  geometry/ellipsoid_contact.cpp
+  io/atomic_file.cpp
+  io/inputs.cpp
+  experiments/twoparticle.cpp
+  experiments/validate.cpp)
+target_include_directories(harness_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_compile_definitions(harness_core PRIVATE HERTZMORPH_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+target_link_libraries(harness_core PUBLIC hertzmorph_physics fmt::fmt nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+
+add_executable(harness main.cpp)
+target_compile_definitions(harness PRIVATE HERTZMORPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(harness PRIVATE harness_core CLI11::CLI11)
+# The harness loads the plugin at run time; build it whenever the harness is built.
+add_dependencies(harness contactmodelmechanical3dhertzmorph)

@@ -1,0 +1,324 @@
+#include "experiments/twoparticle.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "geometry/ellipsoid_contact.h"
+#include "hertzmorph/input_error.h"
+#include "hertzmorph/material.h"
+#include "host/contact_axes.h"
+#include "host/plugin_library.h"
+#include "version.h"
+
+namespace hertzmorph::experiments {
+namespace {
+
+void set_property(plugin::ContactModelMechanical& model, const char* name, const plugin::PropertyValue& value) {
+  const unsigned index = model.getPropertyIndex(name);
+  if (index == 0)
+    throw std::runtime_error(fmt::format("the loaded contact model '{}' has no property '{}'", model.getName(), name));
+  model.setProperty(index, value);
+}
+
+double get_number(const plugin::ContactModelMechanical& model, const char* name) {
+  const unsigned index = model.getPropertyIndex(name);
+  if (index == 0)
+    throw std::runtime_error(fmt::format("the loaded contact model '{}' has no property '{}'", model.getName(), name));
+  return std::get<double>(model.getProperty(index));
+}
+
+Eigen::Vector2d get_shear(const plugin::ContactModelMechanical& model, const char* name) {
+  const auto value = std::get<Eigen::Vector3d>(model.getProperty(model.getPropertyIndex(name)));
+  return value.tail<2>();
+}
+
+Comparison compare(double dem, double theory) {
+  Comparison c{dem, theory, 0.0};
+  if (theory != 0.0) c.rel_error = std::abs(dem - theory) / std::abs(theory);
+  else c.rel_error = dem == 0.0 ? 0.0 : std::numeric_limits<double>::infinity();
+  return c;
+}
+
+// Rotation (body -> global) that puts the body's longest axis along global z.
+Eigen::Matrix3d long_axis_up(const SemiAxes& axes) {
+  Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
+  if (axes.c >= axes.a && axes.c >= axes.b) return r;
+  if (axes.b >= axes.a) {  // body y -> global z
+    r << 1, 0, 0, 0, 0, -1, 0, 1, 0;
+  } else {  // body x -> global z
+    r << 0, 0, -1, 0, 1, 0, 1, 0, 0;
+  }
+  return r;
+}
+
+void check_config(const TwoParticleConfig& c) {
+  check_shape(c.shape);
+  require("overlap", c.overlap_target, positive("m"));
+  require("normal_velocity", c.normal_velocity, positive("m/s"));
+  require("shear_displacement", c.shear_displacement, non_negative("m"));
+  require("shear_velocity", c.shear_velocity, positive("m/s"));
+  require("initial_gap", c.initial_gap, non_negative("m"));
+  require("dt", c.timestep, open_closed(0.0, 1e-3, "s"));
+  require("young_modulus", c.material.young_modulus, young_modulus_range());
+  require("poisson_ratio", c.material.poisson_ratio, poisson_ratio_range());
+  require("density", c.material.density, positive("kg/m^3"));
+  require("friction", c.material.friction, non_negative());
+  require("normal_damping_ratio", c.material.normal_damping_ratio, closed_closed(0.0, 1.0));
+  require("shear_damping_ratio", c.material.shear_damping_ratio, closed_closed(0.0, 1.0));
+}
+
+}  // namespace
+
+TwoParticleTheory twoparticle_theory(const TwoParticleConfig& config) {
+  // Eqs 13, 15, 19, 23, 26 at the prescribed overlap and rates. The tip of an ellipsoid with
+  // semi-axis L along the axis and p, q across has principal curvatures L/p^2 and L/q^2.
+  const SemiAxes axes = semi_axes_eq5(config.shape);
+  std::array<double, 3> sorted = {axes.a, axes.b, axes.c};
+  std::sort(sorted.begin(), sorted.end());
+  const double p = sorted[0], q = sorted[1], longest = sorted[2];
+  const double tip_curvature_sum = longest / (p * p) + longest / (q * q);
+  TwoParticleTheory t;
+  t.effective_radius = effective_radius_eq13(tip_curvature_sum, tip_curvature_sum);
+  const double body_mass = mass(axes, config.material.density);
+  const double effective_mass = effective_mass_eq18(body_mass, body_mass);
+  const ElasticMaterial material{config.material.young_modulus, config.material.poisson_ratio};
+  const double e_e = effective_young_modulus_eq14(material, material);
+  const EffectiveShear shear = effective_shear_eq22(material, material);
+  t.hertz_force = hertz_normal_force_eq15(config.convention, e_e, t.effective_radius, config.overlap_target);
+  const double k_n = normal_stiffness_eq18(e_e, t.effective_radius, config.overlap_target);
+  t.normal_dashpot_force =
+      normal_dashpot_force_eq19(config.material.normal_damping_ratio, effective_mass, k_n, config.normal_velocity);
+  const double k_s = shear_stiffness_eq21(shear.shear_modulus, shear.poisson_ratio, t.effective_radius, t.hertz_force);
+  t.shear_elastic_force = shear_force_total_eq23(k_s, config.shear_displacement, config.material.friction, t.hertz_force);
+  t.shear_dashpot_force =
+      shear_dashpot_force_eq26(config.material.shear_damping_ratio, effective_mass, k_s, config.shear_velocity);
+  return t;
+}
+
+TwoParticleResult run_twoparticle(const plugin::ContactModelMechanical& prototype, const TwoParticleConfig& config) {
+  check_config(config);
+  TwoParticleResult result;
+  result.config = config;
+  result.axes = semi_axes_eq5(config.shape);
+  result.mass = mass(result.axes, config.material.density);
+  result.wadell_sphericity = wadell_sphericity(result.axes);
+  const SemiAxes& axes = result.axes;
+  const double longest = axes.longest();
+  if (config.overlap_target >= 0.5 * axes.shortest())
+    throw_out_of_range("overlap", config.overlap_target, open_open(0.0, 0.5 * axes.shortest(), "m (half the shortest semi-axis)"));
+
+  // Poses: the lower body (end 1) fixed at the origin, the upper (end 2) above it, tip to tip.
+  geometry::EllipsoidPose lower{Eigen::Vector3d::Zero(), long_axis_up(axes), axes};
+  geometry::EllipsoidPose upper = lower;
+  const double start_height = 2.0 * longest + config.initial_gap;
+  upper.position = Eigen::Vector3d(0.0, 0.0, start_height);
+
+  // Whole steps per stage, each no longer than config.timestep.
+  const double approach = config.initial_gap + config.overlap_target;
+  result.normal_steps = std::max(1, static_cast<int>(std::ceil(approach / (config.normal_velocity * config.timestep) - 1e-9)));
+  const double dt_normal = approach / (config.normal_velocity * result.normal_steps);
+  result.shear_steps =
+      config.shear_displacement > 0.0
+          ? std::max(1, static_cast<int>(std::ceil(config.shear_displacement / (config.shear_velocity * config.timestep) - 1e-9)))
+          : 0;
+  const double dt_shear =
+      result.shear_steps > 0 ? config.shear_displacement / (config.shear_velocity * result.shear_steps) : dt_normal;
+  result.timestep = dt_normal;
+
+  const double effective_mass = effective_mass_eq18(result.mass, result.mass);
+  const double detection_margin = 0.05 * axes.shortest();  // a contact exists while gap < this
+
+  host::ModelPtr model;
+  plugin::LocalAxes local_axes;
+  bool was_active = false;
+  double lambda = 0.5;
+  double time = 0.0;
+
+  auto step = [&](int stage, const Eigen::Vector3d& relative_velocity, double dt) {
+    const geometry::EllipsoidContact contact = geometry::ellipsoid_contact(lower, upper, lambda);
+    if (contact.status != geometry::ContactStatus::ok)
+      throw std::runtime_error(fmt::format("narrow phase failed at t = {:.9g} s (stage {}): {}", time, stage,
+                                           contact.status == geometry::ContactStatus::no_solution
+                                               ? "the normal line misses a body"
+                                               : "the Perram-Wertheim iteration did not converge"));
+    lambda = contact.lambda;
+    plugin::ContactState state;
+    state.gap = contact.gap;
+    if (!model) {
+      if (contact.gap >= detection_margin) return;
+      // PFC's lifecycle: the contact's own model is a clone of the prototype, with its properties.
+      model = host::make_contact_model(prototype);
+      set_property(*model, "convention", std::string(convention_name(config.convention)));
+      set_property(*model, "young_modulus_1", config.material.young_modulus);
+      set_property(*model, "young_modulus_2", config.material.young_modulus);
+      set_property(*model, "poisson_ratio_1", config.material.poisson_ratio);
+      set_property(*model, "poisson_ratio_2", config.material.poisson_ratio);
+      set_property(*model, "normal_damping_ratio", config.material.normal_damping_ratio);
+      set_property(*model, "shear_damping_ratio", config.material.shear_damping_ratio);
+      set_property(*model, "friction", 0.0);  // frictionless approach, as in the article
+      for (const char* suffix : {"_1", "_2"}) {
+        set_property(*model, (std::string("aspect_ratio") + suffix).c_str(), config.shape.aspect_ratio);
+        set_property(*model, (std::string("sphericity") + suffix).c_str(), config.shape.sphericity_index);
+        set_property(*model, (std::string("equivalent_diameter") + suffix).c_str(), config.shape.equivalent_diameter);
+      }
+      local_axes = host::initial_axes(contact.normal);
+      model->validate(state, dt);
+      ++result.contacts_created;
+    } else {
+      local_axes = host::transport_axes(local_axes, contact.normal);
+    }
+    state.relative_translation_increment = local_axes.to_local(relative_velocity * dt);
+    state.effective_mass = effective_mass;
+    state.end1.surface_point_body = contact.surface_point_a_body;
+    state.end1.has_surface_point = true;
+    state.end2.surface_point_body = contact.surface_point_b_body;
+    state.end2.has_surface_point = true;
+    const PrincipalCurvatures k1 = principal_curvatures(axes, contact.surface_point_a_body);
+    const PrincipalCurvatures k2 = principal_curvatures(axes, contact.surface_point_b_body);
+    state.end1.principal_curvature[0] = k1.major;
+    state.end1.principal_curvature[1] = k1.minor;
+    state.end2.principal_curvature[0] = k2.major;
+    state.end2.principal_curvature[1] = k2.minor;
+    const bool active = model->checkActivity(state.gap);
+    state.activated = active && !was_active;
+    if (active) {
+      model->forceDisplacementLaw(state, dt);
+    } else if (was_active) {
+      model->resetForcesAndMoments();
+    }
+    was_active = active;
+    if (contact.gap >= detection_margin && model->isOKToDelete()) {
+      model.reset();
+      ++result.contacts_deleted;
+      was_active = false;
+      return;
+    }
+    if (config.record_history) {
+      const Eigen::Vector2d shear = get_shear(*model, "shear_force");
+      const Eigen::Vector2d shear_dashpot = get_shear(*model, "shear_dashpot_force");
+      result.history.push_back({time, stage, upper.position.x(), upper.position.z(), contact.gap,
+                                get_number(*model, "effective_radius"), get_number(*model, "hertz_force"),
+                                get_number(*model, "normal_dashpot_force"), shear.x(), shear.y(), shear_dashpot.x(),
+                                shear_dashpot.y(), get_number(*model, "normal_stiffness"),
+                                get_number(*model, "shear_stiffness")});
+    }
+  };
+
+  // Stage 0: approach along the normal at normal_velocity until the overlap is overlap_target.
+  step(0, Eigen::Vector3d::Zero(), dt_normal);
+  const Eigen::Vector3d approach_velocity(0.0, 0.0, -config.normal_velocity);
+  for (int k = 1; k <= result.normal_steps; ++k) {
+    time = k * dt_normal;
+    upper.position.z() = k == result.normal_steps ? start_height - approach : start_height - config.normal_velocity * time;
+    step(0, approach_velocity, dt_normal);
+  }
+  if (!model) throw std::runtime_error("two-particle test: no contact formed during the approach");
+  const geometry::EllipsoidContact at_overlap = geometry::ellipsoid_contact(lower, upper, lambda);
+  result.overlap_measured = -at_overlap.gap;
+  result.effective_radius_dem = get_number(*model, "effective_radius");
+  const double hertz_dem = get_number(*model, "hertz_force");
+  const double normal_dashpot_dem = get_number(*model, "normal_dashpot_force");
+
+  // Stage 1: friction on, normal displacement held, tangential motion at shear_velocity.
+  set_property(*model, "friction", config.material.friction);
+  {
+    plugin::ContactState revalidate;
+    revalidate.gap = at_overlap.gap;
+    model->validate(revalidate, dt_shear);
+  }
+  const Eigen::Vector3d shear_velocity(config.shear_velocity, 0.0, 0.0);
+  const double stage_start = time;
+  for (int k = 1; k <= result.shear_steps; ++k) {
+    time = stage_start + k * dt_shear;
+    upper.position.x() = k == result.shear_steps ? config.shear_displacement : config.shear_velocity * k * dt_shear;
+    step(1, shear_velocity, dt_shear);
+  }
+  if (!model) throw std::runtime_error("two-particle test: the contact opened during the tangential stage");
+  const double shear_elastic_dem = get_shear(*model, "shear_force").norm();
+  const double shear_dashpot_dem = result.shear_steps > 0 ? get_shear(*model, "shear_dashpot_force").norm() : 0.0;
+
+  const TwoParticleTheory theory = twoparticle_theory(config);
+  result.effective_radius_theory = theory.effective_radius;
+  result.hertz = compare(hertz_dem, theory.hertz_force);
+  result.normal_dashpot = compare(normal_dashpot_dem, theory.normal_dashpot_force);
+  result.shear_elastic = compare(shear_elastic_dem, theory.shear_elastic_force);
+  result.shear_dashpot = compare(shear_dashpot_dem, result.shear_steps > 0 ? theory.shear_dashpot_force : 0.0);
+  result.max_rel_error = std::max({result.hertz.rel_error, result.normal_dashpot.rel_error,
+                                   result.shear_elastic.rel_error, result.shear_dashpot.rel_error});
+  result.passed = result.max_rel_error <= result.tolerance;
+  return result;
+}
+
+std::string history_csv(const TwoParticleResult& result) {
+  std::ostringstream out;
+  out << "# hertzmorph twoparticle history; shape " << result.config.shape_name << ", convention "
+      << convention_name(result.config.convention) << "; SI units\n";
+  out << "time,stage,upper_x,upper_z,gap,effective_radius,hertz_force,normal_dashpot_force,shear_force_s,"
+         "shear_force_t,shear_dashpot_force_s,shear_dashpot_force_t,normal_stiffness,shear_stiffness\n";
+  for (const HistoryRow& r : result.history) {
+    out << fmt::format("{:.9e},{},{:.12e},{:.12e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e}\n",
+                       r.time, r.stage, r.upper_x, r.upper_z, r.gap, r.effective_radius, r.hertz_force,
+                       r.normal_dashpot_force, r.shear_force_s, r.shear_force_t, r.shear_dashpot_s, r.shear_dashpot_t,
+                       r.normal_stiffness, r.shear_stiffness);
+  }
+  return out.str();
+}
+
+}  // namespace hertzmorph::experiments
+
+namespace hertzmorph::experiments {
+
+nlohmann::json summary_json(const TwoParticleResult& r) {
+  auto comparison = [](const Comparison& c) {
+    return nlohmann::json{{"dem", c.dem}, {"theory", c.theory}, {"rel_error", c.rel_error}};
+  };
+  const TwoParticleConfig& c = r.config;
+  return nlohmann::json{
+      {"shape",
+       {{"name", c.shape_name},
+        {"aspect_ratio", c.shape.aspect_ratio},
+        {"sphericity", c.shape.sphericity_index},
+        {"equivalent_diameter", c.shape.equivalent_diameter},
+        {"semi_axes", {r.axes.a, r.axes.b, r.axes.c}},
+        {"wadell_sphericity", r.wadell_sphericity},
+        {"mass", r.mass}}},
+      {"convention", convention_name(c.convention)},
+      {"normal",
+       {{"overlap", c.overlap_target},
+        {"overlap_measured", r.overlap_measured},
+        {"velocity", c.normal_velocity},
+        {"R_m", r.effective_radius_dem},
+        {"R_m_theory", r.effective_radius_theory},
+        {"hertz", comparison(r.hertz)},
+        {"dashpot", comparison(r.normal_dashpot)}}},
+      {"tangential",
+       {{"displacement", c.shear_displacement},
+        {"velocity", c.shear_velocity},
+        {"elastic", comparison(r.shear_elastic)},
+        {"dashpot", comparison(r.shear_dashpot)}}},
+      {"max_rel_error", r.max_rel_error},
+      {"tolerance", r.tolerance},
+      {"passed", r.passed},
+      {"material",
+       {{"young_modulus", c.material.young_modulus},
+        {"poisson_ratio", c.material.poisson_ratio},
+        {"density", c.material.density},
+        {"friction", c.material.friction},
+        {"normal_damping_ratio", c.material.normal_damping_ratio},
+        {"shear_damping_ratio", c.material.shear_damping_ratio}}},
+      {"run",
+       {{"timestep", r.timestep},
+        {"normal_steps", r.normal_steps},
+        {"shear_steps", r.shear_steps},
+        {"initial_gap", c.initial_gap},
+        {"contacts_created", r.contacts_created},
+        {"hertzmorph_version", kVersion}}}};
+}
+
+}  // namespace hertzmorph::experiments

@@ -1,0 +1,90 @@
+// The article's two-particle validation (Section 3.1), run through a loaded contact-model plugin.
+//
+// Two identical ellipsoids tip to tip along their long axes; the lower one fixed, the upper one
+// moved along the normal at normal_velocity until the overlap is overlap_target (frictionless),
+// then, with the normal displacement held, moved shear_displacement along the contact plane at
+// shear_velocity (friction on). All other degrees of freedom are fixed. Each step the contact
+// geometry comes from the bodies' actual poses (narrow phase), the forces from the plugin.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "hertzmorph/contact_model_mechanical.h"
+#include "hertzmorph/ellipsoid.h"
+#include "hertzmorph/force_law.h"
+#include "io/inputs.h"
+#include <nlohmann/json.hpp>
+
+namespace hertzmorph::experiments {
+
+struct TwoParticleConfig {
+  std::string shape_name = "custom";
+  ShapeParameters shape{0.5, 0.25, 0.0063};
+  Convention convention = Convention::paper;
+  io::Material material;                 // Table 1 by default
+  double overlap_target = 5e-6;          // m
+  double normal_velocity = 1.0;          // m/s
+  double shear_displacement = 0.5e-6;    // m
+  double shear_velocity = 0.5;           // m/s
+  double initial_gap = 1e-6;             // m, the gap before the approach starts
+  double timestep = 1e-8;                // s, upper bound; reduced so each stage has whole steps
+  bool record_history = true;
+};
+
+struct Comparison {
+  double dem = 0.0;
+  double theory = 0.0;
+  double rel_error = 0.0;  // |dem - theory| / |theory| (0 when both are 0)
+};
+
+struct HistoryRow {
+  double time;            // s
+  int stage;              // 0 normal approach, 1 tangential
+  double upper_x, upper_z;  // m, upper body's centre
+  double gap;             // m, from the narrow phase
+  double effective_radius;  // m, R_m reported by the plugin
+  double hertz_force, normal_dashpot_force;  // N
+  double shear_force_s, shear_force_t;       // N, elastic, local axes
+  double shear_dashpot_s, shear_dashpot_t;   // N
+  double normal_stiffness, shear_stiffness;  // N/m
+};
+
+struct TwoParticleResult {
+  TwoParticleConfig config;
+  SemiAxes axes{0.0, 0.0, 0.0};
+  double mass = 0.0;                 // kg, each body
+  double wadell_sphericity = 0.0;
+  double timestep = 0.0;             // s, actually used
+  int normal_steps = 0, shear_steps = 0;
+  double overlap_measured = 0.0;     // m, narrow-phase overlap at the end of the approach
+  double effective_radius_dem = 0.0;     // m, R_m from the plugin at the end of the approach
+  double effective_radius_theory = 0.0;  // m, Eq 13 from the tip curvatures in closed form
+  Comparison hertz, normal_dashpot, shear_elastic, shear_dashpot;
+  double max_rel_error = 0.0;
+  double tolerance = 0.05;
+  bool passed = false;
+  int contacts_created = 0, contacts_deleted = 0;
+  std::vector<HistoryRow> history;
+};
+
+// The analytic values the test is compared with (Eqs 13, 15, 19, 23, 26), N and m.
+struct TwoParticleTheory {
+  double effective_radius = 0.0;
+  double hertz_force = 0.0;
+  double normal_dashpot_force = 0.0;
+  double shear_elastic_force = 0.0;
+  double shear_dashpot_force = 0.0;
+};
+TwoParticleTheory twoparticle_theory(const TwoParticleConfig& config);
+
+// Runs the test with a fresh contact cloned from the plugin's prototype. Throws
+// hertzmorph::InputError on bad configuration values, std::runtime_error if the narrow phase fails.
+TwoParticleResult run_twoparticle(const plugin::ContactModelMechanical& prototype, const TwoParticleConfig& config);
+
+std::string history_csv(const TwoParticleResult& result);
+
+// The summary in the documented JSON form (README), SI units.
+nlohmann::json summary_json(const TwoParticleResult& result);
+
+}  // namespace hertzmorph::experiments

@@ -1,0 +1,99 @@
+#include "geometry/ellipsoid_contact.h"
+
+#include <Eigen/Cholesky>
+#include <cmath>
+
+namespace hertzmorph::geometry {
+namespace {
+
+constexpr int kMaxIterations = 60;
+constexpr double kLambdaTolerance = 1e-13;
+
+Eigen::Matrix3d shape_matrix_inverse(const EllipsoidPose& pose) {  // M = R diag(a^2, b^2, c^2) R^T
+  const Eigen::Vector3d squares(pose.axes.a * pose.axes.a, pose.axes.b * pose.axes.b, pose.axes.c * pose.axes.c);
+  return pose.rotation * squares.asDiagonal() * pose.rotation.transpose();
+}
+
+// Distance t along unit direction d from point p (relative to the centre, global axes) to the
+// ellipsoid surface, the larger root of |p + t d|_Q = 1. Returns false if the line misses.
+bool distance_to_surface(const EllipsoidPose& pose, const Eigen::Vector3d& p, const Eigen::Vector3d& d, double& t,
+                         Eigen::Vector3d& body_point) {
+  const Eigen::Vector3d pb = pose.rotation.transpose() * p;
+  const Eigen::Vector3d db = pose.rotation.transpose() * d;
+  const Eigen::Vector3d inv2(1.0 / (pose.axes.a * pose.axes.a), 1.0 / (pose.axes.b * pose.axes.b),
+                             1.0 / (pose.axes.c * pose.axes.c));
+  const double alpha = db.cwiseProduct(db).dot(inv2);
+  const double beta = pb.cwiseProduct(db).dot(inv2);
+  const double gamma = pb.cwiseProduct(pb).dot(inv2) - 1.0;
+  const double discriminant = beta * beta - alpha * gamma;
+  if (!(discriminant >= 0.0)) return false;
+  const double root = std::sqrt(discriminant);
+  // Larger root of alpha t^2 + 2 beta t + gamma = 0, in the form free of cancellation.
+  t = beta > 0.0 ? -gamma / (beta + root) : (root - beta) / alpha;
+  body_point = pb + t * db;
+  return std::isfinite(t);
+}
+
+}  // namespace
+
+EllipsoidContact ellipsoid_contact(const EllipsoidPose& a, const EllipsoidPose& b, double lambda_guess) {
+  EllipsoidContact out;
+  const Eigen::Matrix3d ma = shape_matrix_inverse(a);
+  const Eigen::Matrix3d mb = shape_matrix_inverse(b);
+  const Eigen::Matrix3d difference = mb - ma;
+  const Eigen::Vector3d r = b.position - a.position;
+
+  // Safeguarded Newton on S'(lambda) = 0, keeping a bracket [low, high] with S'(low) > 0 > S'(high).
+  double low = 0.0, high = 1.0;
+  double lambda = (lambda_guess > 0.0 && lambda_guess < 1.0) ? lambda_guess : 0.5;
+  Eigen::Vector3d z = Eigen::Vector3d::Zero();
+  bool converged = false;
+  for (int iteration = 1; iteration <= kMaxIterations; ++iteration) {
+    out.iterations = iteration;
+    const Eigen::Matrix3d g = (1.0 - lambda) * ma + lambda * mb;
+    const Eigen::LLT<Eigen::Matrix3d> factor(g);
+    z = factor.solve(r);
+    const Eigen::Vector3d dz = difference * z;
+    const double rz = r.dot(z), zdz = z.dot(dz);
+    const double first = (1.0 - 2.0 * lambda) * rz - lambda * (1.0 - lambda) * zdz;
+    const double second =
+        -2.0 * rz - 2.0 * (1.0 - 2.0 * lambda) * zdz + 2.0 * lambda * (1.0 - lambda) * dz.dot(factor.solve(dz));
+    if (first > 0.0) low = lambda; else high = lambda;
+    double next = (second < 0.0) ? lambda - first / second : 0.5 * (low + high);
+    if (!(next > low && next < high)) next = 0.5 * (low + high);  // Newton left the bracket: bisect
+    const double step = std::abs(next - lambda);
+    lambda = next;
+    if (step < kLambdaTolerance || high - low < kLambdaTolerance) {
+      converged = true;
+      break;
+    }
+  }
+  out.lambda = lambda;
+  if (!converged || !z.allFinite() || z.squaredNorm() == 0.0) {
+    out.status = ContactStatus::not_converged;
+    return out;
+  }
+  {
+    const Eigen::Matrix3d g = (1.0 - lambda) * ma + lambda * mb;
+    z = g.llt().solve(r);
+  }
+  out.contact_function = lambda * (1.0 - lambda) * r.dot(z);
+  const Eigen::Vector3d x0 = a.position + (1.0 - lambda) * (ma * z);
+  const Eigen::Vector3d normal = z.normalized();
+  double ta = 0.0, tb = 0.0;
+  Eigen::Vector3d pa, pb;
+  if (!distance_to_surface(a, x0 - a.position, normal, ta, pa) ||
+      !distance_to_surface(b, x0 - b.position, -normal, tb, pb)) {
+    out.status = ContactStatus::no_solution;
+    return out;
+  }
+  out.status = ContactStatus::ok;
+  out.normal = normal;
+  out.gap = -(ta + tb);
+  out.surface_point_a_body = pa;
+  out.surface_point_b_body = pb;
+  out.contact_point = x0 + 0.5 * (ta - tb) * normal;
+  return out;
+}
+
+}  // namespace hertzmorph::geometry

@@ -1,0 +1,33 @@
+// Host-side local contact axes. The model keeps its shear force in these axes, so the host turns
+// them with the contact plane each step (parallel transport: the minimal rotation taking the old
+// normal to the new one), which rotates the stored shear force with the contact frame.
+#pragma once
+
+#include <Eigen/Geometry>
+
+#include "hertzmorph/contact_model_mechanical.h"
+
+namespace hertzmorph::host {
+
+// Axes for a new contact: shear_s is any unit vector normal to the normal.
+inline plugin::LocalAxes initial_axes(const Eigen::Vector3d& normal) {
+  plugin::LocalAxes axes;
+  axes.normal = normal.normalized();
+  axes.shear_s = axes.normal.unitOrthogonal();
+  axes.shear_t = axes.normal.cross(axes.shear_s);
+  return axes;
+}
+
+// The previous axes carried to a new normal by the minimal rotation between the normals.
+inline plugin::LocalAxes transport_axes(const plugin::LocalAxes& previous, const Eigen::Vector3d& new_normal) {
+  const Eigen::Vector3d n = new_normal.normalized();
+  const Eigen::Quaterniond turn = Eigen::Quaterniond::FromTwoVectors(previous.normal, n);
+  plugin::LocalAxes axes;
+  axes.normal = n;
+  const Eigen::Vector3d s = turn * previous.shear_s;
+  axes.shear_s = (s - s.dot(n) * n).normalized();  // remove round-off drift out of the plane
+  axes.shear_t = n.cross(axes.shear_s);
+  return axes;
+}
+
+}  // namespace hertzmorph::host

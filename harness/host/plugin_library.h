@@ -1,0 +1,60 @@
+// Loading a contact-model plugin at run time, as PFC loads a contact-model DLL: open the
+// library, resolve the four C entry points, check the name prefix and the major version,
+// create the prototype. The library stays loaded as long as this object lives; every model
+// it made must be destroyed first.
+#pragma once
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "hertzmorph/contact_model_mechanical.h"
+
+namespace hertzmorph::host {
+
+class PluginError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Frees a model through the plugin's own destroy().
+struct ModelDeleter {
+  void operator()(plugin::ContactModelMechanical* model) const {
+    if (model != nullptr) model->destroy();
+  }
+};
+using ModelPtr = std::unique_ptr<plugin::ContactModelMechanical, ModelDeleter>;
+
+class PluginLibrary {
+ public:
+  // Throws PluginError with the path and the reason when the library cannot be used.
+  explicit PluginLibrary(const std::string& path);
+  ~PluginLibrary();
+  PluginLibrary(const PluginLibrary&) = delete;
+  PluginLibrary& operator=(const PluginLibrary&) = delete;
+
+  const std::string& path() const { return path_; }
+  const std::string& name() const { return name_; }  // e.g. contactmodelmechanical3dhertzmorph
+  int major_version() const { return major_; }
+  int minor_version() const { return minor_; }
+
+  // A new model from createInstance() (the prototype of a contact type).
+  ModelPtr create_instance() const;
+
+ private:
+  std::string path_;
+  void* handle_ = nullptr;
+  std::string name_;
+  int major_ = 0;
+  int minor_ = 0;
+  plugin::CreateInstanceFunction create_ = nullptr;
+};
+
+// Where the harness looks for the plugin when no --model is given: $HERTZMORPH_MODEL, then
+// ../lib/contactmodelmechanical3dhertzmorph.so next to the running executable.
+std::string default_plugin_path();
+
+// A contact's own model: clone of the prototype, then copy of its properties (PFC's way).
+ModelPtr make_contact_model(const plugin::ContactModelMechanical& prototype);
+
+}  // namespace hertzmorph::host

@@ -1,0 +1,100 @@
+#include "io/inputs.h"
+
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "hertzmorph/input_error.h"
+#include "hertzmorph/material.h"
+
+#ifndef HERTZMORPH_SOURCE_DATA_DIR
+#define HERTZMORPH_SOURCE_DATA_DIR "data"
+#endif
+
+namespace hertzmorph::io {
+namespace {
+
+nlohmann::json read_json(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError("cannot open input file " + path);
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& error) {
+    throw InputError("input file " + path + " is not valid JSON: " + error.what());
+  }
+}
+
+double number_at(const nlohmann::json& object, const std::string& key, const std::string& where, const Range& range) {
+  const nlohmann::json& value = object.at(key);
+  if (!value.is_number())
+    throw InputError(where + ": " + key + " must be a number in " + range.to_string() + ", got " + value.dump());
+  return require(where + ": " + key, value.get<double>(), range);
+}
+
+}  // namespace
+
+Material load_material(const std::string& path) {
+  const nlohmann::json in = read_json(path);
+  if (!in.is_object()) throw InputError("material file " + path + " must hold a JSON object");
+  static const char* known[] = {"young_modulus", "poisson_ratio", "density", "friction", "normal_damping_ratio",
+                                "shear_damping_ratio", "generation_friction", "confining_pressure", "description"};
+  for (auto it = in.begin(); it != in.end(); ++it) {
+    bool ok = false;
+    for (const char* k : known) ok = ok || it.key() == k;
+    if (!ok)
+      throw InputError("material file " + path + ": unknown key '" + it.key() +
+                       "'; valid keys are young_modulus, poisson_ratio, density, friction, normal_damping_ratio, "
+                       "shear_damping_ratio");
+  }
+  Material m;
+  const std::string where = "material file " + path;
+  if (in.contains("young_modulus")) m.young_modulus = number_at(in, "young_modulus", where, young_modulus_range());
+  if (in.contains("poisson_ratio")) m.poisson_ratio = number_at(in, "poisson_ratio", where, poisson_ratio_range());
+  if (in.contains("density")) m.density = number_at(in, "density", where, positive("kg/m^3"));
+  if (in.contains("friction")) m.friction = number_at(in, "friction", where, non_negative());
+  if (in.contains("normal_damping_ratio"))
+    m.normal_damping_ratio = number_at(in, "normal_damping_ratio", where, closed_closed(0.0, 1.0));
+  if (in.contains("shear_damping_ratio"))
+    m.shear_damping_ratio = number_at(in, "shear_damping_ratio", where, closed_closed(0.0, 1.0));
+  return m;
+}
+
+const ShapeParameters& ShapeLibrary::find(const std::string& name) const {
+  const auto it = particles.find(name);
+  if (it == particles.end()) {
+    std::string list;
+    for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+    throw InputError("shape '" + name + "' is unknown; valid shapes are " + list);
+  }
+  return it->second;
+}
+
+ShapeLibrary load_shapes(const std::string& path) {
+  const nlohmann::json in = read_json(path);
+  ShapeLibrary library;
+  if (!in.is_object() || !in.contains("particles") || !in.at("particles").is_object())
+    throw InputError("shape file " + path + " must hold an object with a 'particles' object");
+  for (auto it = in.at("particles").begin(); it != in.at("particles").end(); ++it) {
+    const std::string where = "shape file " + path + ", particle " + it.key();
+    const nlohmann::json& p = it.value();
+    if (!p.is_object()) throw InputError(where + " must be an object");
+    try {
+      ShapeParameters shape{number_at(p, "aspect_ratio", where, aspect_ratio_range()),
+                            number_at(p, "sphericity", where, sphericity_index_range()),
+                            number_at(p, "equivalent_diameter", where, equivalent_diameter_range())};
+      library.particles[it.key()] = shape;
+      library.names.push_back(it.key());
+    } catch (const nlohmann::json::out_of_range& error) {
+      throw InputError(where + ": missing key (" + error.what() +
+                       "); needs aspect_ratio, sphericity, equivalent_diameter");
+    }
+  }
+  return library;
+}
+
+std::string default_data_directory() {
+  if (const char* env = std::getenv("HERTZMORPH_DATA"); env != nullptr && env[0] != '\0') return env;
+  return HERTZMORPH_SOURCE_DATA_DIR;
+}
+
+}  // namespace hertzmorph::io

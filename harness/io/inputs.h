@@ -1,0 +1,37 @@
+// The harness's input files: the shape library (data/shapes.json) and material files
+// (data/material_table1.json). Every error is a hertzmorph::InputError naming the file, the key,
+// the value and what is valid.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "hertzmorph/ellipsoid.h"
+
+namespace hertzmorph::io {
+
+struct Material {
+  double young_modulus = 1.0e10;  // Pa (Table 1)
+  double poisson_ratio = 0.3;
+  double density = 2500.0;  // kg/m^3
+  double friction = 0.3;
+  double normal_damping_ratio = 0.02;
+  double shear_damping_ratio = 0.02;
+};
+
+// Table 1 values; a material file may override any of them (missing keys keep Table 1).
+Material load_material(const std::string& path);
+
+struct ShapeLibrary {
+  std::map<std::string, ShapeParameters> particles;  // by name, in file order is not kept
+  std::vector<std::string> names;                    // in the file's order
+  const ShapeParameters& find(const std::string& name) const;  // throws InputError listing the names
+};
+
+ShapeLibrary load_shapes(const std::string& path);
+
+// Where the shipped data/ folder is: $HERTZMORPH_DATA, else the source tree's data/.
+std::string default_data_directory();
+
+}  // namespace hertzmorph::io

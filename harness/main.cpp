@@ -1,0 +1,241 @@
+// harness: the reference host. Parses the command line, checks it, runs one experiment.
+// No physics here. Exit codes: 0 success, 1 a validation failed or a run broke, 2 bad input.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <fmt/format.h>
+#include <iostream>
+#include <optional>
+
+#include "experiments/twoparticle.h"
+#include "experiments/validate.h"
+#include "hertzmorph/input_error.h"
+#include "host/plugin_library.h"
+#include "io/atomic_file.h"
+#include "io/inputs.h"
+#include "version.h"
+
+#ifndef HERTZMORPH_SOURCE_DIR
+#define HERTZMORPH_SOURCE_DIR "."
+#endif
+
+namespace hm = hertzmorph;
+
+namespace {
+
+constexpr int kExitFailed = 1;
+constexpr int kExitBadInput = 2;
+
+struct CommonOptions {
+  std::string model_path;
+  std::string shapes_path;
+  std::string material_path;
+  double timestep = 1e-8;
+};
+
+hm::io::ShapeLibrary load_library(const CommonOptions& common) {
+  const std::string path = common.shapes_path.empty() ? hm::io::default_data_directory() + "/shapes.json" : common.shapes_path;
+  return hm::io::load_shapes(path);
+}
+
+hm::io::Material load_material(const CommonOptions& common) {
+  if (common.material_path.empty()) return hm::io::Material{};  // Table 1
+  return hm::io::load_material(common.material_path);
+}
+
+std::unique_ptr<hm::host::PluginLibrary> load_plugin(const CommonOptions& common) {
+  const std::string path = common.model_path.empty() ? hm::host::default_plugin_path() : common.model_path;
+  return std::make_unique<hm::host::PluginLibrary>(path);
+}
+
+int run_plugin_info(const CommonOptions& common, bool json) {
+  const auto library = load_plugin(common);
+  const hm::host::ModelPtr prototype = library->create_instance();
+  const auto names = hm::plugin::split_names(prototype->getProperties());
+  if (json) {
+    nlohmann::json properties = nlohmann::json::array();
+    for (unsigned i = 1; i <= names.size(); ++i)
+      properties.push_back({{"index", i}, {"name", names[i - 1]}, {"read_only", prototype->getPropertyReadOnly(i)}});
+    const nlohmann::json out = {{"path", library->path()},
+                                {"name", library->name()},
+                                {"model", prototype->getName()},
+                                {"major_version", library->major_version()},
+                                {"minor_version", library->minor_version()},
+                                {"properties", properties},
+                                {"energies", hm::plugin::split_names(prototype->getEnergies())}};
+    std::cout << out.dump(2) << "\n";
+    return 0;
+  }
+  fmt::print("plugin   {}\nname     {}\nmodel    {}\nversion  {}.{}\n", library->path(), library->name(),
+             prototype->getName(), library->major_version(), library->minor_version());
+  fmt::print("properties (1-based index, ro = read-only):\n");
+  for (unsigned i = 1; i <= names.size(); ++i)
+    fmt::print("  {:>2}  {:<24}{}\n", i, names[i - 1], prototype->getPropertyReadOnly(i) ? " ro" : "");
+  fmt::print("energies: {}\n", prototype->getEnergies());
+  return 0;
+}
+
+void write_outputs(const std::string& directory, const std::string& stem, const nlohmann::json& summary,
+                   const std::string* csv) {
+  hm::io::ensure_directory(directory);
+  if (csv != nullptr) hm::io::write_file_atomically(directory + "/" + stem + "_history.csv", *csv);
+  hm::io::write_file_atomically(directory + "/" + stem + ".json", summary.dump(2) + "\n");
+}
+
+void print_twoparticle(const hm::experiments::TwoParticleResult& r) {
+  const auto& c = r.config;
+  fmt::print("two-particle test: {} (Omega {:.4g}, S {:.4g}, D_e {:.4g} mm), convention '{}'\n", c.shape_name,
+             c.shape.aspect_ratio, c.shape.sphericity_index, c.shape.equivalent_diameter * 1e3,
+             hm::convention_name(c.convention));
+  fmt::print("  semi-axes a, b, c = {:.5f}, {:.5f}, {:.5f} mm; mass {:.5g} kg; Wadell sphericity {:.4f}\n",
+             r.axes.a * 1e3, r.axes.b * 1e3, r.axes.c * 1e3, r.mass, r.wadell_sphericity);
+  fmt::print("  overlap {:.6g} um (measured {:.9g} um), R_m {:.6g} mm (theory {:.6g} mm), dt {:.3g} s, {} + {} steps\n",
+             c.overlap_target * 1e6, r.overlap_measured * 1e6, r.effective_radius_dem * 1e3,
+             r.effective_radius_theory * 1e3, r.timestep, r.normal_steps, r.shear_steps);
+  fmt::print("  {:<28} {:>14} {:>14} {:>11}\n", "force", "DEM / N", "theory / N", "rel. error");
+  auto row = [](const char* name, const hm::experiments::Comparison& cmp) {
+    fmt::print("  {:<28} {:>14.8g} {:>14.8g} {:>11.3e}\n", name, cmp.dem, cmp.theory, cmp.rel_error);
+  };
+  row("normal Hertz (Eq 15)", r.hertz);
+  row("normal dashpot (Eq 19)", r.normal_dashpot);
+  row("tangential elastic (Eq 23)", r.shear_elastic);
+  row("tangential dashpot (Eq 26)", r.shear_dashpot);
+  fmt::print("  max relative error {:.3e} (tolerance {}): {}\n", r.max_rel_error, r.tolerance,
+             r.passed ? "PASSED" : "FAILED");
+}
+
+int run_twoparticle_command(const CommonOptions& common, const std::string& shape_name,
+                            const std::optional<double>& omega, const std::optional<double>& sphericity,
+                            const std::optional<double>& diameter, const std::string& convention,
+                            const std::string& out_dir, bool json) {
+  hm::experiments::TwoParticleConfig config;
+  const int custom = omega.has_value() + sphericity.has_value() + diameter.has_value();
+  if (custom != 0 && custom != 3)
+    throw hm::InputError("a custom particle needs all three of --omega, --sphericity and --de");
+  if (custom == 3) {
+    config.shape_name = "custom";
+    config.shape = {hm::require("--omega", *omega, hm::aspect_ratio_range()),
+                    hm::require("--sphericity", *sphericity, hm::sphericity_index_range()),
+                    hm::require("--de", *diameter, hm::equivalent_diameter_range())};
+  } else {
+    config.shape_name = shape_name;
+    config.shape = load_library(common).find(shape_name);
+  }
+  config.convention = *hm::parse_convention(convention);
+  config.material = load_material(common);
+  config.timestep = hm::require("--dt", common.timestep, hm::open_closed(0.0, 1e-3, "s"));
+  const auto library = load_plugin(common);
+  const hm::host::ModelPtr prototype = library->create_instance();
+  const auto result = hm::experiments::run_twoparticle(*prototype, config);
+  nlohmann::json summary = hm::experiments::summary_json(result);
+  summary["run"]["plugin"] = {{"path", library->path()}, {"name", library->name()},
+                              {"version", fmt::format("{}.{}", library->major_version(), library->minor_version())}};
+  if (!out_dir.empty()) {
+    const std::string csv = hm::experiments::history_csv(result);
+    write_outputs(out_dir, "twoparticle_" + config.shape_name + "_" + convention, summary, &csv);
+  }
+  if (json) std::cout << summary.dump(2) << "\n";
+  else print_twoparticle(result);
+  if (!json && !out_dir.empty()) fmt::print("  wrote {}/twoparticle_{}_{}.json and _history.csv\n", out_dir, config.shape_name, convention);
+  return result.passed ? 0 : kExitFailed;
+}
+
+int run_validate_command(const CommonOptions& common, const std::string& out_dir, bool json, bool plots) {
+  hm::experiments::TwoParticleConfig base;
+  base.material = load_material(common);
+  base.timestep = hm::require("--dt", common.timestep, hm::open_closed(0.0, 1e-3, "s"));
+  const auto shapes = load_library(common);
+  const auto library = load_plugin(common);
+  const hm::host::ModelPtr prototype = library->create_instance();
+  const auto report = hm::experiments::run_validation(*prototype, shapes, base);
+  nlohmann::json out = hm::experiments::validation_json(report, base);
+  out["plugin"] = {{"path", library->path()}, {"name", library->name()},
+                   {"version", fmt::format("{}.{}", library->major_version(), library->minor_version())}};
+  if (json) std::cout << out.dump(2) << "\n";
+  else std::cout << hm::experiments::validation_table(report);
+  if (!out_dir.empty()) {
+    hm::io::ensure_directory(out_dir);
+    const std::string report_path = out_dir + "/validation.json";
+    hm::io::write_file_atomically(report_path, out.dump(2) + "\n");
+    if (!json) fmt::print("wrote {}\n", report_path);
+    if (plots) {
+      const std::string script = std::string(HERTZMORPH_SOURCE_DIR) + "/scripts/plot_validation.py";
+      const std::string command = fmt::format("python3 \"{}\" \"{}\" \"{}\"{}", script, report_path, out_dir,
+                                              json ? " >/dev/null" : "");
+      if (!std::filesystem::exists(script) || std::system(command.c_str()) != 0)
+        std::cerr << "warning: figures not made (needs python3 with matplotlib and " << script
+                  << "); the numbers are in " << report_path << "\n";
+    }
+  }
+  return report.passed ? 0 : kExitFailed;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"hertzmorph reference host: loads a PFC-style contact-model plugin and runs the article's tests"};
+  app.set_version_flag("--version", std::string("hertzmorph ") + hm::kVersion);
+  app.require_subcommand(1);
+  CommonOptions common;
+  app.add_option("--model", common.model_path, "contact-model plugin to load (default: ../lib next to harness)");
+
+  auto* info = app.add_subcommand("plugin-info", "print the loaded plugin's name, versions and properties");
+  bool info_json = false;
+  info->add_flag("--json", info_json, "print JSON");
+
+  auto* two = app.add_subcommand("twoparticle", "the two-particle validation of Section 3.1");
+  std::string shape_name = "P3", convention = "paper", out_dir;
+  std::optional<double> omega, sphericity, diameter;
+  bool two_json = false;
+  two->add_option("--shape", shape_name, "particle name from data/shapes.json (P1-P5, S1-S5)")->capture_default_str();
+  two->add_option("--omega", omega, "custom particle: aspect ratio Omega in (0, 1]");
+  two->add_option("--sphericity", sphericity, "custom particle: sphericity index S = ab/c^2 in (0, 1]");
+  two->add_option("--de", diameter, "custom particle: equivalent diameter D_e in m");
+  two->add_option("--convention", convention, "effective-radius convention")
+      ->check(CLI::IsMember({"paper", "hertz"}))
+      ->capture_default_str();
+  two->add_option("--out", out_dir, "directory for the history CSV and summary JSON");
+  two->add_flag("--json", two_json, "print the summary as JSON");
+
+  auto* validate = app.add_subcommand("validate", "all particles in both conventions; figures in --out");
+  std::string validate_out = "validation";
+  bool validate_json = false, no_plots = false;
+  validate->add_option("--out", validate_out, "directory for validation.json and the PNG figures")->capture_default_str();
+  validate->add_flag("--json", validate_json, "print the report as JSON");
+  validate->add_flag("--no-plots", no_plots, "skip the PNG figures");
+
+  for (CLI::App* sub : {two, validate}) {
+    sub->add_option("--shapes", common.shapes_path, "shape library (default: data/shapes.json)");
+    sub->add_option("--material", common.material_path, "material JSON (missing keys take Table 1)");
+    sub->add_option("--dt", common.timestep, "largest timestep in s")->capture_default_str();
+  }
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "error: " << e.what() << "\n" << "run 'harness --help' for usage\n";
+    return kExitBadInput;
+  }
+
+  try {
+    if (*info) return run_plugin_info(common, info_json);
+    if (*two) return run_twoparticle_command(common, shape_name, omega, sphericity, diameter, convention, out_dir, two_json);
+    if (*validate) return run_validate_command(common, validate_out, validate_json, !no_plots);
+  } catch (const hm::InputError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const hm::host::PluginError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitFailed;
+  }
+  return kExitBadInput;
+}

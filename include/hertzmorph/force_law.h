@@ -1,0 +1,130 @@
+// The article's modified Hertz-Mindlin contact law, Eqs 13-26, as pure functions (SI units).
+//
+// Two named conventions (paper-notes §1, docs/model.md):
+//   paper : Eqs 13, 15, 18, 19, 21, 23, 26 exactly as printed. R_m of Eq 13 is PFC's R-bar
+//           (R_m = R for two equal spheres of radius R), and Eq 15 uses it directly.
+//   hertz : classical Hertz. Eq 15 takes R* = R_m / 2 (the classical effective radius), so
+//           that k_n of Eq 18 equals dF/d(delta). Eqs 18 and 21 are unchanged.
+#pragma once
+
+#include <Eigen/Core>
+#include <cmath>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "hertzmorph/input_error.h"
+
+namespace hertzmorph {
+
+enum class Convention { paper, hertz };
+
+inline const char* convention_name(Convention convention) {
+  return convention == Convention::paper ? "paper" : "hertz";
+}
+
+inline std::optional<Convention> parse_convention(std::string_view name) {
+  if (name == "paper") return Convention::paper;
+  if (name == "hertz") return Convention::hertz;
+  return std::nullopt;
+}
+
+inline constexpr const char* kConventionChoices = "paper, hertz";
+
+// Eq 13: 1/R_m = (1/2)(1/R_1 + 1/R_2) = (1/4)(1/R_x1 + 1/R_y1 + 1/R_x2 + 1/R_y2), written
+// with each end's sum of principal curvatures (1/R_x + 1/R_y; 0 for a flat wall).
+// Precondition: curvature_sum_1 + curvature_sum_2 > 0 (two flat ends have no finite R_m).
+inline double effective_radius_eq13(double curvature_sum_1, double curvature_sum_2) {
+  return 4.0 / (curvature_sum_1 + curvature_sum_2);
+}
+
+// The radius that enters Eq 15 under each convention.
+inline double hertz_radius(Convention convention, double effective_radius) {
+  return convention == Convention::paper ? effective_radius : 0.5 * effective_radius;
+}
+
+// Eq 15: F_H^n = (4/3) E_e R^(1/2) delta_n^(3/2), R = R_m (paper) or R_m/2 (hertz).
+inline double hertz_normal_force_eq15(Convention convention, double effective_modulus, double effective_radius,
+                                      double overlap) {
+  if (overlap <= 0.0) return 0.0;
+  return 4.0 / 3.0 * effective_modulus * std::sqrt(hertz_radius(convention, effective_radius)) * overlap *
+         std::sqrt(overlap);
+}
+
+// Eq 18: k_n = E_e sqrt(2 R_m delta_n) (both conventions; equals dF/d(delta) of Eq 15 only
+// under `hertz`; under `paper` it is 1/sqrt(2) of that derivative).
+inline double normal_stiffness_eq18(double effective_modulus, double effective_radius, double overlap) {
+  if (overlap <= 0.0) return 0.0;
+  return effective_modulus * std::sqrt(2.0 * effective_radius * overlap);
+}
+
+// Eq 18: m* = m_1 m_2 / (m_1 + m_2); an infinite mass (fixed body) gives m* = the other mass.
+inline double effective_mass_eq18(double mass_1, double mass_2) {
+  if (std::isinf(mass_1)) return mass_2;
+  if (std::isinf(mass_2)) return mass_1;
+  return mass_1 * mass_2 / (mass_1 + mass_2);
+}
+
+// Eqs 17 and 25: C = 2 beta sqrt(m* k).
+inline double dashpot_coefficient_eq17(double damping_ratio, double effective_mass, double stiffness) {
+  return 2.0 * damping_ratio * std::sqrt(effective_mass * stiffness);
+}
+
+// Eqs 16 and 19: F_d^n = C^n d(delta_n)/dt, with the approach rate positive while closing.
+inline double normal_dashpot_force_eq19(double damping_ratio, double effective_mass, double normal_stiffness,
+                                        double approach_rate) {
+  return dashpot_coefficient_eq17(damping_ratio, effective_mass, normal_stiffness) * approach_rate;
+}
+
+// Eq 21: k_s = 2 G_e^(2/3) / (2 - nu_e) [3 (1 - nu_e) R_m F^n]^(1/3), with F^n the Hertz force.
+inline double shear_stiffness_eq21(double shear_modulus, double poisson_ratio, double effective_radius,
+                                   double hertz_force) {
+  if (hertz_force <= 0.0) return 0.0;
+  return 2.0 * std::cbrt(shear_modulus * shear_modulus) / (2.0 - poisson_ratio) *
+         std::cbrt(3.0 * (1.0 - poisson_ratio) * effective_radius * hertz_force);
+}
+
+// Eqs 20 and 23, incrementally: F_s <- F_s - k_s du_s (the force on end 2 opposes its relative
+// shear displacement), then the Coulomb cap |F_s| <= mu F^n (slip). Shear vectors are the two
+// tangential components (s, t) in the contact's local axes.
+struct ShearUpdate {
+  Eigen::Vector2d force;  // N, elastic (Mindlin) shear force after the step
+  bool slipping;          // true if the Coulomb cap was reached
+};
+
+inline ShearUpdate shear_force_eq23(const Eigen::Vector2d& previous_force, const Eigen::Vector2d& shear_increment,
+                                    double shear_stiffness, double friction, double hertz_force) {
+  Eigen::Vector2d trial = previous_force - shear_stiffness * shear_increment;  // Eq 20
+  const double limit = friction * hertz_force;                                // Eq 23, mu F^n
+  const double magnitude_squared = trial.squaredNorm();
+  if (magnitude_squared > limit * limit) {
+    const double magnitude = std::sqrt(magnitude_squared);
+    return {trial * (limit / magnitude), true};
+  }
+  return {trial, false};
+}
+
+// Eq 23 in total (non-incremental) form, for a monotonic displacement from rest at constant F^n:
+// F_s = k_s delta_s below the cap, mu F^n above it.
+inline double shear_force_total_eq23(double shear_stiffness, double shear_displacement, double friction,
+                                     double hertz_force) {
+  const double elastic = shear_stiffness * std::abs(shear_displacement);
+  return std::min(elastic, friction * hertz_force);
+}
+
+// Eqs 24-26: F_d^s = C^s d(delta_s)/dt with C^s = 2 beta_s sqrt(m* k_s); opposing the rate.
+inline double shear_dashpot_force_eq26(double damping_ratio, double effective_mass, double shear_stiffness,
+                                       double shear_rate) {
+  return dashpot_coefficient_eq17(damping_ratio, effective_mass, shear_stiffness) * shear_rate;
+}
+
+// Elastic strain energy stored in the contact: normal part = integral of Eq 15 over delta =
+// (2/5) F_H delta; shear part = |F_s|^2 / (2 k_s) (as PFC's Hertz model).
+inline double normal_strain_energy(double hertz_force, double overlap) {
+  return overlap > 0.0 ? 0.4 * hertz_force * overlap : 0.0;
+}
+inline double shear_strain_energy(const Eigen::Vector2d& shear_force, double shear_stiffness) {
+  return shear_stiffness > 0.0 ? shear_force.squaredNorm() / (2.0 * shear_stiffness) : 0.0;
+}
+
+}  // namespace hertzmorph
