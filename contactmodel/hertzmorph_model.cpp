@@ -220,6 +220,7 @@ void HertzMorphModel::update_derived() {
   DerivedCoefficients d;
   d.effective_modulus = effective_young_modulus_eq14(properties_.material[0], properties_.material[1]);
   d.shear = effective_shear_eq22(properties_.material[0], properties_.material[1]);
+  d.shear_stiffness_prefactor = shear_stiffness_prefactor_eq21(d.shear.shear_modulus, d.shear.poisson_ratio);
   for (int end = 0; end < 2; ++end) {
     const ShapeParameters& shape = properties_.shape[end];
     auto& e = d.end[end];
@@ -269,8 +270,7 @@ bool HertzMorphModel::forceDisplacementLaw(ContactState& state, double timestep)
   r.effective_radius = 4.0 / curvature_total;  // Eq 13 (effective_radius_eq13, inlined on the sum)
   r.hertz_force = hertz_normal_force_eq15(p.convention, derived_.effective_modulus, r.effective_radius, r.overlap);
   r.normal_stiffness = normal_stiffness_eq18(derived_.effective_modulus, r.effective_radius, r.overlap);
-  r.shear_stiffness =
-      shear_stiffness_eq21(derived_.shear.shear_modulus, derived_.shear.poisson_ratio, r.effective_radius, r.hertz_force);
+  r.shear_stiffness = shear_stiffness_eq21(derived_.shear_stiffness_prefactor, r.effective_radius, r.hertz_force);
 
   // Dashpots (Eqs 19, 26) cost nothing when their ratio is zero.
   const bool damped = p.normal_damping_ratio > 0.0 || p.shear_damping_ratio > 0.0;

@@ -33,6 +33,7 @@ struct DerivedCoefficients {
   bool current = false;
   double effective_modulus = 0.0;  // E_e, Eq 14
   EffectiveShear shear{0.0, 0.0};  // G_e, nu_e, Eq 22
+  double shear_stiffness_prefactor = 0.0;  // Eq 21's material part
   struct End {
     bool has_shape = false;
     bool is_sphere = false;

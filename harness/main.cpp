@@ -2,6 +2,7 @@
 // No physics here. Exit codes: 0 success, 1 a validation failed or a run broke, 2 bad input.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fmt/format.h>
 #include <iostream>
@@ -160,7 +161,12 @@ int run_validate_command(const CommonOptions& common, const std::string& out_dir
     if (!json) fmt::print("wrote {}\n", report_path);
     if (plots) {
       const std::string script = std::string(HERTZMORPH_SOURCE_DIR) + "/scripts/plot_validation.py";
-      const std::string command = fmt::format("python3 \"{}\" \"{}\" \"{}\"{}", script, report_path, out_dir,
+      // $HERTZMORPH_PYTHON, else Debian's python3 (which python3-matplotlib serves), else python3 on PATH.
+      const char* chosen = std::getenv("HERTZMORPH_PYTHON");
+      const std::string python = chosen != nullptr && chosen[0] != '\0'         ? chosen
+                                 : std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3"
+                                                                               : "python3";
+      const std::string command = fmt::format("\"{}\" \"{}\" \"{}\" \"{}\"{}", python, script, report_path, out_dir,
                                               json ? " >/dev/null" : "");
       if (!std::filesystem::exists(script) || std::system(command.c_str()) != 0)
         std::cerr << "warning: figures not made (needs python3 with matplotlib and " << script

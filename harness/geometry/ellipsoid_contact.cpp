@@ -1,6 +1,7 @@
 #include "geometry/ellipsoid_contact.h"
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
 
 namespace hertzmorph::geometry {
@@ -58,12 +59,18 @@ EllipsoidContact ellipsoid_contact(const EllipsoidPose& a, const EllipsoidPose& 
     const double first = (1.0 - 2.0 * lambda) * rz - lambda * (1.0 - lambda) * zdz;
     const double second =
         -2.0 * rz - 2.0 * (1.0 - 2.0 * lambda) * zdz + 2.0 * lambda * (1.0 - lambda) * dz.dot(factor.solve(dz));
+    const double newton = second < 0.0 ? -first / second : 0.0;
+    // Converged: the Newton step is below tolerance (or S' is zero to round-off).
+    if ((second < 0.0 && std::abs(newton) < kLambdaTolerance) || std::abs(first) <= 1e-15 * rz) {
+      lambda = std::clamp(lambda + newton, low, high);
+      converged = true;
+      break;
+    }
     if (first > 0.0) low = lambda; else high = lambda;
-    double next = (second < 0.0) ? lambda - first / second : 0.5 * (low + high);
+    double next = second < 0.0 ? lambda + newton : 0.5 * (low + high);
     if (!(next > low && next < high)) next = 0.5 * (low + high);  // Newton left the bracket: bisect
-    const double step = std::abs(next - lambda);
     lambda = next;
-    if (step < kLambdaTolerance || high - low < kLambdaTolerance) {
+    if (high - low < kLambdaTolerance) {
       converged = true;
       break;
     }

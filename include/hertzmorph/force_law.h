@@ -76,12 +76,19 @@ inline double normal_dashpot_force_eq19(double damping_ratio, double effective_m
   return dashpot_coefficient_eq17(damping_ratio, effective_mass, normal_stiffness) * approach_rate;
 }
 
-// Eq 21: k_s = 2 G_e^(2/3) / (2 - nu_e) [3 (1 - nu_e) R_m F^n]^(1/3), with F^n the Hertz force.
+// Eq 21: k_s = 2 G_e^(2/3) / (2 - nu_e) [3 (1 - nu_e) R_m F^n]^(1/3), with F^n the Hertz force,
+// split as k_s = P (R_m F^n)^(1/3) with the material prefactor P = 2 G_e^(2/3) (3 (1 - nu_e))^(1/3) / (2 - nu_e),
+// so that a contact computes P once (validate) and one cube root per step.
+inline double shear_stiffness_prefactor_eq21(double shear_modulus, double poisson_ratio) {
+  return 2.0 * std::cbrt(shear_modulus * shear_modulus * 3.0 * (1.0 - poisson_ratio)) / (2.0 - poisson_ratio);
+}
+inline double shear_stiffness_eq21(double prefactor, double effective_radius, double hertz_force) {
+  return hertz_force > 0.0 ? prefactor * std::cbrt(effective_radius * hertz_force) : 0.0;
+}
 inline double shear_stiffness_eq21(double shear_modulus, double poisson_ratio, double effective_radius,
                                    double hertz_force) {
-  if (hertz_force <= 0.0) return 0.0;
-  return 2.0 * std::cbrt(shear_modulus * shear_modulus) / (2.0 - poisson_ratio) *
-         std::cbrt(3.0 * (1.0 - poisson_ratio) * effective_radius * hertz_force);
+  return shear_stiffness_eq21(shear_stiffness_prefactor_eq21(shear_modulus, poisson_ratio), effective_radius,
+                              hertz_force);
 }
 
 // Eqs 20 and 23, incrementally: F_s <- F_s - k_s du_s (the force on end 2 opposes its relative

@@ -1,0 +1,89 @@
+// Ellipsoid-ellipsoid narrow phase (Perram-Wertheim) against exact geometry.
+#include <catch2/catch.hpp>
+#include <Eigen/Geometry>
+
+#include "geometry/ellipsoid_contact.h"
+
+using namespace hertzmorph;
+using namespace hertzmorph::geometry;
+
+TEST_CASE("two spheres: gap, normal and contact point are exact") {
+  EllipsoidPose a{{0.0, 0.0, 0.0}, Eigen::Matrix3d::Identity(), {1.0, 1.0, 1.0}};
+  EllipsoidPose b{{1.5, 2.0, 0.0}, Eigen::Matrix3d::Identity(), {2.0, 2.0, 2.0}};  // distance 2.5
+  const EllipsoidContact c = ellipsoid_contact(a, b);
+  REQUIRE(c.status == ContactStatus::ok);
+  CHECK(c.gap == Approx(-0.5));
+  CHECK(c.normal.x() == Approx(0.6));
+  CHECK(c.normal.y() == Approx(0.8));
+  // Surface points: A's at 1.0 along n, B's at 2.5 - 2.0 = 0.5 along n; midpoint at 0.75 n.
+  CHECK((c.contact_point - 0.75 * c.normal).norm() < 1e-12);
+  CHECK((c.surface_point_a_body - c.normal).norm() < 1e-12);
+  CHECK((c.surface_point_b_body + 2.0 * c.normal).norm() < 1e-12);
+}
+
+TEST_CASE("prolate spheroids tip to tip: overlap exact to round-off") {
+  const SemiAxes axes{2.5e-3, 2.5e-3, 5e-3};
+  EllipsoidPose lower{{0, 0, 0}, Eigen::Matrix3d::Identity(), axes};
+  EllipsoidPose upper{{0, 0, 2 * 5e-3 - 5e-6}, Eigen::Matrix3d::Identity(), axes};
+  const EllipsoidContact c = ellipsoid_contact(lower, upper);
+  REQUIRE(c.status == ContactStatus::ok);
+  CHECK(-c.gap == Approx(5e-6).epsilon(1e-10));
+  CHECK(c.normal.z() == Approx(1.0));
+  CHECK(c.surface_point_a_body.z() == Approx(5e-3));
+  CHECK(c.surface_point_b_body.z() == Approx(-5e-3));
+  // Separated by 1 um: a positive gap of 1 um.
+  upper.position.z() = 1e-2 + 1e-6;
+  CHECK(ellipsoid_contact(lower, upper).gap == Approx(1e-6).epsilon(1e-9));
+}
+
+TEST_CASE("prolate spheroids side by side and crossed: the equator geometry") {
+  const SemiAxes axes{1.0, 1.0, 3.0};
+  EllipsoidPose a{{0, 0, 0}, Eigen::Matrix3d::Identity(), axes};
+  // Side by side, parallel axes, centres 1.99 apart along x: overlap 0.01 at the equators.
+  EllipsoidPose b{{1.99, 0, 0}, Eigen::Matrix3d::Identity(), axes};
+  EllipsoidContact c = ellipsoid_contact(a, b);
+  REQUIRE(c.status == ContactStatus::ok);
+  CHECK(-c.gap == Approx(0.01).epsilon(1e-9));
+  CHECK(c.normal.x() == Approx(1.0));
+  // Crossed: b turned 90 degrees about x (its long axis along y); still touching at the equators.
+  b.rotation = Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  c = ellipsoid_contact(a, b);
+  REQUIRE(c.status == ContactStatus::ok);
+  CHECK(-c.gap == Approx(0.01).epsilon(1e-9));
+  // A's surface point is (1, 0, 0) in its frame; B's is (-1, 0, 0) in its own.
+  CHECK((c.surface_point_a_body - Eigen::Vector3d(1, 0, 0)).norm() < 1e-6);
+  CHECK((c.surface_point_b_body - Eigen::Vector3d(-1, 0, 0)).norm() < 1e-6);
+}
+
+TEST_CASE("oblique ellipsoid pair: surface points on the surfaces, normal parallel to both gradients") {
+  const SemiAxes sa{1.0, 1.5, 2.5}, sb{0.8, 1.2, 2.0};
+  EllipsoidPose a{{0, 0, 0}, Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix(), sa};
+  EllipsoidPose b{{0, 0, 0}, Eigen::AngleAxisd(-1.1, Eigen::Vector3d(3, -1, 2).normalized()).toRotationMatrix(), sb};
+  const Eigen::Vector3d direction = Eigen::Vector3d(1.6, 1.2, 1.9).normalized();
+  // Place B along `direction` so that the overlap is 1e-3 (0.1 % of A's shortest semi-axis).
+  double near = 2.0, far = 6.0;
+  for (int i = 0; i < 80; ++i) {
+    const double mid = 0.5 * (near + far);
+    b.position = mid * direction;
+    (ellipsoid_contact(a, b).gap < -1e-3 ? near : far) = mid;
+  }
+  b.position = near * direction;
+  const EllipsoidContact c = ellipsoid_contact(a, b);
+  REQUIRE(c.status == ContactStatus::ok);
+  CHECK(c.gap == Approx(-1e-3).epsilon(1e-6));
+  CHECK(implicit_surface(sa, c.surface_point_a_body) == Approx(0.0).margin(1e-12));
+  CHECK(implicit_surface(sb, c.surface_point_b_body) == Approx(0.0).margin(1e-12));
+  // The outward normal of A at its point is n and B's is -n, to the method's O(overlap) error.
+  const Eigen::Vector3d na = a.rotation * outward_normal(sa, c.surface_point_a_body);
+  const Eigen::Vector3d nb = b.rotation * outward_normal(sb, c.surface_point_b_body);
+  CHECK(na.dot(c.normal) > 1.0 - 1e-5);
+  CHECK(nb.dot(-c.normal) > 1.0 - 1e-5);
+  // Safeguarded Newton from lambda = 1/2 converges in a handful of steps; a warm start at once.
+  CHECK(c.iterations <= 6);
+  CHECK(ellipsoid_contact(a, b, c.lambda).iterations <= 2);
+  // Far apart: a positive gap, never NaN.
+  b.position = 20.0 * direction;
+  const EllipsoidContact apart = ellipsoid_contact(a, b);
+  CHECK(apart.status != ContactStatus::not_converged);
+  if (apart.status == ContactStatus::ok) CHECK(apart.gap > 10.0);
+}

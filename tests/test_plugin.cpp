@@ -1,0 +1,375 @@
+// The plugin against its contract, loaded with dlopen exactly as the harness loads it.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "hertzmorph/ellipsoid.h"
+#include "hertzmorph/input_error.h"
+#include "host/contact_axes.h"
+#include "host/plugin_library.h"
+
+using namespace hertzmorph;
+using namespace hertzmorph::plugin;
+using host::ModelPtr;
+
+namespace {
+
+const host::PluginLibrary& library() {
+  static const host::PluginLibrary loaded(HERTZMORPH_TEST_PLUGIN_PATH);
+  return loaded;
+}
+
+unsigned index_of(const ContactModelMechanical& model, const char* name) {
+  const unsigned index = model.getPropertyIndex(name);
+  REQUIRE(index != 0);
+  return index;
+}
+
+void set(ContactModelMechanical& model, const char* name, const PropertyValue& value) {
+  model.setProperty(index_of(model, name), value);
+}
+
+double number(const ContactModelMechanical& model, const char* name) {
+  return std::get<double>(model.getProperty(index_of(model, name)));
+}
+
+// A contact model with Table 1 material, spheres of radius 2 mm set by shape.
+ModelPtr table1_model(const ContactModelMechanical& prototype, double damping = 0.0, double friction = 0.3) {
+  ModelPtr model = host::make_contact_model(prototype);
+  set(*model, "young_modulus_1", 1.0e10);
+  set(*model, "young_modulus_2", 1.0e10);
+  set(*model, "poisson_ratio_1", 0.3);
+  set(*model, "poisson_ratio_2", 0.3);
+  set(*model, "friction", friction);
+  set(*model, "normal_damping_ratio", damping);
+  set(*model, "shear_damping_ratio", damping);
+  return model;
+}
+
+ContactState sphere_state(double gap, double radius) {
+  ContactState state;
+  state.gap = gap;
+  for (EndGeometry* end : {&state.end1, &state.end2}) {
+    end->principal_curvature[0] = 1.0 / radius;
+    end->principal_curvature[1] = 1.0 / radius;
+  }
+  state.effective_mass = 1e-4;
+  return state;
+}
+
+}  // namespace
+
+TEST_CASE("plugin exports: name, versions, createInstance") {
+  const host::PluginLibrary& lib = library();
+  CHECK(lib.name() == "contactmodelmechanical3dhertzmorph");
+  CHECK(lib.major_version() == kInterfaceMajorVersion);
+  CHECK(lib.minor_version() == 0);
+  const ModelPtr prototype = lib.create_instance();
+  CHECK(prototype->getName() == "hertzmorph");
+  CHECK(prototype->getEnergies() == "strain,slip,dashpot");
+}
+
+TEST_CASE("properties by name and 1-based index, read-only ones refused") {
+  const ModelPtr model = library().create_instance();
+  const auto names = split_names(model->getProperties());
+  REQUIRE(names.size() == 27);
+  CHECK(names.front() == "convention");
+  for (unsigned i = 1; i <= names.size(); ++i) CHECK(model->getPropertyIndex(names[i - 1]) == i);
+  CHECK(model->getPropertyIndex("no_such_property") == 0);
+  for (const char* read_only : {"force", "normal_force", "hertz_force", "effective_radius", "normal_stiffness",
+                                "shear_stiffness", "slip", "shear_force"}) {
+    INFO(read_only);
+    CHECK(model->getPropertyReadOnly(index_of(*model, read_only)));
+    CHECK_THROWS_WITH(model->setProperty(index_of(*model, read_only), 1.0), Catch::Contains("read-only"));
+  }
+  CHECK_FALSE(model->getPropertyReadOnly(index_of(*model, "friction")));
+  CHECK_THROWS_WITH(model->getProperty(0), Catch::Contains("property index 0 is unknown"));
+  CHECK_THROWS_WITH(model->setProperty(99, 1.0), Catch::Contains("valid range is [1, 27]"));
+}
+
+TEST_CASE("set/get round trip of every settable property") {
+  const ModelPtr model = library().create_instance();
+  set(*model, "convention", std::string("hertz"));
+  CHECK(std::get<std::string>(model->getProperty(index_of(*model, "convention"))) == "hertz");
+  const std::pair<const char*, double> values[] = {
+      {"young_modulus_1", 7e10}, {"poisson_ratio_1", 0.25}, {"young_modulus_2", 2e11}, {"poisson_ratio_2", 0.29},
+      {"friction", 0.45},        {"normal_damping_ratio", 0.1}, {"shear_damping_ratio", 0.2}, {"reference_gap", -1e-9},
+      {"aspect_ratio_1", 0.5},   {"sphericity_1", 0.25},    {"equivalent_diameter_1", 0.0063}, {"aspect_ratio_2", 0.4},
+      {"sphericity_2", 0.16},    {"equivalent_diameter_2", 0.005}};
+  for (const auto& [name, value] : values) {
+    INFO(name);
+    // The return value asks the host to recompute its timestep for stiffness-changing properties.
+    const bool timestep_changes = model->setProperty(index_of(*model, name), value);
+    CHECK(timestep_changes == (std::string(name) != "friction" && std::string(name) != "reference_gap"));
+    CHECK(number(*model, name) == value);
+  }
+  set(*model, "dashpot_mode", 1LL);
+  CHECK(std::get<long long>(model->getProperty(index_of(*model, "dashpot_mode"))) == 1);
+  // An integer is accepted where a number is expected.
+  set(*model, "young_modulus_1", 5000000000LL);
+  CHECK(number(*model, "young_modulus_1") == 5e9);
+}
+
+TEST_CASE("bad property values throw naming property, value and range, and change nothing") {
+  const ModelPtr model = table1_model(*library().create_instance());
+  const std::string before = model->archive();
+  struct Bad {
+    const char* name;
+    PropertyValue value;
+    const char* message;
+  };
+  const Bad bad[] = {
+      {"young_modulus_1", -1.0, "young_modulus_1 = -1 is out of range; valid range is (0, inf) Pa"},
+      {"young_modulus_2", 0.0, "young_modulus_2 = 0 is out of range"},
+      {"poisson_ratio_1", 0.5, "poisson_ratio_1 = 0.5 is out of range; valid range is [0, 0.5)"},
+      {"friction", std::nan(""), "friction = nan is not a finite number"},
+      {"friction", INFINITY, "friction = inf is not a finite number"},
+      {"normal_damping_ratio", 1.5, "normal_damping_ratio = 1.5 is out of range; valid range is [0, 1]"},
+      {"aspect_ratio_1", 0.0, "aspect_ratio_1 = 0 is out of range; valid range is (0, 1]"},
+      {"sphericity_2", 1.01, "sphericity_2 = 1.01 is out of range"},
+      {"equivalent_diameter_1", -0.001, "equivalent_diameter_1 = -0.001 is out of range"},
+      {"friction", std::string("high"), "friction expects a number in [0, inf), got a string"},
+      {"friction", true, "got a bool"},
+      {"convention", std::string("classic"), "convention = 'classic' is unknown; valid values are paper, hertz"},
+      {"convention", 1.0, "convention expects a string"},
+      {"dashpot_mode", 2LL, "dashpot_mode expects the integer 0"},
+      {"reference_gap", Eigen::Vector3d(1, 2, 3), "reference_gap expects a number"},
+  };
+  for (const Bad& b : bad) {
+    INFO(b.name);
+    CHECK_THROWS_WITH(model->setProperty(index_of(*model, b.name), b.value), Catch::Contains(b.message));
+    CHECK_THROWS_AS(model->setProperty(index_of(*model, b.name), b.value), std::invalid_argument);
+  }
+  CHECK(model->archive() == before);
+}
+
+TEST_CASE("validate refuses unset materials; checkActivity uses the reference gap") {
+  const ModelPtr model = host::make_contact_model(*library().create_instance());
+  ContactState state = sphere_state(-1e-6, 2e-3);
+  CHECK_THROWS_WITH(model->validate(state, 1e-8), Catch::Contains("young_modulus_1 is not set"));
+  const ModelPtr ready = table1_model(*library().create_instance());
+  CHECK(ready->validate(state, 1e-8));
+  CHECK(ready->checkActivity(0.0));
+  CHECK_FALSE(ready->checkActivity(1e-12));
+  set(*ready, "reference_gap", 1e-6);
+  CHECK(ready->checkActivity(5e-7));
+}
+
+TEST_CASE("force-displacement law with host curvatures: two 2 mm spheres, by hand") {
+  const ModelPtr model = table1_model(*library().create_instance());
+  ContactState state = sphere_state(-4e-6, 2e-3);
+  REQUIRE(model->validate(state, 1e-8));
+  REQUIRE(model->forceDisplacementLaw(state, 1e-8));
+  // R_m = 2 mm (Eq 13), E_e = 5.494505e9 Pa, F = (4/3) E_e sqrt(2e-3) (4e-6)^1.5
+  //   = 7.326007e9 * 0.04472136 * 8e-9 = 2.621032 N (paper convention).
+  CHECK(number(*model, "effective_radius") == Approx(2e-3));
+  CHECK(number(*model, "hertz_force") == Approx(2.621032).epsilon(1e-6));
+  CHECK(number(*model, "overlap") == Approx(4e-6));
+  // k_n = E_e sqrt(2 R_m delta) = 5.494505e9 * sqrt(1.6e-8) = 5.494505e9 * 1.264911e-4 = 695006.1 N/m
+  CHECK(number(*model, "normal_stiffness") == Approx(695006.1).epsilon(1e-6));
+  CHECK(model->getEffectiveTranslationalStiffness().normal == Approx(695006.1).epsilon(1e-6));
+  // hertz convention: divided by sqrt(2) -> 1.853350 N
+  set(*model, "convention", std::string("hertz"));
+  model->validate(state, 1e-8);
+  model->forceDisplacementLaw(state, 1e-8);
+  CHECK(number(*model, "hertz_force") == Approx(1.853350).epsilon(1e-6));
+  // Open the contact: inactive, forces reset.
+  state.gap = 1e-7;
+  CHECK_FALSE(model->forceDisplacementLaw(state, 1e-8));
+  CHECK(model->getForce().norm() == 0.0);
+  CHECK(model->isOKToDelete());
+}
+
+TEST_CASE("curvature from the end's shape at the body-frame point (the article's way)") {
+  // A P3 ellipsoid's tip against a flat wall (end 2 has no shape, curvature 0 from the host).
+  const ModelPtr model = table1_model(*library().create_instance());
+  set(*model, "aspect_ratio_1", 0.5);
+  set(*model, "sphericity_1", 0.25);
+  set(*model, "equivalent_diameter_1", 0.0063);
+  ContactState state;
+  state.gap = -2e-6;
+  state.end1.has_surface_point = true;
+  const SemiAxes axes = semi_axes_eq5({0.5, 0.25, 0.0063});
+  state.end1.surface_point_body = {0.0, 0.0, axes.c};
+  state.end1.principal_curvature[0] = 1e6;  // deliberately wrong: must be ignored when a shape is set
+  REQUIRE(model->validate(state, 1e-8));
+  model->forceDisplacementLaw(state, 1e-8);
+  // Tip curvatures c/a^2 twice, wall 0: 1/R_m = (1/4)(2c/a^2) -> R_m = 2 a^2 / c = 2.500157 mm.
+  CHECK(number(*model, "effective_radius") == Approx(2.0 * axes.a * axes.a / axes.c).epsilon(1e-12));
+  CHECK(number(*model, "effective_radius") == Approx(2.500157e-3).epsilon(1e-6));
+  // On the equator (a, 0, 0): curvatures 1/a and a/c^2; 1/R_m = (1/4)(1/a + a/c^2).
+  state.end1.surface_point_body = {axes.a, 0.0, 0.0};
+  model->forceDisplacementLaw(state, 1e-8);
+  CHECK(number(*model, "effective_radius") == Approx(4.0 / (1.0 / axes.a + axes.a / (axes.c * axes.c))).epsilon(1e-12));
+  // Without the body point the host's curvatures are used.
+  state.end1.has_surface_point = false;
+  state.end1.principal_curvature[0] = 400.0;
+  state.end1.principal_curvature[1] = 400.0;
+  model->forceDisplacementLaw(state, 1e-8);
+  CHECK(number(*model, "effective_radius") == Approx(4.0 / 800.0));
+  // Two flat ends have no effective radius: a clear error, not a NaN.
+  ModelPtr flat = table1_model(*library().create_instance());
+  ContactState walls;
+  walls.gap = -1e-6;
+  flat->validate(walls, 1e-8);
+  CHECK_THROWS_WITH(flat->forceDisplacementLaw(walls, 1e-8), Catch::Contains("two flat ends"));
+}
+
+TEST_CASE("shear: increments, Coulomb slip, dashpots opposing the rates") {
+  const ModelPtr model = table1_model(*library().create_instance(), 0.0, 0.3);
+  ContactState state = sphere_state(-4e-6, 2e-3);
+  model->validate(state, 1e-8);
+  // F_n = 2.621032 N (above); k_s = 2 G^(2/3)/(2 - nu) [3 (1 - nu) R_m F]^(1/3)
+  //   = 2 * 2.454809e6 / 1.7 * (2.1 * 2e-3 * 2.621032)^(1/3) = 2.888011e6 * 0.2224542 = 642450 N/m
+  state.relative_translation_increment = {0.0, 1e-8, 0.0};
+  model->forceDisplacementLaw(state, 1e-8);
+  CHECK(number(*model, "shear_stiffness") == Approx(642450).epsilon(1e-6));
+  const Eigen::Vector3d shear = std::get<Eigen::Vector3d>(model->getProperty(index_of(*model, "shear_force")));
+  CHECK(shear.y() == Approx(-642450 * 1e-8).epsilon(1e-6));
+  CHECK(shear.z() == 0.0);
+  CHECK_FALSE(std::get<bool>(model->getProperty(index_of(*model, "slip"))));
+  // Push along t until the cap mu F_n = 0.3 * 2.621032 = 0.7863096 N is reached.
+  for (int i = 0; i < 200; ++i) {
+    state.relative_translation_increment = {0.0, 0.0, 1e-8};
+    model->forceDisplacementLaw(state, 1e-8);
+  }
+  CHECK(std::get<bool>(model->getProperty(index_of(*model, "slip"))));
+  CHECK(model->getForce().tail<2>().norm() == Approx(0.7863096).epsilon(1e-6));
+  CHECK(model->getForce().z() < 0.0);  // opposes end 2's motion along +t
+
+  // Dashpots: C_n = 2 beta sqrt(m* k_n) = 2 * 0.1 * sqrt(1e-4 * 695006.1) = 0.2 * 8.336703 = 1.667341 N s/m;
+  // closing at 1e-8 m per 1e-8 s = 1 m/s gives +1.667341 N (compressive).
+  const ModelPtr damped = table1_model(*library().create_instance(), 0.1, 0.3);
+  ContactState closing = sphere_state(-4e-6, 2e-3);
+  closing.relative_translation_increment = {-1e-8, 0.0, 0.0};
+  damped->validate(closing, 1e-8);
+  damped->forceDisplacementLaw(closing, 1e-8);
+  CHECK(number(*damped, "normal_dashpot_force") == Approx(1.667341).epsilon(1e-6));
+  CHECK(number(*damped, "normal_force") == Approx(2.621032 + 1.667341).epsilon(1e-6));
+  // Fast opening with dashpot_mode 1: the total normal force is clamped at zero, never tensile.
+  set(*damped, "dashpot_mode", 1LL);
+  closing.relative_translation_increment = {1e-6, 0.0, 0.0};  // 100 m/s opening
+  damped->forceDisplacementLaw(closing, 1e-8);
+  CHECK(number(*damped, "normal_force") == Approx(0.0).margin(1e-12));
+  // dt <= 0 with dashpots is refused.
+  CHECK_THROWS_WITH(damped->forceDisplacementLaw(closing, 0.0), Catch::Contains("timestep = 0"));
+}
+
+TEST_CASE("energies: storage only when tracking, strain and dashpot by hand") {
+  const ModelPtr model = table1_model(*library().create_instance(), 0.1, 0.3);
+  ContactState state = sphere_state(-4e-6, 2e-3);
+  state.relative_translation_increment = {-1e-8, 0.0, 0.0};
+  model->validate(state, 1e-8);
+  model->forceDisplacementLaw(state, 1e-8);
+  CHECK(model->getEnergy(1) == 0.0);  // not tracking: nothing stored
+  CHECK(model->archive().find("energies") == std::string::npos);
+  state.energy_tracking = true;
+  model->forceDisplacementLaw(state, 1e-8);
+  // strain = (2/5) F delta = 0.4 * 2.621032 * 4e-6 = 4.193651e-6 J
+  CHECK(model->getEnergy(1) == Approx(4.193651e-6).epsilon(1e-6));
+  // dashpot dissipation = C_n v^2 dt = 1.667341 * 1 * 1e-8 J
+  CHECK(model->getEnergy(3) == Approx(1.667341e-8).epsilon(1e-6));
+  CHECK_FALSE(model->getEnergyAccumulate(1));
+  CHECK(model->getEnergyAccumulate(2));
+  CHECK(model->getEnergyAccumulate(3));
+  CHECK_THROWS_WITH(model->getEnergy(4), Catch::Contains("energy index 4"));
+}
+
+TEST_CASE("archive and restore round trip; bad archives refused with the model unchanged") {
+  const ModelPtr model = table1_model(*library().create_instance(), 0.05, 0.4);
+  set(*model, "convention", std::string("hertz"));
+  set(*model, "aspect_ratio_2", 0.5);
+  set(*model, "sphericity_2", 0.25);
+  set(*model, "equivalent_diameter_2", 0.0063);
+  ContactState state = sphere_state(-4e-6, 2e-3);
+  state.relative_translation_increment = {0.0, 2e-8, -1e-8};
+  state.energy_tracking = true;
+  model->validate(state, 1e-8);
+  model->forceDisplacementLaw(state, 1e-8);
+  const std::string saved = model->archive();
+
+  const ModelPtr restored = library().create_instance();
+  restored->restore(saved);
+  CHECK(restored->archive() == saved);
+  CHECK(std::get<std::string>(restored->getProperty(index_of(*restored, "convention"))) == "hertz");
+  CHECK(std::get<Eigen::Vector3d>(restored->getProperty(index_of(*restored, "shear_force"))) ==
+        std::get<Eigen::Vector3d>(model->getProperty(index_of(*model, "shear_force"))));
+  // The restored contact continues exactly like the original.
+  model->forceDisplacementLaw(state, 1e-8);
+  restored->forceDisplacementLaw(state, 1e-8);
+  CHECK(restored->getForce() == model->getForce());
+
+  const std::string unchanged = restored->archive();
+  for (const std::string& bad : {std::string("not json"), saved.substr(0, saved.size() / 2), std::string("{}"),
+                                 std::string(R"({"model":"hertzmorph","archive_version":99})"),
+                                 std::string(R"({"model":"linear","archive_version":1})")}) {
+    INFO(bad);
+    CHECK_THROWS_AS(restored->restore(bad), InputError);
+    CHECK(restored->archive() == unchanged);
+  }
+  std::string wrong_value = saved;
+  const auto at = wrong_value.find("\"friction\":");
+  REQUIRE(at != std::string::npos);
+  wrong_value.replace(at, std::string("\"friction\":0.4").size(), "\"friction\":-3.0");
+  CHECK_THROWS_WITH(restored->restore(wrong_value), Catch::Contains("friction = -3"));
+  CHECK(restored->archive() == unchanged);
+}
+
+TEST_CASE("clone and copy: properties travel, history does not") {
+  const ModelPtr prototype = table1_model(*library().create_instance(), 0.0, 0.25);
+  ContactState state = sphere_state(-4e-6, 2e-3);
+  state.relative_translation_increment = {0.0, 1e-8, 0.0};
+  prototype->validate(state, 1e-8);
+  prototype->forceDisplacementLaw(state, 1e-8);
+  const ModelPtr contact = host::make_contact_model(*prototype);
+  CHECK(number(*contact, "friction") == 0.25);
+  CHECK(number(*contact, "young_modulus_2") == 1e10);
+  CHECK(contact->getForce().norm() == 0.0);
+}
+
+TEST_CASE("propagateStateInformation turns the shear force with the contact normal") {
+  const ModelPtr old_model = table1_model(*library().create_instance());
+  ContactState state = sphere_state(-4e-6, 2e-3);
+  state.relative_translation_increment = {0.0, -1e-8, 0.0};  // shear force +k_s 1e-8 along s
+  old_model->validate(state, 1e-8);
+  old_model->forceDisplacementLaw(state, 1e-8);
+  const double magnitude = old_model->getForce().y();
+  REQUIRE(magnitude > 0.0);
+
+  // Old axes: n = x, s = y, t = z. New normal n' = y (a quarter turn about z): the old s = y
+  // turns into -x. The new axes' s' = -x, t' = z, so the force is +magnitude along s'.
+  LocalAxes old_axes;  // defaults: x, y, z
+  LocalAxes new_axes{{0.0, 1.0, 0.0}, {-1.0, 0.0, 0.0}, {0.0, 0.0, 1.0}};
+  const ModelPtr new_model = table1_model(*library().create_instance());
+  new_model->propagateStateInformation(*old_model, old_axes, new_axes);
+  Eigen::Vector3d shear = std::get<Eigen::Vector3d>(new_model->getProperty(index_of(*new_model, "shear_force")));
+  CHECK(shear.y() == Approx(magnitude));
+  CHECK(shear.z() == Approx(0.0).margin(1e-15));
+
+  // Same normal turn, new in-plane axes rotated by 30 degrees: components (cos 30, -sin 30).
+  const double angle = kPi / 6.0;
+  LocalAxes tilted;
+  tilted.normal = {0.0, 1.0, 0.0};
+  tilted.shear_s = Eigen::Vector3d(-std::cos(angle), 0.0, std::sin(angle));
+  tilted.shear_t = tilted.normal.cross(tilted.shear_s);
+  new_model->propagateStateInformation(*old_model, old_axes, tilted);
+  shear = std::get<Eigen::Vector3d>(new_model->getProperty(index_of(*new_model, "shear_force")));
+  CHECK(shear.y() == Approx(magnitude * std::cos(angle)));
+  CHECK(shear.z() == Approx(-magnitude * std::sin(angle)));
+  CHECK(shear.tail<2>().norm() == Approx(magnitude));
+}
+
+TEST_CASE("host axes transport keeps the frame orthonormal and turns minimally") {
+  plugin::LocalAxes axes = host::initial_axes({0.0, 0.0, 1.0});
+  CHECK(std::abs(axes.normal.dot(axes.shear_s)) < 1e-15);
+  const Eigen::Vector3d tilted = Eigen::Vector3d(0.01, 0.0, 1.0).normalized();
+  const plugin::LocalAxes next = host::transport_axes(axes, tilted);
+  CHECK(next.normal.dot(next.shear_s) == Approx(0.0).margin(1e-15));
+  CHECK(next.shear_t.norm() == Approx(1.0));
+  CHECK(next.shear_s.dot(axes.shear_s) == Approx(1.0).epsilon(1e-4));  // barely turned
+}
+
+TEST_CASE("the host refuses a library that is not a contact-model plugin") {
+  CHECK_THROWS_AS(host::PluginLibrary("/nonexistent/contactmodel.so"), host::PluginError);
+  // A real shared library without the entry points: libc is loaded but lacks createInstance.
+  CHECK_THROWS_WITH(host::PluginLibrary("/lib/x86_64-linux-gnu/libm.so.6"), Catch::Contains("does not export"));
+}

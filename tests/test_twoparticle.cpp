@@ -1,0 +1,68 @@
+// The two-particle validation through the dlopen'ed plugin: all ten particles, both conventions.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "experiments/twoparticle.h"
+#include "host/plugin_library.h"
+#include "io/inputs.h"
+
+using namespace hertzmorph;
+
+TEST_CASE("two-particle test: every particle, both conventions, within 5 % (near round-off)") {
+  const host::PluginLibrary library(HERTZMORPH_TEST_PLUGIN_PATH);
+  const host::ModelPtr prototype = library.create_instance();
+  const io::ShapeLibrary shapes = io::load_shapes(io::default_data_directory() + "/shapes.json");
+  REQUIRE(shapes.names.size() == 10);
+  for (Convention convention : {Convention::paper, Convention::hertz}) {
+    for (const std::string& name : shapes.names) {
+      experiments::TwoParticleConfig config;
+      config.shape_name = name;
+      config.shape = shapes.find(name);
+      config.convention = convention;
+      const auto r = experiments::run_twoparticle(*prototype, config);
+      INFO(name << " " << convention_name(convention) << " max error " << r.max_rel_error);
+      CHECK(r.passed);
+      CHECK(r.max_rel_error < 0.05);
+      // Exact geometry: the normal stage is exact to round-off; the tangential stage moves the
+      // contact point 0.25 um off each tip, which changes the overlap by ~1e-5 relative.
+      CHECK(r.hertz.rel_error < 1e-9);
+      CHECK(r.normal_dashpot.rel_error < 1e-9);
+      CHECK(r.shear_elastic.rel_error < 1e-4);
+      CHECK(r.shear_dashpot.rel_error < 1e-4);
+      CHECK(r.overlap_measured == Approx(5e-6).epsilon(1e-9));
+      CHECK(r.contacts_created == 1);
+    }
+  }
+}
+
+TEST_CASE("two-particle P3 against numbers worked by hand (Table 1, paper convention)") {
+  const host::PluginLibrary library(HERTZMORPH_TEST_PLUGIN_PATH);
+  const host::ModelPtr prototype = library.create_instance();
+  experiments::TwoParticleConfig config;  // P3 by default
+  const auto r = experiments::run_twoparticle(*prototype, config);
+  // a = b = 2.500157 mm, c = 5.000313 mm; tip R_m = a^2/c = 1.250078 mm.
+  CHECK(r.effective_radius_dem == Approx(1.250078e-3).epsilon(1e-6));
+  // E_e = 5.494505e9; F = (4/3) E_e sqrt(1.250078e-3) (5e-6)^1.5 = 7.326007e9 * 0.0353564 * 1.118034e-8 = 2.895949 N
+  CHECK(r.hertz.dem == Approx(2.895949).epsilon(1e-5));
+  // m = 2500 (4/3) pi a^2 c = 3.273108e-4 kg, m* = m/2; k_n = E_e sqrt(2 R_m delta) = 614323.6 N/m;
+  // F_d = 2 (0.02) sqrt(1.636554e-4 * 614323.6) * 1 m/s = 0.04 * 10.02683 = 0.4010733 N
+  CHECK(r.normal_dashpot.dem == Approx(0.4010733).epsilon(1e-6));
+  // k_s = 2 G^(2/3)/(2 - nu) [3 (1 - nu) R_m F]^(1/3) = 2.888010e6 * 0.1966257 = 567868.8 N/m;
+  // F_s = k_s 0.5 um = 0.2839344 N; F_ds = 0.04 sqrt(m* k_s) 0.5 m/s = 0.1928054 N
+  CHECK(r.shear_elastic.dem == Approx(0.2839344).epsilon(1e-5));
+  CHECK(r.shear_dashpot.dem == Approx(0.1928054).epsilon(1e-5));
+}
+
+TEST_CASE("two-particle test rejects bad configuration, naming the value") {
+  const host::PluginLibrary library(HERTZMORPH_TEST_PLUGIN_PATH);
+  const host::ModelPtr prototype = library.create_instance();
+  experiments::TwoParticleConfig config;
+  config.timestep = -1.0;
+  CHECK_THROWS_WITH(experiments::run_twoparticle(*prototype, config), Catch::Contains("dt = -1"));
+  config = {};
+  config.overlap_target = 2e-3;  // more than half the shortest semi-axis
+  CHECK_THROWS_WITH(experiments::run_twoparticle(*prototype, config), Catch::Contains("overlap = 0.002"));
+  config = {};
+  config.shape.aspect_ratio = std::nan("");
+  CHECK_THROWS_WITH(experiments::run_twoparticle(*prototype, config), Catch::Contains("aspect_ratio = nan"));
+}
