@@ -76,7 +76,7 @@ int run_plugin_info(const CommonOptions& common, bool json) {
   return 0;
 }
 
-void write_outputs(const std::string& directory, const std::string& stem, const nlohmann::json& summary,
+void write_outputs(const std::string& directory, const std::string& stem, const nlohmann::ordered_json& summary,
                    const std::string* csv) {
   hm::io::ensure_directory(directory);
   if (csv != nullptr) hm::io::write_file_atomically(directory + "/" + stem + "_history.csv", *csv);
@@ -128,7 +128,7 @@ int run_twoparticle_command(const CommonOptions& common, const std::string& shap
   const auto library = load_plugin(common);
   const hm::host::ModelPtr prototype = library->create_instance();
   const auto result = hm::experiments::run_twoparticle(*prototype, config);
-  nlohmann::json summary = hm::experiments::summary_json(result);
+  nlohmann::ordered_json summary = hm::experiments::summary_json(result);
   summary["run"]["plugin"] = {{"path", library->path()}, {"name", library->name()},
                               {"version", fmt::format("{}.{}", library->major_version(), library->minor_version())}};
   if (!out_dir.empty()) {
@@ -149,7 +149,7 @@ int run_validate_command(const CommonOptions& common, const std::string& out_dir
   const auto library = load_plugin(common);
   const hm::host::ModelPtr prototype = library->create_instance();
   const auto report = hm::experiments::run_validation(*prototype, shapes, base);
-  nlohmann::json out = hm::experiments::validation_json(report, base);
+  nlohmann::ordered_json out = hm::experiments::validation_json(report, base);
   out["plugin"] = {{"path", library->path()}, {"name", library->name()},
                    {"version", fmt::format("{}.{}", library->major_version(), library->minor_version())}};
   if (json) std::cout << out.dump(2) << "\n";

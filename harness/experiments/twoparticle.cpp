@@ -274,12 +274,12 @@ std::string history_csv(const TwoParticleResult& result) {
 
 namespace hertzmorph::experiments {
 
-nlohmann::json summary_json(const TwoParticleResult& r) {
+nlohmann::ordered_json summary_json(const TwoParticleResult& r) {
   auto comparison = [](const Comparison& c) {
-    return nlohmann::json{{"dem", c.dem}, {"theory", c.theory}, {"rel_error", c.rel_error}};
+    return nlohmann::ordered_json{{"dem", c.dem}, {"theory", c.theory}, {"rel_error", c.rel_error}};
   };
   const TwoParticleConfig& c = r.config;
-  return nlohmann::json{
+  return nlohmann::ordered_json{
       {"shape",
        {{"name", c.shape_name},
         {"aspect_ratio", c.shape.aspect_ratio},

@@ -85,6 +85,6 @@ TwoParticleResult run_twoparticle(const plugin::ContactModelMechanical& prototyp
 std::string history_csv(const TwoParticleResult& result);
 
 // The summary in the documented JSON form (README), SI units.
-nlohmann::json summary_json(const TwoParticleResult& result);
+nlohmann::ordered_json summary_json(const TwoParticleResult& result);
 
 }  // namespace hertzmorph::experiments

@@ -47,8 +47,8 @@ std::string validation_table(const ValidationReport& report) {
   return out;
 }
 
-nlohmann::json validation_json(const ValidationReport& report, const TwoParticleConfig& base) {
-  nlohmann::json cases = nlohmann::json::array();
+nlohmann::ordered_json validation_json(const ValidationReport& report, const TwoParticleConfig& base) {
+  nlohmann::ordered_json cases = nlohmann::ordered_json::array();
   for (const TwoParticleResult& r : report.cases) cases.push_back(summary_json(r));
 
   auto curve_point = [&](const ShapeParameters& shape, Convention convention) {
@@ -56,7 +56,7 @@ nlohmann::json validation_json(const ValidationReport& report, const TwoParticle
     config.shape = shape;
     config.convention = convention;
     const TwoParticleTheory t = twoparticle_theory(config);
-    return nlohmann::json{{"aspect_ratio", shape.aspect_ratio},
+    return nlohmann::ordered_json{{"aspect_ratio", shape.aspect_ratio},
                           {"sphericity", shape.sphericity_index},
                           {"equivalent_diameter", shape.equivalent_diameter},
                           {"R_m", t.effective_radius},
@@ -65,9 +65,9 @@ nlohmann::json validation_json(const ValidationReport& report, const TwoParticle
                           {"shear_elastic", t.shear_elastic_force},
                           {"shear_dashpot", t.shear_dashpot_force}};
   };
-  nlohmann::json curves = nlohmann::json::object();
+  nlohmann::ordered_json curves = nlohmann::ordered_json::object();
   for (Convention convention : {Convention::paper, Convention::hertz}) {
-    nlohmann::json by_shape = nlohmann::json::array(), by_size = nlohmann::json::array();
+    nlohmann::ordered_json by_shape = nlohmann::ordered_json::array(), by_size = nlohmann::ordered_json::array();
     for (int i = 0; i <= 70; ++i) {
       const double omega = 0.30 + 0.01 * i;  // S = Omega^2 (a = b), D_e = 6.3 mm
       by_shape.push_back(curve_point({omega, omega * omega, 0.0063}, convention));
@@ -78,7 +78,7 @@ nlohmann::json validation_json(const ValidationReport& report, const TwoParticle
     }
     curves[convention_name(convention)] = {{"against_aspect_ratio", by_shape}, {"against_equivalent_diameter", by_size}};
   }
-  return nlohmann::json{{"hertzmorph_version", kVersion},
+  return nlohmann::ordered_json{{"hertzmorph_version", kVersion},
                         {"cases", cases},
                         {"max_rel_error", report.max_rel_error},
                         {"tolerance", 0.05},

@@ -25,6 +25,6 @@ std::string validation_table(const ValidationReport& report);
 
 // The report, plus theory curves against Omega (S = Omega^2, D_e = 6.3 mm) and against D_e
 // (P3's Omega, S), for the plots.
-nlohmann::json validation_json(const ValidationReport& report, const TwoParticleConfig& base);
+nlohmann::ordered_json validation_json(const ValidationReport& report, const TwoParticleConfig& base);
 
 }  // namespace hertzmorph::experiments
