@@ -262,6 +262,9 @@ bool HertzMorphModel::forceDisplacementLaw(ContactState& state, double timestep)
   const Eigen::Vector3d& du = state.relative_translation_increment;
   const Eigen::Vector2d shear_increment = du.tail<2>();
 
+  if (!du.allFinite())
+    throw InputError("relative_translation_increment = (" + format_number(du.x()) + ", " + format_number(du.y()) +
+                     ", " + format_number(du.z()) + ") m is not finite; valid range is finite values");
   r.overlap = p.reference_gap - state.gap;
   const double curvature_total = curvature_sum(0, state.end1) + curvature_sum(1, state.end2);
   if (!(curvature_total > 0.0) || !std::isfinite(curvature_total))
@@ -274,8 +277,11 @@ bool HertzMorphModel::forceDisplacementLaw(ContactState& state, double timestep)
 
   // Dashpots (Eqs 19, 26) cost nothing when their ratio is zero.
   const bool damped = p.normal_damping_ratio > 0.0 || p.shear_damping_ratio > 0.0;
-  if (damped && !(timestep > 0.0 && std::isfinite(timestep)))
-    throw_out_of_range("timestep", timestep, positive("s"));
+  if (damped) {
+    if (!(timestep > 0.0 && std::isfinite(timestep))) throw_out_of_range("timestep", timestep, positive("s"));
+    if (!(state.effective_mass > 0.0 && std::isfinite(state.effective_mass)))
+      throw_out_of_range("effective_mass", state.effective_mass, positive("kg"));
+  }
   r.normal_dashpot_force = 0.0;
   if (p.normal_damping_ratio > 0.0) {
     r.normal_dashpot_force = normal_dashpot_force_eq19(p.normal_damping_ratio, state.effective_mass,

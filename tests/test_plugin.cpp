@@ -250,8 +250,20 @@ TEST_CASE("shear: increments, Coulomb slip, dashpots opposing the rates") {
   closing.relative_translation_increment = {1e-6, 0.0, 0.0};  // 100 m/s opening
   damped->forceDisplacementLaw(closing, 1e-8);
   CHECK(number(*damped, "normal_force") == Approx(0.0).margin(1e-12));
-  // dt <= 0 with dashpots is refused.
+  // dt <= 0 with dashpots is refused; so are a non-finite increment and a missing effective mass.
   CHECK_THROWS_WITH(damped->forceDisplacementLaw(closing, 0.0), Catch::Contains("timestep = 0"));
+  closing.relative_translation_increment = {0.0, std::nan(""), 0.0};
+  CHECK_THROWS_WITH(damped->forceDisplacementLaw(closing, 1e-8), Catch::Contains("is not finite"));
+  closing.relative_translation_increment = {0.0, 0.0, 0.0};
+  closing.effective_mass = 0.0;
+  CHECK_THROWS_WITH(damped->forceDisplacementLaw(closing, 1e-8), Catch::Contains("effective_mass = 0"));
+  // A NaN gap is not an active contact; NaN curvatures are refused by name.
+  closing.effective_mass = 1e-4;
+  closing.gap = std::nan("");
+  CHECK_FALSE(damped->forceDisplacementLaw(closing, 1e-8));
+  closing.gap = -1e-6;
+  closing.end1.principal_curvature[0] = std::nan("");
+  CHECK_THROWS_WITH(damped->forceDisplacementLaw(closing, 1e-8), Catch::Contains("contact curvature"));
 }
 
 TEST_CASE("energies: storage only when tracking, strain and dashpot by hand") {
