@@ -8,7 +8,13 @@ add_library(harness_core STATIC
   io/atomic_file.cpp
   io/inputs.cpp
   experiments/twoparticle.cpp
-  experiments/validate.cpp)
+  experiments/validate.cpp
+  experiments/collide.cpp
+  engine/bodies.cpp
+  engine/integrator.cpp
+  engine/walls.cpp
+  engine/scene.cpp
+  engine/timestep.cpp)
 target_include_directories(harness_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_definitions(harness_core PRIVATE HERTZMORPH_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 target_link_libraries(harness_core PUBLIC hertzmorph_physics fmt::fmt nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})

@@ -8,7 +8,9 @@
 #include <iostream>
 #include <optional>
 
+#include "experiments/collide.h"
 #include "experiments/twoparticle.h"
+#include "engine/scene.h"
 #include "experiments/validate.h"
 #include "hertzmorph/input_error.h"
 #include "host/plugin_library.h"
@@ -176,6 +178,111 @@ int run_validate_command(const CommonOptions& common, const std::string& out_dir
   return report.passed ? 0 : kExitFailed;
 }
 
+// "P3", "OMEGA,S,DE" or (for body b only) "wall".
+std::optional<hm::ShapeParameters> parse_body_spec(const std::string& option, const std::string& spec,
+                                                    const CommonOptions& common, bool wall_allowed) {
+  if (wall_allowed && spec == "wall") return std::nullopt;
+  if (spec.find(',') != std::string::npos) {
+    double values[3];
+    std::size_t start = 0;
+    for (int k = 0; k < 3; ++k) {
+      const std::size_t end = spec.find(',', start);
+      const std::string piece = spec.substr(start, end == std::string::npos ? std::string::npos : end - start);
+      if ((k < 2 && end == std::string::npos) || (k == 2 && end != std::string::npos))
+        throw hm::InputError(option + " = '" + spec + "' must be OMEGA,S,DE (three numbers)");
+      try {
+        std::size_t used = 0;
+        values[k] = std::stod(piece, &used);
+        if (used != piece.size()) throw std::invalid_argument(piece);
+      } catch (const std::logic_error&) {
+        throw hm::InputError(option + " = '" + spec + "': '" + piece + "' is not a number");
+      }
+      start = end + 1;
+    }
+    const hm::ShapeParameters shape{hm::require(option + " aspect ratio", values[0], hm::aspect_ratio_range()),
+                                    hm::require(option + " sphericity", values[1], hm::sphericity_index_range()),
+                                    hm::require(option + " equivalent diameter", values[2], hm::equivalent_diameter_range())};
+    return shape;
+  }
+  return load_library(common).find(spec);
+}
+
+// Repeatable AXIS:DEG rotations about global x, y or z, applied in the order given.
+Eigen::Quaterniond parse_rotations(const std::string& option, const std::vector<std::string>& specs) {
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+  for (const std::string& spec : specs) {
+    const std::size_t colon = spec.find(':');
+    const std::string axis = spec.substr(0, colon);
+    if (colon == std::string::npos || (axis != "x" && axis != "y" && axis != "z"))
+      throw hm::InputError(option + " = '" + spec + "' must be AXIS:DEG with AXIS one of x, y, z (e.g. y:90)");
+    double degrees = 0.0;
+    try {
+      std::size_t used = 0;
+      degrees = std::stod(spec.substr(colon + 1), &used);
+      if (used != spec.size() - colon - 1) throw std::invalid_argument(spec);
+    } catch (const std::logic_error&) {
+      throw hm::InputError(option + " = '" + spec + "': the angle is not a number");
+    }
+    hm::require(option + " angle", degrees, hm::any_finite("degrees"));
+    const Eigen::Vector3d unit = axis == "x" ? Eigen::Vector3d::UnitX() : axis == "y" ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ();
+    q = Eigen::Quaterniond(Eigen::AngleAxisd(degrees * hm::kPi / 180.0, unit)) * q;
+  }
+  return q;
+}
+
+Eigen::Vector3d parse_vector(const std::string& option, const std::vector<double>& values) {
+  if (values.empty()) return Eigen::Vector3d::Zero();
+  if (values.size() != 3) throw hm::InputError(option + " needs three numbers X,Y,Z (rad/s)");
+  for (double v : values) hm::require(option, v, hm::any_finite("rad/s"));
+  return {values[0], values[1], values[2]};
+}
+
+struct CollideOptions {
+  std::string a = "P1", b = "P1", convention = "paper";
+  double speed = 1.0, angle = 0.0, timestep = 0.0;
+  std::vector<std::string> rotate_a, rotate_b;
+  std::vector<double> spin_a, spin_b;
+  bool json = false;
+};
+
+int run_collide_command(const CommonOptions& common, const CollideOptions& o) {
+  hm::experiments::CollideConfig config;
+  config.name_a = o.a;
+  config.name_b = o.b;
+  const auto a = parse_body_spec("--a", o.a, common, false);
+  config.a = *a;
+  config.b = parse_body_spec("--b", o.b, common, true);
+  config.rotation_a = parse_rotations("--rotate-a", o.rotate_a);
+  config.rotation_b = parse_rotations("--rotate-b", o.rotate_b);
+  config.spin_a = parse_vector("--spin-a", o.spin_a);
+  config.spin_b = parse_vector("--spin-b", o.spin_b);
+  config.speed = hm::require("--velocity", o.speed, hm::positive("m/s"));
+  config.angle = hm::require("--angle", o.angle, hm::closed_open(0.0, 90.0, "degrees"));
+  config.convention = *hm::parse_convention(o.convention);
+  config.material = load_material(common);
+  config.timestep = hm::require("--dt", o.timestep, hm::closed_open(0.0, 1e-2, "s (0 = automatic)"));
+  const auto library = load_plugin(common);
+  const hm::host::ModelPtr prototype = library->create_instance();
+  const auto result = hm::experiments::run_collide(*prototype, config);
+  const auto out = hm::experiments::collide_json(result);
+  if (o.json) {
+    std::cout << out.dump(2) << "\n";
+    return 0;
+  }
+  fmt::print("collide: {} onto {} at {:.4g} m/s, {:.4g} deg from the normal, convention '{}'\n", o.a, o.b, o.speed,
+             o.angle, o.convention);
+  fmt::print("  dt {:.4g} s, {} steps\n", result.timestep, result.steps);
+  fmt::print("  contact duration     {:.6g} s\n  max overlap          {:.6g} m\n  max normal force     {:.6g} N\n",
+             result.contact_duration, result.max_overlap, result.max_normal_force);
+  fmt::print("  restitution normal   {:.6g}\n  restitution tangent. {:.6g}\n", result.restitution_normal,
+             result.restitution_tangential);
+  fmt::print("  rebound spin a       ({:.6g}, {:.6g}, {:.6g}) rad/s\n", result.rebound_angular_velocity_a.x(),
+             result.rebound_angular_velocity_a.y(), result.rebound_angular_velocity_a.z());
+  fmt::print("  energy J: initial {:.6g}, final {:.6g}, dashpot {:.6g}, slip {:.6g}\n", result.energy_initial,
+             result.energy_final, result.energy_dashpot, result.energy_slip);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -210,11 +317,28 @@ int main(int argc, char** argv) {
   validate->add_flag("--json", validate_json, "print the report as JSON");
   validate->add_flag("--no-plots", no_plots, "skip the PNG figures");
 
-  for (CLI::App* sub : {two, validate}) {
+  auto* collide = app.add_subcommand("collide", "a two-body impact against the Hertz closed forms");
+  CollideOptions collide_options;
+  collide->add_option("--a", collide_options.a, "moving body: P1-P5, S1-S5 or OMEGA,S,DE")->capture_default_str();
+  collide->add_option("--b", collide_options.b, "body at rest: P1-P5, S1-S5, OMEGA,S,DE or wall")->capture_default_str();
+  collide->add_option("--velocity", collide_options.speed, "relative approach speed, m/s")->capture_default_str();
+  collide->add_option("--angle", collide_options.angle, "impact angle from the normal, degrees")->capture_default_str();
+  collide->add_option("--rotate-a", collide_options.rotate_a, "turn body a: AXIS:DEG about global x|y|z (repeatable)");
+  collide->add_option("--rotate-b", collide_options.rotate_b, "turn body b: AXIS:DEG (repeatable)");
+  collide->add_option("--spin-a", collide_options.spin_a, "angular velocity of a, X,Y,Z rad/s")->delimiter(',');
+  collide->add_option("--spin-b", collide_options.spin_b, "angular velocity of b, X,Y,Z rad/s")->delimiter(',');
+  collide->add_option("--convention", collide_options.convention, "effective-radius convention")
+      ->check(CLI::IsMember({"paper", "hertz"}))
+      ->capture_default_str();
+  collide->add_flag("--json", collide_options.json, "print the result as JSON");
+
+  for (CLI::App* sub : {two, validate, collide}) {
     sub->add_option("--shapes", common.shapes_path, "shape library (default: data/shapes.json)");
     sub->add_option("--material", common.material_path, "material JSON (missing keys take Table 1)");
-    sub->add_option("--dt", common.timestep, "largest timestep in s")->capture_default_str();
   }
+  for (CLI::App* sub : {two, validate})
+    sub->add_option("--dt", common.timestep, "largest timestep in s")->capture_default_str();
+  collide->add_option("--dt", collide_options.timestep, "timestep in s (0: automatic)")->capture_default_str();
 
   try {
     app.parse(argc, argv);
@@ -233,12 +357,16 @@ int main(int argc, char** argv) {
     if (*info) return run_plugin_info(common, info_json);
     if (*two) return run_twoparticle_command(common, shape_name, omega, sphericity, diameter, convention, out_dir, two_json);
     if (*validate) return run_validate_command(common, validate_out, validate_json, !no_plots);
+    if (*collide) return run_collide_command(common, collide_options);
   } catch (const hm::InputError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitBadInput;
   } catch (const hm::host::PluginError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitBadInput;
+  } catch (const hm::engine::EngineError& e) {
+    std::cerr << "error: the run stopped: " << e.what() << "\n";
+    return kExitFailed;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitFailed;

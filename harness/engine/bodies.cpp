@@ -1,0 +1,53 @@
+#include "engine/bodies.h"
+
+namespace hertzmorph::engine {
+
+std::size_t Bodies::add(const ShapeParameters& parameters, double density, const Eigen::Vector3d& centre,
+                        const Eigen::Quaterniond& rotation) {
+  const SemiAxes semi = semi_axes_eq5(parameters);
+  const double body_mass = hertzmorph::mass(semi, density);
+  shape.push_back(parameters);
+  axes.push_back(semi);
+  bounding_radius.push_back(semi.longest());
+  position.push_back(centre);
+  orientation.push_back(rotation.normalized());
+  velocity.push_back(Eigen::Vector3d::Zero());
+  angular_momentum.push_back(Eigen::Vector3d::Zero());
+  force.push_back(Eigen::Vector3d::Zero());
+  torque.push_back(Eigen::Vector3d::Zero());
+  mass.push_back(body_mass);
+  inverse_mass.push_back(1.0 / body_mass);
+  inertia.push_back(principal_inertia(semi, body_mass));
+  fixity.push_back(0);
+  prescribed_velocity.push_back(Eigen::Vector3d::Zero());
+  prescribed_angular_velocity.push_back(Eigen::Vector3d::Zero());
+  return size() - 1;
+}
+
+Eigen::Vector3d Bodies::angular_velocity(std::size_t i) const {
+  if (fixity[i] & kFixRotation) return prescribed_angular_velocity[i];
+  const Eigen::Quaterniond& q = orientation[i];
+  const Eigen::Vector3d body = q.conjugate() * angular_momentum[i];
+  return q * body.cwiseQuotient(inertia[i]);
+}
+
+void Bodies::set_angular_velocity(std::size_t i, const Eigen::Vector3d& omega) {
+  const Eigen::Quaterniond& q = orientation[i];
+  angular_momentum[i] = q * (inertia[i].cwiseProduct(q.conjugate() * omega));
+}
+
+void Bodies::fix(std::size_t i, std::uint8_t mask, const Eigen::Vector3d& v, const Eigen::Vector3d& omega) {
+  fixity[i] = mask;
+  prescribed_velocity[i] = v;
+  prescribed_angular_velocity[i] = omega;
+  for (int k = 0; k < 3; ++k)
+    if (mask & (1u << k)) velocity[i][k] = v[k];
+  if (mask & kFixRotation) set_angular_velocity(i, omega);
+}
+
+double Bodies::kinetic_energy(std::size_t i) const {
+  const Eigen::Vector3d body_l = orientation[i].conjugate() * angular_momentum[i];
+  return 0.5 * mass[i] * velocity[i].squaredNorm() + 0.5 * body_l.cwiseProduct(body_l).cwiseQuotient(inertia[i]).sum();
+}
+
+}  // namespace hertzmorph::engine

@@ -1,0 +1,57 @@
+#include "engine/integrator.h"
+
+namespace hertzmorph::engine {
+namespace {
+
+// Rotation about body axis k by omega_k * tau, with omega_k from the current orientation.
+void rotate_about_body_axis(Eigen::Quaterniond& q, const Eigen::Vector3d& angular_momentum,
+                            const Eigen::Vector3d& inertia, int k, double tau) {
+  const double omega_k = (q.conjugate() * angular_momentum)[k] / inertia[k];
+  const double half = 0.5 * omega_k * tau;
+  Eigen::Quaterniond turn(std::cos(half), 0.0, 0.0, 0.0);
+  turn.vec()[k] = std::sin(half);
+  q = q * turn;
+}
+
+}  // namespace
+
+Eigen::Quaterniond free_rotation(const Eigen::Quaterniond& orientation, const Eigen::Vector3d& angular_momentum,
+                                 const Eigen::Vector3d& inertia, double step) {
+  Eigen::Quaterniond q = orientation;
+  rotate_about_body_axis(q, angular_momentum, inertia, 0, 0.5 * step);
+  rotate_about_body_axis(q, angular_momentum, inertia, 1, 0.5 * step);
+  rotate_about_body_axis(q, angular_momentum, inertia, 2, step);
+  rotate_about_body_axis(q, angular_momentum, inertia, 1, 0.5 * step);
+  rotate_about_body_axis(q, angular_momentum, inertia, 0, 0.5 * step);
+  return q.normalized();
+}
+
+void kick(Bodies& bodies, double half_step) {
+  const std::size_t n = bodies.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint8_t fixed = bodies.fixity[i];
+    Eigen::Vector3d& v = bodies.velocity[i];
+    const Eigen::Vector3d dv = bodies.force[i] * (bodies.inverse_mass[i] * half_step);
+    for (int k = 0; k < 3; ++k) v[k] = (fixed & (1u << k)) ? bodies.prescribed_velocity[i][k] : v[k] + dv[k];
+    if (!(fixed & kFixRotation)) bodies.angular_momentum[i] += bodies.torque[i] * half_step;
+  }
+}
+
+void drift(Bodies& bodies, double step) {
+  const std::size_t n = bodies.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    bodies.position[i] += bodies.velocity[i] * step;
+    if (bodies.fixity[i] & kFixRotation) {
+      const Eigen::Vector3d& omega = bodies.prescribed_angular_velocity[i];
+      const double angle = omega.norm() * step;
+      if (angle > 0.0) {
+        bodies.orientation[i] = (Eigen::Quaterniond(Eigen::AngleAxisd(angle, omega.normalized())) * bodies.orientation[i]).normalized();
+        bodies.set_angular_velocity(i, omega);
+      }
+    } else {
+      bodies.orientation[i] = free_rotation(bodies.orientation[i], bodies.angular_momentum[i], bodies.inertia[i], step);
+    }
+  }
+}
+
+}  // namespace hertzmorph::engine

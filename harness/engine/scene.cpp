@@ -1,0 +1,268 @@
+#include "engine/scene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+
+#include "engine/integrator.h"
+#include "geometry/ellipsoid_contact.h"
+#include "host/contact_axes.h"
+
+namespace hertzmorph::engine {
+namespace {
+
+unsigned resolve(const plugin::ContactModelMechanical& model, const char* name) {
+  const unsigned index = model.getPropertyIndex(name);
+  if (index == 0)
+    throw EngineError(fmt::format("the loaded contact model '{}' has no property '{}'", model.getName(), name));
+  return index;
+}
+
+std::uint64_t pair_key(std::uint32_t a, std::uint32_t b) { return (std::uint64_t(a) << 32) | b; }
+std::uint64_t wall_key(std::int32_t wall, std::uint32_t b) { return (std::uint64_t(0xFFFFFFFFu - wall) << 32) | b; }
+
+geometry::EllipsoidPose pose(const Bodies& bodies, std::size_t i) {
+  return {bodies.position[i], bodies.rotation(i), bodies.axes[i]};
+}
+
+void set_curvatures(plugin::EndGeometry& end, const SemiAxes& axes, const Eigen::Vector3d& point) {
+  const PrincipalCurvatures k = principal_curvatures(axes, point);
+  end.principal_curvature[0] = k.major;
+  end.principal_curvature[1] = k.minor;
+  end.surface_point_body = point;
+  end.has_surface_point = true;
+}
+
+}  // namespace
+
+Scene::Scene(const plugin::ContactModelMechanical& prototype, const io::Material& material, Convention convention)
+    : prototype_(prototype), material_(material), convention_(convention) {
+  index_ = {resolve(prototype, "convention"),          resolve(prototype, "young_modulus_1"),
+            resolve(prototype, "young_modulus_2"),     resolve(prototype, "poisson_ratio_1"),
+            resolve(prototype, "poisson_ratio_2"),     resolve(prototype, "friction"),
+            resolve(prototype, "normal_damping_ratio"), resolve(prototype, "shear_damping_ratio"),
+            resolve(prototype, "aspect_ratio_1"),      resolve(prototype, "sphericity_1"),
+            resolve(prototype, "equivalent_diameter_1"), resolve(prototype, "aspect_ratio_2"),
+            resolve(prototype, "sphericity_2"),        resolve(prototype, "equivalent_diameter_2"),
+            resolve(prototype, "normal_force")};
+}
+
+std::size_t Scene::active_contacts() const {
+  return static_cast<std::size_t>(std::count_if(contacts_.begin(), contacts_.end(), [](const ContactRecord& c) { return c.active; }));
+}
+
+double Scene::kinetic_energy() const {
+  double sum = 0.0;
+  for (std::size_t i = 0; i < bodies.size(); ++i) sum += bodies.kinetic_energy(i);
+  return sum;
+}
+
+double Scene::dashpot_energy() const {
+  double sum = retired_dashpot_energy_;
+  for (const ContactRecord& c : contacts_) sum += c.model->getEnergy(3);
+  return sum;
+}
+
+double Scene::slip_energy() const {
+  double sum = retired_slip_energy_;
+  for (const ContactRecord& c : contacts_) sum += c.model->getEnergy(2);
+  return sum;
+}
+
+double Scene::strain_energy() const {
+  double sum = 0.0;
+  for (const ContactRecord& c : contacts_) sum += c.model->getEnergy(1);
+  return sum;
+}
+
+ContactRecord& Scene::find_or_create(std::uint64_t key, std::uint32_t a, std::uint32_t b, std::int32_t wall,
+                                     const Eigen::Vector3d& normal) {
+  const auto found = lookup_.find(key);
+  if (found != lookup_.end()) return contacts_[found->second];
+  ContactRecord c;
+  c.a = a;
+  c.b = b;
+  c.wall = wall;
+  c.model = host::make_contact_model(prototype_);
+  plugin::ContactModelMechanical& m = *c.model;
+  m.setProperty(index_.convention, std::string(convention_name(convention_)));
+  m.setProperty(index_.young_1, material_.young_modulus);
+  m.setProperty(index_.young_2, material_.young_modulus);
+  m.setProperty(index_.poisson_1, material_.poisson_ratio);
+  m.setProperty(index_.poisson_2, material_.poisson_ratio);
+  m.setProperty(index_.friction, wall >= 0 ? walls[wall].friction : material_.friction);
+  m.setProperty(index_.normal_damping, material_.normal_damping_ratio);
+  m.setProperty(index_.shear_damping, material_.shear_damping_ratio);
+  if (wall < 0) {
+    m.setProperty(index_.aspect_1, bodies.shape[a].aspect_ratio);
+    m.setProperty(index_.sphericity_1, bodies.shape[a].sphericity_index);
+    m.setProperty(index_.diameter_1, bodies.shape[a].equivalent_diameter);
+  }
+  m.setProperty(index_.aspect_2, bodies.shape[b].aspect_ratio);
+  m.setProperty(index_.sphericity_2, bodies.shape[b].sphericity_index);
+  m.setProperty(index_.diameter_2, bodies.shape[b].equivalent_diameter);
+  c.axes = host::initial_axes(normal);
+  c.seen = steps_;
+  contacts_.push_back(std::move(c));
+  lookup_[key] = contacts_.size() - 1;
+  plugin::ContactState state;
+  state.gap = 1.0;  // validated before its first step; activity is decided there
+  contacts_.back().model->validate(state, 0.0);
+  return contacts_.back();
+}
+
+void Scene::update_contact(ContactRecord& c, double gap, const Eigen::Vector3d& normal, const Eigen::Vector3d& point,
+                           const Eigen::Vector3d* surface_a, const Eigen::Vector3d& surface_b, double dt) {
+  c.seen = steps_ + 1;
+  c.gap = gap;
+  c.contact_point = point;
+  c.axes = host::transport_axes(c.axes, normal);
+  const std::size_t b = c.b;
+  // Relative velocity of end 2's material point at the contact against end 1's.
+  Eigen::Vector3d relative = bodies.velocity[b] + bodies.angular_velocity(b).cross(point - bodies.position[b]);
+  double effective_mass = bodies.mass[b];
+  if (c.wall >= 0) {
+    relative -= walls[c.wall].velocity;
+  } else {
+    const std::size_t a = c.a;
+    relative -= bodies.velocity[a] + bodies.angular_velocity(a).cross(point - bodies.position[a]);
+    effective_mass = effective_mass_eq18(bodies.mass[a], bodies.mass[b]);
+  }
+  plugin::ContactState state;
+  state.gap = gap;
+  state.relative_translation_increment = c.axes.to_local(relative * dt);
+  state.effective_mass = effective_mass;
+  state.energy_tracking = settings.energy_tracking;
+  if (surface_a != nullptr) set_curvatures(state.end1, bodies.axes[c.a], *surface_a);
+  set_curvatures(state.end2, bodies.axes[b], surface_b);
+  const bool active = c.model->checkActivity(gap);
+  state.activated = active && !c.active;
+  if (active) {
+    c.model->forceDisplacementLaw(state, dt);
+  } else if (c.active) {
+    c.model->resetForcesAndMoments();
+  }
+  c.active = active;
+  if (!active) return;
+
+  const double shortest =
+      c.wall >= 0 ? bodies.axes[b].shortest() : std::min(bodies.axes[b].shortest(), bodies.axes[c.a].shortest());
+  if (-gap > settings.overlap_limit * shortest)
+    throw EngineError(fmt::format(
+        "step {}, t = {:.6g} s: contact {} - body {}: overlap {:.4g} m exceeds {} x the shortest semi-axis "
+        "({:.4g} m); the timestep {:.3g} s is too large or the bodies move too fast",
+        steps_ + 1, time_ + dt, c.wall >= 0 ? fmt::format("wall {}", c.wall) : fmt::format("body {}", c.a), b, -gap,
+        settings.overlap_limit, settings.overlap_limit * shortest, dt));
+  const Eigen::Vector3d force = c.axes.to_global(c.model->getForce());  // on end 2
+  if (!force.allFinite())
+    throw EngineError(fmt::format("step {}: contact force on body {} is not finite", steps_ + 1, b));
+  bodies.force[b] += force;
+  bodies.torque[b] += (point - bodies.position[b]).cross(force) + c.axes.to_global(c.model->getMomentOn2());
+  if (c.wall >= 0) {
+    walls[c.wall].force -= force;
+    walls[c.wall].normal_stiffness += c.model->getEffectiveTranslationalStiffness().normal;
+  } else {
+    bodies.force[c.a] -= force;
+    bodies.torque[c.a] += (point - bodies.position[c.a]).cross(-force) + c.axes.to_global(c.model->getMomentOn1());
+  }
+}
+
+void Scene::retire(ContactRecord& c) {
+  retired_dashpot_energy_ += c.model->getEnergy(3);
+  retired_slip_energy_ += c.model->getEnergy(2);
+  c.model->resetForcesAndMoments();
+}
+
+void Scene::remove_stale() {
+  for (std::size_t i = 0; i < contacts_.size();) {
+    ContactRecord& c = contacts_[i];
+    if (c.seen > steps_ || !c.model->isOKToDelete()) {
+      ++i;
+      continue;
+    }
+    retire(c);
+    lookup_.erase(c.wall >= 0 ? wall_key(c.wall, c.b) : pair_key(c.a, c.b));
+    if (i + 1 != contacts_.size()) {
+      contacts_[i] = std::move(contacts_.back());
+      const ContactRecord& moved = contacts_[i];
+      lookup_[moved.wall >= 0 ? wall_key(moved.wall, moved.b) : pair_key(moved.a, moved.b)] = i;
+    }
+    contacts_.pop_back();
+  }
+}
+
+void Scene::compute_forces(double dt) {
+  const std::size_t n = bodies.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    bodies.force[i] = bodies.mass[i] * settings.gravity;
+    bodies.torque[i].setZero();
+  }
+  for (Wall& wall : walls) {
+    wall.force.setZero();
+    wall.normal_stiffness = 0.0;
+  }
+  // Body pairs: bounding spheres first, then the exact narrow phase.
+  for (std::uint32_t a = 0; a < n; ++a) {
+    for (std::uint32_t b = a + 1; b < n; ++b) {
+      const double margin = settings.detection_margin * std::min(bodies.axes[a].shortest(), bodies.axes[b].shortest());
+      const double reach = bodies.bounding_radius[a] + bodies.bounding_radius[b] + margin;
+      if ((bodies.position[b] - bodies.position[a]).squaredNorm() > reach * reach) continue;
+      const std::uint64_t key = pair_key(a, b);
+      const auto existing = lookup_.find(key);
+      const double warm = existing != lookup_.end() ? contacts_[existing->second].lambda : 0.5;
+      const geometry::EllipsoidContact g = geometry::ellipsoid_contact(pose(bodies, a), pose(bodies, b), warm);
+      if (g.status == geometry::ContactStatus::not_converged)
+        throw EngineError(fmt::format("step {}: narrow phase did not converge for bodies {} and {}", steps_ + 1, a, b));
+      if (g.status != geometry::ContactStatus::ok || g.gap >= margin) continue;
+      ContactRecord& c = find_or_create(key, a, b, -1, g.normal);
+      c.lambda = g.lambda;
+      update_contact(c, g.gap, g.normal, g.contact_point, &g.surface_point_a_body, g.surface_point_b_body, dt);
+    }
+  }
+  // Body-wall contacts, closed form.
+  for (std::uint32_t b = 0; b < n; ++b) {
+    const geometry::EllipsoidPose p = pose(bodies, b);
+    for (std::int32_t w = 0; w < static_cast<std::int32_t>(walls.size()); ++w) {
+      const Wall& wall = walls[w];
+      const double margin = settings.detection_margin * bodies.axes[b].shortest();
+      if ((p.position - wall.point).dot(wall.normal) > bodies.bounding_radius[b] + margin) continue;
+      const WallContact g = ellipsoid_wall_contact(p, wall);
+      if (g.gap >= margin) continue;
+      ContactRecord& c = find_or_create(wall_key(w, b), b, b, w, wall.normal);
+      update_contact(c, g.gap, wall.normal, g.contact_point, nullptr, g.surface_point_body, dt);
+    }
+  }
+  remove_stale();
+  // Cundall's local damping: each force component reduced by alpha |F| against the velocity.
+  if (settings.local_damping > 0.0) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3d omega = bodies.angular_velocity(i);
+      for (int k = 0; k < 3; ++k) {
+        bodies.force[i][k] -= settings.local_damping * std::abs(bodies.force[i][k]) *
+                              (bodies.velocity[i][k] > 0.0 ? 1.0 : bodies.velocity[i][k] < 0.0 ? -1.0 : 0.0);
+        bodies.torque[i][k] -= settings.local_damping * std::abs(bodies.torque[i][k]) *
+                               (omega[k] > 0.0 ? 1.0 : omega[k] < 0.0 ? -1.0 : 0.0);
+      }
+    }
+  }
+}
+
+void Scene::initialise(double dt) {
+  if (!(dt > 0.0 && std::isfinite(dt))) throw_out_of_range("dt", dt, positive("s"));
+  compute_forces(dt);
+}
+
+void Scene::step(double dt) {
+  kick(bodies, 0.5 * dt);
+  drift(bodies, dt);
+  for (Wall& wall : walls) wall.point += wall.velocity * dt;
+  compute_forces(dt);
+  kick(bodies, 0.5 * dt);
+  time_ += dt;
+  ++steps_;
+  for (std::size_t i = 0; i < bodies.size(); ++i)
+    if (!bodies.velocity[i].allFinite() || !bodies.angular_momentum[i].allFinite())
+      throw EngineError(fmt::format("step {}: body {} has a non-finite velocity", steps_, i));
+}
+
+}  // namespace hertzmorph::engine

@@ -1,0 +1,99 @@
+// A DEM scene: bodies, walls, and their contacts, each contact a model instance of the loaded
+// plugin with PFC's lifecycle (clone + copy on creation, validate, forceDisplacementLaw while
+// active, deletion when the bodies part). The scene does not know which model is loaded.
+//
+// One step (velocity Verlet):  kick(dt/2); drift(dt); move walls; forces; kick(dt/2).
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "engine/bodies.h"
+#include "engine/walls.h"
+#include "hertzmorph/contact_model_mechanical.h"
+#include "hertzmorph/force_law.h"
+#include "host/plugin_library.h"
+#include "io/inputs.h"
+
+namespace hertzmorph::engine {
+
+// A run that cannot go on: the message says which contact or body, which step, what exceeded what.
+class EngineError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct SceneSettings {
+  Eigen::Vector3d gravity = Eigen::Vector3d::Zero();  // m/s^2
+  double local_damping = 0.0;       // Cundall's local damping coefficient, [0, 1); off by default
+  bool energy_tracking = false;
+  double detection_margin = 0.05;   // a contact exists while gap < this x the smaller shortest semi-axis
+  double overlap_limit = 0.1;       // stop when an overlap exceeds this x the smaller shortest semi-axis
+};
+
+struct ContactRecord {
+  std::uint32_t a = 0;  // body index (end 1); unused for a wall contact
+  std::uint32_t b = 0;  // body index (end 2)
+  std::int32_t wall = -1;  // wall index (end 1) for a body-wall contact, else -1
+  host::ModelPtr model;
+  plugin::LocalAxes axes;
+  double lambda = 0.5;  // Perram-Wertheim warm start
+  double gap = 0.0;
+  Eigen::Vector3d contact_point = Eigen::Vector3d::Zero();
+  bool active = false;
+  std::uint64_t seen = 0;  // last step this contact's pair was near
+};
+
+class Scene {
+ public:
+  Scene(const plugin::ContactModelMechanical& prototype, const io::Material& material, Convention convention);
+
+  Bodies bodies;
+  std::vector<Wall> walls;
+  SceneSettings settings;
+
+  // Forces at the current positions (call once before the first step; steps keep them current).
+  void initialise(double dt);
+  void step(double dt);
+
+  double time() const { return time_; }
+  std::uint64_t steps() const { return steps_; }
+  const std::vector<ContactRecord>& contacts() const { return contacts_; }
+  std::size_t active_contacts() const;
+  double kinetic_energy() const;
+  // Accumulated over every contact, including deleted ones (needs energy_tracking).
+  double dashpot_energy() const;
+  double slip_energy() const;
+  double strain_energy() const;  // stored in the current contacts
+  const io::Material& material() const { return material_; }
+  Convention convention() const { return convention_; }
+
+ private:
+  struct PropertyIndices {
+    unsigned convention, young_1, young_2, poisson_1, poisson_2, friction, normal_damping, shear_damping;
+    unsigned aspect_1, sphericity_1, diameter_1, aspect_2, sphericity_2, diameter_2, normal_force;
+  };
+
+  void compute_forces(double dt);
+  ContactRecord& find_or_create(std::uint64_t key, std::uint32_t a, std::uint32_t b, std::int32_t wall,
+                                const Eigen::Vector3d& normal);
+  void update_contact(ContactRecord& c, double gap, const Eigen::Vector3d& normal, const Eigen::Vector3d& point,
+                      const Eigen::Vector3d* surface_a, const Eigen::Vector3d& surface_b, double dt);
+  void remove_stale();
+  void retire(ContactRecord& c);
+
+  const plugin::ContactModelMechanical& prototype_;
+  io::Material material_;
+  Convention convention_;
+  PropertyIndices index_{};
+  std::vector<ContactRecord> contacts_;
+  std::unordered_map<std::uint64_t, std::size_t> lookup_;
+  double time_ = 0.0;
+  std::uint64_t steps_ = 0;
+  double retired_dashpot_energy_ = 0.0, retired_slip_energy_ = 0.0;
+};
+
+}  // namespace hertzmorph::engine

@@ -1,0 +1,188 @@
+#include "experiments/collide.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+
+#include "engine/scene.h"
+#include "engine/timestep.h"
+#include "hertzmorph/input_error.h"
+#include "hertzmorph/material.h"
+#include "version.h"
+
+namespace hertzmorph::experiments {
+namespace {
+
+// Half-width of a rotated ellipsoid along the unit direction d: sqrt(d^T M d).
+double half_width(const SemiAxes& axes, const Eigen::Quaterniond& rotation, const Eigen::Vector3d& d) {
+  const Eigen::Vector3d local = rotation.conjugate() * d;
+  return std::sqrt(local.x() * local.x() * axes.a * axes.a + local.y() * local.y() * axes.b * axes.b +
+                   local.z() * local.z() * axes.c * axes.c);
+}
+
+Eigen::Vector3d total_angular_momentum(const engine::Bodies& bodies) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < bodies.size(); ++i)
+    sum += bodies.angular_momentum[i] + bodies.position[i].cross(bodies.mass[i] * bodies.velocity[i]);
+  return sum;
+}
+
+Eigen::Vector3d total_momentum(const engine::Bodies& bodies) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < bodies.size(); ++i) sum += bodies.mass[i] * bodies.velocity[i];
+  return sum;
+}
+
+}  // namespace
+
+CollideResult run_collide(const plugin::ContactModelMechanical& prototype, const CollideConfig& config) {
+  check_shape(config.a);
+  if (config.b) check_shape(*config.b);
+  require("--velocity", config.speed, positive("m/s"));
+  require("--angle", config.angle, closed_open(0.0, 90.0, "degrees"));
+  require("--dt", config.timestep, closed_open(0.0, 1e-2, "s (0 = automatic)"));
+  require("initial_gap", config.initial_gap, non_negative("m"));
+  for (double s : {config.spin_a.x(), config.spin_a.y(), config.spin_a.z(), config.spin_b.x(), config.spin_b.y(),
+                   config.spin_b.z()})
+    require("spin", s, any_finite("rad/s"));
+
+  CollideResult result;
+  result.config = config;
+  engine::Scene scene(prototype, config.material, config.convention);
+  scene.settings.energy_tracking = config.energy_tracking;
+  engine::Bodies& bodies = scene.bodies;
+
+  const SemiAxes axes_a = semi_axes_eq5(config.a);
+  const double gap = config.initial_gap > 0.0 ? config.initial_gap : 1e-3 * axes_a.shortest();
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  double top_of_b = 0.0;
+  std::size_t b = 0;
+  const bool wall = !config.b.has_value();
+  if (!wall) {
+    b = bodies.add(*config.b, config.material.density, Eigen::Vector3d::Zero(), config.rotation_b);
+    top_of_b = half_width(bodies.axes[b], config.rotation_b, up);
+  } else {
+    engine::Wall floor;
+    scene.walls.push_back(floor);
+    scene.walls.back().friction = config.material.friction;
+  }
+  const std::size_t a = bodies.add(config.a, config.material.density,
+                                   Eigen::Vector3d(0.0, 0.0, top_of_b + half_width(axes_a, config.rotation_a, up) + gap),
+                                   config.rotation_a);
+  const double angle = config.angle * kPi / 180.0;
+  bodies.velocity[a] = config.speed * Eigen::Vector3d(std::sin(angle), 0.0, -std::cos(angle));
+  bodies.set_angular_velocity(a, config.spin_a);
+  if (!wall) bodies.set_angular_velocity(b, config.spin_b);
+  result.mass_a = bodies.mass[a];
+  result.mass_b = wall ? INFINITY : bodies.mass[b];
+
+  // Timestep: 0.2 x the Rayleigh estimate (with the off-centre reduction), and at least 200
+  // steps in the Hertz contact time of two spheres of the shortest semi-axes (a lower bound).
+  double dt = config.timestep;
+  if (dt == 0.0) {
+    const engine::TimestepEstimate estimate = engine::estimate_timestep(axes_a, config.material);
+    const double r_a = axes_a.shortest();
+    const double r_b = wall ? INFINITY : bodies.axes[b].shortest();
+    const double r_star = wall ? r_a : r_a * r_b / (r_a + r_b);
+    const ElasticMaterial m{config.material.young_modulus, config.material.poisson_ratio};
+    const double t_hertz = engine::hertz_contact_time(effective_mass_eq18(result.mass_a, result.mass_b), r_star,
+                                                      effective_young_modulus_eq14(m, m), config.speed);
+    dt = std::min(estimate.recommended(), t_hertz / 200.0);
+  }
+  result.timestep = dt;
+
+  result.energy_initial = scene.kinetic_energy();
+  result.momentum_initial = total_momentum(bodies);
+  result.angular_momentum_initial = total_angular_momentum(bodies);
+  const Eigen::Vector3d relative_before = bodies.velocity[a] - (wall ? Eigen::Vector3d::Zero() : bodies.velocity[b]);
+
+  scene.initialise(dt);
+  // Time to close the gap, then a generous bound on the contact (10x the slowest Hertz estimate).
+  const double max_time = 4.0 * gap / (config.speed * std::cos(angle)) + 1e4 * dt + 0.05;
+  double first_contact = -1.0, last_contact = -1.0;
+  bool parted = false;
+  while (scene.time() < max_time) {
+    scene.step(dt);
+    bool touching = false;
+    for (const engine::ContactRecord& c : scene.contacts()) {
+      if (!c.active) continue;
+      touching = true;
+      if (first_contact < 0.0) {
+        first_contact = scene.time();
+        result.contact_normal = c.axes.normal;  // from end 1 (B or the wall) to end 2 (A)
+      }
+      result.max_overlap = std::max(result.max_overlap, -c.gap);
+      result.max_normal_force = std::max(result.max_normal_force, c.model->getForce().x());
+    }
+    if (touching) last_contact = scene.time();
+    if (first_contact >= 0.0 && !touching) {
+      parted = true;
+      break;
+    }
+  }
+  if (first_contact < 0.0)
+    throw engine::EngineError(fmt::format("collide: the bodies never touched within {:.3g} s", max_time));
+  if (!parted)
+    throw engine::EngineError(fmt::format("collide: the bodies were still in contact after {:.3g} s", max_time));
+  result.steps = scene.steps();
+  result.contact_duration = last_contact - first_contact + dt;
+  const Eigen::Vector3d relative_after = bodies.velocity[a] - (wall ? Eigen::Vector3d::Zero() : bodies.velocity[b]);
+  // Normal: along the first contact normal (the body pair's end 1 is B, end 2 is A: the normal
+  // points from B to A, so the approach velocity has a negative component along it).
+  const Eigen::Vector3d n = result.contact_normal;
+  result.restitution_normal = -relative_after.dot(n) / relative_before.dot(n);
+  const Eigen::Vector3d tangential_before = relative_before - relative_before.dot(n) * n;
+  if (tangential_before.norm() > 1e-12 * config.speed) {
+    const Eigen::Vector3d t = tangential_before.normalized();
+    result.restitution_tangential = relative_after.dot(t) / tangential_before.norm();
+  }
+  result.velocity_a_after = bodies.velocity[a];
+  result.rebound_angular_velocity_a = bodies.angular_velocity(a);
+  if (!wall) {
+    result.velocity_b_after = bodies.velocity[b];
+    result.rebound_angular_velocity_b = bodies.angular_velocity(b);
+  }
+  result.energy_final = scene.kinetic_energy();
+  result.energy_dashpot = scene.dashpot_energy();
+  result.energy_slip = scene.slip_energy();
+  result.momentum_final = total_momentum(bodies);
+  result.angular_momentum_final = total_angular_momentum(bodies);
+  return result;
+}
+
+nlohmann::ordered_json collide_json(const CollideResult& r) {
+  auto vec = [](const Eigen::Vector3d& v) { return nlohmann::ordered_json{v.x(), v.y(), v.z()}; };
+  auto body = [](const std::string& name, const ShapeParameters& s) {
+    const SemiAxes axes = semi_axes_eq5(s);
+    return nlohmann::ordered_json{{"name", name},
+                                  {"aspect_ratio", s.aspect_ratio},
+                                  {"sphericity", s.sphericity_index},
+                                  {"equivalent_diameter", s.equivalent_diameter},
+                                  {"semi_axes", {axes.a, axes.b, axes.c}}};
+  };
+  const CollideConfig& c = r.config;
+  nlohmann::ordered_json out;
+  out["a"] = body(c.name_a, c.a);
+  out["b"] = c.b ? body(c.name_b, *c.b) : nlohmann::ordered_json{{"name", "wall"}};
+  out["convention"] = convention_name(c.convention);
+  out["velocity"] = c.speed;
+  out["angle"] = c.angle;
+  out["contact_duration"] = r.contact_duration;
+  out["max_overlap"] = r.max_overlap;
+  out["max_normal_force"] = r.max_normal_force;
+  out["restitution_normal"] = r.restitution_normal;
+  out["restitution_tangential"] = r.restitution_tangential;
+  out["rebound_angular_velocity"] = {{"a", vec(r.rebound_angular_velocity_a)}, {"b", vec(r.rebound_angular_velocity_b)}};
+  out["energy"] = {{"initial", r.energy_initial}, {"final", r.energy_final}, {"dashpot", r.energy_dashpot},
+                   {"slip", r.energy_slip}};
+  out["steps"] = r.steps;
+  out["dt"] = r.timestep;
+  out["material"] = {{"young_modulus", c.material.young_modulus},     {"poisson_ratio", c.material.poisson_ratio},
+                     {"density", c.material.density},                 {"friction", c.material.friction},
+                     {"normal_damping_ratio", c.material.normal_damping_ratio},
+                     {"shear_damping_ratio", c.material.shear_damping_ratio}};
+  out["hertzmorph_version"] = kVersion;
+  return out;
+}
+
+}  // namespace hertzmorph::experiments
