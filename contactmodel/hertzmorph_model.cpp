@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "hertzmorph/input_error.h"
+#include "hertzmorph/rotation.h"
 
 namespace hertzmorph::plugin {
 namespace {
@@ -74,25 +75,21 @@ double as_number(unsigned index, const PropertyValue& value, const Range& range)
   return require(property_name(index), number, range);
 }
 
-const Range kFrictionRange = non_negative();
-const Range kDampingRange = closed_closed(0.0, 1.0);
 const Range kReferenceGapRange = any_finite("m");
-const Range kDiameterOrUnset = non_negative("m (0 = no shape: use the host's curvatures)");
+const Range kDiameterOrUnset = closed_closed(0.0, 1e3, "m (0 = no shape: use the host's curvatures)");
 
-// Minimal rotation taking unit vector from onto unit vector to, applied to v (Rodrigues).
-Eigen::Vector3d rotate_between(const Eigen::Vector3d& from, const Eigen::Vector3d& to, const Eigen::Vector3d& v) {
-  const Eigen::Vector3d axis = from.cross(to);
-  const double sine = axis.norm();
-  const double cosine = from.dot(to);
-  if (sine < 1e-15) {
-    if (cosine > 0.0) return v;
-    // Antiparallel normals: a half turn about any axis normal to `from` flips the normal;
-    // the shear vector (normal to `from`) is reflected through that axis.
-    Eigen::Vector3d ortho = from.unitOrthogonal();
-    return 2.0 * ortho * ortho.dot(v) - v;
-  }
-  const Eigen::Vector3d k = axis / sine;
-  return v * cosine + k.cross(v) * sine + k * k.dot(v) * (1.0 - cosine);
+// Local axes handed to the model must be finite and orthonormal.
+void check_axes(const char* which, const LocalAxes& axes) {
+  const double tolerance = 1e-9;
+  const bool ok = axes.normal.allFinite() && axes.shear_s.allFinite() && axes.shear_t.allFinite() &&
+                  std::abs(axes.normal.squaredNorm() - 1.0) < tolerance &&
+                  std::abs(axes.shear_s.squaredNorm() - 1.0) < tolerance &&
+                  std::abs(axes.shear_t.squaredNorm() - 1.0) < tolerance &&
+                  std::abs(axes.normal.dot(axes.shear_s)) < tolerance &&
+                  std::abs(axes.normal.dot(axes.shear_t)) < tolerance && std::abs(axes.shear_s.dot(axes.shear_t)) < tolerance;
+  if (!ok)
+    throw InputError(std::string("propagateStateInformation: ") + which +
+                     " are not finite orthonormal unit vectors; valid axes are orthonormal to within 1e-9");
 }
 
 }  // namespace
@@ -183,9 +180,9 @@ bool HertzMorphModel::setProperty(unsigned index, const PropertyValue& value) {
     case kPoissonRatio1: next.material[0].poisson_ratio = as_number(index, value, poisson_ratio_range()); break;
     case kYoungModulus2: next.material[1].young_modulus = as_number(index, value, young_modulus_range()); break;
     case kPoissonRatio2: next.material[1].poisson_ratio = as_number(index, value, poisson_ratio_range()); break;
-    case kFriction: next.friction = as_number(index, value, kFrictionRange); break;
-    case kNormalDampingRatio: next.normal_damping_ratio = as_number(index, value, kDampingRange); break;
-    case kShearDampingRatio: next.shear_damping_ratio = as_number(index, value, kDampingRange); break;
+    case kFriction: next.friction = as_number(index, value, friction_range()); break;
+    case kNormalDampingRatio: next.normal_damping_ratio = as_number(index, value, damping_ratio_range()); break;
+    case kShearDampingRatio: next.shear_damping_ratio = as_number(index, value, damping_ratio_range()); break;
     case kDashpotMode: {
       const auto* mode = std::get_if<long long>(&value);
       if (mode == nullptr || (*mode != 0 && *mode != 1))
@@ -235,53 +232,72 @@ void HertzMorphModel::update_derived() {
 }
 
 bool HertzMorphModel::validate(ContactState& state, double /*timestep*/) {
+  require("gap", state.gap, any_finite("m"));
   update_derived();
   return checkActivity(state.gap);
 }
 
 // Sum of the two principal curvatures of one end at the contact (1/R_x + 1/R_y of Eq 13).
-// With a shape for this end and a body-frame surface point from the host, the article's way:
-// the ellipsoid's own curvature there (2H, closed form). Otherwise the host's curvatures.
+// With a shape for this end, the article's way: the ellipsoid's own curvature at the contact
+// point the host gave in the end's body frame (2H, closed form); a sphere needs no point.
+// Without a shape, the host's principal curvatures (PFC's way: a ball 1/R, a facet 0).
 double HertzMorphModel::curvature_sum(int end, const EndGeometry& geometry) const {
   const auto& e = derived_.end[end];
+  const std::string which = "end " + std::to_string(end + 1);
   if (e.has_shape) {
     if (e.is_sphere) return e.sphere_curvature_sum;
-    if (geometry.has_surface_point) return 2.0 * mean_curvature(e.axes, geometry.surface_point_body);
+    if (!geometry.has_surface_point)
+      throw InputError(which + " has an ellipsoid shape but the host gave no contact point in its body frame");
+    const Eigen::Vector3d& p = geometry.surface_point_body;
+    const double off_surface = implicit_surface(e.axes, p);
+    if (!(std::abs(off_surface) <= 1e-6))
+      throw InputError(which + " contact point (" + format_number(p.x()) + ", " + format_number(p.y()) + ", " +
+                       format_number(p.z()) + ") m is not on its surface: x^2/a^2 + y^2/b^2 + z^2/c^2 - 1 = " +
+                       format_number(off_surface) + "; valid range is [-1e-6, 1e-6]");
+    return 2.0 * mean_curvature(e.axes, p);
   }
-  return geometry.principal_curvature[0] + geometry.principal_curvature[1];
+  const double sum = geometry.principal_curvature[0] + geometry.principal_curvature[1];
+  if (!(geometry.principal_curvature[0] >= 0.0 && geometry.principal_curvature[1] >= 0.0 && std::isfinite(sum)))
+    throw InputError(which + " principal curvatures (" + format_number(geometry.principal_curvature[0]) + ", " +
+                     format_number(geometry.principal_curvature[1]) + ") 1/m are invalid; valid range is [0, inf) each");
+  return sum;
 }
 
+// Invariant: a call that throws leaves the model as it was (results are built on a copy).
 bool HertzMorphModel::forceDisplacementLaw(ContactState& state, double timestep) {
   if (!derived_.current) update_derived();
+  require("gap", state.gap, any_finite("m"));
   if (!checkActivity(state.gap)) {
     resetForcesAndMoments();
     return false;
   }
-  ContactResults& r = results_;
   const ModelProperties& p = properties_;
   const Eigen::Vector3d& du = state.relative_translation_increment;
-  const Eigen::Vector2d shear_increment = du.tail<2>();
-
   if (!du.allFinite())
     throw InputError("relative_translation_increment = (" + format_number(du.x()) + ", " + format_number(du.y()) +
                      ", " + format_number(du.z()) + ") m is not finite; valid range is finite values");
-  r.overlap = p.reference_gap - state.gap;
-  const double curvature_total = curvature_sum(0, state.end1) + curvature_sum(1, state.end2);
-  if (!(curvature_total > 0.0) || !std::isfinite(curvature_total))
-    throw InputError("contact curvature: the two ends' curvature sums add to " + format_number(curvature_total) +
-                     " 1/m; valid range is (0, inf) (two flat ends have no effective radius)");
-  r.effective_radius = 4.0 / curvature_total;  // Eq 13 (effective_radius_eq13, inlined on the sum)
-  r.hertz_force = hertz_normal_force_eq15(p.convention, derived_.effective_modulus, r.effective_radius, r.overlap);
-  r.normal_stiffness = normal_stiffness_eq18(derived_.effective_modulus, r.effective_radius, r.overlap);
-  r.shear_stiffness = shear_stiffness_eq21(derived_.shear_stiffness_prefactor, r.effective_radius, r.hertz_force);
-
-  // Dashpots (Eqs 19, 26) cost nothing when their ratio is zero.
   const bool damped = p.normal_damping_ratio > 0.0 || p.shear_damping_ratio > 0.0;
   if (damped) {
     if (!(timestep > 0.0 && std::isfinite(timestep))) throw_out_of_range("timestep", timestep, positive("s"));
     if (!(state.effective_mass > 0.0 && std::isfinite(state.effective_mass)))
       throw_out_of_range("effective_mass", state.effective_mass, positive("kg"));
   }
+  const double curvature_1 = curvature_sum(0, state.end1);
+  const double curvature_2 = curvature_sum(1, state.end2);
+  if (!(curvature_1 + curvature_2 > 0.0))
+    throw InputError("contact curvature: the two ends' curvature sums add to " +
+                     format_number(curvature_1 + curvature_2) +
+                     " 1/m; valid range is (0, inf) (two flat ends have no effective radius)");
+
+  ContactResults r = results_;
+  const Eigen::Vector2d shear_increment = du.tail<2>();
+  r.overlap = p.reference_gap - state.gap;
+  r.effective_radius = effective_radius_eq13(curvature_1, curvature_2);
+  r.hertz_force = hertz_normal_force_eq15(p.convention, derived_.effective_modulus, r.effective_radius, r.overlap);
+  r.normal_stiffness = normal_stiffness_eq18(derived_.effective_modulus, r.effective_radius, r.overlap);
+  r.shear_stiffness = shear_stiffness_eq21(derived_.shear_stiffness_prefactor, r.effective_radius, r.hertz_force);
+
+  // Dashpots (Eqs 19, 26) cost nothing when their ratio is zero.
   r.normal_dashpot_force = 0.0;
   if (p.normal_damping_ratio > 0.0) {
     r.normal_dashpot_force = normal_dashpot_force_eq19(p.normal_damping_ratio, state.effective_mass,
@@ -289,7 +305,6 @@ bool HertzMorphModel::forceDisplacementLaw(ContactState& state, double timestep)
     if (p.dashpot_mode == 1 && r.hertz_force + r.normal_dashpot_force < 0.0)
       r.normal_dashpot_force = -r.hertz_force;
   }
-
   const Eigen::Vector2d previous_shear = r.shear_force;
   if (p.friction > 0.0) {
     const ShearUpdate update =
@@ -301,10 +316,12 @@ bool HertzMorphModel::forceDisplacementLaw(ContactState& state, double timestep)
     r.slipping = false;
   }
   r.shear_dashpot_force.setZero();
-  if (p.shear_damping_ratio > 0.0) {
-    const double coefficient = dashpot_coefficient_eq17(p.shear_damping_ratio, state.effective_mass, r.shear_stiffness);
-    r.shear_dashpot_force = -coefficient / timestep * shear_increment;  // Eq 26, opposing the shear rate
-  }
+  if (p.shear_damping_ratio > 0.0)
+    r.shear_dashpot_force = shear_dashpot_force_eq26(p.shear_damping_ratio, state.effective_mass, r.shear_stiffness,
+                                                     shear_increment / timestep);
+  const double tangent = hertz_tangent_stiffness(r.hertz_force, r.overlap);
+  r.timestep_stiffness = {timestep_stiffness(std::max(tangent, r.normal_stiffness), p.normal_damping_ratio),
+                          timestep_stiffness(r.shear_stiffness, p.shear_damping_ratio)};
 
   if (state.energy_tracking) {
     if (!energies_) energies_ = std::make_unique<ContactEnergies>();
@@ -318,6 +335,7 @@ bool HertzMorphModel::forceDisplacementLaw(ContactState& state, double timestep)
       e.slip -= 0.5 * (previous_shear + r.shear_force).dot(slip_increment);
     }
   }
+  results_ = r;
   return true;
 }
 
@@ -328,6 +346,7 @@ void HertzMorphModel::resetForcesAndMoments() {
   results_.shear_dashpot_force.setZero();
   results_.slipping = false;
   results_.overlap = 0.0;
+  results_.timestep_stiffness = {};
   if (energies_) energies_->strain = 0.0;
 }
 
@@ -338,11 +357,13 @@ Eigen::Vector3d HertzMorphModel::getForce() const {
 }
 
 EffectiveStiffness HertzMorphModel::getEffectiveTranslationalStiffness() const {
-  return {results_.normal_stiffness, results_.shear_stiffness};
+  return results_.timestep_stiffness;
 }
 
 void HertzMorphModel::propagateStateInformation(const ContactModelMechanical& old_model, const LocalAxes& old_axes,
                                                 const LocalAxes& new_axes) {
+  check_axes("old_axes", old_axes);
+  check_axes("new_axes", new_axes);
   const auto* old = dynamic_cast<const HertzMorphModel*>(&old_model);
   if (old == nullptr)
     throw InputError("propagateStateInformation: the old model is '" + old_model.getName() +
@@ -418,6 +439,8 @@ void HertzMorphModel::restore(const std::string& archived) {
   try {
     if (!in.is_object() || in.value("model", std::string()) != getName())
       throw InputError("restore: the archive is not a hertzmorph model archive");
+    if (!in.contains("archive_version") || !in.at("archive_version").is_number_integer())
+      throw InputError("restore: archive_version must be an integer; valid value is " + std::to_string(kArchiveVersion));
     const int version = in.at("archive_version").get<int>();
     if (version != kArchiveVersion)
       throw InputError("restore: archive_version = " + std::to_string(version) + " is not supported; valid value is " +
@@ -430,6 +453,9 @@ void HertzMorphModel::restore(const std::string& archived) {
     } guard{scratch};
     const nlohmann::json& properties = in.at("properties");
     if (!properties.is_object()) throw InputError("restore: 'properties' must be an object");
+    for (unsigned i = 1; i < kFirstReadOnly; ++i)
+      if (!properties.contains(property_name(i)))
+        throw InputError(std::string("restore: the archive lacks property '") + property_name(i) + "'");
     for (auto it = properties.begin(); it != properties.end(); ++it) {
       const unsigned index = getPropertyIndex(it.key());
       if (index == 0 || index >= kFirstReadOnly)

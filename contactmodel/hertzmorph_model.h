@@ -53,6 +53,7 @@ struct ContactResults {
   Eigen::Vector2d shear_force = Eigen::Vector2d::Zero();  // elastic, Eq 23: the history
   Eigen::Vector2d shear_dashpot_force = Eigen::Vector2d::Zero();
   bool slipping = false;
+  EffectiveStiffness timestep_stiffness;  // for the host's critical timestep, see force_law.h
 };
 
 struct ContactEnergies {

@@ -2,6 +2,7 @@
 // No physics here. Exit codes: 0 success, 1 a validation failed or a run broke, 2 bad input.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cctype>
 #include <cstdlib>
 #include <filesystem>
 #include <fmt/format.h>
@@ -107,7 +108,14 @@ void print_twoparticle(const hm::experiments::TwoParticleResult& r) {
              r.passed ? "PASSED" : "FAILED");
 }
 
-int run_twoparticle_command(const CommonOptions& common, const std::string& shape_name,
+// A name safe to put into a file name: letters, digits, '-', '_' and '.'; others become '_'.
+std::string file_safe(std::string name) {
+  for (char& ch : name)
+    if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '_' || ch == '.')) ch = '_';
+  return name;
+}
+
+int run_twoparticle_command(const CommonOptions& common, const std::string& shape_name, bool shape_given,
                             const std::optional<double>& omega, const std::optional<double>& sphericity,
                             const std::optional<double>& diameter, const std::string& convention,
                             const std::string& out_dir, bool json) {
@@ -115,6 +123,8 @@ int run_twoparticle_command(const CommonOptions& common, const std::string& shap
   const int custom = omega.has_value() + sphericity.has_value() + diameter.has_value();
   if (custom != 0 && custom != 3)
     throw hm::InputError("a custom particle needs all three of --omega, --sphericity and --de");
+  if (custom == 3 && shape_given)
+    throw hm::InputError("--shape " + shape_name + " and --omega/--sphericity/--de both name the particle; give one");
   if (custom == 3) {
     config.shape_name = "custom";
     config.shape = {hm::require("--omega", *omega, hm::aspect_ratio_range()),
@@ -126,7 +136,7 @@ int run_twoparticle_command(const CommonOptions& common, const std::string& shap
   }
   config.convention = *hm::parse_convention(convention);
   config.material = load_material(common);
-  config.timestep = hm::require("--dt", common.timestep, hm::open_closed(0.0, 1e-3, "s"));
+  config.timestep = common.timestep;  // checked by the experiment
   const auto library = load_plugin(common);
   const hm::host::ModelPtr prototype = library->create_instance();
   const auto result = hm::experiments::run_twoparticle(*prototype, config);
@@ -135,18 +145,19 @@ int run_twoparticle_command(const CommonOptions& common, const std::string& shap
                               {"version", fmt::format("{}.{}", library->major_version(), library->minor_version())}};
   if (!out_dir.empty()) {
     const std::string csv = hm::experiments::history_csv(result);
-    write_outputs(out_dir, "twoparticle_" + config.shape_name + "_" + convention, summary, &csv);
+    write_outputs(out_dir, "twoparticle_" + file_safe(config.shape_name) + "_" + convention, summary, &csv);
   }
   if (json) std::cout << summary.dump(2) << "\n";
   else print_twoparticle(result);
-  if (!json && !out_dir.empty()) fmt::print("  wrote {}/twoparticle_{}_{}.json and _history.csv\n", out_dir, config.shape_name, convention);
+  if (!json && !out_dir.empty())
+    fmt::print("  wrote {}/twoparticle_{}_{}.json and _history.csv\n", out_dir, file_safe(config.shape_name), convention);
   return result.passed ? 0 : kExitFailed;
 }
 
 int run_validate_command(const CommonOptions& common, const std::string& out_dir, bool json, bool plots) {
   hm::experiments::TwoParticleConfig base;
   base.material = load_material(common);
-  base.timestep = hm::require("--dt", common.timestep, hm::open_closed(0.0, 1e-3, "s"));
+  base.timestep = common.timestep;  // checked by the experiment
   const auto shapes = load_library(common);
   const auto library = load_plugin(common);
   const hm::host::ModelPtr prototype = library->create_instance();
@@ -289,6 +300,7 @@ int main(int argc, char** argv) {
   CLI::App app{"hertzmorph reference host: loads a PFC-style contact-model plugin and runs the article's tests"};
   app.set_version_flag("--version", std::string("hertzmorph ") + hm::kVersion);
   app.require_subcommand(1);
+  app.fallthrough();  // --model may also follow the subcommand
   CommonOptions common;
   app.add_option("--model", common.model_path, "contact-model plugin to load (default: ../lib next to harness)");
 
@@ -300,7 +312,8 @@ int main(int argc, char** argv) {
   std::string shape_name = "P3", convention = "paper", out_dir;
   std::optional<double> omega, sphericity, diameter;
   bool two_json = false;
-  two->add_option("--shape", shape_name, "particle name from data/shapes.json (P1-P5, S1-S5)")->capture_default_str();
+  auto* shape_option =
+      two->add_option("--shape", shape_name, "particle name from data/shapes.json (P1-P5, S1-S5)")->capture_default_str();
   two->add_option("--omega", omega, "custom particle: aspect ratio Omega in (0, 1]");
   two->add_option("--sphericity", sphericity, "custom particle: sphericity index S = ab/c^2 in (0, 1]");
   two->add_option("--de", diameter, "custom particle: equivalent diameter D_e in m");
@@ -355,7 +368,9 @@ int main(int argc, char** argv) {
 
   try {
     if (*info) return run_plugin_info(common, info_json);
-    if (*two) return run_twoparticle_command(common, shape_name, omega, sphericity, diameter, convention, out_dir, two_json);
+    if (*two)
+      return run_twoparticle_command(common, shape_name, shape_option->count() > 0, omega, sphericity, diameter,
+                                     convention, out_dir, two_json);
     if (*validate) return run_validate_command(common, validate_out, validate_json, !no_plots);
     if (*collide) return run_collide_command(common, collide_options);
   } catch (const hm::InputError& e) {

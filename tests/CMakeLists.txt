@@ -3,12 +3,16 @@ include(Catch)
 add_library(test_main OBJECT test_main.cpp)
 target_link_libraries(test_main PUBLIC Catch2::Catch2)
 
+# A shared library that is not a contact-model plugin (no entry points), for the host's refusal test.
+add_library(not_a_plugin MODULE not_a_plugin.cpp)
+
 function(hertzmorph_test name)
   add_executable(${name} ${name}.cpp $<TARGET_OBJECTS:test_main>)
   target_link_libraries(${name} PRIVATE harness_core Catch2::Catch2)
   target_compile_definitions(${name} PRIVATE
-    HERTZMORPH_TEST_PLUGIN_PATH="$<TARGET_FILE:contactmodelmechanical3dhertzmorph>")
-  add_dependencies(${name} contactmodelmechanical3dhertzmorph)
+    HERTZMORPH_TEST_PLUGIN_PATH="$<TARGET_FILE:contactmodelmechanical3dhertzmorph>"
+    HERTZMORPH_TEST_NOT_A_PLUGIN_PATH="$<TARGET_FILE:not_a_plugin>")
+  add_dependencies(${name} contactmodelmechanical3dhertzmorph not_a_plugin)
   catch_discover_tests(${name} TEST_PREFIX "${name}.")
 endfunction()
 
@@ -23,17 +27,20 @@ hertzmorph_test(test_twoparticle)
 set(HARNESS $<TARGET_FILE:harness>)
 add_test(NAME cli.twoparticle_P3_json_passes
   COMMAND sh -c "\"$0\" twoparticle --shape P3 --json | grep -q '\"passed\": true'" ${HARNESS})
+# Each checks the exit code and the message: expect_exit CODE PATTERN -- command...
+set(EXPECT ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.sh)
 add_test(NAME cli.unknown_shape_exits_2
-  COMMAND sh -c "\"$0\" twoparticle --shape P9 2>&1; test $? -eq 2" ${HARNESS})
-set_tests_properties(cli.unknown_shape_exits_2 PROPERTIES PASS_REGULAR_EXPRESSION "valid shapes are P1")
+  COMMAND sh ${EXPECT} 2 "valid shapes are P1" ${HARNESS} twoparticle --shape P9)
 add_test(NAME cli.nan_omega_exits_2
-  COMMAND sh -c "\"$0\" twoparticle --omega nan --sphericity 0.25 --de 0.0063 2>&1; test $? -eq 2" ${HARNESS})
-set_tests_properties(cli.nan_omega_exits_2 PROPERTIES PASS_REGULAR_EXPRESSION "--omega = nan is not a finite number")
+  COMMAND sh ${EXPECT} 2 "--omega = nan is not a finite number" ${HARNESS} twoparticle --omega nan --sphericity 0.25 --de 0.0063)
 add_test(NAME cli.missing_material_exits_2
-  COMMAND sh -c "\"$0\" twoparticle --material /nonexistent/material.json 2>&1; test $? -eq 2" ${HARNESS})
-set_tests_properties(cli.missing_material_exits_2 PROPERTIES PASS_REGULAR_EXPRESSION "cannot open input file")
+  COMMAND sh ${EXPECT} 2 "cannot open input file" ${HARNESS} twoparticle --material /nonexistent/material.json)
 add_test(NAME cli.bad_plugin_path_exits_2
-  COMMAND sh -c "\"$0\" --model /nonexistent/plugin.so plugin-info 2>&1; test $? -eq 2" ${HARNESS})
+  COMMAND sh ${EXPECT} 2 "contact-model plugin not found" ${HARNESS} plugin-info --model /nonexistent/plugin.so)
+add_test(NAME cli.out_of_range_de_exits_2
+  COMMAND sh ${EXPECT} 2 "--de = 1e[+]300 is out of range" ${HARNESS} twoparticle --omega 0.5 --sphericity 0.25 --de 1e300)
+add_test(NAME cli.shape_and_custom_exits_2
+  COMMAND sh ${EXPECT} 2 "give one" ${HARNESS} twoparticle --shape P2 --omega 0.5 --sphericity 0.25 --de 0.0063)
 add_test(NAME cli.validate_twenty_cases_pass
   COMMAND sh -c "\"$0\" validate --no-plots --out \"$1\" | grep -q '20 cases.*all passed'" ${HARNESS} ${CMAKE_CURRENT_BINARY_DIR}/validate_out)
 add_test(NAME cli.plugin_info_lists_name

@@ -94,7 +94,7 @@ TEST_CASE("Eqs 20 and 23: incremental shear force and the Coulomb cap") {
   CHECK(u.force.x() == Approx(-0.05));
   CHECK(u.force.y() == 0.0);
   CHECK_FALSE(u.slipping);
-  // Ten more increments of 2e-7 m along t from there: trial (-0.05, -1.0), |trial| = 1.00125 > 0.9:
+  // One more increment of 2e-6 m along t from there: trial (-0.05, -1.0), |trial| = 1.00125 > 0.9:
   // scaled to the cap along the trial direction.
   u = shear_force_eq23(u.force, {0.0, 2e-6}, k_s, friction, f_n);
   CHECK(u.slipping);

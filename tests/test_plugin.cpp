@@ -166,7 +166,14 @@ TEST_CASE("force-displacement law with host curvatures: two 2 mm spheres, by han
   CHECK(number(*model, "overlap") == Approx(4e-6));
   // k_n = E_e sqrt(2 R_m delta) = 5.494505e9 * sqrt(1.6e-8) = 5.494505e9 * 1.264911e-4 = 695006.1 N/m
   CHECK(number(*model, "normal_stiffness") == Approx(695006.1).epsilon(1e-6));
-  CHECK(model->getEffectiveTranslationalStiffness().normal == Approx(695006.1).epsilon(1e-6));
+  // The timestep stiffness is the tangent dF/d(delta) = 1.5 F / delta = 1.5 * 2.621032 / 4e-6 = 982887 N/m
+  // (sqrt(2) k_n under `paper`), with no dashpot here.
+  CHECK(model->getEffectiveTranslationalStiffness().normal == Approx(982887).epsilon(1e-6));
+  // A dashpot of ratio 0.5 raises it by 1/(sqrt(1.25) - 0.5)^2 = 1/0.618034^2 = 2.618034.
+  set(*model, "normal_damping_ratio", 0.5);
+  model->forceDisplacementLaw(state, 1e-8);
+  CHECK(model->getEffectiveTranslationalStiffness().normal == Approx(982887 * 2.618034).epsilon(1e-6));
+  set(*model, "normal_damping_ratio", 0.0);
   // hertz convention: divided by sqrt(2) -> 1.853350 N
   set(*model, "convention", std::string("hertz"));
   model->validate(state, 1e-8);
@@ -176,6 +183,7 @@ TEST_CASE("force-displacement law with host curvatures: two 2 mm spheres, by han
   state.gap = 1e-7;
   CHECK_FALSE(model->forceDisplacementLaw(state, 1e-8));
   CHECK(model->getForce().norm() == 0.0);
+  CHECK(model->getEffectiveTranslationalStiffness().normal == 0.0);
   CHECK(model->isOKToDelete());
 }
 
@@ -200,12 +208,22 @@ TEST_CASE("curvature from the end's shape at the body-frame point (the article's
   state.end1.surface_point_body = {axes.a, 0.0, 0.0};
   model->forceDisplacementLaw(state, 1e-8);
   CHECK(number(*model, "effective_radius") == Approx(4.0 / (1.0 / axes.a + axes.a / (axes.c * axes.c))).epsilon(1e-12));
-  // Without the body point the host's curvatures are used.
+  // An ellipsoid end needs its body-frame point on the surface; a clear error otherwise, and the
+  // model keeps its last results.
+  const double before = number(*model, "hertz_force");
+  state.end1.surface_point_body = {0.0, 0.0, 10.0 * axes.c};
+  CHECK_THROWS_WITH(model->forceDisplacementLaw(state, 1e-8), Catch::Contains("is not on its surface"));
   state.end1.has_surface_point = false;
+  CHECK_THROWS_WITH(model->forceDisplacementLaw(state, 1e-8), Catch::Contains("gave no contact point"));
+  CHECK(number(*model, "hertz_force") == before);
+  // Without a shape the host's curvatures are used: a ball of radius 2.5 mm on the wall.
+  set(*model, "equivalent_diameter_1", 0.0);
   state.end1.principal_curvature[0] = 400.0;
   state.end1.principal_curvature[1] = 400.0;
   model->forceDisplacementLaw(state, 1e-8);
   CHECK(number(*model, "effective_radius") == Approx(4.0 / 800.0));
+  state.end1.principal_curvature[1] = -500.0;  // negative curvatures would cancel: refused
+  CHECK_THROWS_WITH(model->forceDisplacementLaw(state, 1e-8), Catch::Contains("principal curvatures"));
   // Two flat ends have no effective radius: a clear error, not a NaN.
   ModelPtr flat = table1_model(*library().create_instance());
   ContactState walls;
@@ -250,6 +268,15 @@ TEST_CASE("shear: increments, Coulomb slip, dashpots opposing the rates") {
   closing.relative_translation_increment = {1e-6, 0.0, 0.0};  // 100 m/s opening
   damped->forceDisplacementLaw(closing, 1e-8);
   CHECK(number(*damped, "normal_force") == Approx(0.0).margin(1e-12));
+  // The shear dashpot opposes the shear rate: C_s = 2 beta sqrt(m* k_s) = 0.2 sqrt(1e-4 * 642450)
+  // = 0.2 * 8.015298 = 1.603060 N s/m; moving +s at 2 m/s gives -3.206119 N along s.
+  closing.relative_translation_increment = {0.0, 2e-8, 0.0};
+  set(*damped, "dashpot_mode", 0LL);
+  damped->forceDisplacementLaw(closing, 1e-8);
+  const Eigen::Vector3d shear_dashpot =
+      std::get<Eigen::Vector3d>(damped->getProperty(index_of(*damped, "shear_dashpot_force")));
+  CHECK(shear_dashpot.y() == Approx(-3.206119).epsilon(1e-6));
+  CHECK(shear_dashpot.z() == 0.0);
   // dt <= 0 with dashpots is refused; so are a non-finite increment and a missing effective mass.
   CHECK_THROWS_WITH(damped->forceDisplacementLaw(closing, 0.0), Catch::Contains("timestep = 0"));
   closing.relative_translation_increment = {0.0, std::nan(""), 0.0};
@@ -257,13 +284,19 @@ TEST_CASE("shear: increments, Coulomb slip, dashpots opposing the rates") {
   closing.relative_translation_increment = {0.0, 0.0, 0.0};
   closing.effective_mass = 0.0;
   CHECK_THROWS_WITH(damped->forceDisplacementLaw(closing, 1e-8), Catch::Contains("effective_mass = 0"));
-  // A NaN gap is not an active contact; NaN curvatures are refused by name.
+  // Non-finite gaps and curvatures are refused by name; a failed call changes nothing.
   closing.effective_mass = 1e-4;
+  const std::string before = damped->archive();
+  const double hertz_before = number(*damped, "hertz_force");
   closing.gap = std::nan("");
-  CHECK_FALSE(damped->forceDisplacementLaw(closing, 1e-8));
+  CHECK_THROWS_WITH(damped->forceDisplacementLaw(closing, 1e-8), Catch::Contains("gap = nan is not a finite number"));
+  closing.gap = -INFINITY;
+  CHECK_THROWS_WITH(damped->forceDisplacementLaw(closing, 1e-8), Catch::Contains("gap = -inf"));
   closing.gap = -1e-6;
   closing.end1.principal_curvature[0] = std::nan("");
-  CHECK_THROWS_WITH(damped->forceDisplacementLaw(closing, 1e-8), Catch::Contains("contact curvature"));
+  CHECK_THROWS_WITH(damped->forceDisplacementLaw(closing, 1e-8), Catch::Contains("principal curvatures"));
+  CHECK(damped->archive() == before);
+  CHECK(number(*damped, "hertz_force") == hertz_before);
 }
 
 TEST_CASE("energies: storage only when tracking, strain and dashpot by hand") {
@@ -284,6 +317,22 @@ TEST_CASE("energies: storage only when tracking, strain and dashpot by hand") {
   CHECK(model->getEnergyAccumulate(2));
   CHECK(model->getEnergyAccumulate(3));
   CHECK_THROWS_WITH(model->getEnergy(4), Catch::Contains("energy index 4"));
+
+  // Slip: with the shear force at the cap mu F_n = 0.7863096 N, a further increment du along t
+  // slips almost entirely and dissipates about mu F_n du.
+  const ModelPtr sliding = table1_model(*library().create_instance(), 0.0, 0.3);
+  ContactState shear = sphere_state(-4e-6, 2e-3);
+  shear.energy_tracking = true;
+  sliding->validate(shear, 1e-8);
+  shear.relative_translation_increment = {0.0, 0.0, 2e-6};  // k_s du = 1.28 N > cap: slips at once
+  sliding->forceDisplacementLaw(shear, 1e-8);
+  const double first_slip = sliding->getEnergy(2);
+  // Elastic part: 0.7863096 / 642450 = 1.22392e-6 m, slip part 0.77608e-6 m at a mean force
+  // (0 + 0.7863096)/2: 0.5 * 0.7863096 * 0.77608e-6 = 3.05123e-7 J.
+  CHECK(first_slip == Approx(3.05123e-7).epsilon(1e-4));
+  shear.relative_translation_increment = {0.0, 0.0, 1e-6};
+  sliding->forceDisplacementLaw(shear, 1e-8);
+  CHECK(sliding->getEnergy(2) - first_slip == Approx(0.7863096e-6).epsilon(1e-6));
 }
 
 TEST_CASE("archive and restore round trip; bad archives refused with the model unchanged") {
@@ -293,6 +342,8 @@ TEST_CASE("archive and restore round trip; bad archives refused with the model u
   set(*model, "sphericity_2", 0.25);
   set(*model, "equivalent_diameter_2", 0.0063);
   ContactState state = sphere_state(-4e-6, 2e-3);
+  state.end2.has_surface_point = true;
+  state.end2.surface_point_body = {0.0, 0.0, semi_axes_eq5({0.5, 0.25, 0.0063}).c};
   state.relative_translation_increment = {0.0, 2e-8, -1e-8};
   state.energy_tracking = true;
   model->validate(state, 1e-8);
@@ -323,6 +374,14 @@ TEST_CASE("archive and restore round trip; bad archives refused with the model u
   REQUIRE(at != std::string::npos);
   wrong_value.replace(at, std::string("\"friction\":0.4").size(), "\"friction\":-3.0");
   CHECK_THROWS_WITH(restored->restore(wrong_value), Catch::Contains("friction = -3"));
+  CHECK(restored->archive() == unchanged);
+  // A partial archive, or a non-integer version, is refused too.
+  CHECK_THROWS_WITH(restored->restore(R"({"model":"hertzmorph","archive_version":1,"properties":{},"history":{}})"),
+                    Catch::Contains("lacks property 'convention'"));
+  std::string fractional = saved;
+  fractional.replace(fractional.find("\"archive_version\":1"), std::string("\"archive_version\":1").size(),
+                     "\"archive_version\":1.5");
+  CHECK_THROWS_WITH(restored->restore(fractional), Catch::Contains("archive_version must be an integer"));
   CHECK(restored->archive() == unchanged);
 }
 
@@ -368,6 +427,17 @@ TEST_CASE("propagateStateInformation turns the shear force with the contact norm
   CHECK(shear.y() == Approx(magnitude * std::cos(angle)));
   CHECK(shear.z() == Approx(-magnitude * std::sin(angle)));
   CHECK(shear.tail<2>().norm() == Approx(magnitude));
+
+  // Antiparallel normals (the contact flipped): a half turn about an axis normal to the old
+  // normal; the shear vector keeps its magnitude and stays in the new shear plane.
+  LocalAxes flipped{{-1.0, 0.0, 0.0}, {0.0, 1.0, 0.0}, {0.0, 0.0, -1.0}};
+  new_model->propagateStateInformation(*old_model, old_axes, flipped);
+  shear = std::get<Eigen::Vector3d>(new_model->getProperty(index_of(*new_model, "shear_force")));
+  CHECK(shear.tail<2>().norm() == Approx(magnitude));
+  // Axes that are not orthonormal, or NaN, are refused.
+  LocalAxes broken{{std::nan(""), 0.0, 0.0}, {0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}};
+  CHECK_THROWS_WITH(new_model->propagateStateInformation(*old_model, old_axes, broken),
+                    Catch::Contains("not finite orthonormal"));
 }
 
 TEST_CASE("host axes transport keeps the frame orthonormal and turns minimally") {
@@ -382,6 +452,6 @@ TEST_CASE("host axes transport keeps the frame orthonormal and turns minimally")
 
 TEST_CASE("the host refuses a library that is not a contact-model plugin") {
   CHECK_THROWS_AS(host::PluginLibrary("/nonexistent/contactmodel.so"), host::PluginError);
-  // A real shared library without the entry points: libc is loaded but lacks createInstance.
-  CHECK_THROWS_WITH(host::PluginLibrary("/lib/x86_64-linux-gnu/libm.so.6"), Catch::Contains("does not export"));
+  // A real shared library without the entry points (built by tests/CMakeLists.txt).
+  CHECK_THROWS_WITH(host::PluginLibrary(HERTZMORPH_TEST_NOT_A_PLUGIN_PATH), Catch::Contains("does not export"));
 }

@@ -86,9 +86,11 @@ ContactRecord& Scene::find_or_create(std::uint64_t key, std::uint32_t a, std::ui
   c.model = host::make_contact_model(prototype_);
   plugin::ContactModelMechanical& m = *c.model;
   m.setProperty(index_.convention, std::string(convention_name(convention_)));
-  m.setProperty(index_.young_1, material_.young_modulus);
+  const bool own_wall_material = wall >= 0 && walls[wall].young_modulus > 0.0;
+  m.setProperty(index_.young_1, own_wall_material ? walls[wall].young_modulus : material_.young_modulus);
   m.setProperty(index_.young_2, material_.young_modulus);
-  m.setProperty(index_.poisson_1, material_.poisson_ratio);
+  m.setProperty(index_.poisson_1,
+                wall >= 0 && walls[wall].poisson_ratio >= 0.0 ? walls[wall].poisson_ratio : material_.poisson_ratio);
   m.setProperty(index_.poisson_2, material_.poisson_ratio);
   m.setProperty(index_.friction, wall >= 0 ? walls[wall].friction : material_.friction);
   m.setProperty(index_.normal_damping, material_.normal_damping_ratio);

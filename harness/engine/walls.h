@@ -14,6 +14,8 @@ struct Wall {
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();     // unit, pointing into the domain
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();    // m/s, prescribed
   double friction = 0.0;                                 // wall contacts are frictionless by default
+  double young_modulus = 0.0;  // Pa; 0: the particles' material (a very large value: a rigid wall)
+  double poisson_ratio = -1.0; // < 0: the particles' material
   // Summed over the wall's contacts each step:
   Eigen::Vector3d force = Eigen::Vector3d::Zero();       // N, force ON the wall
   double normal_stiffness = 0.0;                         // N/m, sum of k_n

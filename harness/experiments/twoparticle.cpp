@@ -64,13 +64,13 @@ void check_config(const TwoParticleConfig& c) {
   require("shear_displacement", c.shear_displacement, non_negative("m"));
   require("shear_velocity", c.shear_velocity, positive("m/s"));
   require("initial_gap", c.initial_gap, non_negative("m"));
-  require("dt", c.timestep, open_closed(0.0, 1e-3, "s"));
+  require("--dt", c.timestep, open_closed(0.0, 1e-3, "s"));
   require("young_modulus", c.material.young_modulus, young_modulus_range());
   require("poisson_ratio", c.material.poisson_ratio, poisson_ratio_range());
-  require("density", c.material.density, positive("kg/m^3"));
-  require("friction", c.material.friction, non_negative());
-  require("normal_damping_ratio", c.material.normal_damping_ratio, closed_closed(0.0, 1.0));
-  require("shear_damping_ratio", c.material.shear_damping_ratio, closed_closed(0.0, 1.0));
+  require("density", c.material.density, density_range());
+  require("friction", c.material.friction, friction_range());
+  require("normal_damping_ratio", c.material.normal_damping_ratio, damping_ratio_range());
+  require("shear_damping_ratio", c.material.shear_damping_ratio, damping_ratio_range());
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 
 #include "hertzmorph/contact_model_mechanical.h"
+#include "hertzmorph/rotation.h"
 
 namespace hertzmorph::host {
 
@@ -21,10 +22,9 @@ inline plugin::LocalAxes initial_axes(const Eigen::Vector3d& normal) {
 // The previous axes carried to a new normal by the minimal rotation between the normals.
 inline plugin::LocalAxes transport_axes(const plugin::LocalAxes& previous, const Eigen::Vector3d& new_normal) {
   const Eigen::Vector3d n = new_normal.normalized();
-  const Eigen::Quaterniond turn = Eigen::Quaterniond::FromTwoVectors(previous.normal, n);
   plugin::LocalAxes axes;
   axes.normal = n;
-  const Eigen::Vector3d s = turn * previous.shear_s;
+  const Eigen::Vector3d s = rotate_between(previous.normal, n, previous.shear_s);
   axes.shear_s = (s - s.dot(n) * n).normalized();  // remove round-off drift out of the plane
   axes.shear_t = n.cross(axes.shear_s);
   return axes;

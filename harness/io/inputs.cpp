@@ -44,18 +44,23 @@ Material load_material(const std::string& path) {
     if (!ok)
       throw InputError("material file " + path + ": unknown key '" + it.key() +
                        "'; valid keys are young_modulus, poisson_ratio, density, friction, normal_damping_ratio, "
-                       "shear_damping_ratio");
+                       "shear_damping_ratio, generation_friction, confining_pressure, description");
   }
   Material m;
   const std::string where = "material file " + path;
   if (in.contains("young_modulus")) m.young_modulus = number_at(in, "young_modulus", where, young_modulus_range());
   if (in.contains("poisson_ratio")) m.poisson_ratio = number_at(in, "poisson_ratio", where, poisson_ratio_range());
-  if (in.contains("density")) m.density = number_at(in, "density", where, positive("kg/m^3"));
-  if (in.contains("friction")) m.friction = number_at(in, "friction", where, non_negative());
+  if (in.contains("density")) m.density = number_at(in, "density", where, density_range());
+  if (in.contains("friction")) m.friction = number_at(in, "friction", where, friction_range());
   if (in.contains("normal_damping_ratio"))
-    m.normal_damping_ratio = number_at(in, "normal_damping_ratio", where, closed_closed(0.0, 1.0));
+    m.normal_damping_ratio = number_at(in, "normal_damping_ratio", where, damping_ratio_range());
   if (in.contains("shear_damping_ratio"))
-    m.shear_damping_ratio = number_at(in, "shear_damping_ratio", where, closed_closed(0.0, 1.0));
+    m.shear_damping_ratio = number_at(in, "shear_damping_ratio", where, damping_ratio_range());
+  // Used by later experiments; checked here so that a bad file fails at once.
+  if (in.contains("generation_friction")) number_at(in, "generation_friction", where, friction_range());
+  if (in.contains("confining_pressure")) number_at(in, "confining_pressure", where, positive("Pa"));
+  if (in.contains("description") && !in.at("description").is_string())
+    throw InputError(where + ": description must be a string");
   return m;
 }
 

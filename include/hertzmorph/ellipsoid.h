@@ -34,7 +34,8 @@ struct SemiAxes {
 
 inline const Range& aspect_ratio_range() { static const Range r = open_closed(0.0, 1.0); return r; }
 inline const Range& sphericity_index_range() { static const Range r = open_closed(0.0, 1.0); return r; }
-inline const Range& equivalent_diameter_range() { static const Range r = positive("m"); return r; }
+// 1 nm to 1 km: outside it the semi-axes' squares and the volume leave double's range.
+inline const Range& equivalent_diameter_range() { static const Range r = closed_closed(1e-9, 1e3, "m"); return r; }
 
 inline void check_shape(const ShapeParameters& shape) {
   require("aspect_ratio", shape.aspect_ratio, aspect_ratio_range());
@@ -47,8 +48,7 @@ inline void check_shape(const ShapeParameters& shape) {
 // still the one Eq 5 defines; only the "a <= b <= c" naming is lost. If S > Omega, b > c.
 inline SemiAxes semi_axes_eq5(const ShapeParameters& shape) {
   check_shape(shape);
-  const double c = std::cbrt(shape.equivalent_diameter * shape.equivalent_diameter * shape.equivalent_diameter /
-                             (8.0 * shape.sphericity_index));
+  const double c = shape.equivalent_diameter / (2.0 * std::cbrt(shape.sphericity_index));  // (D_e^3 / 8S)^(1/3)
   const double a = shape.aspect_ratio * c;
   const double b = shape.sphericity_index / shape.aspect_ratio * c;
   if (shape.aspect_ratio == 1.0 && shape.sphericity_index == 1.0) return {c, c, c};  // exact sphere

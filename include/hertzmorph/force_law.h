@@ -125,6 +125,24 @@ inline double shear_dashpot_force_eq26(double damping_ratio, double effective_ma
   return dashpot_coefficient_eq17(damping_ratio, effective_mass, shear_stiffness) * shear_rate;
 }
 
+// Eq 26 as a force vector on end 2 in the shear plane, opposing the shear rate (s, t components).
+inline Eigen::Vector2d shear_dashpot_force_eq26(double damping_ratio, double effective_mass, double shear_stiffness,
+                                                const Eigen::Vector2d& shear_rate) {
+  return -dashpot_coefficient_eq17(damping_ratio, effective_mass, shear_stiffness) * shear_rate;
+}
+
+// The stiffness a host should use for its critical timestep: the tangent dF/d(delta) of Eq 15
+// (1.5 F / delta; equals Eq 18's k_n under `hertz`, sqrt(2) k_n under `paper`), raised for a
+// dashpot of ratio beta: central differences are stable for dt < 2 (sqrt(1 + beta^2) - beta) / omega,
+// which is the undamped limit with k / (sqrt(1 + beta^2) - beta)^2.
+inline double timestep_stiffness(double tangent_stiffness, double damping_ratio) {
+  const double reduction = std::sqrt(1.0 + damping_ratio * damping_ratio) - damping_ratio;
+  return tangent_stiffness / (reduction * reduction);
+}
+inline double hertz_tangent_stiffness(double hertz_force, double overlap) {
+  return overlap > 0.0 ? 1.5 * hertz_force / overlap : 0.0;
+}
+
 // Elastic strain energy stored in the contact: normal part = integral of Eq 15 over delta =
 // (2/5) F_H delta; shear part = |F_s|^2 / (2 k_s) (as PFC's Hertz model).
 inline double normal_strain_energy(double hertz_force, double overlap) {

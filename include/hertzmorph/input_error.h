@@ -17,11 +17,15 @@ class InputError : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
+// The shortest of 15, 16 or 17 significant digits that reads back as the same double.
 inline std::string format_number(double value) {
-  std::ostringstream out;
-  out.precision(17);
-  out << value;
-  return out.str();
+  for (int digits = 15; digits <= 17; ++digits) {
+    std::ostringstream out;
+    out.precision(digits);
+    out << value;
+    if (digits == 17 || !std::isfinite(value) || std::stod(out.str()) == value) return out.str();
+  }
+  return {};
 }
 
 // An interval with open or closed ends, printed as "(0, 1]" or "[0, inf)".
@@ -61,6 +65,11 @@ inline Range open_open(double low, double high, const char* unit = "") { return 
 inline Range positive(const char* unit = "") { return {0.0, kInf, false, false, unit}; }
 inline Range non_negative(const char* unit = "") { return {0.0, kInf, true, false, unit}; }
 inline Range any_finite(const char* unit = "") { return {-kInf, kInf, false, false, unit}; }
+
+// Ranges shared by the plugin, the physics and the harness's inputs.
+inline Range friction_range() { return non_negative(); }
+inline Range damping_ratio_range() { return closed_closed(0.0, 1.0); }
+inline Range density_range() { return positive("kg/m^3"); }
 
 [[noreturn]] inline void throw_out_of_range(std::string_view name, double value, const Range& range) {
   std::string message = std::string(name) + " = " + format_number(value);

@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# Install the build and test dependencies from Debian 12's packages (with sudo when not root).
+set -euo pipefail
+if [ "$(id -u)" = "0" ]; then SUDO=""; else SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends \
+  g++ cmake make libeigen3-dev catch2 libfmt-dev nlohmann-json3-dev libcli11-dev libbenchmark-dev \
+  python3 python3-matplotlib >/dev/null
