@@ -21,6 +21,7 @@ hertzmorph_test(test_force_law)
 hertzmorph_test(test_plugin)
 hertzmorph_test(test_narrow_phase)
 hertzmorph_test(test_twoparticle)
+hertzmorph_test(test_engine)
 
 # The command line, end to end: the README's main command, exit codes, and the host not being
 # linked against the plugin.

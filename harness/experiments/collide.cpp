@@ -65,6 +65,7 @@ CollideResult run_collide(const plugin::ContactModelMechanical& prototype, const
     engine::Wall floor;
     scene.walls.push_back(floor);
     scene.walls.back().friction = config.material.friction;
+    scene.walls.back().young_modulus = config.wall_young_modulus;
   }
   const std::size_t a = bodies.add(config.a, config.material.density,
                                    Eigen::Vector3d(0.0, 0.0, top_of_b + half_width(axes_a, config.rotation_a, up) + gap),

@@ -34,6 +34,7 @@ struct CollideConfig {
   Convention convention = Convention::paper;
   double timestep = 0.0;       // s; 0: automatic (min of 0.2 x the Rayleigh estimate, t_H / 200)
   double initial_gap = 0.0;    // m; 0: 1e-3 x the shortest semi-axis
+  double wall_young_modulus = 0.0;  // Pa; 0: the wall has the particles' material (1e30: rigid)
   bool energy_tracking = true;
 };
 

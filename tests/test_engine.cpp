@@ -1,0 +1,294 @@
+// The engine's dynamics against analytic answers computed here (Chung & Ooi 2011 style tests).
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "engine/integrator.h"
+#include "engine/scene.h"
+#include "engine/timestep.h"
+#include "experiments/collide.h"
+#include "host/plugin_library.h"
+
+using namespace hertzmorph;
+
+namespace {
+
+const host::PluginLibrary& library() {
+  static const host::PluginLibrary loaded(HERTZMORPH_TEST_PLUGIN_PATH);
+  return loaded;
+}
+
+io::Material elastic(double young, double poisson, double density, double friction = 0.0) {
+  io::Material m;
+  m.young_modulus = young;
+  m.poisson_ratio = poisson;
+  m.density = density;
+  m.friction = friction;
+  m.normal_damping_ratio = 0.0;
+  m.shear_damping_ratio = 0.0;
+  return m;
+}
+
+struct HertzImpact {
+  double overlap, force, duration;
+};
+
+// Classical Hertz impact: delta_max = (15 m* v^2 / (16 E* sqrt(R*)))^(2/5),
+// F_max = (4/3) E* sqrt(R*) delta_max^1.5, t_c = 2.868 (m*^2 / (R* E*^2 v))^(1/5).
+HertzImpact hertz_impact(double m_star, double e_star, double r_star, double v) {
+  const double overlap = std::pow(15.0 * m_star * v * v / (16.0 * e_star * std::sqrt(r_star)), 0.4);
+  return {overlap, 4.0 / 3.0 * e_star * std::sqrt(r_star) * std::pow(overlap, 1.5),
+          2.868 * std::pow(m_star * m_star / (r_star * e_star * e_star * v), 0.2)};
+}
+
+}  // namespace
+
+TEST_CASE("head-on elastic impact of two spheres matches Hertz within 1 % (glass, limestone)") {
+  const host::ModelPtr prototype = library().create_instance();
+  struct Case {
+    const char* name;
+    io::Material material;
+  };
+  // Chung & Ooi test 1: R = 10 mm, 10 m/s each (20 m/s relative).
+  for (const Case& c : {Case{"glass", elastic(48e9, 0.20, 2800)}, Case{"limestone", elastic(20e9, 0.25, 2500)}}) {
+    for (Convention convention : {Convention::hertz, Convention::paper}) {
+      INFO(c.name << " " << convention_name(convention));
+      experiments::CollideConfig config;
+      config.a = ShapeParameters{1.0, 1.0, 0.02};
+      config.b = ShapeParameters{1.0, 1.0, 0.02};
+      config.speed = 20.0;
+      config.material = c.material;
+      config.convention = convention;
+      const auto r = experiments::run_collide(*prototype, config);
+      const double radius = 0.01, mass = c.material.density * 4.0 / 3.0 * kPi * radius * radius * radius;
+      const double e_star = c.material.young_modulus / (2.0 * (1.0 - c.material.poisson_ratio * c.material.poisson_ratio));
+      // hertz: R* = R/2 (classical); paper: Eq 15 uses R_m = R directly.
+      const double r_star = convention == Convention::hertz ? radius / 2.0 : radius;
+      const HertzImpact h = hertz_impact(mass / 2.0, e_star, r_star, 20.0);
+      CHECK(r.max_overlap == Approx(h.overlap).epsilon(0.01));
+      CHECK(r.max_normal_force == Approx(h.force).epsilon(0.01));
+      CHECK(r.contact_duration == Approx(h.duration).epsilon(0.01));
+      CHECK(r.restitution_normal == Approx(1.0).epsilon(1e-3));
+    }
+  }
+}
+
+TEST_CASE("sphere on a rigid wall matches Hertz within 1 % (aluminium and magnesium alloys)") {
+  const host::ModelPtr prototype = library().create_instance();
+  // Chung & Ooi test 2: R = 0.1 m at 0.2 m/s; the wall is rigid: E* = E / (1 - nu^2), R* = R, m* = m.
+  for (const io::Material& material : {elastic(70e9, 0.30, 2699), elastic(40e9, 0.35, 1800)}) {
+    experiments::CollideConfig config;
+    config.a = ShapeParameters{1.0, 1.0, 0.2};
+    config.b.reset();  // a wall
+    config.wall_young_modulus = 1e30;  // rigid
+    config.speed = 0.2;
+    config.material = material;
+    config.convention = Convention::hertz;
+    const auto r = experiments::run_collide(*prototype, config);
+    const double radius = 0.1, mass = material.density * 4.0 / 3.0 * kPi * radius * radius * radius;
+    const HertzImpact h =
+        hertz_impact(mass, material.young_modulus / (1.0 - material.poisson_ratio * material.poisson_ratio), radius, 0.2);
+    INFO("E = " << material.young_modulus);
+    CHECK(r.max_overlap == Approx(h.overlap).epsilon(0.01));
+    CHECK(r.max_normal_force == Approx(h.force).epsilon(0.01));
+    CHECK(r.contact_duration == Approx(h.duration).epsilon(0.01));
+  }
+}
+
+// Restitution of the Hertz law with the dashpot of Eqs 17-19, from the 1-D equation of motion
+// m* d2(delta)/dt2 = -F_H(delta) - 2 beta sqrt(m* k_n(delta)) d(delta)/dt (hertz convention:
+// F_H = (4/3) E* sqrt(R*) delta^1.5, k_n = 2 E* sqrt(R* delta)), integrated here with RK4 in
+// 200,000 steps over the contact, independently of the engine.
+static double restitution_reference(double beta, double m_star, double e_star, double r_star, double v) {
+  auto acceleration = [&](double delta, double rate) {
+    if (delta <= 0.0) return 0.0;
+    const double force = 4.0 / 3.0 * e_star * std::sqrt(r_star) * std::pow(delta, 1.5);
+    const double k_n = 2.0 * e_star * std::sqrt(r_star * delta);
+    return -(force + 2.0 * beta * std::sqrt(m_star * k_n) * rate) / m_star;
+  };
+  const double t_c = 2.868 * std::pow(m_star * m_star / (r_star * e_star * e_star * v), 0.2);
+  const double h = t_c / 200000.0;
+  double delta = 0.0, rate = v;
+  for (int i = 0; i < 2000000; ++i) {
+    const double k1x = rate, k1v = acceleration(delta, rate);
+    const double k2x = rate + 0.5 * h * k1v, k2v = acceleration(delta + 0.5 * h * k1x, rate + 0.5 * h * k1v);
+    const double k3x = rate + 0.5 * h * k2v, k3v = acceleration(delta + 0.5 * h * k2x, rate + 0.5 * h * k2v);
+    const double k4x = rate + h * k3v, k4v = acceleration(delta + h * k3x, rate + h * k3v);
+    const double next_delta = delta + h / 6.0 * (k1x + 2 * k2x + 2 * k3x + k4x);
+    const double next_rate = rate + h / 6.0 * (k1v + 2 * k2v + 2 * k3v + k4v);
+    if (next_delta <= 0.0 && i > 10) return -next_rate / v;
+    delta = next_delta;
+    rate = next_rate;
+  }
+  return NAN;
+}
+
+TEST_CASE("restitution against the damping ratio matches the equation of motion within 1 %") {
+  const host::ModelPtr prototype = library().create_instance();
+  // R = 2.5 mm spheres (Chung & Ooi test 3), Table 1 elasticity, 3.9 m/s.
+  const double radius = 2.5e-3, speed = 3.9;
+  double previous = 1.0;
+  for (double beta : {0.05, 0.2, 0.5}) {
+    io::Material material = elastic(1e10, 0.3, 2500);
+    material.normal_damping_ratio = beta;
+    experiments::CollideConfig config;
+    config.a = ShapeParameters{1.0, 1.0, 2.0 * radius};
+    config.b = config.a;
+    config.speed = speed;
+    config.material = material;
+    config.convention = Convention::hertz;
+    const auto r = experiments::run_collide(*prototype, config);
+    const double mass = 2500.0 * 4.0 / 3.0 * kPi * radius * radius * radius;
+    const double reference = restitution_reference(beta, mass / 2.0, 1e10 / (2.0 * 0.91), radius / 2.0, speed);
+    INFO("beta " << beta << " e " << r.restitution_normal << " reference " << reference);
+    CHECK(r.restitution_normal == Approx(reference).epsilon(0.01));
+    CHECK(r.restitution_normal < previous);
+    previous = r.restitution_normal;
+    // The dashpot's dissipation accounts for the lost kinetic energy.
+    CHECK(r.energy_initial - r.energy_final == Approx(r.energy_dashpot).epsilon(0.01));
+    // Hertz with this dashpot: e does not depend on the impact speed.
+    config.speed = speed / 4.0;
+    CHECK(experiments::run_collide(*prototype, config).restitution_normal == Approx(r.restitution_normal).epsilon(0.01));
+  }
+}
+
+TEST_CASE("oblique frictional impact on a wall in gross sliding: tangential restitution and rebound spin") {
+  const host::ModelPtr prototype = library().create_instance();
+  // Chung & Ooi test 6: aluminium oxide sphere R = 2.5 mm at 3.9 m/s, mu = 0.092, e = 1 (no damping).
+  // Gross sliding when tan(theta) >= 3.5 mu (1 + e) = 0.644: then e_t = 1 - mu (1 + e) / tan(theta)
+  // and omega R = 2.5 mu (1 + e) v_n, from the impulse mu J_n with J_n = (1 + e) m v_n.
+  const double radius = 2.5e-3, speed = 3.9, mu = 0.092;
+  for (double degrees : {45.0, 60.0, 75.0}) {
+    experiments::CollideConfig config;
+    config.a = ShapeParameters{1.0, 1.0, 2.0 * radius};
+    config.b.reset();
+    config.speed = speed;
+    config.angle = degrees;
+    config.material = elastic(380e9, 0.23, 4000, mu);
+    config.convention = Convention::hertz;
+    const auto r = experiments::run_collide(*prototype, config);
+    const double theta = degrees * kPi / 180.0;
+    INFO("angle " << degrees);
+    CHECK(r.restitution_normal == Approx(1.0).epsilon(2e-3));
+    CHECK(r.restitution_tangential == Approx(1.0 - mu * 2.0 / std::tan(theta)).epsilon(0.01));
+    CHECK(r.rebound_angular_velocity_a.y() == Approx(2.5 * mu * 2.0 * speed * std::cos(theta) / radius).epsilon(0.01));
+    CHECK(r.energy_initial - r.energy_final == Approx(r.energy_slip).epsilon(0.02));
+  }
+}
+
+TEST_CASE("torque-free asymmetric top: |L| conserved to 1e-8, energy bounded without drift") {
+  engine::Bodies bodies;
+  const std::size_t i = bodies.add({0.4, 0.3, 0.01}, 2500.0, Eigen::Vector3d::Zero());  // a = 0.4c, b = 0.75c
+  REQUIRE(bodies.inertia[i].x() != bodies.inertia[i].y());
+  // Near the intermediate axis (unstable): the body tumbles.
+  bodies.set_angular_velocity(i, Eigen::Vector3d(0.05, 20.0, 0.05));
+  const Eigen::Vector3d l0 = bodies.angular_momentum[i];
+  const double e0 = bodies.kinetic_energy(i);
+  const double dt = 1e-4;
+  double max_error = 0.0, early = 0.0, late = 0.0;
+  const int steps = 50000;  // 5 s, several flips
+  for (int k = 0; k < steps; ++k) {
+    engine::kick(bodies, 0.5 * dt);
+    engine::drift(bodies, dt);
+    engine::kick(bodies, 0.5 * dt);
+    const double error = bodies.kinetic_energy(i) / e0 - 1.0;
+    max_error = std::max(max_error, std::abs(error));
+    if (k < steps / 10) early += error / (steps / 10);
+    if (k >= steps - steps / 10) late += error / (steps / 10);
+  }
+  // L recomputed from the state (R I R^T omega) equals the initial one.
+  const Eigen::Vector3d omega = bodies.angular_velocity(i);
+  const Eigen::Matrix3d r = bodies.rotation(i);
+  const Eigen::Vector3d l = r * bodies.inertia[i].asDiagonal() * r.transpose() * omega;
+  CHECK((l - l0).norm() / l0.norm() < 1e-8);
+  CHECK(max_error < 1e-3);
+  CHECK(std::abs(late - early) < 0.1 * max_error + 1e-12);
+  CHECK(std::abs(bodies.orientation[i].norm() - 1.0) < 1e-12);
+}
+
+TEST_CASE("elastic frictionless ellipsoid impact conserves momentum to round-off; energy as measured") {
+  const host::ModelPtr prototype = library().create_instance();
+  experiments::CollideConfig config;
+  config.a = ShapeParameters{0.5, 0.25, 0.0063};
+  config.b = ShapeParameters{0.4, 0.16, 0.0063};
+  config.rotation_a = Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitY()));
+  config.rotation_b = Eigen::Quaterniond(Eigen::AngleAxisd(1.2, Eigen::Vector3d(1, 0.3, 0).normalized()));
+  config.spin_a = Eigen::Vector3d(20.0, -5.0, 3.0);
+  config.speed = 2.0;
+  config.angle = 25.0;
+  config.material = elastic(1e10, 0.3, 2500);
+  const auto coarse = experiments::run_collide(*prototype, config);
+  const double p_scale = coarse.momentum_initial.norm();
+  CHECK((coarse.momentum_final - coarse.momentum_initial).norm() < 1e-12 * p_scale);
+  const double l_scale = coarse.angular_momentum_initial.norm() + p_scale * 0.01;
+  CHECK((coarse.angular_momentum_final - coarse.angular_momentum_initial).norm() < 1e-12 * l_scale);
+  // Energy: the article's law takes R_m from the curvature at the current contact point, so for
+  // turning ellipsoids F = K(R_m) delta^1.5 has no potential and the impact does not conserve
+  // energy even as dt -> 0 (docs/engine.md). The time-discretisation part is what must vanish.
+  const double error_coarse = coarse.energy_final / coarse.energy_initial - 1.0;
+  config.timestep = coarse.timestep / 4.0;
+  const auto fine = experiments::run_collide(*prototype, config);
+  const double error_fine = fine.energy_final / fine.energy_initial - 1.0;
+  INFO("energy error " << error_coarse << " at dt " << coarse.timestep << ", " << error_fine << " at dt/4");
+  CHECK(std::abs(error_coarse) < 1e-3);
+  CHECK(std::abs(error_coarse - error_fine) < 1e-5);  // measured 1.5e-6: 0.3 % of the total
+
+  // With the bodies aligned (tip on tip, head on) R_m stays that of the tips: energy converges with dt.
+  experiments::CollideConfig aligned;
+  aligned.a = config.a;
+  aligned.b = config.b;
+  aligned.speed = 2.0;
+  aligned.material = config.material;
+  const auto aligned_coarse = experiments::run_collide(*prototype, aligned);
+  aligned.timestep = aligned_coarse.timestep / 4.0;
+  const auto aligned_fine = experiments::run_collide(*prototype, aligned);
+  const double aligned_error_coarse = std::abs(aligned_coarse.energy_final / aligned_coarse.energy_initial - 1.0);
+  const double aligned_error_fine = std::abs(aligned_fine.energy_final / aligned_fine.energy_initial - 1.0);
+  INFO("aligned: " << aligned_error_coarse << " at dt, " << aligned_error_fine << " at dt/4");
+  CHECK(aligned_error_coarse < 1e-5);
+  CHECK(aligned_error_fine < aligned_error_coarse / 4.0);
+}
+
+TEST_CASE("an ellipsoid dropped on a wall comes to rest lying flat, the wall carrying its weight") {
+  const host::ModelPtr prototype = library().create_instance();
+  io::Material material = elastic(1e8, 0.3, 2500, 0.3);  // soft, for a quick test
+  material.normal_damping_ratio = 0.5;
+  material.shear_damping_ratio = 0.5;
+  engine::Scene scene(*prototype, material, Convention::paper);
+  scene.settings.gravity = Eigen::Vector3d(0.0, 0.0, -9.81);
+  scene.settings.local_damping = 0.3;
+  engine::Wall floor;
+  floor.friction = 0.3;
+  scene.walls.push_back(floor);
+  const ShapeParameters p3{0.5, 0.25, 0.0063};
+  const SemiAxes axes = semi_axes_eq5(p3);
+  // Long axis tilted 30 degrees from the vertical, lowest point 0.2 mm above the wall.
+  const Eigen::Quaterniond tilt(Eigen::AngleAxisd(kPi / 6.0, Eigen::Vector3d::UnitY()));
+  const Eigen::Vector3d n_body = tilt.conjugate() * Eigen::Vector3d::UnitZ();
+  const double half_height = std::sqrt(std::pow(axes.a * n_body.x(), 2) + std::pow(axes.b * n_body.y(), 2) +
+                                       std::pow(axes.c * n_body.z(), 2));
+  const std::size_t body = scene.bodies.add(p3, material.density, Eigen::Vector3d(0, 0, half_height + 2e-4), tilt);
+  const double dt = 0.2 * engine::estimate_timestep(axes, material).critical;
+  scene.initialise(dt);
+  while (scene.time() < 1.0) scene.step(dt);
+  const Eigen::Vector3d long_axis = scene.bodies.rotation(body).col(2);
+  const double weight = scene.bodies.mass[body] * 9.81;
+  INFO("long axis " << long_axis.transpose() << ", wall force " << scene.walls[0].force.transpose() << ", weight " << weight);
+  CHECK(std::abs(long_axis.z()) < 1e-3);                       // lying flat
+  CHECK(-scene.walls[0].force.z() == Approx(weight).epsilon(1e-3));  // the force ON the wall is -m g z
+  CHECK(scene.kinetic_energy() < 1e-6 * weight * axes.a);  // at rest: a millionth of m g a
+  // Resting on its side: the centre is a = 2.500 mm above the wall (less the static overlap).
+  CHECK(scene.bodies.position[body].z() == Approx(axes.a).epsilon(1e-3));
+}
+
+TEST_CASE("critical timestep: Rayleigh estimate and the off-centre reduction of elongated bodies") {
+  // Rayleigh: pi R sqrt(rho/G) / (0.1631 nu + 0.8766); R = 2.5 mm, Table 1:
+  // G = 3.846154e9 Pa, sqrt(2500 / 3.846154e9) = 8.062258e-4 s/m, denominator 0.92553:
+  // 3.1415927 * 2.5e-3 * 8.062258e-4 / 0.92553 = 6.8416e-6 s.
+  CHECK(engine::rayleigh_timestep(2.5e-3, io::Material{}) == Approx(6.8416e-6).epsilon(1e-4));
+  // Sphere: no reduction (r x n = 0 everywhere).
+  CHECK(engine::off_centre_mass_factor({1.0, 1.0, 1.0}) == Approx(1.0).margin(1e-12));
+  // Solid prolate spheroids: sqrt of the factor is 1.41, 1.73, 2.02 at aspect 2, 3, 5 (methods.md).
+  CHECK(std::sqrt(engine::off_centre_mass_factor({1.0, 1.0, 2.0})) == Approx(1.41).epsilon(0.01));
+  CHECK(std::sqrt(engine::off_centre_mass_factor({1.0, 1.0, 3.0})) == Approx(1.73).epsilon(0.01));
+  CHECK(std::sqrt(engine::off_centre_mass_factor({1.0, 1.0, 5.0})) == Approx(2.02).epsilon(0.01));
+}
