@@ -108,6 +108,65 @@ void print_twoparticle(const hm::experiments::TwoParticleResult& r) {
              r.passed ? "PASSED" : "FAILED");
 }
 
+// "P3", "OMEGA,S,DE" or (for body b only) "wall".
+std::optional<hm::ShapeParameters> parse_body_spec(const std::string& option, const std::string& spec,
+                                                    const CommonOptions& common, bool wall_allowed) {
+  if (wall_allowed && spec == "wall") return std::nullopt;
+  if (spec.find(',') != std::string::npos) {
+    double values[3];
+    std::size_t start = 0;
+    for (int k = 0; k < 3; ++k) {
+      const std::size_t end = spec.find(',', start);
+      const std::string piece = spec.substr(start, end == std::string::npos ? std::string::npos : end - start);
+      if ((k < 2 && end == std::string::npos) || (k == 2 && end != std::string::npos))
+        throw hm::InputError(option + " = '" + spec + "' must be OMEGA,S,DE (three numbers)");
+      try {
+        std::size_t used = 0;
+        values[k] = std::stod(piece, &used);
+        if (used != piece.size()) throw std::invalid_argument(piece);
+      } catch (const std::logic_error&) {
+        throw hm::InputError(option + " = '" + spec + "': '" + piece + "' is not a number");
+      }
+      start = end + 1;
+    }
+    const hm::ShapeParameters shape{hm::require(option + " aspect ratio", values[0], hm::aspect_ratio_range()),
+                                    hm::require(option + " sphericity", values[1], hm::sphericity_index_range()),
+                                    hm::require(option + " equivalent diameter", values[2], hm::equivalent_diameter_range())};
+    return shape;
+  }
+  return load_library(common).find(spec);
+}
+
+// Repeatable AXIS:DEG rotations about global x, y or z, applied in the order given.
+Eigen::Quaterniond parse_rotations(const std::string& option, const std::vector<std::string>& specs) {
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+  for (const std::string& spec : specs) {
+    const std::size_t colon = spec.find(':');
+    const std::string axis = spec.substr(0, colon);
+    if (colon == std::string::npos || (axis != "x" && axis != "y" && axis != "z"))
+      throw hm::InputError(option + " = '" + spec + "' must be AXIS:DEG with AXIS one of x, y, z (e.g. y:90)");
+    double degrees = 0.0;
+    try {
+      std::size_t used = 0;
+      degrees = std::stod(spec.substr(colon + 1), &used);
+      if (used != spec.size() - colon - 1) throw std::invalid_argument(spec);
+    } catch (const std::logic_error&) {
+      throw hm::InputError(option + " = '" + spec + "': the angle is not a number");
+    }
+    hm::require(option + " angle", degrees, hm::any_finite("degrees"));
+    const Eigen::Vector3d unit = axis == "x" ? Eigen::Vector3d::UnitX() : axis == "y" ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ();
+    q = Eigen::Quaterniond(Eigen::AngleAxisd(degrees * hm::kPi / 180.0, unit)) * q;
+  }
+  return q;
+}
+
+Eigen::Vector3d parse_vector(const std::string& option, const std::vector<double>& values) {
+  if (values.empty()) return Eigen::Vector3d::Zero();
+  if (values.size() != 3) throw hm::InputError(option + " needs three numbers X,Y,Z (rad/s)");
+  for (double v : values) hm::require(option, v, hm::any_finite("rad/s"));
+  return {values[0], values[1], values[2]};
+}
+
 // A name safe to put into a file name: letters, digits, '-', '_' and '.'; others become '_'.
 std::string file_safe(std::string name) {
   for (char& ch : name)
@@ -118,8 +177,11 @@ std::string file_safe(std::string name) {
 int run_twoparticle_command(const CommonOptions& common, const std::string& shape_name, bool shape_given,
                             const std::optional<double>& omega, const std::optional<double>& sphericity,
                             const std::optional<double>& diameter, const std::string& convention,
+                            const std::vector<std::string>& rotate_lower, const std::vector<std::string>& rotate_upper,
                             const std::string& out_dir, bool json) {
   hm::experiments::TwoParticleConfig config;
+  config.rotation_lower = parse_rotations("--rotate-lower", rotate_lower);
+  config.rotation_upper = parse_rotations("--rotate-upper", rotate_upper);
   const int custom = omega.has_value() + sphericity.has_value() + diameter.has_value();
   if (custom != 0 && custom != 3)
     throw hm::InputError("a custom particle needs all three of --omega, --sphericity and --de");
@@ -187,65 +249,6 @@ int run_validate_command(const CommonOptions& common, const std::string& out_dir
     }
   }
   return report.passed ? 0 : kExitFailed;
-}
-
-// "P3", "OMEGA,S,DE" or (for body b only) "wall".
-std::optional<hm::ShapeParameters> parse_body_spec(const std::string& option, const std::string& spec,
-                                                    const CommonOptions& common, bool wall_allowed) {
-  if (wall_allowed && spec == "wall") return std::nullopt;
-  if (spec.find(',') != std::string::npos) {
-    double values[3];
-    std::size_t start = 0;
-    for (int k = 0; k < 3; ++k) {
-      const std::size_t end = spec.find(',', start);
-      const std::string piece = spec.substr(start, end == std::string::npos ? std::string::npos : end - start);
-      if ((k < 2 && end == std::string::npos) || (k == 2 && end != std::string::npos))
-        throw hm::InputError(option + " = '" + spec + "' must be OMEGA,S,DE (three numbers)");
-      try {
-        std::size_t used = 0;
-        values[k] = std::stod(piece, &used);
-        if (used != piece.size()) throw std::invalid_argument(piece);
-      } catch (const std::logic_error&) {
-        throw hm::InputError(option + " = '" + spec + "': '" + piece + "' is not a number");
-      }
-      start = end + 1;
-    }
-    const hm::ShapeParameters shape{hm::require(option + " aspect ratio", values[0], hm::aspect_ratio_range()),
-                                    hm::require(option + " sphericity", values[1], hm::sphericity_index_range()),
-                                    hm::require(option + " equivalent diameter", values[2], hm::equivalent_diameter_range())};
-    return shape;
-  }
-  return load_library(common).find(spec);
-}
-
-// Repeatable AXIS:DEG rotations about global x, y or z, applied in the order given.
-Eigen::Quaterniond parse_rotations(const std::string& option, const std::vector<std::string>& specs) {
-  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
-  for (const std::string& spec : specs) {
-    const std::size_t colon = spec.find(':');
-    const std::string axis = spec.substr(0, colon);
-    if (colon == std::string::npos || (axis != "x" && axis != "y" && axis != "z"))
-      throw hm::InputError(option + " = '" + spec + "' must be AXIS:DEG with AXIS one of x, y, z (e.g. y:90)");
-    double degrees = 0.0;
-    try {
-      std::size_t used = 0;
-      degrees = std::stod(spec.substr(colon + 1), &used);
-      if (used != spec.size() - colon - 1) throw std::invalid_argument(spec);
-    } catch (const std::logic_error&) {
-      throw hm::InputError(option + " = '" + spec + "': the angle is not a number");
-    }
-    hm::require(option + " angle", degrees, hm::any_finite("degrees"));
-    const Eigen::Vector3d unit = axis == "x" ? Eigen::Vector3d::UnitX() : axis == "y" ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ();
-    q = Eigen::Quaterniond(Eigen::AngleAxisd(degrees * hm::kPi / 180.0, unit)) * q;
-  }
-  return q;
-}
-
-Eigen::Vector3d parse_vector(const std::string& option, const std::vector<double>& values) {
-  if (values.empty()) return Eigen::Vector3d::Zero();
-  if (values.size() != 3) throw hm::InputError(option + " needs three numbers X,Y,Z (rad/s)");
-  for (double v : values) hm::require(option, v, hm::any_finite("rad/s"));
-  return {values[0], values[1], values[2]};
 }
 
 struct CollideOptions {
@@ -320,6 +323,9 @@ int main(int argc, char** argv) {
   two->add_option("--convention", convention, "effective-radius convention")
       ->check(CLI::IsMember({"paper", "hertz"}))
       ->capture_default_str();
+  std::vector<std::string> rotate_lower, rotate_upper;
+  two->add_option("--rotate-lower", rotate_lower, "turn the lower body: AXIS:DEG about global x|y|z (repeatable; y:90 lays it on its side)");
+  two->add_option("--rotate-upper", rotate_upper, "turn the upper body: AXIS:DEG (repeatable)");
   two->add_option("--out", out_dir, "directory for the history CSV and summary JSON");
   two->add_flag("--json", two_json, "print the summary as JSON");
 
@@ -370,7 +376,7 @@ int main(int argc, char** argv) {
     if (*info) return run_plugin_info(common, info_json);
     if (*two)
       return run_twoparticle_command(common, shape_name, shape_option->count() > 0, omega, sphericity, diameter,
-                                     convention, out_dir, two_json);
+                                     convention, rotate_lower, rotate_upper, out_dir, two_json);
     if (*validate) return run_validate_command(common, validate_out, validate_json, !no_plots);
     if (*collide) return run_collide_command(common, collide_options);
   } catch (const hm::InputError& e) {

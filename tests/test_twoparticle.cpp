@@ -2,6 +2,8 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include <Eigen/Geometry>
+
 #include "experiments/twoparticle.h"
 #include "host/plugin_library.h"
 #include "io/inputs.h"
@@ -65,4 +67,52 @@ TEST_CASE("two-particle test rejects bad configuration, naming the value") {
   config = {};
   config.shape.aspect_ratio = std::nan("");
   CHECK_THROWS_WITH(experiments::run_twoparticle(*prototype, config), Catch::Contains("aspect_ratio = nan"));
+}
+
+TEST_CASE("two-particle test with turned bodies: tip-tip, side-side parallel and crossed, tip-side") {
+  const host::PluginLibrary library(HERTZMORPH_TEST_PLUGIN_PATH);
+  const host::ModelPtr prototype = library.create_instance();
+  const auto about = [](const Eigen::Vector3d& axis, double degrees) {
+    return Eigen::Quaterniond(Eigen::AngleAxisd(degrees * kPi / 180.0, axis));
+  };
+  const Eigen::Vector3d y = Eigen::Vector3d::UnitY(), z = Eigen::Vector3d::UnitZ();
+  // P2 (triaxial by Eq 5: a = 2.774818, b = 2.719804, c = 4.141519 mm) and P3 (a = b).
+  for (const ShapeParameters& shape : {ShapeParameters{0.67, 0.44, 0.0063}, ShapeParameters{0.5, 0.25, 0.0063}}) {
+    const SemiAxes s = semi_axes_eq5(shape);
+    const double a = s.a, b = s.b, c = s.c;
+    // Curvature sums by hand: the tip (0, 0, c): c/a^2 + c/b^2. Turned y:90, body x points to
+    // global -z, so the highest point of the lower body is (-a, 0, 0) and the lowest of the upper
+    // (a, 0, 0): a/b^2 + a/c^2. Crossed (upper also z:90): the same point of the upper body.
+    const double tip = c / (a * a) + c / (b * b), side = a / (b * b) + a / (c * c);
+    struct Case {
+      const char* name;
+      Eigen::Quaterniond lower, upper;
+      double lower_sum, upper_sum;
+    };
+    const Case cases[] = {
+        {"tip to tip", Eigen::Quaterniond::Identity(), Eigen::Quaterniond::Identity(), tip, tip},
+        {"side to side, parallel", about(y, 90), about(y, 90), side, side},
+        {"side to side, crossed", about(y, 90), about(z, 90) * about(y, 90), side, side},
+        {"tip to side", Eigen::Quaterniond::Identity(), about(y, 90), tip, side},
+    };
+    for (const Case& k : cases) {
+      for (Convention convention : {Convention::paper, Convention::hertz}) {
+        experiments::TwoParticleConfig config;
+        config.shape = shape;
+        config.convention = convention;
+        config.rotation_lower = k.lower;
+        config.rotation_upper = k.upper;
+        const auto r = experiments::run_twoparticle(*prototype, config);
+        INFO(k.name << ", Omega " << shape.aspect_ratio << ", " << convention_name(convention) << ", max error "
+                    << r.max_rel_error);
+        const double r_m = 4.0 / (k.lower_sum + k.upper_sum);  // Eq 13
+        CHECK(r.effective_radius_theory == Approx(r_m).epsilon(1e-12));
+        CHECK(r.effective_radius_dem == Approx(r_m).epsilon(1e-9));
+        CHECK(r.overlap_measured == Approx(5e-6).epsilon(1e-6));
+        CHECK(r.hertz.rel_error < 1e-6);
+        CHECK(r.max_rel_error < 1e-4);
+        CHECK(r.passed);
+      }
+    }
+  }
 }

@@ -73,18 +73,28 @@ void check_config(const TwoParticleConfig& c) {
   require("shear_damping_ratio", c.material.shear_damping_ratio, damping_ratio_range());
 }
 
+// The point of an ellipsoid (pose rotation R, semi-axes) whose outward normal is the unit vector
+// d, relative to the centre in the body frame: M d' / sqrt(d'^T M d'), d' = R^T d, M = diag(a^2, b^2, c^2).
+Eigen::Vector3d support_point_body(const SemiAxes& axes, const Eigen::Matrix3d& rotation, const Eigen::Vector3d& d) {
+  const Eigen::Vector3d local = rotation.transpose() * d;
+  const Eigen::Vector3d scaled(axes.a * axes.a * local.x(), axes.b * axes.b * local.y(), axes.c * axes.c * local.z());
+  return scaled / std::sqrt(local.dot(scaled));
+}
+
+Eigen::Matrix3d body_rotation(const SemiAxes& axes, const Eigen::Quaterniond& turn) {
+  return turn.toRotationMatrix() * long_axis_up(axes);
+}
+
 }  // namespace
 
 TwoParticleTheory twoparticle_theory(const TwoParticleConfig& config) {
-  // Eqs 13, 15, 19, 23, 26 at the prescribed overlap and rates. The tip of an ellipsoid with
-  // semi-axis L along the axis and p, q across has principal curvatures L/p^2 and L/q^2.
   const SemiAxes axes = semi_axes_eq5(config.shape);
-  std::array<double, 3> sorted = {axes.a, axes.b, axes.c};
-  std::sort(sorted.begin(), sorted.end());
-  const double p = sorted[0], q = sorted[1], longest = sorted[2];
-  const double tip_curvature_sum = longest / (p * p) + longest / (q * q);
   TwoParticleTheory t;
-  t.effective_radius = effective_radius_eq13(tip_curvature_sum, tip_curvature_sum);
+  t.lower_point_body = support_point_body(axes, body_rotation(axes, config.rotation_lower), Eigen::Vector3d::UnitZ());
+  t.upper_point_body = support_point_body(axes, body_rotation(axes, config.rotation_upper), -Eigen::Vector3d::UnitZ());
+  t.curvature_sum_lower = principal_curvatures(axes, t.lower_point_body).sum();
+  t.curvature_sum_upper = principal_curvatures(axes, t.upper_point_body).sum();
+  t.effective_radius = effective_radius_eq13(t.curvature_sum_lower, t.curvature_sum_upper);
   const double body_mass = mass(axes, config.material.density);
   const double effective_mass = effective_mass_eq18(body_mass, body_mass);
   const ElasticMaterial material{config.material.young_modulus, config.material.poisson_ratio};
@@ -109,15 +119,19 @@ TwoParticleResult run_twoparticle(const plugin::ContactModelMechanical& prototyp
   result.mass = mass(result.axes, config.material.density);
   result.wadell_sphericity = wadell_sphericity(result.axes);
   const SemiAxes& axes = result.axes;
-  const double longest = axes.longest();
   if (config.overlap_target >= 0.5 * axes.shortest())
     throw_out_of_range("overlap", config.overlap_target, open_open(0.0, 0.5 * axes.shortest(), "m (half the shortest semi-axis)"));
 
-  // Poses: the lower body (end 1) fixed at the origin, the upper (end 2) above it, tip to tip.
-  geometry::EllipsoidPose lower{Eigen::Vector3d::Zero(), long_axis_up(axes), axes};
-  geometry::EllipsoidPose upper = lower;
-  const double start_height = 2.0 * longest + config.initial_gap;
-  upper.position = Eigen::Vector3d(0.0, 0.0, start_height);
+  // Poses: the lower body (end 1) fixed at the origin, the upper (end 2) above it.
+  // Each body's long axis along z, then its turn; the upper body's lowest point sits
+  // initial_gap above the lower body's highest point.
+  geometry::EllipsoidPose lower{Eigen::Vector3d::Zero(), body_rotation(axes, config.rotation_lower), axes};
+  geometry::EllipsoidPose upper{Eigen::Vector3d::Zero(), body_rotation(axes, config.rotation_upper), axes};
+  const Eigen::Vector3d lower_top = lower.rotation * support_point_body(axes, lower.rotation, Eigen::Vector3d::UnitZ());
+  const Eigen::Vector3d upper_bottom = upper.rotation * support_point_body(axes, upper.rotation, -Eigen::Vector3d::UnitZ());
+  upper.position = lower_top - upper_bottom + Eigen::Vector3d(0.0, 0.0, config.initial_gap);
+  const double start_height = upper.position.z();
+  const double start_x = upper.position.x();
 
   // Whole steps per stage, each no longer than config.timestep.
   const double approach = config.initial_gap + config.overlap_target;
@@ -236,7 +250,8 @@ TwoParticleResult run_twoparticle(const plugin::ContactModelMechanical& prototyp
   const double stage_start = time;
   for (int k = 1; k <= result.shear_steps; ++k) {
     time = stage_start + k * dt_shear;
-    upper.position.x() = k == result.shear_steps ? config.shear_displacement : config.shear_velocity * k * dt_shear;
+    upper.position.x() =
+        start_x + (k == result.shear_steps ? config.shear_displacement : config.shear_velocity * k * dt_shear);
     step(1, shear_velocity, dt_shear);
   }
   if (!model) throw std::runtime_error("two-particle test: the contact opened during the tangential stage");
@@ -244,6 +259,7 @@ TwoParticleResult run_twoparticle(const plugin::ContactModelMechanical& prototyp
   const double shear_dashpot_dem = result.shear_steps > 0 ? get_shear(*model, "shear_dashpot_force").norm() : 0.0;
 
   const TwoParticleTheory theory = twoparticle_theory(config);
+  result.theory = theory;
   result.effective_radius_theory = theory.effective_radius;
   result.hertz = compare(hertz_dem, theory.hertz_force);
   result.normal_dashpot = compare(normal_dashpot_dem, theory.normal_dashpot_force);
@@ -289,6 +305,15 @@ nlohmann::ordered_json summary_json(const TwoParticleResult& r) {
         {"wadell_sphericity", r.wadell_sphericity},
         {"mass", r.mass}}},
       {"convention", convention_name(c.convention)},
+      {"orientation",
+       {{"lower", {c.rotation_lower.w(), c.rotation_lower.x(), c.rotation_lower.y(), c.rotation_lower.z()}},
+        {"upper", {c.rotation_upper.w(), c.rotation_upper.x(), c.rotation_upper.y(), c.rotation_upper.z()}},
+        {"convention", "turn quaternions (w, x, y, z) applied after the long axis is put along z"}}},
+      {"contact_point",
+       {{"lower_body_frame", {r.theory.lower_point_body.x(), r.theory.lower_point_body.y(), r.theory.lower_point_body.z()}},
+        {"upper_body_frame", {r.theory.upper_point_body.x(), r.theory.upper_point_body.y(), r.theory.upper_point_body.z()}},
+        {"curvature_sum_lower", r.theory.curvature_sum_lower},
+        {"curvature_sum_upper", r.theory.curvature_sum_upper}}},
       {"normal",
        {{"overlap", c.overlap_target},
         {"overlap_measured", r.overlap_measured},

@@ -7,6 +7,7 @@
 // geometry comes from the bodies' actual poses (narrow phase), the forces from the plugin.
 #pragma once
 
+#include <Eigen/Geometry>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,10 @@ struct TwoParticleConfig {
   double initial_gap = 1e-6;             // m, the gap before the approach starts
   double timestep = 1e-8;                // s, upper bound; reduced so each stage has whole steps
   bool record_history = true;
+  // Turns applied (about global axes) to each body after its long axis is put along z; the
+  // approach stays along z. Identity: tip to tip.
+  Eigen::Quaterniond rotation_lower = Eigen::Quaterniond::Identity();
+  Eigen::Quaterniond rotation_upper = Eigen::Quaterniond::Identity();
 };
 
 struct Comparison {
@@ -50,6 +55,19 @@ struct HistoryRow {
   double normal_stiffness, shear_stiffness;  // N/m
 };
 
+// The analytic values the test is compared with (Eqs 13, 15, 19, 23, 26), N and m, at the exact
+// contact point: the lower body's highest point and the upper body's lowest (where the surface
+// normals are +z and -z), which the set-up puts one above the other.
+struct TwoParticleTheory {
+  Eigen::Vector3d lower_point_body = Eigen::Vector3d::Zero();  // contact point, lower body's frame
+  Eigen::Vector3d upper_point_body = Eigen::Vector3d::Zero();  // contact point, upper body's frame
+  double curvature_sum_lower = 0.0, curvature_sum_upper = 0.0;  // 1/m, closed form there
+  double effective_radius = 0.0;
+  double hertz_force = 0.0;
+  double normal_dashpot_force = 0.0;
+  double shear_elastic_force = 0.0;
+  double shear_dashpot_force = 0.0;
+};
 struct TwoParticleResult {
   TwoParticleConfig config;
   SemiAxes axes{0.0, 0.0, 0.0};
@@ -61,6 +79,7 @@ struct TwoParticleResult {
   double effective_radius_dem = 0.0;     // m, R_m from the plugin at the end of the approach
   double effective_radius_theory = 0.0;  // m, Eq 13 from the tip curvatures in closed form
   Comparison hertz, normal_dashpot, shear_elastic, shear_dashpot;
+  TwoParticleTheory theory;          // the analytic values and the exact contact point
   double max_rel_error = 0.0;
   double tolerance = 0.05;
   bool passed = false;
@@ -68,14 +87,6 @@ struct TwoParticleResult {
   std::vector<HistoryRow> history;
 };
 
-// The analytic values the test is compared with (Eqs 13, 15, 19, 23, 26), N and m.
-struct TwoParticleTheory {
-  double effective_radius = 0.0;
-  double hertz_force = 0.0;
-  double normal_dashpot_force = 0.0;
-  double shear_elastic_force = 0.0;
-  double shear_dashpot_force = 0.0;
-};
 TwoParticleTheory twoparticle_theory(const TwoParticleConfig& config);
 
 // Runs the test with a fresh contact cloned from the plugin's prototype. Throws
