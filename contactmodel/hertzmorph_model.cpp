@@ -263,6 +263,22 @@ double HertzMorphModel::curvature_sum(int end, const EndGeometry& geometry) cons
   return sum;
 }
 
+// The end's curvature tensor in the contact's shear axes (s, t), for the `elliptic` convention:
+// the ellipsoid's second fundamental form at the body-frame point; a sphere or an end without a
+// shape (the host's principal curvatures, whose directions PFC does not give) is isotropic.
+Eigen::Matrix2d HertzMorphModel::curvature_tensor(int end, const EndGeometry& geometry) const {
+  const auto& e = derived_.end[end];
+  const double sum = curvature_sum(end, geometry);  // checks the point or the host curvatures
+  if (e.has_shape && !e.is_sphere) {
+    if (!geometry.has_shear_axes || !geometry.shear_s_body.allFinite() || !geometry.shear_t_body.allFinite())
+      throw InputError("end " + std::to_string(end + 1) +
+                       ": the elliptic convention needs the contact's shear axes in the end's body frame");
+    return elliptic::curvature_tensor(e.axes, geometry.surface_point_body, geometry.shear_s_body,
+                                      geometry.shear_t_body);
+  }
+  return Eigen::Matrix2d::Identity() * (0.5 * sum);
+}
+
 // Invariant: a call that throws leaves the model as it was (results are built on a copy).
 bool HertzMorphModel::forceDisplacementLaw(ContactState& state, double timestep) {
   if (!derived_.current) update_derived();
@@ -282,18 +298,31 @@ bool HertzMorphModel::forceDisplacementLaw(ContactState& state, double timestep)
     if (!(state.effective_mass > 0.0 && std::isfinite(state.effective_mass)))
       throw_out_of_range("effective_mass", state.effective_mass, positive("kg"));
   }
-  const double curvature_1 = curvature_sum(0, state.end1);
-  const double curvature_2 = curvature_sum(1, state.end2);
-  if (!(curvature_1 + curvature_2 > 0.0))
-    throw InputError("contact curvature: the two ends' curvature sums add to " +
-                     format_number(curvature_1 + curvature_2) +
-                     " 1/m; valid range is (0, inf) (two flat ends have no effective radius)");
-
   ContactResults r = results_;
   const Eigen::Vector2d shear_increment = du.tail<2>();
   r.overlap = p.reference_gap - state.gap;
-  r.effective_radius = effective_radius_eq13(curvature_1, curvature_2);
-  r.hertz_force = hertz_normal_force_eq15(p.convention, derived_.effective_modulus, r.effective_radius, r.overlap);
+  if (p.convention == Convention::elliptic) {
+    // The relative curvature (sum of the two tensors in the common shear axes): h = A x^2 + B y^2.
+    const Eigen::Vector2d ab =
+        elliptic::half_principal(curvature_tensor(0, state.end1) + curvature_tensor(1, state.end2));
+    if (!(ab.x() > 0.0))
+      throw InputError("contact curvature: the relative curvature's smaller principal value is " +
+                       format_number(2.0 * ab.x()) + " 1/m; valid range is (0, inf) (flat or saddle-shaped gap)");
+    const elliptic::EllipticContact contact = elliptic::hertz_force(
+        derived_.effective_modulus, ab.x(), ab.y(), r.overlap, r.eccentricity_squared);
+    r.effective_radius = 2.0 * contact.equivalent_radius;  // in Eq 13's scale: R for equal spheres
+    r.hertz_force = contact.force;
+    r.eccentricity_squared = contact.eccentricity_squared;
+  } else {
+    const double curvature_1 = curvature_sum(0, state.end1);
+    const double curvature_2 = curvature_sum(1, state.end2);
+    if (!(curvature_1 + curvature_2 > 0.0))
+      throw InputError("contact curvature: the two ends' curvature sums add to " +
+                       format_number(curvature_1 + curvature_2) +
+                       " 1/m; valid range is (0, inf) (two flat ends have no effective radius)");
+    r.effective_radius = effective_radius_eq13(curvature_1, curvature_2);
+    r.hertz_force = hertz_normal_force_eq15(p.convention, derived_.effective_modulus, r.effective_radius, r.overlap);
+  }
   r.normal_stiffness = normal_stiffness_eq18(derived_.effective_modulus, r.effective_radius, r.overlap);
   r.shear_stiffness = shear_stiffness_eq21(derived_.shear_stiffness_prefactor, r.effective_radius, r.hertz_force);
 

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "hertzmorph/contact_model_mechanical.h"
+#include "hertzmorph/elliptic_hertz.h"
 #include "hertzmorph/ellipsoid.h"
 #include "hertzmorph/force_law.h"
 #include "hertzmorph/material.h"
@@ -53,6 +54,7 @@ struct ContactResults {
   Eigen::Vector2d shear_force = Eigen::Vector2d::Zero();  // elastic, Eq 23: the history
   Eigen::Vector2d shear_dashpot_force = Eigen::Vector2d::Zero();
   bool slipping = false;
+  double eccentricity_squared = -1.0;  // `elliptic`: the contact ellipse's e^2 (a warm start), else -1
   EffectiveStiffness timestep_stiffness;  // for the host's critical timestep, see force_law.h
 };
 
@@ -108,6 +110,7 @@ class HertzMorphModel final : public ContactModelMechanical {
   ~HertzMorphModel() override = default;
   void update_derived();
   double curvature_sum(int end, const EndGeometry& geometry) const;
+  Eigen::Matrix2d curvature_tensor(int end, const EndGeometry& geometry) const;
 
   ModelProperties properties_;
   DerivedCoefficients derived_;

@@ -6,11 +6,13 @@ add_library(harness_core STATIC
   host/plugin_library.cpp
   geometry/ellipsoid_contact.cpp
   io/atomic_file.cpp
+  io/vtu.cpp
   io/inputs.cpp
   experiments/twoparticle.cpp
   experiments/validate.cpp
   experiments/collide.cpp
   engine/bodies.cpp
+  engine/broad_phase.cpp
   engine/integrator.cpp
   engine/walls.cpp
   engine/scene.cpp

@@ -321,7 +321,7 @@ int main(int argc, char** argv) {
   two->add_option("--sphericity", sphericity, "custom particle: sphericity index S = ab/c^2 in (0, 1]");
   two->add_option("--de", diameter, "custom particle: equivalent diameter D_e in m");
   two->add_option("--convention", convention, "effective-radius convention")
-      ->check(CLI::IsMember({"paper", "hertz"}))
+      ->check(CLI::IsMember({"paper", "hertz", "elliptic"}))
       ->capture_default_str();
   std::vector<std::string> rotate_lower, rotate_upper;
   two->add_option("--rotate-lower", rotate_lower, "turn the lower body: AXIS:DEG about global x|y|z (repeatable; y:90 lays it on its side)");
@@ -347,7 +347,7 @@ int main(int argc, char** argv) {
   collide->add_option("--spin-a", collide_options.spin_a, "angular velocity of a, X,Y,Z rad/s")->delimiter(',');
   collide->add_option("--spin-b", collide_options.spin_b, "angular velocity of b, X,Y,Z rad/s")->delimiter(',');
   collide->add_option("--convention", collide_options.convention, "effective-radius convention")
-      ->check(CLI::IsMember({"paper", "hertz"}))
+      ->check(CLI::IsMember({"paper", "hertz", "elliptic"}))
       ->capture_default_str();
   collide->add_flag("--json", collide_options.json, "print the result as JSON");
 

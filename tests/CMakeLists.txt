@@ -22,6 +22,8 @@ hertzmorph_test(test_plugin)
 hertzmorph_test(test_narrow_phase)
 hertzmorph_test(test_twoparticle)
 hertzmorph_test(test_engine)
+hertzmorph_test(test_broad_phase)
+hertzmorph_test(test_vtu)
 
 # The command line, end to end: the README's main command, exit codes, and the host not being
 # linked against the plugin.

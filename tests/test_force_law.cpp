@@ -2,6 +2,9 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include <Eigen/LU>
+
+#include "hertzmorph/elliptic_hertz.h"
 #include "hertzmorph/force_law.h"
 #include "hertzmorph/material.h"
 
@@ -129,4 +132,73 @@ TEST_CASE("convention names") {
   CHECK(parse_convention("hertz") == Convention::hertz);
   CHECK_FALSE(parse_convention("Hertz").has_value());
   CHECK(std::string(convention_name(Convention::hertz)) == "hertz");
+}
+
+// ---- the `elliptic` convention (Johnson, Contact Mechanics §4.2) ----
+
+namespace {
+// (K - E)/m and (E/(1-m) - K)/m by the midpoint rule on their integrals
+// I1 = int cos^2 / (1 - m sin^2)^1.5, I2 = int sin^2 / (1 - m sin^2)^1.5 over [0, pi/2].
+std::pair<double, double> quadrature_integrals(double m) {
+  const int n = 200000;
+  double i1 = 0.0, i2 = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double t = (i + 0.5) * (kPi / 2.0) / n, s = std::sin(t), c = std::cos(t);
+    const double w = std::pow(1.0 - m * s * s, -1.5);
+    i1 += c * c * w;
+    i2 += s * s * w;
+  }
+  return {i1 * (kPi / 2.0) / n, i2 * (kPi / 2.0) / n};
+}
+}  // namespace
+
+TEST_CASE("elliptic: the integrals, the eccentricity and Johnson's ellipticity factor") {
+  for (double m : {0.1, 0.6, 0.95}) {
+    const auto [i1, i2] = quadrature_integrals(m);
+    const elliptic::EllipseIntegrals v = elliptic::integrals(m);
+    CHECK(v.i1 == Approx(i1).epsilon(1e-9));
+    CHECK(v.i2 == Approx(i2).epsilon(1e-9));
+    CHECK(elliptic::eccentricity_squared(i2 / i1) == Approx(m).epsilon(1e-9));
+  }
+  // P_exact / P(R_e) at equal overlap: 1.010, 1.025, 1.054, 1.099, 1.184, 1.313 for
+  // B/A = 2, 3, 5, 9, 20, 50 (shared/notes/methods.md, from Johnson's Fig 4.8 / exact solution).
+  const std::pair<double, double> table[] = {{2, 1.010}, {3, 1.025}, {5, 1.054}, {9, 1.099}, {20, 1.184}, {50, 1.313}};
+  for (const auto& [ratio, factor] : table) CHECK(elliptic::ellipticity_factor(ratio) == Approx(factor).epsilon(6e-4));
+  CHECK(elliptic::ellipticity_factor(1.0) == Approx(1.0).epsilon(1e-14));
+}
+
+TEST_CASE("elliptic: a circular contact is classical Hertz; an elliptical one follows Johnson") {
+  const double e_star = 5.4945055e9, overlap = 5e-6;
+  // A = B = 1/(2R*): (4/3) E* sqrt(R*) delta^1.5 with R* = 1 mm.
+  const elliptic::EllipticContact circle = elliptic::hertz_force(e_star, 500.0, 500.0, overlap);
+  CHECK(circle.force == Approx(4.0 / 3.0 * e_star * std::sqrt(1e-3) * std::pow(overlap, 1.5)).epsilon(1e-12));
+  CHECK(circle.semi_major == Approx(std::sqrt(1e-3 * overlap)).epsilon(1e-12));  // a = sqrt(R delta)
+  // A = 100, B = 400 (1/m): R_e = 1/(2 sqrt(AB)) = 2.5 mm; the force is the R_e force times the
+  // factor for B/A = 4, and the contact ellipse satisfies Johnson's delta = p0 b K / E*.
+  const elliptic::EllipticContact ellipse = elliptic::hertz_force(e_star, 100.0, 400.0, overlap);
+  CHECK(ellipse.equivalent_radius == Approx(2.5e-3));
+  CHECK(ellipse.force == Approx(4.0 / 3.0 * e_star * std::sqrt(2.5e-3) * std::pow(overlap, 1.5) *
+                                elliptic::ellipticity_factor(4.0)).epsilon(1e-10));
+  const double p0 = 3.0 * ellipse.force / (2.0 * kPi * ellipse.semi_major * ellipse.semi_minor);
+  const double k = elliptic::integrals(ellipse.eccentricity_squared).k;
+  CHECK(p0 * ellipse.semi_minor * k / e_star == Approx(overlap).epsilon(1e-10));
+  // The major axis lies along the direction of smaller relative curvature: a > b.
+  CHECK(ellipse.semi_major > ellipse.semi_minor);
+}
+
+TEST_CASE("elliptic: the curvature tensor of an ellipsoid and its principal values") {
+  const SemiAxes axes{1.0, 2.0, 3.0};
+  // At the tip (0, 0, c) in axes x, y: diag(c/a^2, c/b^2) = diag(3, 0.75).
+  const Eigen::Matrix2d tip = elliptic::curvature_tensor(axes, {0, 0, 3}, {1, 0, 0}, {0, 1, 0});
+  CHECK(tip(0, 0) == Approx(3.0));
+  CHECK(tip(1, 1) == Approx(0.75));
+  CHECK(tip(0, 1) == Approx(0.0).margin(1e-15));
+  // Turned 45 degrees in the tangent plane: trace and determinant unchanged.
+  const double r = std::sqrt(0.5);
+  const Eigen::Matrix2d turned = elliptic::curvature_tensor(axes, {0, 0, 3}, {r, r, 0}, {-r, r, 0});
+  CHECK(turned.trace() == Approx(3.75));
+  CHECK(turned.determinant() == Approx(2.25));
+  const Eigen::Vector2d ab = elliptic::half_principal(turned);
+  CHECK(ab.x() == Approx(0.375));
+  CHECK(ab.y() == Approx(1.5));
 }

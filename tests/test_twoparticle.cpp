@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 
 #include "experiments/twoparticle.h"
+#include "hertzmorph/elliptic_hertz.h"
 #include "host/plugin_library.h"
 #include "io/inputs.h"
 
@@ -115,4 +116,36 @@ TEST_CASE("two-particle test with turned bodies: tip-tip, side-side parallel and
       }
     }
   }
+}
+
+TEST_CASE("elliptic convention: side by side, parallel and crossed prolate pairs, by hand") {
+  const host::PluginLibrary library(HERTZMORPH_TEST_PLUGIN_PATH);
+  const host::ModelPtr prototype = library.create_instance();
+  const ShapeParameters p3{0.5, 0.25, 0.0063};
+  const SemiAxes s = semi_axes_eq5(p3);
+  const double a = s.a, c = s.c;
+  const Eigen::Quaterniond side(Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitY()));
+  const Eigen::Quaterniond crossed = Eigen::Quaterniond(Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitZ())) * side;
+  experiments::TwoParticleConfig config;
+  config.shape = p3;
+  config.convention = Convention::elliptic;
+  config.rotation_lower = side;
+  // Parallel: each body's curvatures at the equator are 1/a across and a/c^2 along the common
+  // long axis, so A = a/c^2, B = 1/a (half the sums), B/A = c^2/a^2 = 4, R_e = 1/(2 sqrt(AB)) = c/2.
+  config.rotation_upper = side;
+  auto r = experiments::run_twoparticle(*prototype, config);
+  CHECK(r.effective_radius_dem == Approx(c).epsilon(1e-9));  // R_m = 2 R_e
+  const double e_star = 1e10 / (2 * 0.91);
+  const double parallel_force = 4.0 / 3.0 * e_star * std::sqrt(c / 2) * std::pow(5e-6, 1.5) * elliptic::ellipticity_factor(4.0);
+  CHECK(r.hertz.dem == Approx(parallel_force).epsilon(1e-8));
+  CHECK(r.max_rel_error < 1e-4);
+  // Crossed: the tensors add to (1/a + a/c^2) I: a circle, exactly the `hertz` result.
+  config.rotation_upper = crossed;
+  r = experiments::run_twoparticle(*prototype, config);
+  CHECK(r.effective_radius_dem == Approx(4.0 / (2.0 * (1.0 / a + a / (c * c)))).epsilon(1e-9));
+  config.convention = Convention::hertz;
+  const auto h = experiments::run_twoparticle(*prototype, config);
+  CHECK(r.hertz.dem == Approx(h.hertz.dem).epsilon(1e-9));
+  // Against Eq 13 (`hertz`) the parallel pair's force is sqrt((c/2)/(R_m/2)) * factor(4) higher.
+  CHECK(parallel_force / h.hertz.dem == Approx(std::sqrt((c / 2) * (1.0 / a + a / (c * c))) * elliptic::ellipticity_factor(4.0)).epsilon(1e-8));
 }

@@ -25,12 +25,16 @@ geometry::EllipsoidPose pose(const Bodies& bodies, std::size_t i) {
   return {bodies.position[i], bodies.rotation(i), bodies.axes[i]};
 }
 
-void set_curvatures(plugin::EndGeometry& end, const SemiAxes& axes, const Eigen::Vector3d& point) {
+void describe_end(plugin::EndGeometry& end, const SemiAxes& axes, const Eigen::Vector3d& point,
+                  const Eigen::Matrix3d& rotation, const plugin::LocalAxes& local) {
   const PrincipalCurvatures k = principal_curvatures(axes, point);
   end.principal_curvature[0] = k.major;
   end.principal_curvature[1] = k.minor;
   end.surface_point_body = point;
   end.has_surface_point = true;
+  end.shear_s_body = rotation.transpose() * local.shear_s;
+  end.shear_t_body = rotation.transpose() * local.shear_t;
+  end.has_shear_axes = true;
 }
 
 }  // namespace
@@ -135,8 +139,8 @@ void Scene::update_contact(ContactRecord& c, double gap, const Eigen::Vector3d& 
   state.relative_translation_increment = c.axes.to_local(relative * dt);
   state.effective_mass = effective_mass;
   state.energy_tracking = settings.energy_tracking;
-  if (surface_a != nullptr) set_curvatures(state.end1, bodies.axes[c.a], *surface_a);
-  set_curvatures(state.end2, bodies.axes[b], surface_b);
+  if (surface_a != nullptr) describe_end(state.end1, bodies.axes[c.a], *surface_a, bodies.rotation(c.a), c.axes);
+  describe_end(state.end2, bodies.axes[b], surface_b, bodies.rotation(b), c.axes);
   const bool active = c.model->checkActivity(gap);
   state.activated = active && !c.active;
   if (active) {

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "geometry/ellipsoid_contact.h"
+#include "hertzmorph/elliptic_hertz.h"
 #include "hertzmorph/input_error.h"
 #include "hertzmorph/material.h"
 #include "host/contact_axes.h"
@@ -95,12 +96,29 @@ TwoParticleTheory twoparticle_theory(const TwoParticleConfig& config) {
   t.curvature_sum_lower = principal_curvatures(axes, t.lower_point_body).sum();
   t.curvature_sum_upper = principal_curvatures(axes, t.upper_point_body).sum();
   t.effective_radius = effective_radius_eq13(t.curvature_sum_lower, t.curvature_sum_upper);
+  double elliptic_force = 0.0;
+  if (config.convention == Convention::elliptic) {
+    // The relative curvature in the global x, y axes of the tangent plane at the contact.
+    const Eigen::Matrix3d rl = body_rotation(axes, config.rotation_lower).transpose();
+    const Eigen::Matrix3d ru = body_rotation(axes, config.rotation_upper).transpose();
+    const Eigen::Vector2d ab = elliptic::half_principal(
+        elliptic::curvature_tensor(axes, t.lower_point_body, rl * Eigen::Vector3d::UnitX(), rl * Eigen::Vector3d::UnitY()) +
+        elliptic::curvature_tensor(axes, t.upper_point_body, ru * Eigen::Vector3d::UnitX(), ru * Eigen::Vector3d::UnitY()));
+    const elliptic::EllipticContact contact = elliptic::hertz_force(
+        effective_young_modulus_eq14({config.material.young_modulus, config.material.poisson_ratio},
+                                     {config.material.young_modulus, config.material.poisson_ratio}),
+        ab.x(), ab.y(), config.overlap_target);
+    t.effective_radius = 2.0 * contact.equivalent_radius;
+    elliptic_force = contact.force;
+  }
   const double body_mass = mass(axes, config.material.density);
   const double effective_mass = effective_mass_eq18(body_mass, body_mass);
   const ElasticMaterial material{config.material.young_modulus, config.material.poisson_ratio};
   const double e_e = effective_young_modulus_eq14(material, material);
   const EffectiveShear shear = effective_shear_eq22(material, material);
-  t.hertz_force = hertz_normal_force_eq15(config.convention, e_e, t.effective_radius, config.overlap_target);
+  t.hertz_force = config.convention == Convention::elliptic
+                      ? elliptic_force
+                      : hertz_normal_force_eq15(config.convention, e_e, t.effective_radius, config.overlap_target);
   const double k_n = normal_stiffness_eq18(e_e, t.effective_radius, config.overlap_target);
   t.normal_dashpot_force =
       normal_dashpot_force_eq19(config.material.normal_damping_ratio, effective_mass, k_n, config.normal_velocity);
@@ -193,6 +211,12 @@ TwoParticleResult run_twoparticle(const plugin::ContactModelMechanical& prototyp
     state.end1.has_surface_point = true;
     state.end2.surface_point_body = contact.surface_point_b_body;
     state.end2.has_surface_point = true;
+    state.end1.shear_s_body = lower.rotation.transpose() * local_axes.shear_s;
+    state.end1.shear_t_body = lower.rotation.transpose() * local_axes.shear_t;
+    state.end1.has_shear_axes = true;
+    state.end2.shear_s_body = upper.rotation.transpose() * local_axes.shear_s;
+    state.end2.shear_t_body = upper.rotation.transpose() * local_axes.shear_t;
+    state.end2.has_shear_axes = true;
     const PrincipalCurvatures k1 = principal_curvatures(axes, contact.surface_point_a_body);
     const PrincipalCurvatures k2 = principal_curvatures(axes, contact.surface_point_b_body);
     state.end1.principal_curvature[0] = k1.major;

@@ -80,6 +80,11 @@ struct EndGeometry {
   // principal axes along x, y, z), m. Used when the model has a shape for this end.
   Eigen::Vector3d surface_point_body = Eigen::Vector3d::Zero();
   bool has_surface_point = false;
+  // The contact's shear axes (shear_s, shear_t) in this end's body frame: needed by models that
+  // use the orientation of the curvature (the `elliptic` convention).
+  Eigen::Vector3d shear_s_body = Eigen::Vector3d::UnitX();
+  Eigen::Vector3d shear_t_body = Eigen::Vector3d::UnitY();
+  bool has_shear_axes = false;
 };
 
 // The state the host hands the model every step (PFC's ContactModelMechanicalState).

@@ -1,10 +1,12 @@
 // The article's modified Hertz-Mindlin contact law, Eqs 13-26, as pure functions (SI units).
 //
-// Two named conventions (paper-notes §1, docs/model.md):
+// Three named conventions (paper-notes §1, docs/model.md):
 //   paper : Eqs 13, 15, 18, 19, 21, 23, 26 exactly as printed. R_m of Eq 13 is PFC's R-bar
 //           (R_m = R for two equal spheres of radius R), and Eq 15 uses it directly.
 //   hertz : classical Hertz. Eq 15 takes R* = R_m / 2 (the classical effective radius), so
 //           that k_n of Eq 18 equals dF/d(delta). Eqs 18 and 21 are unchanged.
+//   elliptic: beyond the article: the exact Hertz solution from the relative curvature tensor
+//           (elliptic_hertz.h) replaces Eqs 13 and 15; R_m := 2 R_e in Eqs 18 and 21.
 #pragma once
 
 #include <Eigen/Core>
@@ -17,19 +19,24 @@
 
 namespace hertzmorph {
 
-enum class Convention { paper, hertz };
+enum class Convention { paper, hertz, elliptic };
 
 inline const char* convention_name(Convention convention) {
-  return convention == Convention::paper ? "paper" : "hertz";
+  switch (convention) {
+    case Convention::paper: return "paper";
+    case Convention::hertz: return "hertz";
+    default: return "elliptic";
+  }
 }
 
 inline std::optional<Convention> parse_convention(std::string_view name) {
   if (name == "paper") return Convention::paper;
   if (name == "hertz") return Convention::hertz;
+  if (name == "elliptic") return Convention::elliptic;
   return std::nullopt;
 }
 
-inline constexpr const char* kConventionChoices = "paper, hertz";
+inline constexpr const char* kConventionChoices = "paper, hertz, elliptic";
 
 // Eq 13: 1/R_m = (1/2)(1/R_1 + 1/R_2) = (1/4)(1/R_x1 + 1/R_y1 + 1/R_x2 + 1/R_y2), written
 // with each end's sum of principal curvatures (1/R_x + 1/R_y; 0 for a flat wall).
@@ -38,7 +45,8 @@ inline double effective_radius_eq13(double curvature_sum_1, double curvature_sum
   return 4.0 / (curvature_sum_1 + curvature_sum_2);
 }
 
-// The radius that enters Eq 15 under each convention.
+// The radius that enters Eq 15 under each convention (`elliptic` reduces to `hertz` for a
+// circular contact).
 inline double hertz_radius(Convention convention, double effective_radius) {
   return convention == Convention::paper ? effective_radius : 0.5 * effective_radius;
 }

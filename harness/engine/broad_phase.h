@@ -1,0 +1,104 @@
+// Broad phase: a Verlet neighbour list of body pairs built on a uniform cell grid.
+//
+// The list holds every pair (a < b) whose bounding spheres come within the skin of each other
+// at the last build:   |x_a - x_b| < r_a + r_b + skin   (tested as |x_b - x_a|^2 < (r_a + r_b + skin)^2).
+// It is rebuilt only when some body has used up half the skin since that build.
+//
+// Invariant (what the narrow phase may rely on between rebuilds): every pair whose bounding
+// spheres overlap now, |x_a - x_b| < r_a + r_b, is in pairs(). Proof: update() rebuilds as soon
+// as one body has |x_i - x_i(build)| + max(0, r_i - r_i(build)) > skin / 2, so a pair left out
+// at the build (distance >= r_a0 + r_b0 + skin) is now at distance >= r_a0 + r_b0 + skin - |dx_a|
+// - |dx_b| >= r_a + r_b. More generally the pairs within r_a + r_b + skin - 2 max_i(drift_i) are
+// all listed. To guarantee a detection margin m beyond the bounding spheres, pass radii inflated
+// by m / 2 (or a per-body share of m that sums to at least m for every pair).
+//
+// Grid: cubic cells of side h >= (2 max r + skin) (times 1 + 1e-9 against rounding), so both
+// bodies of a listed pair lie in the same or adjacent cells. Cells are not allocated densely:
+// each body gets an integer cell key (mixed radix over the bounding box of the bodies, with a
+// one-cell empty border), bodies are sorted by key with a stable LSD radix sort, and the
+// occupied cells are the runs of equal keys. Each cell is tested against itself and its 13
+// "upper" neighbours (half shell), whose keys form 5 contiguous key ranges; since the cells are
+// visited in increasing key order, one forward pointer per range finds them: no hashing, no
+// search, cost linear in N. Memory is O(N + pairs) whatever the extent of the bodies. If the
+// bodies span more than kMaxCellsPerAxis cells along an axis, h grows to cover the extent with
+// that many cells (still correct, just more bodies per cell) so keys fit in 64 bits.
+//
+// Order: pairs() is sorted by (a, b), each pair once, a < b; it depends only on the positions,
+// radii and skin, not on the grid (two counting-sort passes, by b then by a, after generation).
+//
+// Allocation: all work arrays are members and keep their capacity; once the body count and the
+// number of pairs have settled, update() and rebuilds allocate nothing.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace hertzmorph::engine {
+
+struct BodyPair {
+  std::uint32_t a = 0;  // a < b
+  std::uint32_t b = 0;
+  bool operator==(const BodyPair& o) const { return a == o.a && b == o.b; }
+  bool operator!=(const BodyPair& o) const { return !(*this == o); }
+  bool operator<(const BodyPair& o) const { return a < o.a || (a == o.a && b < o.b); }
+};
+
+class BroadPhase {
+ public:
+  static constexpr std::int64_t kMaxCellsPerAxis = std::int64_t(1) << 20;
+
+  // skin in m, > 0: that skin. skin <= 0: 0.1 x the mean radius of the bodies, resolved at
+  // each build. minimum_cell_size in m (0: none): a floor on h, for tests and tuning; the
+  // pairs do not depend on it. Throws hertzmorph::InputError for a non-finite argument.
+  explicit BroadPhase(double skin = 0.0, double minimum_cell_size = 0.0);
+
+  // Rebuilds the list if it has never been built, after invalidate(), when the number of
+  // bodies changed, or when some body drifted more than skin / 2 (see the invariant above).
+  // Returns whether it rebuilt. Throws hertzmorph::InputError naming the body for a
+  // non-finite position, a negative or non-finite radius, or mismatched sizes.
+  bool update(const std::vector<Eigen::Vector3d>& positions, const std::vector<double>& radii);
+  // Rebuilds now, whatever the drift.
+  void force_rebuild(const std::vector<Eigen::Vector3d>& positions, const std::vector<double>& radii);
+  // The next update() rebuilds (e.g. after bodies were moved by hand or replaced).
+  void invalidate() { valid_ = false; }
+
+  const std::vector<BodyPair>& pairs() const { return pairs_; }
+  std::uint64_t rebuilds() const { return rebuilds_; }
+  double skin() const { return skin_; }             // m, of the last build
+  double cell_size() const { return cell_size_; }   // m, of the last build
+  std::size_t occupied_cells() const { return cells_.size(); }
+  std::size_t memory_bytes() const;                 // capacity of all work arrays
+
+ private:
+  struct Keyed {
+    std::uint64_t key;
+    std::uint32_t body;
+  };
+  struct Cell {
+    std::uint64_t key;
+    std::uint32_t begin, end;  // range in sorted_
+  };
+
+  void check(const std::vector<Eigen::Vector3d>& positions, const std::vector<double>& radii) const;
+  void rebuild(const std::vector<Eigen::Vector3d>& positions, const std::vector<double>& radii);
+  void sort_bodies(int key_bits);
+  void sort_pairs(std::size_t bodies);
+
+  double requested_skin_;
+  double minimum_cell_size_;
+  double skin_ = 0.0;
+  double cell_size_ = 0.0;
+  bool valid_ = false;
+  std::uint64_t rebuilds_ = 0;
+
+  std::vector<Eigen::Vector3d> built_positions_;
+  std::vector<double> built_radii_;
+  std::vector<Keyed> sorted_, scratch_;
+  std::vector<Cell> cells_;
+  std::vector<BodyPair> pairs_, pair_scratch_;
+  std::vector<std::uint32_t> counts_;
+};
+
+}  // namespace hertzmorph::engine
