@@ -292,3 +292,50 @@ TEST_CASE("critical timestep: Rayleigh estimate and the off-centre reduction of 
   CHECK(std::sqrt(engine::off_centre_mass_factor({1.0, 1.0, 3.0})) == Approx(1.73).epsilon(0.01));
   CHECK(std::sqrt(engine::off_centre_mass_factor({1.0, 1.0, 5.0})) == Approx(2.02).epsilon(0.01));
 }
+
+TEST_CASE("stability sweep: the contact-based critical timestep against the largest stable one") {
+  // Five spheres (D = 10 mm, E = 1e8 Pa, no damping) stacked on a wall under gravity, released
+  // touching: undamped oscillation, bounded while dt is stable, growing past it.
+  const host::ModelPtr prototype = library().create_instance();
+  const io::Material material = elastic(1e8, 0.3, 2500);
+  auto make_scene = [&]() {
+    auto scene = std::make_unique<engine::Scene>(*prototype, material, Convention::hertz);
+    scene->settings.gravity = Eigen::Vector3d(0, 0, -9.81);
+    scene->walls.push_back(engine::Wall{});
+    for (int k = 0; k < 5; ++k) scene->bodies.add({1.0, 1.0, 0.01}, material.density, Eigen::Vector3d(0, 0, 0.005 + 0.01 * k));
+    return scene;
+  };
+  // The estimate, taken once the stack is compressed under its weight.
+  auto reference = make_scene();
+  const double settle_dt = 1e-6;
+  reference->initialise(settle_dt);
+  double estimate = INFINITY;
+  for (int k = 0; k < 20000; ++k) {
+    reference->step(settle_dt);
+    estimate = std::min(estimate, reference->critical_timestep());
+  }
+  REQUIRE(std::isfinite(estimate));
+  auto stable = [&](double dt, std::string& diagnosis) {
+    auto scene = make_scene();
+    try {
+      scene->initialise(dt);
+      while (scene->time() < 0.02) scene->step(dt);
+    } catch (const engine::EngineError& error) {
+      diagnosis = error.what();
+      return false;
+    }
+    return true;
+  };
+  double largest = 0.0;
+  std::string diagnosis;
+  for (double multiple : {0.5, 0.8, 1.0, 1.2, 1.5, 2.0, 3.0, 5.0}) {
+    std::string message;
+    if (stable(multiple * estimate, message)) largest = multiple;
+    else if (diagnosis.empty()) diagnosis = message;
+  }
+  INFO("estimate " << estimate << " s; largest stable multiple " << largest << "; first diagnosis: " << diagnosis);
+  CHECK(largest >= 1.0);  // the estimate is safe
+  CHECK(largest <= 3.0);  // and not wildly conservative
+  // Past it the run stops with a diagnosis naming the step, the contact and what grew, never NaN.
+  CHECK_THAT(diagnosis, Catch::Contains("step") && Catch::Contains("overlap") && Catch::Contains("exceeds"));
+}

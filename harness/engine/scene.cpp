@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <fmt/format.h>
 
 #include "engine/integrator.h"
@@ -77,6 +78,28 @@ double Scene::strain_energy() const {
   double sum = 0.0;
   for (const ContactRecord& c : contacts_) sum += c.model->getEnergy(1);
   return sum;
+}
+
+double Scene::critical_timestep() const {
+  const std::size_t n = bodies.size();
+  std::vector<double> stiffness(n, 0.0), factor(n, 1.0);
+  auto add = [&](std::size_t i, const ContactRecord& c, double k) {
+    const Eigen::Vector3d arm = (c.contact_point - bodies.position[i]).cross(c.axes.normal);
+    const Eigen::Vector3d arm_body = bodies.orientation[i].conjugate() * arm;
+    const double f = 1.0 + bodies.mass[i] * arm_body.cwiseProduct(arm_body).cwiseQuotient(bodies.inertia[i]).sum();
+    stiffness[i] += k;
+    factor[i] = std::max(factor[i], f);
+  };
+  for (const ContactRecord& c : contacts_) {
+    if (!c.active) continue;
+    const double k = c.model->getEffectiveTranslationalStiffness().normal;
+    add(c.b, c, k);
+    if (c.wall < 0) add(c.a, c, k);
+  }
+  double critical = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < n; ++i)
+    if (stiffness[i] > 0.0) critical = std::min(critical, std::sqrt(2.0 * bodies.mass[i] / factor[i] / stiffness[i]));
+  return critical;
 }
 
 ContactRecord& Scene::find_or_create(std::uint64_t key, std::uint32_t a, std::uint32_t b, std::int32_t wall,
@@ -207,23 +230,31 @@ void Scene::compute_forces(double dt) {
     wall.force.setZero();
     wall.normal_stiffness = 0.0;
   }
-  // Body pairs: bounding spheres first, then the exact narrow phase.
-  for (std::uint32_t a = 0; a < n; ++a) {
-    for (std::uint32_t b = a + 1; b < n; ++b) {
-      const double margin = settings.detection_margin * std::min(bodies.axes[a].shortest(), bodies.axes[b].shortest());
-      const double reach = bodies.bounding_radius[a] + bodies.bounding_radius[b] + margin;
-      if ((bodies.position[b] - bodies.position[a]).squaredNorm() > reach * reach) continue;
-      const std::uint64_t key = pair_key(a, b);
-      const auto existing = lookup_.find(key);
-      const double warm = existing != lookup_.end() ? contacts_[existing->second].lambda : 0.5;
-      const geometry::EllipsoidContact g = geometry::ellipsoid_contact(pose(bodies, a), pose(bodies, b), warm);
-      if (g.status == geometry::ContactStatus::not_converged)
-        throw EngineError(fmt::format("step {}: narrow phase did not converge for bodies {} and {}", steps_ + 1, a, b));
-      if (g.status != geometry::ContactStatus::ok || g.gap >= margin) continue;
-      ContactRecord& c = find_or_create(key, a, b, -1, g.normal);
-      c.lambda = g.lambda;
-      update_contact(c, g.gap, g.normal, g.contact_point, &g.surface_point_a_body, g.surface_point_b_body, dt);
-    }
+  // Body pairs: the Verlet list of the broad phase (rebuilt only when something moved more than
+  // half the skin), then bounding spheres, then the exact narrow phase. A pair's detection margin
+  // (settings.detection_margin x the smaller shortest semi-axis) is covered by giving each body
+  // half its own margin on top of its bounding radius.
+  if (reach_.size() != n) {
+    reach_.resize(n);
+    for (std::size_t i = 0; i < n; ++i)
+      reach_[i] = bodies.bounding_radius[i] + 0.5 * settings.detection_margin * bodies.axes[i].shortest();
+  }
+  broad_phase_.update(bodies.position, reach_);
+  for (const BodyPair& pair : broad_phase_.pairs()) {
+    const std::uint32_t a = pair.a, b = pair.b;
+    const double margin = settings.detection_margin * std::min(bodies.axes[a].shortest(), bodies.axes[b].shortest());
+    const double reach = bodies.bounding_radius[a] + bodies.bounding_radius[b] + margin;
+    if ((bodies.position[b] - bodies.position[a]).squaredNorm() > reach * reach) continue;
+    const std::uint64_t key = pair_key(a, b);
+    const auto existing = lookup_.find(key);
+    const double warm = existing != lookup_.end() ? contacts_[existing->second].lambda : 0.5;
+    const geometry::EllipsoidContact g = geometry::ellipsoid_contact(pose(bodies, a), pose(bodies, b), warm);
+    if (g.status == geometry::ContactStatus::not_converged)
+      throw EngineError(fmt::format("step {}: narrow phase did not converge for bodies {} and {}", steps_ + 1, a, b));
+    if (g.status != geometry::ContactStatus::ok || g.gap >= margin) continue;
+    ContactRecord& c = find_or_create(key, a, b, -1, g.normal);
+    c.lambda = g.lambda;
+    update_contact(c, g.gap, g.normal, g.contact_point, &g.surface_point_a_body, g.surface_point_b_body, dt);
   }
   // Body-wall contacts, closed form.
   for (std::uint32_t b = 0; b < n; ++b) {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "engine/bodies.h"
+#include "engine/broad_phase.h"
 #include "engine/walls.h"
 #include "hertzmorph/contact_model_mechanical.h"
 #include "hertzmorph/force_law.h"
@@ -68,6 +69,13 @@ class Scene {
   double dashpot_energy() const;
   double slip_energy() const;
   double strain_energy() const;  // stored in the current contacts
+  std::uint64_t neighbour_list_rebuilds() const { return broad_phase_.rebuilds(); }
+  // The critical timestep of the current contacts, from the plugin's effective (timestep)
+  // stiffness: min over bodies of sqrt(2 m_i / sum k_i), with m_i reduced for off-centre contacts
+  // by 1 + m (r x n)^T I^-1 (r x n) (the worst of its contacts). sqrt(2 m / k) is exact for the
+  // highest mode of a chain of equal bodies and for an equal pair, and conservative (by sqrt 2) for a
+  // body on a wall. Infinity when nothing touches.
+  double critical_timestep() const;
   const io::Material& material() const { return material_; }
   Convention convention() const { return convention_; }
 
@@ -90,6 +98,8 @@ class Scene {
   Convention convention_;
   PropertyIndices index_{};
   std::vector<ContactRecord> contacts_;
+  BroadPhase broad_phase_;
+  std::vector<double> reach_;  // bounding radius + half the detection margin, per body
   std::unordered_map<std::uint64_t, std::size_t> lookup_;
   double time_ = 0.0;
   std::uint64_t steps_ = 0;
