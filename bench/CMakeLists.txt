@@ -10,3 +10,10 @@ target_compile_definitions(bench_force_law PRIVATE
   HERTZMORPH_BENCH_PLUGIN_PATH="$<TARGET_FILE:contactmodelmechanical3dhertzmorph>")
 # The benchmark loads the plugin at run time; build it whenever the benchmark is built.
 add_dependencies(bench_force_law contactmodelmechanical3dhertzmorph)
+
+# bench_engine: narrow phase per pair; whole steps of dense packs (particle-steps per second).
+add_executable(bench_engine bench_engine.cpp)
+target_link_libraries(bench_engine PRIVATE harness_core benchmark::benchmark)
+target_compile_definitions(bench_engine PRIVATE
+  HERTZMORPH_BENCH_PLUGIN_PATH="$<TARGET_FILE:contactmodelmechanical3dhertzmorph>")
+add_dependencies(bench_engine contactmodelmechanical3dhertzmorph)

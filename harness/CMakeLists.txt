@@ -11,6 +11,7 @@ add_library(harness_core STATIC
   experiments/twoparticle.cpp
   experiments/validate.cpp
   experiments/collide.cpp
+  experiments/lattice_pack.cpp
   engine/bodies.cpp
   engine/broad_phase.cpp
   engine/integrator.cpp

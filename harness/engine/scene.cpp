@@ -22,13 +22,33 @@ unsigned resolve(const plugin::ContactModelMechanical& model, const char* name) 
 std::uint64_t pair_key(std::uint32_t a, std::uint32_t b) { return (std::uint64_t(a) << 32) | b; }
 std::uint64_t wall_key(std::int32_t wall, std::uint32_t b) { return (std::uint64_t(0xFFFFFFFFu - wall) << 32) | b; }
 
-geometry::EllipsoidPose pose(const Bodies& bodies, std::size_t i) {
-  return {bodies.position[i], bodies.rotation(i), bodies.axes[i]};
+// Half-width of an ellipsoid along unit direction d (global): sqrt(d^T M d), M = R diag(a^2, b^2, c^2) R^T.
+double half_width(const SemiAxes& axes, const Eigen::Matrix3d& rotation, const Eigen::Vector3d& d) {
+  const Eigen::Vector3d local = rotation.transpose() * d;
+  return std::sqrt(local.x() * local.x() * axes.a * axes.a + local.y() * local.y() * axes.b * axes.b +
+                   local.z() * local.z() * axes.c * axes.c);
+}
+
+// Two spheres in closed form (the narrow phase's answer for spheres, without its iteration).
+geometry::EllipsoidContact sphere_contact(const Eigen::Vector3d& xa, double ra, const Eigen::Matrix3d& rot_a,
+                                          const Eigen::Vector3d& xb, double rb, const Eigen::Matrix3d& rot_b) {
+  geometry::EllipsoidContact c;
+  const Eigen::Vector3d r = xb - xa;
+  const double distance = r.norm();
+  if (!(distance > 0.0)) return c;  // coincident centres: no defined normal (not_converged)
+  c.status = geometry::ContactStatus::ok;
+  c.normal = r / distance;
+  c.gap = distance - ra - rb;
+  c.contact_point = xa + (ra + 0.5 * c.gap) * c.normal;
+  c.surface_point_a_body = rot_a.transpose() * (ra * c.normal);
+  c.surface_point_b_body = rot_b.transpose() * (-rb * c.normal);
+  return c;
 }
 
 void describe_end(plugin::EndGeometry& end, const SemiAxes& axes, const Eigen::Vector3d& point,
                   const Eigen::Matrix3d& rotation, const plugin::LocalAxes& local) {
-  const PrincipalCurvatures k = principal_curvatures(axes, point);
+  const PrincipalCurvatures k = axes.is_sphere() ? PrincipalCurvatures{1.0 / axes.a, 1.0 / axes.a}
+                                                 : principal_curvatures(axes, point);
   end.principal_curvature[0] = k.major;
   end.principal_curvature[1] = k.minor;
   end.surface_point_body = point;
@@ -148,13 +168,13 @@ void Scene::update_contact(ContactRecord& c, double gap, const Eigen::Vector3d& 
   c.axes = host::transport_axes(c.axes, normal);
   const std::size_t b = c.b;
   // Relative velocity of end 2's material point at the contact against end 1's.
-  Eigen::Vector3d relative = bodies.velocity[b] + bodies.angular_velocity(b).cross(point - bodies.position[b]);
+  Eigen::Vector3d relative = bodies.velocity[b] + omega_[b].cross(point - bodies.position[b]);
   double effective_mass = bodies.mass[b];
   if (c.wall >= 0) {
     relative -= walls[c.wall].velocity;
   } else {
     const std::size_t a = c.a;
-    relative -= bodies.velocity[a] + bodies.angular_velocity(a).cross(point - bodies.position[a]);
+    relative -= bodies.velocity[a] + omega_[a].cross(point - bodies.position[a]);
     effective_mass = effective_mass_eq18(bodies.mass[a], bodies.mass[b]);
   }
   plugin::ContactState state;
@@ -162,8 +182,8 @@ void Scene::update_contact(ContactRecord& c, double gap, const Eigen::Vector3d& 
   state.relative_translation_increment = c.axes.to_local(relative * dt);
   state.effective_mass = effective_mass;
   state.energy_tracking = settings.energy_tracking;
-  if (surface_a != nullptr) describe_end(state.end1, bodies.axes[c.a], *surface_a, bodies.rotation(c.a), c.axes);
-  describe_end(state.end2, bodies.axes[b], surface_b, bodies.rotation(b), c.axes);
+  if (surface_a != nullptr) describe_end(state.end1, bodies.axes[c.a], *surface_a, rotation_[c.a], c.axes);
+  describe_end(state.end2, bodies.axes[b], surface_b, rotation_[b], c.axes);
   const bool active = c.model->checkActivity(gap);
   state.activated = active && !c.active;
   if (active) {
@@ -222,6 +242,12 @@ void Scene::remove_stale() {
 
 void Scene::compute_forces(double dt) {
   const std::size_t n = bodies.size();
+  rotation_.resize(n);
+  omega_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    rotation_[i] = bodies.rotation(i);
+    omega_[i] = bodies.angular_velocity(i);
+  }
   for (std::size_t i = 0; i < n; ++i) {
     bodies.force[i] = bodies.mass[i] * settings.gravity;
     bodies.torque[i].setZero();
@@ -245,10 +271,24 @@ void Scene::compute_forces(double dt) {
     const double margin = settings.detection_margin * std::min(bodies.axes[a].shortest(), bodies.axes[b].shortest());
     const double reach = bodies.bounding_radius[a] + bodies.bounding_radius[b] + margin;
     if ((bodies.position[b] - bodies.position[a]).squaredNorm() > reach * reach) continue;
+    const bool spheres = bodies.axes[a].is_sphere() && bodies.axes[b].is_sphere();
+    // Separating-axis test along the line of centres: if the two bodies' extents along it do not
+    // reach each other (plus the margin), they are apart; cheaper than the narrow phase.
+    if (!spheres) {
+      const Eigen::Vector3d r = bodies.position[b] - bodies.position[a];
+      const double distance = r.norm();
+      const Eigen::Vector3d d = r / distance;
+      if (distance > half_width(bodies.axes[a], rotation_[a], d) + half_width(bodies.axes[b], rotation_[b], d) + margin)
+        continue;
+    }
     const std::uint64_t key = pair_key(a, b);
     const auto existing = lookup_.find(key);
     const double warm = existing != lookup_.end() ? contacts_[existing->second].lambda : 0.5;
-    const geometry::EllipsoidContact g = geometry::ellipsoid_contact(pose(bodies, a), pose(bodies, b), warm);
+    const geometry::EllipsoidContact g =
+        spheres ? sphere_contact(bodies.position[a], bodies.axes[a].a, rotation_[a], bodies.position[b], bodies.axes[b].a,
+                             rotation_[b])
+            : geometry::ellipsoid_contact({bodies.position[a], rotation_[a], bodies.axes[a]},
+                                          {bodies.position[b], rotation_[b], bodies.axes[b]}, warm);
     if (g.status == geometry::ContactStatus::not_converged)
       throw EngineError(fmt::format("step {}: narrow phase did not converge for bodies {} and {}", steps_ + 1, a, b));
     if (g.status != geometry::ContactStatus::ok || g.gap >= margin) continue;
@@ -258,7 +298,7 @@ void Scene::compute_forces(double dt) {
   }
   // Body-wall contacts, closed form.
   for (std::uint32_t b = 0; b < n; ++b) {
-    const geometry::EllipsoidPose p = pose(bodies, b);
+    const geometry::EllipsoidPose p{bodies.position[b], rotation_[b], bodies.axes[b]};
     for (std::int32_t w = 0; w < static_cast<std::int32_t>(walls.size()); ++w) {
       const Wall& wall = walls[w];
       const double margin = settings.detection_margin * bodies.axes[b].shortest();
@@ -273,7 +313,7 @@ void Scene::compute_forces(double dt) {
   // Cundall's local damping: each force component reduced by alpha |F| against the velocity.
   if (settings.local_damping > 0.0) {
     for (std::size_t i = 0; i < n; ++i) {
-      const Eigen::Vector3d omega = bodies.angular_velocity(i);
+      const Eigen::Vector3d& omega = omega_[i];
       for (int k = 0; k < 3; ++k) {
         bodies.force[i][k] -= settings.local_damping * std::abs(bodies.force[i][k]) *
                               (bodies.velocity[i][k] > 0.0 ? 1.0 : bodies.velocity[i][k] < 0.0 ? -1.0 : 0.0);

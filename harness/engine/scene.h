@@ -100,6 +100,9 @@ class Scene {
   std::vector<ContactRecord> contacts_;
   BroadPhase broad_phase_;
   std::vector<double> reach_;  // bounding radius + half the detection margin, per body
+  // Per-step caches, refreshed at the start of compute_forces: rotation matrices and angular velocities.
+  std::vector<Eigen::Matrix3d> rotation_;
+  std::vector<Eigen::Vector3d> omega_;
   std::unordered_map<std::uint64_t, std::size_t> lookup_;
   double time_ = 0.0;
   std::uint64_t steps_ = 0;

@@ -1,0 +1,104 @@
+// Engine benchmarks: the ellipsoid narrow phase per pair (warm and cold start), and whole
+// time steps of dense confined packs (particle-steps per second) for spheres and P3 ellipsoids
+// at 1,000 and 10,000 bodies, to show the cost per particle-step stays flat in N.
+//
+//   ./build/bin/bench_engine --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
+//
+// The pack (experiments/lattice_pack.h): bodies on a lattice whose spacing is their extent shrunk
+// by 0.2 %, jittered by 0.05 rad and 1e-4 of the spacing, inside six walls; Table 1 material,
+// paper convention. Each neighbour pair overlaps slightly: about six contacts per body.
+#include <benchmark/benchmark.h>
+
+#include <Eigen/Geometry>
+#include <cstdlib>
+#include <random>
+
+#include "engine/scene.h"
+#include "engine/timestep.h"
+#include "experiments/lattice_pack.h"
+#include "geometry/ellipsoid_contact.h"
+#include "host/plugin_library.h"
+
+namespace {
+
+using namespace hertzmorph;
+
+const host::PluginLibrary& library() {
+  static const host::PluginLibrary loaded([] {
+    const char* env = std::getenv("HERTZMORPH_MODEL");
+    return std::string(env != nullptr && env[0] != '\0' ? env : HERTZMORPH_BENCH_PLUGIN_PATH);
+  }());
+  return loaded;
+}
+
+// 1,024 random P3 pairs overlapping by about 0.1 % of the minor semi-axis, random orientations.
+struct PairSet {
+  std::vector<geometry::EllipsoidPose> a, b;
+  std::vector<double> lambda;
+  PairSet() {
+    const SemiAxes axes = semi_axes_eq5({0.5, 0.25, 0.0063});
+    std::mt19937_64 random(7);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    for (int i = 0; i < 1024; ++i) {
+      auto turn = [&] {
+        return Eigen::AngleAxisd(3.14159 * unit(random), Eigen::Vector3d(unit(random), unit(random), unit(random)).normalized())
+            .toRotationMatrix();
+      };
+      geometry::EllipsoidPose pa{Eigen::Vector3d::Zero(), turn(), axes}, pb{Eigen::Vector3d::Zero(), turn(), axes};
+      const Eigen::Vector3d direction = Eigen::Vector3d(unit(random), unit(random), unit(random)).normalized();
+      double near = 0.0, far = 4.0 * axes.c;  // bisection on the distance for gap = -2.5e-6 m
+      for (int k = 0; k < 60; ++k) {
+        pb.position = 0.5 * (near + far) * direction;
+        (geometry::ellipsoid_contact(pa, pb).gap < -2.5e-6 ? near : far) = 0.5 * (near + far);
+      }
+      pb.position = near * direction;
+      a.push_back(pa);
+      b.push_back(pb);
+      lambda.push_back(geometry::ellipsoid_contact(pa, pb).lambda);
+    }
+  }
+};
+
+const PairSet& pairs() {
+  static const PairSet set;
+  return set;
+}
+
+void narrow_phase(benchmark::State& state, bool warm) {
+  const PairSet& set = pairs();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const auto c = geometry::ellipsoid_contact(set.a[i], set.b[i], warm ? set.lambda[i] : 0.5);
+    benchmark::DoNotOptimize(c.gap);
+    i = (i + 1) & 1023;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK_CAPTURE(narrow_phase, warm, true);
+BENCHMARK_CAPTURE(narrow_phase, cold, false);
+
+void pack_steps(benchmark::State& state, ShapeParameters shape) {
+  const host::ModelPtr prototype = library().create_instance();
+  engine::Scene scene(*prototype, io::Material{}, Convention::paper);
+  experiments::LatticePackConfig config;
+  config.shape = shape;
+  config.count = static_cast<int>(state.range(0));
+  experiments::build_lattice_pack(scene, config);
+  const double dt = engine::estimate_timestep(semi_axes_eq5(shape), io::Material{}).recommended();
+  scene.initialise(dt);
+  for (int k = 0; k < 20; ++k) scene.step(dt);  // warm: contacts created, lists built
+  for (auto _ : state) scene.step(dt);
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(scene.bodies.size()));
+  state.counters["contacts_per_body"] = static_cast<double>(scene.active_contacts()) / scene.bodies.size();
+  state.counters["ns_per_particle_step"] = benchmark::Counter(
+      static_cast<double>(state.iterations() * scene.bodies.size()),
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK_CAPTURE(pack_steps, spheres, ShapeParameters{1.0, 1.0, 0.0063})
+    ->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(pack_steps, ellipsoids_p3, ShapeParameters{0.5, 0.25, 0.0063})
+    ->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
