@@ -218,6 +218,8 @@ void HertzMorphModel::update_derived() {
   d.effective_modulus = effective_young_modulus_eq14(properties_.material[0], properties_.material[1]);
   d.shear = effective_shear_eq22(properties_.material[0], properties_.material[1]);
   d.shear_stiffness_prefactor = shear_stiffness_prefactor_eq21(d.shear.shear_modulus, d.shear.poisson_ratio);
+  d.normal_timestep_factor = dashpot_timestep_factor(properties_.normal_damping_ratio);
+  d.shear_timestep_factor = dashpot_timestep_factor(properties_.shear_damping_ratio);
   for (int end = 0; end < 2; ++end) {
     const ShapeParameters& shape = properties_.shape[end];
     auto& e = d.end[end];
@@ -243,22 +245,22 @@ bool HertzMorphModel::validate(ContactState& state, double /*timestep*/) {
 // Without a shape, the host's principal curvatures (PFC's way: a ball 1/R, a facet 0).
 double HertzMorphModel::curvature_sum(int end, const EndGeometry& geometry) const {
   const auto& e = derived_.end[end];
-  const std::string which = "end " + std::to_string(end + 1);
+  const auto which = [end] { return "end " + std::to_string(end + 1); };  // only for messages
   if (e.has_shape) {
     if (e.is_sphere) return e.sphere_curvature_sum;
     if (!geometry.has_surface_point)
-      throw InputError(which + " has an ellipsoid shape but the host gave no contact point in its body frame");
+      throw InputError(which() + " has an ellipsoid shape but the host gave no contact point in its body frame");
     const Eigen::Vector3d& p = geometry.surface_point_body;
     const double off_surface = implicit_surface(e.axes, p);
     if (!(std::abs(off_surface) <= 1e-6))
-      throw InputError(which + " contact point (" + format_number(p.x()) + ", " + format_number(p.y()) + ", " +
+      throw InputError(which() + " contact point (" + format_number(p.x()) + ", " + format_number(p.y()) + ", " +
                        format_number(p.z()) + ") m is not on its surface: x^2/a^2 + y^2/b^2 + z^2/c^2 - 1 = " +
                        format_number(off_surface) + "; valid range is [-1e-6, 1e-6]");
     return 2.0 * mean_curvature(e.axes, p);
   }
   const double sum = geometry.principal_curvature[0] + geometry.principal_curvature[1];
   if (!(geometry.principal_curvature[0] >= 0.0 && geometry.principal_curvature[1] >= 0.0 && std::isfinite(sum)))
-    throw InputError(which + " principal curvatures (" + format_number(geometry.principal_curvature[0]) + ", " +
+    throw InputError(which() + " principal curvatures (" + format_number(geometry.principal_curvature[0]) + ", " +
                      format_number(geometry.principal_curvature[1]) + ") 1/m are invalid; valid range is [0, inf) each");
   return sum;
 }
@@ -349,8 +351,8 @@ bool HertzMorphModel::forceDisplacementLaw(ContactState& state, double timestep)
     r.shear_dashpot_force = shear_dashpot_force_eq26(p.shear_damping_ratio, state.effective_mass, r.shear_stiffness,
                                                      shear_increment / timestep);
   const double tangent = hertz_tangent_stiffness(r.hertz_force, r.overlap);
-  r.timestep_stiffness = {timestep_stiffness(std::max(tangent, r.normal_stiffness), p.normal_damping_ratio),
-                          timestep_stiffness(r.shear_stiffness, p.shear_damping_ratio)};
+  r.timestep_stiffness = {std::max(tangent, r.normal_stiffness) * derived_.normal_timestep_factor,
+                          r.shear_stiffness * derived_.shear_timestep_factor};
 
   if (state.energy_tracking) {
     if (!energies_) energies_ = std::make_unique<ContactEnergies>();

@@ -35,6 +35,7 @@ struct DerivedCoefficients {
   double effective_modulus = 0.0;  // E_e, Eq 14
   EffectiveShear shear{0.0, 0.0};  // G_e, nu_e, Eq 22
   double shear_stiffness_prefactor = 0.0;  // Eq 21's material part
+  double normal_timestep_factor = 1.0, shear_timestep_factor = 1.0;  // dashpot_timestep_factor(beta)
   struct End {
     bool has_shape = false;
     bool is_sphere = false;

@@ -254,6 +254,7 @@ int run_validate_command(const CommonOptions& common, const std::string& out_dir
 struct CollideOptions {
   std::string a = "P1", b = "P1", convention = "paper";
   double speed = 1.0, angle = 0.0, timestep = 0.0;
+  std::string vtu_directory;
   std::vector<std::string> rotate_a, rotate_b;
   std::vector<double> spin_a, spin_b;
   bool json = false;
@@ -277,7 +278,9 @@ int run_collide_command(const CommonOptions& common, const CollideOptions& o) {
   config.timestep = hm::require("--dt", o.timestep, hm::closed_open(0.0, 1e-2, "s (0 = automatic)"));
   const auto library = load_plugin(common);
   const hm::host::ModelPtr prototype = library->create_instance();
+  config.vtu_directory = o.vtu_directory;
   const auto result = hm::experiments::run_collide(*prototype, config);
+  for (const std::string& warning : result.warnings) std::cerr << "warning: " << warning << "\n";
   const auto out = hm::experiments::collide_json(result);
   if (o.json) {
     std::cout << out.dump(2) << "\n";
@@ -350,6 +353,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"paper", "hertz", "elliptic"}))
       ->capture_default_str();
   collide->add_flag("--json", collide_options.json, "print the result as JSON");
+  collide->add_option("--vtu", collide_options.vtu_directory, "directory for ParaView snapshots (collide.pvd)");
 
   for (CLI::App* sub : {two, validate, collide}) {
     sub->add_option("--shapes", common.shapes_path, "shape library (default: data/shapes.json)");

@@ -8,6 +8,8 @@
 #include "engine/timestep.h"
 #include "hertzmorph/input_error.h"
 #include "hertzmorph/material.h"
+#include "io/atomic_file.h"
+#include "io/vtu.h"
 #include "version.h"
 
 namespace hertzmorph::experiments {
@@ -80,8 +82,15 @@ CollideResult run_collide(const plugin::ContactModelMechanical& prototype, const
   // Timestep: 0.2 x the Rayleigh estimate (with the off-centre reduction), and at least 200
   // steps in the Hertz contact time of two spheres of the shortest semi-axes (a lower bound).
   double dt = config.timestep;
+  const engine::TimestepEstimate estimate = engine::estimate_timestep(
+      wall || axes_a.shortest() <= bodies.axes[b].shortest() ? axes_a : bodies.axes[b], config.material);
+  result.timestep_recommended = estimate.recommended();
+  if (dt > estimate.recommended())
+    result.warnings.push_back(fmt::format(
+        "--dt {:.4g} s is {:.3g} times the recommended timestep {:.4g} s (0.2 x the Rayleigh estimate {:.4g} s "
+        "reduced {:.3g}x for off-centre contacts)",
+        dt, dt / estimate.recommended(), estimate.recommended(), estimate.rayleigh, std::sqrt(estimate.mass_factor)));
   if (dt == 0.0) {
-    const engine::TimestepEstimate estimate = engine::estimate_timestep(axes_a, config.material);
     const double r_a = axes_a.shortest();
     const double r_b = wall ? INFINITY : bodies.axes[b].shortest();
     const double r_star = wall ? r_a : r_a * r_b / (r_a + r_b);
@@ -98,12 +107,27 @@ CollideResult run_collide(const plugin::ContactModelMechanical& prototype, const
   const Eigen::Vector3d relative_before = bodies.velocity[a] - (wall ? Eigen::Vector3d::Zero() : bodies.velocity[b]);
 
   scene.initialise(dt);
+  std::vector<io::PvdEntry> frames;
+  const auto snapshot = [&]() {
+    if (config.vtu_directory.empty()) return;
+    const std::string stem = fmt::format("{:04d}.vtu", frames.size());
+    io::write_bodies_vtu(config.vtu_directory + "/bodies_" + stem, scene);
+    io::write_contacts_vtu(config.vtu_directory + "/contacts_" + stem, scene);
+    frames.push_back({scene.time(), "bodies_" + stem, 0});
+    frames.push_back({scene.time(), "contacts_" + stem, 1});
+  };
+  if (!config.vtu_directory.empty()) io::ensure_directory(config.vtu_directory);
+  snapshot();
   // Time to close the gap, then a generous bound on the contact (10x the slowest Hertz estimate).
   const double max_time = 4.0 * gap / (config.speed * std::cos(angle)) + 1e4 * dt + 0.05;
   double first_contact = -1.0, last_contact = -1.0;
   bool parted = false;
+  // Snapshots: evenly over the expected run (approach plus twice the Hertz contact time).
+  const double expected = gap / (config.speed * std::cos(angle)) + 2.0 * 200.0 * dt;
+  const std::uint64_t every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(expected / dt / std::max(1, config.vtu_frames)));
   while (scene.time() < max_time) {
     scene.step(dt);
+    if (scene.steps() % every == 0) snapshot();
     bool touching = false;
     for (const engine::ContactRecord& c : scene.contacts()) {
       if (!c.active) continue;
@@ -125,6 +149,8 @@ CollideResult run_collide(const plugin::ContactModelMechanical& prototype, const
     throw engine::EngineError(fmt::format("collide: the bodies never touched within {:.3g} s", max_time));
   if (!parted)
     throw engine::EngineError(fmt::format("collide: the bodies were still in contact after {:.3g} s", max_time));
+  snapshot();
+  if (!config.vtu_directory.empty()) io::write_pvd(config.vtu_directory + "/collide.pvd", frames);
   result.steps = scene.steps();
   result.contact_duration = last_contact - first_contact + dt;
   const Eigen::Vector3d relative_after = bodies.velocity[a] - (wall ? Eigen::Vector3d::Zero() : bodies.velocity[b]);
@@ -178,6 +204,8 @@ nlohmann::ordered_json collide_json(const CollideResult& r) {
                    {"slip", r.energy_slip}};
   out["steps"] = r.steps;
   out["dt"] = r.timestep;
+  out["dt_recommended"] = r.timestep_recommended;
+  out["warnings"] = r.warnings;
   out["material"] = {{"young_modulus", c.material.young_modulus},     {"poisson_ratio", c.material.poisson_ratio},
                      {"density", c.material.density},                 {"friction", c.material.friction},
                      {"normal_damping_ratio", c.material.normal_damping_ratio},

@@ -36,6 +36,8 @@ struct CollideConfig {
   double initial_gap = 0.0;    // m; 0: 1e-3 x the shortest semi-axis
   double wall_young_modulus = 0.0;  // Pa; 0: the wall has the particles' material (1e30: rigid)
   bool energy_tracking = true;
+  std::string vtu_directory;   // if set: ParaView snapshots (bodies_NNNN.vtu, contacts_NNNN.vtu, collide.pvd)
+  int vtu_frames = 50;         // snapshots over the run
 };
 
 struct CollideResult {
@@ -55,6 +57,8 @@ struct CollideResult {
   Eigen::Vector3d momentum_initial = Eigen::Vector3d::Zero(), momentum_final = Eigen::Vector3d::Zero();
   Eigen::Vector3d angular_momentum_initial = Eigen::Vector3d::Zero(), angular_momentum_final = Eigen::Vector3d::Zero();
   double mass_a = 0.0, mass_b = 0.0;
+  double timestep_recommended = 0.0;  // s, 0.2 x the Rayleigh estimate with the off-centre reduction
+  std::vector<std::string> warnings;  // e.g. a user timestep above the recommended one
 };
 
 CollideResult run_collide(const plugin::ContactModelMechanical& prototype, const CollideConfig& config);

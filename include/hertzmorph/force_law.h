@@ -143,9 +143,9 @@ inline Eigen::Vector2d shear_dashpot_force_eq26(double damping_ratio, double eff
 // (1.5 F / delta; equals Eq 18's k_n under `hertz`, sqrt(2) k_n under `paper`), raised for a
 // dashpot of ratio beta: central differences are stable for dt < 2 (sqrt(1 + beta^2) - beta) / omega,
 // which is the undamped limit with k / (sqrt(1 + beta^2) - beta)^2.
-inline double timestep_stiffness(double tangent_stiffness, double damping_ratio) {
+inline double dashpot_timestep_factor(double damping_ratio) {
   const double reduction = std::sqrt(1.0 + damping_ratio * damping_ratio) - damping_ratio;
-  return tangent_stiffness / (reduction * reduction);
+  return 1.0 / (reduction * reduction);
 }
 inline double hertz_tangent_stiffness(double hertz_force, double overlap) {
   return overlap > 0.0 ? 1.5 * hertz_force / overlap : 0.0;
