@@ -110,7 +110,7 @@ CollideResult run_collide(const plugin::ContactModelMechanical& prototype, const
   std::vector<io::PvdEntry> frames;
   const auto snapshot = [&]() {
     if (config.vtu_directory.empty()) return;
-    const std::string stem = fmt::format("{:04d}.vtu", frames.size());
+    const std::string stem = fmt::format("{:04d}.vtu", frames.size() / 2);
     io::write_bodies_vtu(config.vtu_directory + "/bodies_" + stem, scene);
     io::write_contacts_vtu(config.vtu_directory + "/contacts_" + stem, scene);
     frames.push_back({scene.time(), "bodies_" + stem, 0});
