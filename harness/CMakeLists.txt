@@ -14,6 +14,7 @@ add_library(harness_core STATIC
   experiments/lattice_pack.cpp
   engine/bodies.cpp
   engine/broad_phase.cpp
+  geometry/clump.cpp
   engine/integrator.cpp
   engine/walls.cpp
   engine/scene.cpp

@@ -178,8 +178,12 @@ int run_twoparticle_command(const CommonOptions& common, const std::string& shap
                             const std::optional<double>& omega, const std::optional<double>& sphericity,
                             const std::optional<double>& diameter, const std::string& convention,
                             const std::vector<std::string>& rotate_lower, const std::vector<std::string>& rotate_upper,
+                            const std::string& geometry, int spheres, const std::string& curvature,
                             const std::string& out_dir, bool json) {
   hm::experiments::TwoParticleConfig config;
+  config.geometry = geometry == "clump" ? hm::experiments::TwoParticleGeometry::clump : hm::experiments::TwoParticleGeometry::exact;
+  config.spheres = static_cast<int>(hm::require("--spheres", spheres, hm::closed_closed(1.0, 1000.0)));
+  config.pebble_curvature = curvature == "pebble";
   config.rotation_lower = parse_rotations("--rotate-lower", rotate_lower);
   config.rotation_upper = parse_rotations("--rotate-upper", rotate_upper);
   const int custom = omega.has_value() + sphericity.has_value() + diameter.has_value();
@@ -329,6 +333,15 @@ int main(int argc, char** argv) {
   std::vector<std::string> rotate_lower, rotate_upper;
   two->add_option("--rotate-lower", rotate_lower, "turn the lower body: AXIS:DEG about global x|y|z (repeatable; y:90 lays it on its side)");
   two->add_option("--rotate-upper", rotate_upper, "turn the upper body: AXIS:DEG (repeatable)");
+  std::string geometry = "exact", curvature = "ellipsoid";
+  int spheres = 10;
+  two->add_option("--geometry", geometry, "exact ellipsoids or bubble-packed clumps")
+      ->check(CLI::IsMember({"exact", "clump"}))
+      ->capture_default_str();
+  two->add_option("--spheres", spheres, "pebbles per clump (--geometry clump)")->capture_default_str();
+  two->add_option("--curvature", curvature, "clumps: the ellipsoid's curvature at the contact (the article) or the pebble's (PFC)")
+      ->check(CLI::IsMember({"ellipsoid", "pebble"}))
+      ->capture_default_str();
   two->add_option("--out", out_dir, "directory for the history CSV and summary JSON");
   two->add_flag("--json", two_json, "print the summary as JSON");
 
@@ -380,7 +393,8 @@ int main(int argc, char** argv) {
     if (*info) return run_plugin_info(common, info_json);
     if (*two)
       return run_twoparticle_command(common, shape_name, shape_option->count() > 0, omega, sphericity, diameter,
-                                     convention, rotate_lower, rotate_upper, out_dir, two_json);
+                                     convention, rotate_lower, rotate_upper, geometry, spheres, curvature, out_dir,
+                                     two_json);
     if (*validate) return run_validate_command(common, validate_out, validate_json, !no_plots);
     if (*collide) return run_collide_command(common, collide_options);
   } catch (const hm::InputError& e) {

@@ -24,6 +24,7 @@ hertzmorph_test(test_twoparticle)
 hertzmorph_test(test_engine)
 hertzmorph_test(test_broad_phase)
 hertzmorph_test(test_vtu)
+hertzmorph_test(test_clump)
 
 # The command line, end to end: the README's main command, exit codes, and the host not being
 # linked against the plugin.

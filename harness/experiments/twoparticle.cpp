@@ -4,11 +4,13 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
+#include "geometry/clump.h"
 #include "geometry/ellipsoid_contact.h"
 #include "hertzmorph/elliptic_hertz.h"
 #include "hertzmorph/input_error.h"
@@ -165,86 +167,183 @@ TwoParticleResult run_twoparticle(const plugin::ContactModelMechanical& prototyp
 
   const double effective_mass = effective_mass_eq18(result.mass, result.mass);
   const double detection_margin = 0.05 * axes.shortest();  // a contact exists while gap < this
+  const bool clump = config.geometry == TwoParticleGeometry::clump;
+  geometry::ClumpTemplate pack;
+  if (clump) {
+    pack = geometry::bubble_pack(axes, config.spheres);
+    result.clump_surface_error_max = pack.surface_error_max;
+    result.clump_surface_error_mean = pack.surface_error_mean;
+  }
 
-  host::ModelPtr model;
-  plugin::LocalAxes local_axes;
-  bool was_active = false;
+  // One contact per slot: the exact pair, or one pebble pair (lower pebble, upper pebble).
+  struct Slot {
+    host::ModelPtr model;
+    plugin::LocalAxes axes;
+    bool active = false;
+    bool seen = false;
+  };
+  std::map<std::pair<int, int>, Slot> slots;
   double lambda = 0.5;
   double time = 0.0;
+  double friction = 0.0;  // frictionless approach, as in the article
 
-  auto step = [&](int stage, const Eigen::Vector3d& relative_velocity, double dt) {
-    const geometry::EllipsoidContact contact = geometry::ellipsoid_contact(lower, upper, lambda);
-    if (contact.status != geometry::ContactStatus::ok)
-      throw std::runtime_error(fmt::format("narrow phase failed at t = {:.9g} s (stage {}): {}", time, stage,
-                                           contact.status == geometry::ContactStatus::no_solution
-                                               ? "the normal line misses a body"
-                                               : "the Perram-Wertheim iteration did not converge"));
-    lambda = contact.lambda;
-    plugin::ContactState state;
-    state.gap = contact.gap;
-    if (!model) {
-      if (contact.gap >= detection_margin) return;
-      // PFC's lifecycle: the contact's own model is a clone of the prototype, with its properties.
-      model = host::make_contact_model(prototype);
-      set_property(*model, "convention", std::string(convention_name(config.convention)));
-      set_property(*model, "young_modulus_1", config.material.young_modulus);
-      set_property(*model, "young_modulus_2", config.material.young_modulus);
-      set_property(*model, "poisson_ratio_1", config.material.poisson_ratio);
-      set_property(*model, "poisson_ratio_2", config.material.poisson_ratio);
-      set_property(*model, "normal_damping_ratio", config.material.normal_damping_ratio);
-      set_property(*model, "shear_damping_ratio", config.material.shear_damping_ratio);
-      set_property(*model, "friction", 0.0);  // frictionless approach, as in the article
-      for (const char* suffix : {"_1", "_2"}) {
-        set_property(*model, (std::string("aspect_ratio") + suffix).c_str(), config.shape.aspect_ratio);
-        set_property(*model, (std::string("sphericity") + suffix).c_str(), config.shape.sphericity_index);
-        set_property(*model, (std::string("equivalent_diameter") + suffix).c_str(), config.shape.equivalent_diameter);
+  struct PairGeometry {
+    double gap;
+    Eigen::Vector3d normal;       // from the lower body to the upper
+    Eigen::Vector3d point_lower;  // surface point handed to the model, lower body's frame
+    Eigen::Vector3d point_upper;
+    double pebble_lower = 0.0, pebble_upper = 0.0;  // pebble radii (clumps)
+  };
+  const bool shapes_in_model = !(clump && config.pebble_curvature);
+
+  // PFC's lifecycle for one contact: created (clone + copy + properties + validate) when the gap
+  // drops below the margin, forceDisplacementLaw while active, deleted when the pair parts.
+  auto advance = [&](const std::pair<int, int>& key, const PairGeometry& g, const Eigen::Vector3d& relative_velocity,
+                     double dt) {
+    auto found = slots.find(key);
+    if (found == slots.end()) {
+      if (g.gap >= detection_margin) return;
+      Slot slot;
+      slot.model = host::make_contact_model(prototype);
+      plugin::ContactModelMechanical& m = *slot.model;
+      set_property(m, "convention", std::string(convention_name(config.convention)));
+      set_property(m, "young_modulus_1", config.material.young_modulus);
+      set_property(m, "young_modulus_2", config.material.young_modulus);
+      set_property(m, "poisson_ratio_1", config.material.poisson_ratio);
+      set_property(m, "poisson_ratio_2", config.material.poisson_ratio);
+      set_property(m, "normal_damping_ratio", config.material.normal_damping_ratio);
+      set_property(m, "shear_damping_ratio", config.material.shear_damping_ratio);
+      set_property(m, "friction", friction);
+      if (shapes_in_model) {
+        for (const char* suffix : {"_1", "_2"}) {
+          set_property(m, (std::string("aspect_ratio") + suffix).c_str(), config.shape.aspect_ratio);
+          set_property(m, (std::string("sphericity") + suffix).c_str(), config.shape.sphericity_index);
+          set_property(m, (std::string("equivalent_diameter") + suffix).c_str(), config.shape.equivalent_diameter);
+        }
       }
-      local_axes = host::initial_axes(contact.normal);
-      model->validate(state, dt);
+      slot.axes = host::initial_axes(g.normal);
+      plugin::ContactState first;
+      first.gap = g.gap;
+      m.validate(first, dt);
       ++result.contacts_created;
+      found = slots.emplace(key, std::move(slot)).first;
     } else {
-      local_axes = host::transport_axes(local_axes, contact.normal);
+      found->second.axes = host::transport_axes(found->second.axes, g.normal);
     }
-    state.relative_translation_increment = local_axes.to_local(relative_velocity * dt);
+    Slot& slot = found->second;
+    slot.seen = true;
+    plugin::ContactState state;
+    state.gap = g.gap;
+    state.relative_translation_increment = slot.axes.to_local(relative_velocity * dt);
     state.effective_mass = effective_mass;
-    state.end1.surface_point_body = contact.surface_point_a_body;
-    state.end1.has_surface_point = true;
-    state.end2.surface_point_body = contact.surface_point_b_body;
-    state.end2.has_surface_point = true;
-    state.end1.shear_s_body = lower.rotation.transpose() * local_axes.shear_s;
-    state.end1.shear_t_body = lower.rotation.transpose() * local_axes.shear_t;
-    state.end1.has_shear_axes = true;
-    state.end2.shear_s_body = upper.rotation.transpose() * local_axes.shear_s;
-    state.end2.shear_t_body = upper.rotation.transpose() * local_axes.shear_t;
-    state.end2.has_shear_axes = true;
-    const PrincipalCurvatures k1 = principal_curvatures(axes, contact.surface_point_a_body);
-    const PrincipalCurvatures k2 = principal_curvatures(axes, contact.surface_point_b_body);
-    state.end1.principal_curvature[0] = k1.major;
-    state.end1.principal_curvature[1] = k1.minor;
-    state.end2.principal_curvature[0] = k2.major;
-    state.end2.principal_curvature[1] = k2.minor;
-    const bool active = model->checkActivity(state.gap);
-    state.activated = active && !was_active;
-    if (active) {
-      model->forceDisplacementLaw(state, dt);
-    } else if (was_active) {
-      model->resetForcesAndMoments();
-    }
-    was_active = active;
-    if (contact.gap >= detection_margin && model->isOKToDelete()) {
-      model.reset();
+    auto describe = [&](plugin::EndGeometry& end, const Eigen::Matrix3d& rotation, const Eigen::Vector3d& point,
+                        double pebble) {
+      end.surface_point_body = point;
+      end.has_surface_point = true;
+      end.shear_s_body = rotation.transpose() * slot.axes.shear_s;
+      end.shear_t_body = rotation.transpose() * slot.axes.shear_t;
+      end.has_shear_axes = true;
+      const PrincipalCurvatures k = clump && config.pebble_curvature ? PrincipalCurvatures{1.0 / pebble, 1.0 / pebble}
+                                                                     : principal_curvatures(axes, point);
+      end.principal_curvature[0] = k.major;
+      end.principal_curvature[1] = k.minor;
+    };
+    describe(state.end1, lower.rotation, g.point_lower, g.pebble_lower);
+    describe(state.end2, upper.rotation, g.point_upper, g.pebble_upper);
+    const bool active = slot.model->checkActivity(state.gap);
+    state.activated = active && !slot.active;
+    if (active) slot.model->forceDisplacementLaw(state, dt);
+    else if (slot.active) slot.model->resetForcesAndMoments();
+    slot.active = active;
+    if (g.gap >= detection_margin && slot.model->isOKToDelete()) {
+      slots.erase(found);
       ++result.contacts_deleted;
-      was_active = false;
-      return;
     }
-    if (config.record_history) {
-      const Eigen::Vector2d shear = get_shear(*model, "shear_force");
-      const Eigen::Vector2d shear_dashpot = get_shear(*model, "shear_dashpot_force");
-      result.history.push_back({time, stage, upper.position.x(), upper.position.z(), contact.gap,
-                                get_number(*model, "effective_radius"), get_number(*model, "hertz_force"),
-                                get_number(*model, "normal_dashpot_force"), shear.x(), shear.y(), shear_dashpot.x(),
-                                shear_dashpot.y(), get_number(*model, "normal_stiffness"),
-                                get_number(*model, "shear_stiffness")});
+  };
+
+  // Totals over the contacts: scalar sums of the normal parts, the vector sum of the shear parts.
+  struct Totals {
+    double hertz = 0.0, normal_dashpot = 0.0, effective_radius = 0.0, normal_stiffness = 0.0, shear_stiffness = 0.0;
+    Eigen::Vector3d shear = Eigen::Vector3d::Zero(), shear_dashpot = Eigen::Vector3d::Zero();
+    int active = 0;
+  };
+  auto totals = [&]() {
+    Totals t;
+    double strongest = -1.0;
+    for (const auto& [key, slot] : slots) {
+      if (!slot.active) continue;
+      const plugin::ContactModelMechanical& m = *slot.model;
+      const double hertz = get_number(m, "hertz_force");
+      t.hertz += hertz;
+      t.normal_dashpot += get_number(m, "normal_dashpot_force");
+      const Eigen::Vector2d s = get_shear(m, "shear_force"), d = get_shear(m, "shear_dashpot_force");
+      t.shear += s.x() * slot.axes.shear_s + s.y() * slot.axes.shear_t;
+      t.shear_dashpot += d.x() * slot.axes.shear_s + d.y() * slot.axes.shear_t;
+      t.normal_stiffness += get_number(m, "normal_stiffness");
+      t.shear_stiffness += get_number(m, "shear_stiffness");
+      if (hertz > strongest) {
+        strongest = hertz;
+        t.effective_radius = get_number(m, "effective_radius");
+      }
+      ++t.active;
+    }
+    return t;
+  };
+
+  double smallest_gap = 0.0;  // this step's: the exact pair's, or the closest pebble pair's
+  auto step = [&](int stage, const Eigen::Vector3d& relative_velocity, double dt) {
+    for (auto& [key, slot] : slots) slot.seen = false;
+    smallest_gap = std::numeric_limits<double>::infinity();
+    if (!clump) {
+      const geometry::EllipsoidContact contact = geometry::ellipsoid_contact(lower, upper, lambda);
+      if (contact.status != geometry::ContactStatus::ok)
+        throw std::runtime_error(fmt::format("narrow phase failed at t = {:.9g} s (stage {}): {}", time, stage,
+                                             contact.status == geometry::ContactStatus::no_solution
+                                                 ? "the normal line misses a body"
+                                                 : "the Perram-Wertheim iteration did not converge"));
+      lambda = contact.lambda;
+      smallest_gap = contact.gap;
+      advance({0, 0}, {contact.gap, contact.normal, contact.surface_point_a_body, contact.surface_point_b_body},
+              relative_velocity, dt);
+    } else {
+      for (int i = 0; i < static_cast<int>(pack.pebbles.size()); ++i) {
+        const geometry::Pebble& pi = pack.pebbles[i];
+        const Eigen::Vector3d ci = lower.position + lower.rotation * pi.centre;
+        for (int j = 0; j < static_cast<int>(pack.pebbles.size()); ++j) {
+          const geometry::Pebble& pj = pack.pebbles[j];
+          const Eigen::Vector3d d = upper.position + upper.rotation * pj.centre - ci;
+          const double distance = d.norm();
+          const double gap = distance - pi.radius - pj.radius;
+          smallest_gap = std::min(smallest_gap, gap);
+          if (gap >= detection_margin && slots.find({i, j}) == slots.end()) continue;
+          const Eigen::Vector3d n = d / distance;
+          const Eigen::Vector3d n_lower = lower.rotation.transpose() * n, n_upper = -(upper.rotation.transpose() * n);
+          PairGeometry g{gap, n, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), pi.radius, pj.radius};
+          g.point_lower = config.pebble_curvature ? Eigen::Vector3d(pi.centre + pi.radius * n_lower)
+                                                  : geometry::surface_point_along(axes, pi.centre, n_lower);
+          g.point_upper = config.pebble_curvature ? Eigen::Vector3d(pj.centre + pj.radius * n_upper)
+                                                  : geometry::surface_point_along(axes, pj.centre, n_upper);
+          advance({i, j}, g, relative_velocity, dt);
+        }
+      }
+    }
+    for (auto it = slots.begin(); it != slots.end();) {  // pairs no longer near: deleted
+      if (!it->second.seen && it->second.model->isOKToDelete()) {
+        it = slots.erase(it);
+        ++result.contacts_deleted;
+      } else {
+        ++it;
+      }
+    }
+    if (config.record_history && !slots.empty()) {
+      const Totals t = totals();
+      const Eigen::Vector3d& s_axis = slots.begin()->second.axes.shear_s;
+      const Eigen::Vector3d& t_axis = slots.begin()->second.axes.shear_t;
+      result.history.push_back({time, stage, upper.position.x(), upper.position.z(),
+                                smallest_gap, t.effective_radius,
+                                t.hertz, t.normal_dashpot, t.shear.dot(s_axis), t.shear.dot(t_axis),
+                                t.shear_dashpot.dot(s_axis), t.shear_dashpot.dot(t_axis), t.normal_stiffness,
+                                t.shear_stiffness});
     }
   };
 
@@ -256,19 +355,24 @@ TwoParticleResult run_twoparticle(const plugin::ContactModelMechanical& prototyp
     upper.position.z() = k == result.normal_steps ? start_height - approach : start_height - config.normal_velocity * time;
     step(0, approach_velocity, dt_normal);
   }
-  if (!model) throw std::runtime_error("two-particle test: no contact formed during the approach");
-  const geometry::EllipsoidContact at_overlap = geometry::ellipsoid_contact(lower, upper, lambda);
-  result.overlap_measured = -at_overlap.gap;
-  result.effective_radius_dem = get_number(*model, "effective_radius");
-  const double hertz_dem = get_number(*model, "hertz_force");
-  const double normal_dashpot_dem = get_number(*model, "normal_dashpot_force");
+  const Totals at_end_of_approach = totals();
+  if (at_end_of_approach.active == 0)
+    throw std::runtime_error(fmt::format(
+        "two-particle test: no contact formed during the approach (the closest surfaces stayed {:.4g} m apart{})",
+        smallest_gap, clump ? "; too few spheres to reach the ellipsoid's surface there?" : ""));
+  result.contacts_at_overlap = at_end_of_approach.active;
+  result.overlap_measured = -geometry::ellipsoid_contact(lower, upper, lambda).gap;
+  result.effective_radius_dem = at_end_of_approach.effective_radius;
+  const double hertz_dem = at_end_of_approach.hertz;
+  const double normal_dashpot_dem = at_end_of_approach.normal_dashpot;
 
   // Stage 1: friction on, normal displacement held, tangential motion at shear_velocity.
-  set_property(*model, "friction", config.material.friction);
-  {
+  friction = config.material.friction;
+  for (auto& [key, slot] : slots) {
+    set_property(*slot.model, "friction", friction);
     plugin::ContactState revalidate;
-    revalidate.gap = at_overlap.gap;
-    model->validate(revalidate, dt_shear);
+    revalidate.gap = -config.overlap_target;
+    slot.model->validate(revalidate, dt_shear);
   }
   const Eigen::Vector3d shear_velocity(config.shear_velocity, 0.0, 0.0);
   const double stage_start = time;
@@ -278,9 +382,10 @@ TwoParticleResult run_twoparticle(const plugin::ContactModelMechanical& prototyp
         start_x + (k == result.shear_steps ? config.shear_displacement : config.shear_velocity * k * dt_shear);
     step(1, shear_velocity, dt_shear);
   }
-  if (!model) throw std::runtime_error("two-particle test: the contact opened during the tangential stage");
-  const double shear_elastic_dem = get_shear(*model, "shear_force").norm();
-  const double shear_dashpot_dem = result.shear_steps > 0 ? get_shear(*model, "shear_dashpot_force").norm() : 0.0;
+  const Totals at_end = totals();
+  if (at_end.active == 0) throw std::runtime_error("two-particle test: the contact opened during the tangential stage");
+  const double shear_elastic_dem = at_end.shear.norm();
+  const double shear_dashpot_dem = result.shear_steps > 0 ? at_end.shear_dashpot.norm() : 0.0;
 
   const TwoParticleTheory theory = twoparticle_theory(config);
   result.theory = theory;
@@ -351,6 +456,13 @@ nlohmann::ordered_json summary_json(const TwoParticleResult& r) {
         {"velocity", c.shear_velocity},
         {"elastic", comparison(r.shear_elastic)},
         {"dashpot", comparison(r.shear_dashpot)}}},
+      {"geometry",
+       {{"kind", c.geometry == TwoParticleGeometry::clump ? "clump" : "exact"},
+        {"spheres", c.geometry == TwoParticleGeometry::clump ? c.spheres : 0},
+        {"curvature", c.geometry == TwoParticleGeometry::clump && c.pebble_curvature ? "pebble" : "ellipsoid"},
+        {"surface_error_max", r.clump_surface_error_max},
+        {"surface_error_mean", r.clump_surface_error_mean},
+        {"contacts_at_overlap", r.contacts_at_overlap}}},
       {"max_rel_error", r.max_rel_error},
       {"tolerance", r.tolerance},
       {"passed", r.passed},

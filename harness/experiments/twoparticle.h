@@ -19,6 +19,8 @@
 
 namespace hertzmorph::experiments {
 
+enum class TwoParticleGeometry { exact, clump };
+
 struct TwoParticleConfig {
   std::string shape_name = "custom";
   ShapeParameters shape{0.5, 0.25, 0.0063};
@@ -35,6 +37,13 @@ struct TwoParticleConfig {
   // approach stays along z. Identity: tip to tip.
   Eigen::Quaterniond rotation_lower = Eigen::Quaterniond::Identity();
   Eigen::Quaterniond rotation_upper = Eigen::Quaterniond::Identity();
+  // exact: the ellipsoids themselves (Perram-Wertheim); clump: each a bubble pack of `spheres`
+  // pebbles (geometry/clump.h), every touching pebble pair a contact of its own.
+  TwoParticleGeometry geometry = TwoParticleGeometry::exact;
+  int spheres = 10;
+  // Clumps only: true hands the model the pebble's curvature (PFC's default); false (the
+  // article's way) the ellipsoid's curvature where the pebble's normal meets the ellipsoid.
+  bool pebble_curvature = false;
 };
 
 struct Comparison {
@@ -84,6 +93,8 @@ struct TwoParticleResult {
   double tolerance = 0.05;
   bool passed = false;
   int contacts_created = 0, contacts_deleted = 0;
+  int contacts_at_overlap = 0;        // active contacts at the end of the approach (clumps: pebble pairs)
+  double clump_surface_error_max = 0.0, clump_surface_error_mean = 0.0;  // relative, clumps only
   std::vector<HistoryRow> history;
 };
 

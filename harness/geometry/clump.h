@@ -1,0 +1,47 @@
+// Clumped ellipsoids, as the article built them in PFC: an ellipsoid filled with overlapping
+// spheres ("pebbles"). Mass and inertia stay those of the true ellipsoid.
+//
+// Generator (a medial-axis bubble pack): N pebbles centred on the longest axis, evenly spaced on
+// [-z_max, z_max], each the largest sphere inscribed in the ellipsoid at its centre (closed form
+// below), with z_max = L - r_tip where r_tip = min(p, q)^2 / L is the smallest radius of curvature
+// at the tip: the end pebbles then reach the tips exactly and match the tips' sharper curvature.
+// One pebble: the centred sphere of the shortest semi-axis. Exact for spheroids' medial axis;
+// for a triaxial ellipsoid the axis chain is an approximation (its medial set is a sheet).
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "hertzmorph/ellipsoid.h"
+
+namespace hertzmorph::geometry {
+
+struct Pebble {
+  Eigen::Vector3d centre;  // body frame, m
+  double radius;           // m
+};
+
+struct ClumpTemplate {
+  SemiAxes axes{0.0, 0.0, 0.0};
+  std::vector<Pebble> pebbles;
+  // Distance from the ellipsoid's surface in to the clump's surface, over 4,096 surface points,
+  // relative to the equivalent radius (abc)^(1/3).
+  double surface_error_max = 0.0;
+  double surface_error_mean = 0.0;
+};
+
+// Radius of the largest sphere inside the ellipsoid centred at t along body axis `axis` (0, 1, 2):
+// the distance to the surface, minimised in the two principal planes that contain the axis.
+double inscribed_radius_on_axis(const SemiAxes& axes, int axis, double t);
+
+ClumpTemplate bubble_pack(const SemiAxes& axes, int spheres);
+
+// The point where the ray from `inside` (body frame, inside the ellipsoid) along unit `direction`
+// leaves the surface: the ellipsoid's surface point "at" a pebble's contact (the article's way of
+// giving a clump the ellipsoid's curvature).
+Eigen::Vector3d surface_point_along(const SemiAxes& axes, const Eigen::Vector3d& inside, const Eigen::Vector3d& direction);
+
+// The fewest pebbles (up to max_spheres) whose surface_error_max is at most target.
+ClumpTemplate bubble_pack_to_error(const SemiAxes& axes, double target, int max_spheres = 200);
+
+}  // namespace hertzmorph::geometry

@@ -1,0 +1,85 @@
+// Bubble-packed clumps: the generator against closed forms, and the two-particle test with clumps.
+#include <catch2/catch.hpp>
+#include <Eigen/Geometry>
+#include <cmath>
+
+#include "experiments/twoparticle.h"
+#include "geometry/clump.h"
+#include "host/plugin_library.h"
+
+using namespace hertzmorph;
+
+TEST_CASE("inscribed radius on the long axis against a brute-force distance to the surface") {
+  const SemiAxes axes{1.0, 1.4, 3.0};
+  for (double t : {0.0, 0.8, 1.9, 2.5, 2.9}) {
+    // Brute force: the nearest of 400 x 400 surface points to (0, 0, t).
+    double nearest = INFINITY;
+    for (int i = 0; i <= 400; ++i)
+      for (int j = 0; j < 400; ++j)
+        nearest = std::min(nearest, (surface_point(axes, kPi * i / 400.0, 2 * kPi * j / 400.0) -
+                                     Eigen::Vector3d(0, 0, t)).norm());
+    INFO("t = " << t);
+    CHECK(geometry::inscribed_radius_on_axis(axes, 2, t) == Approx(nearest).epsilon(1e-4));
+  }
+  // Closed forms for a spheroid a = b = 2.5, c = 5: a sqrt(1 - t^2/(c^2 - a^2)) for |t| <= c - a^2/c,
+  // c - |t| beyond.
+  const SemiAxes p3{2.5, 2.5, 5.0};
+  CHECK(geometry::inscribed_radius_on_axis(p3, 2, 0.0) == Approx(2.5));
+  CHECK(geometry::inscribed_radius_on_axis(p3, 2, 2.0) == Approx(2.5 * std::sqrt(1.0 - 4.0 / 18.75)));
+  CHECK(geometry::inscribed_radius_on_axis(p3, 2, 4.5) == Approx(0.5));
+}
+
+TEST_CASE("bubble pack: end pebbles match the tips, error falls with the number of pebbles") {
+  const SemiAxes p3{2.5e-3, 2.5e-3, 5e-3};
+  const geometry::ClumpTemplate five = geometry::bubble_pack(p3, 5);
+  REQUIRE(five.pebbles.size() == 5);
+  // End pebble: radius a^2/c = 1.25 mm (the tip's radius of curvature), centre at c - a^2/c = 3.75 mm.
+  CHECK(five.pebbles.back().radius == Approx(1.25e-3));
+  CHECK(five.pebbles.back().centre.z() == Approx(3.75e-3));
+  CHECK(five.pebbles[2].radius == Approx(2.5e-3));  // the middle one touches the equator
+  for (const geometry::Pebble& p : five.pebbles)    // every pebble inside the ellipsoid
+    CHECK(std::abs(p.centre.z()) + p.radius <= 5e-3 * (1 + 1e-12));
+  double previous = INFINITY;
+  for (int n : {3, 5, 9, 17, 33}) {
+    const double error = geometry::bubble_pack(p3, n).surface_error_max;
+    CHECK(error < previous);
+    previous = error;
+  }
+  const geometry::ClumpTemplate fine = geometry::bubble_pack_to_error(p3, 0.01);
+  CHECK(fine.surface_error_max <= 0.01);
+  CHECK(geometry::bubble_pack(p3, static_cast<int>(fine.pebbles.size()) - 1).surface_error_max > 0.01);
+}
+
+TEST_CASE("two-particle test with clumps: tips exact; side by side with the pebble's curvature") {
+  const host::PluginLibrary library(HERTZMORPH_TEST_PLUGIN_PATH);
+  const host::ModelPtr prototype = library.create_instance();
+  experiments::TwoParticleConfig config;  // P3, paper
+  config.geometry = experiments::TwoParticleGeometry::clump;
+  config.spheres = 5;
+  for (bool pebble : {false, true}) {
+    config.pebble_curvature = pebble;
+    // Tip to tip: the end pebbles reach the tips with the tips' radius of curvature a^2/c, so both
+    // curvature choices reproduce the exact ellipsoids.
+    const auto tip = experiments::run_twoparticle(*prototype, config);
+    CHECK(tip.contacts_at_overlap == 1);
+    CHECK(tip.max_rel_error < 1e-4);
+  }
+  // Side by side, parallel: the middle pebbles (radius a) touch at the equators. With the pebble's
+  // curvature R_m = a (two spheres of radius a) instead of Eq 13's 2/(1/a + a/c^2) = 4.0003 mm, so
+  // F_H is sqrt(a / 4.0003 mm) = 0.7906 of the exact value: -20.9 %. With the ellipsoid's: exact.
+  const Eigen::Quaterniond side(Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitY()));
+  config.rotation_lower = config.rotation_upper = side;
+  config.pebble_curvature = true;
+  const auto with_pebble = experiments::run_twoparticle(*prototype, config);
+  const SemiAxes s = semi_axes_eq5(config.shape);
+  const double exact_r_m = 2.0 / (1.0 / s.a + s.a / (s.c * s.c));
+  CHECK(with_pebble.effective_radius_dem == Approx(s.a).epsilon(1e-6));
+  CHECK(with_pebble.hertz.dem / with_pebble.hertz.theory == Approx(std::sqrt(s.a / exact_r_m)).epsilon(1e-6));
+  config.pebble_curvature = false;
+  const auto with_ellipsoid = experiments::run_twoparticle(*prototype, config);
+  CHECK(with_ellipsoid.effective_radius_dem == Approx(exact_r_m).epsilon(1e-6));
+  CHECK(with_ellipsoid.hertz.rel_error < 1e-6);
+  // With an even count no pebble sits at the equator: the clumps never touch there.
+  config.spheres = 10;
+  CHECK_THROWS_WITH(experiments::run_twoparticle(*prototype, config), Catch::Contains("too few spheres"));
+}
