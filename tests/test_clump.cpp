@@ -81,5 +81,5 @@ TEST_CASE("two-particle test with clumps: tips exact; side by side with the pebb
   CHECK(with_ellipsoid.hertz.rel_error < 1e-6);
   // With an even count no pebble sits at the equator: the clumps never touch there.
   config.spheres = 10;
-  CHECK_THROWS_WITH(experiments::run_twoparticle(*prototype, config), Catch::Contains("too few spheres"));
+  CHECK_THROWS_WITH(experiments::run_twoparticle(*prototype, config), Catch::Contains("do not reach the ellipsoids' surface"));
 }

@@ -359,7 +359,7 @@ TwoParticleResult run_twoparticle(const plugin::ContactModelMechanical& prototyp
   if (at_end_of_approach.active == 0)
     throw std::runtime_error(fmt::format(
         "two-particle test: no contact formed during the approach (the closest surfaces stayed {:.4g} m apart{})",
-        smallest_gap, clump ? "; too few spheres to reach the ellipsoid's surface there?" : ""));
+        smallest_gap, clump ? "; the clumps do not reach the ellipsoids' surface there: try another --spheres (an odd number puts a pebble at the middle)" : ""));
   result.contacts_at_overlap = at_end_of_approach.active;
   result.overlap_measured = -geometry::ellipsoid_contact(lower, upper, lambda).gap;
   result.effective_radius_dem = at_end_of_approach.effective_radius;
