@@ -258,7 +258,8 @@ int run_validate_command(const CommonOptions& common, const std::string& out_dir
 struct CollideOptions {
   std::string a = "P1", b = "P1", convention = "paper";
   double speed = 1.0, angle = 0.0, timestep = 0.0;
-  std::string vtu_directory;
+  std::string vtu_directory, geometry = "exact", curvature = "ellipsoid";
+  int spheres = 10;
   std::vector<std::string> rotate_a, rotate_b;
   std::vector<double> spin_a, spin_b;
   bool json = false;
@@ -283,6 +284,8 @@ int run_collide_command(const CommonOptions& common, const CollideOptions& o) {
   const auto library = load_plugin(common);
   const hm::host::ModelPtr prototype = library->create_instance();
   config.vtu_directory = o.vtu_directory;
+  config.clump_spheres = o.geometry == "clump" ? static_cast<int>(hm::require("--spheres", o.spheres, hm::closed_closed(1.0, 1000.0))) : 0;
+  config.pebble_curvature = o.curvature == "pebble";
   const auto result = hm::experiments::run_collide(*prototype, config);
   for (const std::string& warning : result.warnings) std::cerr << "warning: " << warning << "\n";
   const auto out = hm::experiments::collide_json(result);
@@ -367,6 +370,13 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   collide->add_flag("--json", collide_options.json, "print the result as JSON");
   collide->add_option("--vtu", collide_options.vtu_directory, "directory for ParaView snapshots (collide.pvd)");
+  collide->add_option("--geometry", collide_options.geometry, "exact ellipsoids or bubble-packed clumps")
+      ->check(CLI::IsMember({"exact", "clump"}))
+      ->capture_default_str();
+  collide->add_option("--spheres", collide_options.spheres, "pebbles per clump (--geometry clump)")->capture_default_str();
+  collide->add_option("--curvature", collide_options.curvature, "clumps: ellipsoid's curvature (the article) or pebble's (PFC)")
+      ->check(CLI::IsMember({"ellipsoid", "pebble"}))
+      ->capture_default_str();
 
   for (CLI::App* sub : {two, validate, collide}) {
     sub->add_option("--shapes", common.shapes_path, "shape library (default: data/shapes.json)");

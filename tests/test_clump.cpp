@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "experiments/collide.h"
 #include "experiments/twoparticle.h"
 #include "geometry/clump.h"
 #include "host/plugin_library.h"
@@ -82,4 +83,37 @@ TEST_CASE("two-particle test with clumps: tips exact; side by side with the pebb
   // With an even count no pebble sits at the equator: the clumps never touch there.
   config.spheres = 10;
   CHECK_THROWS_WITH(experiments::run_twoparticle(*prototype, config), Catch::Contains("do not reach the ellipsoids' surface"));
+}
+
+TEST_CASE("clumps in the engine: head-on tip impact as the exact ellipsoids; momentum conserved") {
+  const host::PluginLibrary library(HERTZMORPH_TEST_PLUGIN_PATH);
+  const host::ModelPtr prototype = library.create_instance();
+  io::Material elastic;
+  elastic.normal_damping_ratio = elastic.shear_damping_ratio = 0.0;
+  elastic.friction = 0.0;
+  experiments::CollideConfig config;
+  config.a = ShapeParameters{0.5, 0.25, 0.0063};
+  config.b = config.a;
+  config.speed = 1.0;
+  config.material = elastic;
+  const auto exact = experiments::run_collide(*prototype, config);
+  // Tip on tip, head on: the end pebbles carry the tips' radius of curvature a^2/c, so with either
+  // curvature choice the clumps collide exactly like the ellipsoids.
+  for (bool pebble : {false, true}) {
+    config.clump_spheres = 5;
+    config.pebble_curvature = pebble;
+    const auto clumped = experiments::run_collide(*prototype, config);
+    INFO("pebble curvature " << pebble);
+    CHECK(clumped.max_normal_force == Approx(exact.max_normal_force).epsilon(1e-9));
+    CHECK(clumped.contact_duration == Approx(exact.contact_duration).epsilon(1e-9));
+    CHECK(clumped.restitution_normal == Approx(1.0).epsilon(1e-3));
+  }
+  // Oblique, turned, friction on: several pebble contacts; momentum still conserved to round-off.
+  config.material.friction = 0.3;
+  config.rotation_a = Eigen::Quaterniond(Eigen::AngleAxisd(1.0, Eigen::Vector3d::UnitY()));
+  config.angle = 30.0;
+  config.clump_spheres = 9;
+  const auto oblique = experiments::run_collide(*prototype, config);
+  CHECK((oblique.momentum_final - oblique.momentum_initial).norm() < 1e-12 * oblique.momentum_initial.norm());
+  CHECK(oblique.energy_final < oblique.energy_initial);
 }

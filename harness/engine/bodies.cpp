@@ -9,6 +9,7 @@ std::size_t Bodies::add(const ShapeParameters& parameters, double density, const
   shape.push_back(parameters);
   axes.push_back(semi);
   bounding_radius.push_back(semi.longest());
+  clump.push_back(-1);
   position.push_back(centre);
   orientation.push_back(rotation.normalized());
   velocity.push_back(Eigen::Vector3d::Zero());

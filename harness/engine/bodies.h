@@ -29,6 +29,7 @@ struct Bodies {
   std::vector<ShapeParameters> shape;
   std::vector<SemiAxes> axes;
   std::vector<double> bounding_radius;  // m, the longest semi-axis
+  std::vector<std::int32_t> clump;      // index of the body's clump template in the scene, -1: exact ellipsoid
   // State.
   std::vector<Eigen::Vector3d> position;          // m
   std::vector<Eigen::Quaterniond> orientation;    // body -> world

@@ -19,8 +19,21 @@ unsigned resolve(const plugin::ContactModelMechanical& model, const char* name) 
   return index;
 }
 
-std::uint64_t pair_key(std::uint32_t a, std::uint32_t b) { return (std::uint64_t(a) << 32) | b; }
-std::uint64_t wall_key(std::int32_t wall, std::uint32_t b) { return (std::uint64_t(0xFFFFFFFFu - wall) << 32) | b; }
+// Contact keys: end 1 (20 bits; walls count down from the top), end 2 (20 bits), and the two
+// pebbles + 1 (12 bits each; 0 = the whole body). Limits checked in compute_forces.
+constexpr std::uint64_t kBodyBits = 20, kPebbleBits = 12;
+constexpr std::uint64_t kWallBase = (std::uint64_t(1) << kBodyBits) - 1;
+constexpr std::size_t kMaxWalls = 64, kMaxPebbles = (std::size_t(1) << kPebbleBits) - 2;
+std::uint64_t pair_key(std::uint32_t a, std::uint32_t b, std::int32_t pa = -1, std::int32_t pb = -1) {
+  return (std::uint64_t(a) << (kBodyBits + 2 * kPebbleBits)) | (std::uint64_t(b) << (2 * kPebbleBits)) |
+         (std::uint64_t(pa + 1) << kPebbleBits) | std::uint64_t(pb + 1);
+}
+std::uint64_t wall_key(std::int32_t wall, std::uint32_t b, std::int32_t pebble = -1) {
+  return pair_key(static_cast<std::uint32_t>(kWallBase - wall), b, -1, pebble);
+}
+std::uint64_t key_of(const ContactRecord& c) {
+  return c.wall >= 0 ? wall_key(c.wall, c.b, c.pebble_b) : pair_key(c.a, c.b, c.pebble_a, c.pebble_b);
+}
 
 // Half-width of an ellipsoid along unit direction d (global): sqrt(d^T M d), M = R diag(a^2, b^2, c^2) R^T.
 double half_width(const SemiAxes& axes, const Eigen::Matrix3d& rotation, const Eigen::Vector3d& d) {
@@ -46,9 +59,10 @@ geometry::EllipsoidContact sphere_contact(const Eigen::Vector3d& xa, double ra, 
 }
 
 void describe_end(plugin::EndGeometry& end, const SemiAxes& axes, const Eigen::Vector3d& point,
-                  const Eigen::Matrix3d& rotation, const plugin::LocalAxes& local) {
-  const PrincipalCurvatures k = axes.is_sphere() ? PrincipalCurvatures{1.0 / axes.a, 1.0 / axes.a}
-                                                 : principal_curvatures(axes, point);
+                  const Eigen::Matrix3d& rotation, const plugin::LocalAxes& local, double pebble_radius) {
+  const PrincipalCurvatures k = pebble_radius > 0.0 ? PrincipalCurvatures{1.0 / pebble_radius, 1.0 / pebble_radius}
+                                : axes.is_sphere()  ? PrincipalCurvatures{1.0 / axes.a, 1.0 / axes.a}
+                                                    : principal_curvatures(axes, point);
   end.principal_curvature[0] = k.major;
   end.principal_curvature[1] = k.minor;
   end.surface_point_body = point;
@@ -123,13 +137,15 @@ double Scene::critical_timestep() const {
 }
 
 ContactRecord& Scene::find_or_create(std::uint64_t key, std::uint32_t a, std::uint32_t b, std::int32_t wall,
-                                     const Eigen::Vector3d& normal) {
+                                     const Eigen::Vector3d& normal, std::int32_t pebble_a, std::int32_t pebble_b) {
   const auto found = lookup_.find(key);
   if (found != lookup_.end()) return contacts_[found->second];
   ContactRecord c;
   c.a = a;
   c.b = b;
   c.wall = wall;
+  c.pebble_a = pebble_a;
+  c.pebble_b = pebble_b;
   c.model = host::make_contact_model(prototype_);
   plugin::ContactModelMechanical& m = *c.model;
   m.setProperty(index_.convention, std::string(convention_name(convention_)));
@@ -142,14 +158,19 @@ ContactRecord& Scene::find_or_create(std::uint64_t key, std::uint32_t a, std::ui
   m.setProperty(index_.friction, wall >= 0 ? walls[wall].friction : material_.friction);
   m.setProperty(index_.normal_damping, material_.normal_damping_ratio);
   m.setProperty(index_.shear_damping, material_.shear_damping_ratio);
-  if (wall < 0) {
+  // Shapes go to the model (it computes the curvature at the body-frame point), except for the
+  // pebbles of clumps in pebble_curvature mode, whose curvature the host hands over.
+  const bool pebbles = settings.pebble_curvature && (pebble_a >= 0 || pebble_b >= 0);
+  if (wall < 0 && !pebbles) {
     m.setProperty(index_.aspect_1, bodies.shape[a].aspect_ratio);
     m.setProperty(index_.sphericity_1, bodies.shape[a].sphericity_index);
     m.setProperty(index_.diameter_1, bodies.shape[a].equivalent_diameter);
   }
-  m.setProperty(index_.aspect_2, bodies.shape[b].aspect_ratio);
-  m.setProperty(index_.sphericity_2, bodies.shape[b].sphericity_index);
-  m.setProperty(index_.diameter_2, bodies.shape[b].equivalent_diameter);
+  if (!pebbles) {
+    m.setProperty(index_.aspect_2, bodies.shape[b].aspect_ratio);
+    m.setProperty(index_.sphericity_2, bodies.shape[b].sphericity_index);
+    m.setProperty(index_.diameter_2, bodies.shape[b].equivalent_diameter);
+  }
   c.axes = host::initial_axes(normal);
   c.seen = steps_;
   contacts_.push_back(std::move(c));
@@ -161,7 +182,8 @@ ContactRecord& Scene::find_or_create(std::uint64_t key, std::uint32_t a, std::ui
 }
 
 void Scene::update_contact(ContactRecord& c, double gap, const Eigen::Vector3d& normal, const Eigen::Vector3d& point,
-                           const Eigen::Vector3d* surface_a, const Eigen::Vector3d& surface_b, double dt) {
+                           const Eigen::Vector3d* surface_a, const Eigen::Vector3d& surface_b, double dt,
+                           double pebble_radius_a, double pebble_radius_b) {
   c.seen = steps_ + 1;
   c.gap = gap;
   c.contact_point = point;
@@ -182,8 +204,9 @@ void Scene::update_contact(ContactRecord& c, double gap, const Eigen::Vector3d& 
   state.relative_translation_increment = c.axes.to_local(relative * dt);
   state.effective_mass = effective_mass;
   state.energy_tracking = settings.energy_tracking;
-  if (surface_a != nullptr) describe_end(state.end1, bodies.axes[c.a], *surface_a, rotation_[c.a], c.axes);
-  describe_end(state.end2, bodies.axes[b], surface_b, rotation_[b], c.axes);
+  if (surface_a != nullptr)
+    describe_end(state.end1, bodies.axes[c.a], *surface_a, rotation_[c.a], c.axes, pebble_radius_a);
+  describe_end(state.end2, bodies.axes[b], surface_b, rotation_[b], c.axes, pebble_radius_b);
   const bool active = c.model->checkActivity(gap);
   state.activated = active && !c.active;
   if (active) {
@@ -230,11 +253,11 @@ void Scene::remove_stale() {
       continue;
     }
     retire(c);
-    lookup_.erase(c.wall >= 0 ? wall_key(c.wall, c.b) : pair_key(c.a, c.b));
+    lookup_.erase(key_of(c));
     if (i + 1 != contacts_.size()) {
       contacts_[i] = std::move(contacts_.back());
       const ContactRecord& moved = contacts_[i];
-      lookup_[moved.wall >= 0 ? wall_key(moved.wall, moved.b) : pair_key(moved.a, moved.b)] = i;
+      lookup_[key_of(moved)] = i;
     }
     contacts_.pop_back();
   }
@@ -265,9 +288,16 @@ void Scene::compute_forces(double dt) {
     for (std::size_t i = 0; i < n; ++i)
       reach_[i] = bodies.bounding_radius[i] + 0.5 * settings.detection_margin * bodies.axes[i].shortest();
   }
+  if (n >= kWallBase - kMaxWalls || walls.size() > kMaxWalls)
+    throw EngineError(fmt::format("the scene has {} bodies and {} walls; at most {} and {}", n, walls.size(),
+                                  kWallBase - kMaxWalls - 1, kMaxWalls));
   broad_phase_.update(bodies.position, reach_);
   for (const BodyPair& pair : broad_phase_.pairs()) {
     const std::uint32_t a = pair.a, b = pair.b;
+    if (bodies.clump[a] >= 0 || bodies.clump[b] >= 0) {
+      clump_pair(a, b, dt);
+      continue;
+    }
     const double margin = settings.detection_margin * std::min(bodies.axes[a].shortest(), bodies.axes[b].shortest());
     const double reach = bodies.bounding_radius[a] + bodies.bounding_radius[b] + margin;
     if ((bodies.position[b] - bodies.position[a]).squaredNorm() > reach * reach) continue;
@@ -303,6 +333,10 @@ void Scene::compute_forces(double dt) {
       const Wall& wall = walls[w];
       const double margin = settings.detection_margin * bodies.axes[b].shortest();
       if ((p.position - wall.point).dot(wall.normal) > bodies.bounding_radius[b] + margin) continue;
+      if (bodies.clump[b] >= 0) {
+        clump_wall(b, w, dt);
+        continue;
+      }
       const WallContact g = ellipsoid_wall_contact(p, wall);
       if (g.gap >= margin) continue;
       ContactRecord& c = find_or_create(wall_key(w, b), b, b, w, wall.normal);
@@ -321,6 +355,73 @@ void Scene::compute_forces(double dt) {
                                (omega[k] > 0.0 ? 1.0 : omega[k] < 0.0 ? -1.0 : 0.0);
       }
     }
+  }
+}
+
+void Scene::make_clump(std::size_t i, int spheres) {
+  for (std::size_t k = 0; k < clumps.size(); ++k) {
+    const SemiAxes& t = clumps[k].axes;
+    if (t.a == bodies.axes[i].a && t.b == bodies.axes[i].b && t.c == bodies.axes[i].c &&
+        static_cast<int>(clumps[k].pebbles.size()) == spheres) {
+      bodies.clump[i] = static_cast<std::int32_t>(k);
+      return;
+    }
+  }
+  if (static_cast<std::size_t>(spheres) > kMaxPebbles)
+    throw_out_of_range("spheres", spheres, closed_closed(1.0, static_cast<double>(kMaxPebbles)));
+  clumps.push_back(geometry::bubble_pack(bodies.axes[i], spheres));
+  bodies.clump[i] = static_cast<std::int32_t>(clumps.size() - 1);
+}
+
+// Pebble pairs of two clumps: each touching pair is a contact of its own.
+void Scene::clump_pair(std::uint32_t a, std::uint32_t b, double dt) {
+  if (bodies.clump[a] < 0 || bodies.clump[b] < 0)
+    throw EngineError(fmt::format("bodies {} and {}: a clump against an exact ellipsoid is not supported; make both "
+                                  "clumps or both exact", a, b));
+  const geometry::ClumpTemplate& ta = clumps[bodies.clump[a]];
+  const geometry::ClumpTemplate& tb = clumps[bodies.clump[b]];
+  for (std::int32_t i = 0; i < static_cast<std::int32_t>(ta.pebbles.size()); ++i) {
+    const geometry::Pebble& pi = ta.pebbles[i];
+    const Eigen::Vector3d ci = bodies.position[a] + rotation_[a] * pi.centre;
+    for (std::int32_t j = 0; j < static_cast<std::int32_t>(tb.pebbles.size()); ++j) {
+      const geometry::Pebble& pj = tb.pebbles[j];
+      const Eigen::Vector3d d = bodies.position[b] + rotation_[b] * pj.centre - ci;
+      const double margin = settings.detection_margin * std::min(pi.radius, pj.radius);
+      const double reach = pi.radius + pj.radius + margin;
+      const double distance2 = d.squaredNorm();
+      if (distance2 > reach * reach) continue;
+      const double distance = std::sqrt(distance2);
+      if (!(distance > 0.0)) throw EngineError(fmt::format("step {}: pebbles of bodies {} and {} coincide", steps_ + 1, a, b));
+      const Eigen::Vector3d n = d / distance;
+      const double gap = distance - pi.radius - pj.radius;
+      const Eigen::Vector3d na = rotation_[a].transpose() * n, nb = -(rotation_[b].transpose() * n);
+      const Eigen::Vector3d sa = settings.pebble_curvature ? Eigen::Vector3d(pi.centre + pi.radius * na)
+                                                           : geometry::surface_point_along(bodies.axes[a], pi.centre, na);
+      const Eigen::Vector3d sb = settings.pebble_curvature ? Eigen::Vector3d(pj.centre + pj.radius * nb)
+                                                           : geometry::surface_point_along(bodies.axes[b], pj.centre, nb);
+      ContactRecord& c = find_or_create(pair_key(a, b, i, j), a, b, -1, n, i, j);
+      update_contact(c, gap, n, ci + (pi.radius + 0.5 * gap) * n, &sa, sb, dt,
+                     settings.pebble_curvature ? pi.radius : 0.0, settings.pebble_curvature ? pj.radius : 0.0);
+    }
+  }
+}
+
+// Pebbles of a clump against a wall.
+void Scene::clump_wall(std::uint32_t b, std::int32_t w, double dt) {
+  const Wall& wall = walls[w];
+  const geometry::ClumpTemplate& t = clumps[bodies.clump[b]];
+  const Eigen::Vector3d n_body = -(rotation_[b].transpose() * wall.normal);  // toward the wall
+  for (std::int32_t j = 0; j < static_cast<std::int32_t>(t.pebbles.size()); ++j) {
+    const geometry::Pebble& p = t.pebbles[j];
+    const Eigen::Vector3d centre = bodies.position[b] + rotation_[b] * p.centre;
+    const double gap = (centre - wall.point).dot(wall.normal) - p.radius;
+    if (gap >= settings.detection_margin * p.radius) continue;
+    const Eigen::Vector3d surface = settings.pebble_curvature
+                                        ? Eigen::Vector3d(p.centre + p.radius * n_body)
+                                        : geometry::surface_point_along(bodies.axes[b], p.centre, n_body);
+    ContactRecord& c = find_or_create(wall_key(w, b, j), b, b, w, wall.normal, -1, j);
+    update_contact(c, gap, wall.normal, centre - (p.radius + 0.5 * gap) * wall.normal, nullptr, surface, dt, 0.0,
+                   settings.pebble_curvature ? p.radius : 0.0);
   }
 }
 

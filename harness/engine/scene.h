@@ -14,6 +14,7 @@
 #include "engine/bodies.h"
 #include "engine/broad_phase.h"
 #include "engine/walls.h"
+#include "geometry/clump.h"
 #include "hertzmorph/contact_model_mechanical.h"
 #include "hertzmorph/force_law.h"
 #include "host/plugin_library.h"
@@ -33,12 +34,16 @@ struct SceneSettings {
   bool energy_tracking = false;
   double detection_margin = 0.05;   // a contact exists while gap < this x the smaller shortest semi-axis
   double overlap_limit = 0.1;       // stop when an overlap exceeds this x the smaller shortest semi-axis
+  // Clumps: true hands the model each pebble's curvature (PFC's default); false (the article's
+  // way) the ellipsoid's curvature where the pebble's normal meets the ellipsoid.
+  bool pebble_curvature = false;
 };
 
 struct ContactRecord {
   std::uint32_t a = 0;  // body index (end 1); unused for a wall contact
   std::uint32_t b = 0;  // body index (end 2)
   std::int32_t wall = -1;  // wall index (end 1) for a body-wall contact, else -1
+  std::int32_t pebble_a = -1, pebble_b = -1;  // clumps: the touching pebbles of end 1 and end 2
   host::ModelPtr model;
   plugin::LocalAxes axes;
   double lambda = 0.5;  // Perram-Wertheim warm start
@@ -55,6 +60,11 @@ class Scene {
   Bodies bodies;
   std::vector<Wall> walls;
   SceneSettings settings;
+  // Clump templates (geometry/clump.h); a body is a clump when bodies.clump[i] indexes one. Mass
+  // and inertia stay those of the body's true ellipsoid.
+  std::vector<geometry::ClumpTemplate> clumps;
+  // Makes body i a clump of `spheres` pebbles (a template per shape and count, shared).
+  void make_clump(std::size_t i, int spheres);
 
   // Forces at the current positions (call once before the first step; steps keep them current).
   void initialise(double dt);
@@ -87,9 +97,13 @@ class Scene {
 
   void compute_forces(double dt);
   ContactRecord& find_or_create(std::uint64_t key, std::uint32_t a, std::uint32_t b, std::int32_t wall,
-                                const Eigen::Vector3d& normal);
+                                const Eigen::Vector3d& normal, std::int32_t pebble_a = -1, std::int32_t pebble_b = -1);
+  // pebble_radius_a/b > 0: the host hands that pebble's curvature 1/r (pebble_curvature mode).
   void update_contact(ContactRecord& c, double gap, const Eigen::Vector3d& normal, const Eigen::Vector3d& point,
-                      const Eigen::Vector3d* surface_a, const Eigen::Vector3d& surface_b, double dt);
+                      const Eigen::Vector3d* surface_a, const Eigen::Vector3d& surface_b, double dt,
+                      double pebble_radius_a = 0.0, double pebble_radius_b = 0.0);
+  void clump_pair(std::uint32_t a, std::uint32_t b, double dt);
+  void clump_wall(std::uint32_t b, std::int32_t w, double dt);
   void remove_stale();
   void retire(ContactRecord& c);
 

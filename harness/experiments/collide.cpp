@@ -76,6 +76,12 @@ CollideResult run_collide(const plugin::ContactModelMechanical& prototype, const
   bodies.velocity[a] = config.speed * Eigen::Vector3d(std::sin(angle), 0.0, -std::cos(angle));
   bodies.set_angular_velocity(a, config.spin_a);
   if (!wall) bodies.set_angular_velocity(b, config.spin_b);
+  if (config.clump_spheres > 0) {
+    require("--spheres", config.clump_spheres, closed_closed(1.0, 1000.0));
+    scene.settings.pebble_curvature = config.pebble_curvature;
+    scene.make_clump(a, config.clump_spheres);
+    if (!wall) scene.make_clump(b, config.clump_spheres);
+  }
   result.mass_a = bodies.mass[a];
   result.mass_b = wall ? INFINITY : bodies.mass[b];
 

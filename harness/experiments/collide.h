@@ -36,6 +36,8 @@ struct CollideConfig {
   double initial_gap = 0.0;    // m; 0: 1e-3 x the shortest semi-axis
   double wall_young_modulus = 0.0;  // Pa; 0: the wall has the particles' material (1e30: rigid)
   bool energy_tracking = true;
+  int clump_spheres = 0;       // > 0: both bodies are bubble-packed clumps of this many pebbles
+  bool pebble_curvature = false;  // clumps: the pebble's curvature (PFC) instead of the ellipsoid's
   std::string vtu_directory;   // if set: ParaView snapshots (bodies_NNNN.vtu, contacts_NNNN.vtu, collide.pvd)
   int vtu_frames = 50;         // snapshots over the run
 };
