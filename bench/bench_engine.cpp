@@ -77,6 +77,30 @@ void narrow_phase(benchmark::State& state, bool warm) {
 BENCHMARK_CAPTURE(narrow_phase, warm, true);
 BENCHMARK_CAPTURE(narrow_phase, cold, false);
 
+// One whole step of a two-body scene: two P3 bodies side by side (parallel, overlapping 2.5 um),
+// exact ellipsoids (range 0) or clumps of range(0) pebbles: the cost of one body pair per step,
+// narrow phase, contact models and integration included.
+void pair_step(benchmark::State& state) {
+  const host::ModelPtr prototype = library().create_instance();
+  engine::Scene scene(*prototype, io::Material{}, Convention::paper);
+  const ShapeParameters p3{0.5, 0.25, 0.0063};
+  const Eigen::Quaterniond side(Eigen::AngleAxisd(1.5707963267948966, Eigen::Vector3d::UnitY()));
+  const SemiAxes axes = semi_axes_eq5(p3);
+  scene.bodies.add(p3, 2500.0, Eigen::Vector3d::Zero(), side);
+  scene.bodies.add(p3, 2500.0, Eigen::Vector3d(0, 0, 2.0 * axes.a - 2.5e-6), side);
+  const int spheres = static_cast<int>(state.range(0));
+  if (spheres > 0) {
+    scene.make_clump(0, spheres);
+    scene.make_clump(1, spheres);
+  }
+  scene.bodies.fix(0, engine::kFixAll);
+  scene.bodies.fix(1, engine::kFixAll);  // held in place: a steady contact
+  scene.initialise(1e-8);
+  for (auto _ : state) scene.step(1e-8);
+  state.counters["contacts"] = static_cast<double>(scene.active_contacts());
+}
+BENCHMARK(pair_step)->Arg(0)->Arg(5)->Arg(11)->Arg(21)->Arg(41);
+
 void pack_steps(benchmark::State& state, ShapeParameters shape) {
   const host::ModelPtr prototype = library().create_instance();
   engine::Scene scene(*prototype, io::Material{}, Convention::paper);
