@@ -339,3 +339,33 @@ TEST_CASE("stability sweep: the contact-based critical timestep against the larg
   // Past it the run stops with a diagnosis naming the step, the contact and what grew, never NaN.
   CHECK_THAT(diagnosis, Catch::Contains("step") && Catch::Contains("overlap") && Catch::Contains("exceeds"));
 }
+
+TEST_CASE("a servo wall brings its stress to the target") {
+  // A 10 mm sphere between a fixed floor and a servo-controlled lid, no gravity, damped: the lid
+  // presses until the force on it is the target stress times its area (here 2 N over 1e-4 m^2).
+  const host::ModelPtr prototype = library().create_instance();
+  io::Material material = elastic(1e9, 0.3, 2500);
+  material.normal_damping_ratio = 0.5;
+  engine::Scene scene(*prototype, material, Convention::hertz);
+  scene.walls.push_back(engine::Wall{});  // floor z = 0
+  engine::Wall lid;
+  lid.point = Eigen::Vector3d(0, 0, 0.0101);
+  lid.normal = -Eigen::Vector3d::UnitZ();
+  lid.servo.enabled = true;
+  lid.servo.area = 1e-4;
+  lid.servo.target_stress = 2e4;  // 2 N
+  lid.servo.max_speed = 0.05;
+  scene.walls.push_back(lid);
+  scene.bodies.add({1.0, 1.0, 0.01}, material.density, Eigen::Vector3d(0, 0, 0.005));
+  const double dt = 2e-7;
+  scene.initialise(dt);
+  while (scene.time() < 0.02) scene.step(dt);
+  INFO("lid stress " << engine::wall_stress(scene.walls[1]) << " Pa, floor force " << scene.walls[0].force.transpose());
+  CHECK(engine::wall_stress(scene.walls[1]) == Approx(2e4).epsilon(0.01));
+  CHECK(-scene.walls[0].force.z() == Approx(2.0).epsilon(0.01));  // the floor carries the same 2 N
+  // Hertz (rigid-enough walls of the same material, R* = R = 5 mm for each wall contact):
+  // delta = (3 F / (4 E* sqrt(R)))^(2/3), E* = E / (2 (1 - nu^2)); the lid stops at 10 mm - 2 delta.
+  const double e_star = 1e9 / (2 * 0.91);
+  const double delta = std::pow(3.0 * 2.0 / (4.0 * e_star * std::sqrt(0.005)), 2.0 / 3.0);
+  CHECK(scene.walls[1].point.z() == Approx(0.01 - 2.0 * delta).epsilon(1e-4));
+}

@@ -1,6 +1,8 @@
 // Ellipsoid-ellipsoid narrow phase (Perram-Wertheim) against exact geometry.
 #include <catch2/catch.hpp>
 #include <Eigen/Geometry>
+#include <cmath>
+#include <random>
 
 #include "geometry/ellipsoid_contact.h"
 
@@ -86,4 +88,42 @@ TEST_CASE("oblique ellipsoid pair: surface points on the surfaces, normal parall
   const EllipsoidContact apart = ellipsoid_contact(a, b);
   CHECK(apart.status != ContactStatus::not_converged);
   if (apart.status == ContactStatus::ok) CHECK(apart.gap > 10.0);
+}
+
+TEST_CASE("narrow phase: aspect ratio 0.2, random orientations, overlaps 0.1 % and 3 % of the minor axis") {
+  const SemiAxes axes = semi_axes_eq5({0.2, 0.04, 0.0063});  // a = b = 0.2 c
+  std::mt19937 random(5);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  int checked = 0;
+  for (int i = 0; i < 200; ++i) {
+    auto turn = [&] {
+      return Eigen::AngleAxisd(kPi * unit(random), Eigen::Vector3d(unit(random), unit(random), unit(random)).normalized())
+          .toRotationMatrix();
+    };
+    EllipsoidPose a{{0, 0, 0}, turn(), axes}, b{{0, 0, 0}, turn(), axes};
+    const Eigen::Vector3d direction = Eigen::Vector3d(unit(random), unit(random), unit(random)).normalized();
+    const double target = (i % 2 == 0 ? 1e-3 : 3e-2) * axes.a;
+    double near = 0.0, far = 2.5 * axes.c;
+    for (int k = 0; k < 70; ++k) {
+      b.position = 0.5 * (near + far) * direction;
+      const EllipsoidContact c = ellipsoid_contact(a, b);
+      REQUIRE(c.status != ContactStatus::not_converged);
+      (c.status == ContactStatus::ok && c.gap < -target ? near : far) = 0.5 * (near + far);
+    }
+    b.position = near * direction;
+    const EllipsoidContact c = ellipsoid_contact(a, b);
+    REQUIRE(c.status == ContactStatus::ok);
+    CHECK(std::isfinite(c.gap));
+    CHECK(c.iterations <= 12);
+    CHECK(implicit_surface(axes, c.surface_point_a_body) == Approx(0.0).margin(1e-10));
+    CHECK(implicit_surface(axes, c.surface_point_b_body) == Approx(0.0).margin(1e-10));
+    // The normal is that of A's surface at its point; B's normal is close to opposite (exactly so
+    // as the overlap vanishes; here within the method's O(overlap/radius) error).
+    const Eigen::Vector3d na = a.rotation * outward_normal(axes, c.surface_point_a_body);
+    const Eigen::Vector3d nb = b.rotation * outward_normal(axes, c.surface_point_b_body);
+    CHECK(na.dot(c.normal) > (i % 2 == 0 ? 1.0 - 1e-4 : 0.98));
+    CHECK(nb.dot(-c.normal) > (i % 2 == 0 ? 1.0 - 1e-4 : 0.98));
+    ++checked;
+  }
+  CHECK(checked == 200);
 }

@@ -83,7 +83,7 @@ Scene::Scene(const plugin::ContactModelMechanical& prototype, const io::Material
             resolve(prototype, "aspect_ratio_1"),      resolve(prototype, "sphericity_1"),
             resolve(prototype, "equivalent_diameter_1"), resolve(prototype, "aspect_ratio_2"),
             resolve(prototype, "sphericity_2"),        resolve(prototype, "equivalent_diameter_2"),
-            resolve(prototype, "normal_force")};
+            resolve(prototype, "normal_force"), prototype.getPropertyIndex("normal_dashpot_force")};
 }
 
 std::size_t Scene::active_contacts() const {
@@ -232,6 +232,12 @@ void Scene::update_contact(ContactRecord& c, double gap, const Eigen::Vector3d& 
   bodies.torque[b] += (point - bodies.position[b]).cross(force) + c.axes.to_global(c.model->getMomentOn2());
   if (c.wall >= 0) {
     walls[c.wall].force -= force;
+    double dashpot = 0.0;
+    if (index_.normal_dashpot_force != 0) {
+      const plugin::PropertyValue value = c.model->getProperty(index_.normal_dashpot_force);
+      if (const auto* d = std::get_if<double>(&value)) dashpot = *d;
+    }
+    walls[c.wall].elastic_force -= force - dashpot * c.axes.normal;
     walls[c.wall].normal_stiffness += c.model->getEffectiveTranslationalStiffness().normal;
   } else {
     bodies.force[c.a] -= force;
@@ -277,6 +283,7 @@ void Scene::compute_forces(double dt) {
   }
   for (Wall& wall : walls) {
     wall.force.setZero();
+    wall.elastic_force.setZero();
     wall.normal_stiffness = 0.0;
   }
   // Body pairs: the Verlet list of the broad phase (rebuilt only when something moved more than
@@ -435,6 +442,7 @@ void Scene::step(double dt) {
   drift(bodies, dt);
   for (Wall& wall : walls) wall.point += wall.velocity * dt;
   compute_forces(dt);
+  for (Wall& wall : walls) update_servo(wall, dt);
   kick(bodies, 0.5 * dt);
   time_ += dt;
   ++steps_;

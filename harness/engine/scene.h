@@ -93,6 +93,7 @@ class Scene {
   struct PropertyIndices {
     unsigned convention, young_1, young_2, poisson_1, poisson_2, friction, normal_damping, shear_damping;
     unsigned aspect_1, sphericity_1, diameter_1, aspect_2, sphericity_2, diameter_2, normal_force;
+    unsigned normal_dashpot_force;  // 0 if the loaded model has no such property
   };
 
   void compute_forces(double dt);
