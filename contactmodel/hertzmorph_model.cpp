@@ -346,8 +346,10 @@ bool HertzMorphModel::forceDisplacementLaw(ContactState& state, double timestep)
     r.shear_force.setZero();
     r.slipping = false;
   }
+  // While slipping the tangential force is the Coulomb force alone: no shear dashpot on top of it
+  // (PFC's dashpot modes 2 and 3), so that |F_s| never exceeds mu F_n.
   r.shear_dashpot_force.setZero();
-  if (p.shear_damping_ratio > 0.0)
+  if (p.shear_damping_ratio > 0.0 && !r.slipping)
     r.shear_dashpot_force = shear_dashpot_force_eq26(p.shear_damping_ratio, state.effective_mass, r.shear_stiffness,
                                                      shear_increment / timestep);
   const double tangent = hertz_tangent_stiffness(r.hertz_force, r.overlap);

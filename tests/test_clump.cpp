@@ -38,8 +38,15 @@ TEST_CASE("bubble pack: end pebbles match the tips, error falls with the number 
   CHECK(five.pebbles.back().radius == Approx(1.25e-3));
   CHECK(five.pebbles.back().centre.z() == Approx(3.75e-3));
   CHECK(five.pebbles[2].radius == Approx(2.5e-3));  // the middle one touches the equator
-  for (const geometry::Pebble& p : five.pebbles)    // every pebble inside the ellipsoid
-    CHECK(std::abs(p.centre.z()) + p.radius <= 5e-3 * (1 + 1e-12));
+  for (const geometry::Pebble& p : five.pebbles) {  // every pebble inside the ellipsoid: 400 points on it
+    for (int i = 0; i <= 20; ++i)
+      for (int j = 0; j < 20; ++j) {
+        const Eigen::Vector3d q = p.centre + p.radius * Eigen::Vector3d(std::sin(kPi * i / 20) * std::cos(2 * kPi * j / 20),
+                                                                        std::sin(kPi * i / 20) * std::sin(2 * kPi * j / 20),
+                                                                        std::cos(kPi * i / 20));
+        CHECK(implicit_surface(p3, q) <= 1e-12);
+      }
+  }
   double previous = INFINITY;
   for (int n : {3, 5, 9, 17, 33}) {
     const double error = geometry::bubble_pack(p3, n).surface_error_max;

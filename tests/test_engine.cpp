@@ -173,6 +173,26 @@ TEST_CASE("oblique frictional impact on a wall in gross sliding: tangential rest
     CHECK(r.rebound_angular_velocity_a.y() == Approx(2.5 * mu * 2.0 * speed * std::cos(theta) / radius).epsilon(0.01));
     CHECK(r.energy_initial - r.energy_final == Approx(r.energy_slip).epsilon(0.02));
   }
+  // With contact damping the same impulse argument holds with the measured e_n: the shear dashpot
+  // is off while sliding, so the tangential impulse stays mu J_n (a dashpot on top of the Coulomb
+  // force would spin the sphere beyond this limit).
+  for (double degrees : {60.0, 80.0}) {
+    experiments::CollideConfig config;
+    config.a = ShapeParameters{1.0, 1.0, 2.0 * radius};
+    config.b.reset();
+    config.speed = speed;
+    config.angle = degrees;
+    config.material = elastic(380e9, 0.23, 4000, mu);
+    config.material.normal_damping_ratio = 0.1;
+    config.material.shear_damping_ratio = 0.1;
+    config.convention = Convention::hertz;
+    const auto r = experiments::run_collide(*prototype, config);
+    const double theta = degrees * kPi / 180.0, e = r.restitution_normal;
+    INFO("damped, angle " << degrees << ", e_n " << e);
+    CHECK(e < 0.95);
+    CHECK(r.restitution_tangential == Approx(1.0 - mu * (1.0 + e) / std::tan(theta)).epsilon(0.01));
+    CHECK(r.rebound_angular_velocity_a.y() == Approx(2.5 * mu * (1.0 + e) * speed * std::cos(theta) / radius).epsilon(0.01));
+  }
 }
 
 TEST_CASE("torque-free asymmetric top: |L| conserved to 1e-8, energy bounded without drift") {
@@ -202,6 +222,34 @@ TEST_CASE("torque-free asymmetric top: |L| conserved to 1e-8, energy bounded wit
   CHECK((l - l0).norm() / l0.norm() < 1e-8);
   CHECK(max_error < 1e-3);
   CHECK(std::abs(late - early) < 0.1 * max_error + 1e-12);
+  CHECK(std::abs(bodies.orientation[i].norm() - 1.0) < 1e-12);
+}
+
+TEST_CASE("free rotation matches Euler's equations integrated independently (RK4)") {
+  // A body spinning mostly about its major axis (stable), with wobble; body-frame angular momentum
+  // L_b = I omega_b obeys dL_b/dt = L_b x (I^-1 L_b). Compare after 0.5 s.
+  engine::Bodies bodies;
+  const std::size_t i = bodies.add({0.4, 0.3, 0.01}, 2500.0, Eigen::Vector3d::Zero());
+  const Eigen::Vector3d inertia = bodies.inertia[i];
+  const Eigen::Vector3d omega0(0.5, 0.8, 15.0);  // body frame = world frame at t = 0
+  bodies.set_angular_velocity(i, omega0);
+  Eigen::Vector3d l_body = inertia.cwiseProduct(omega0);
+  auto rate = [&](const Eigen::Vector3d& l) { return Eigen::Vector3d(l.cross(l.cwiseQuotient(inertia))); };
+  const double h = 1e-6;
+  for (int k = 0; k < 500000; ++k) {
+    const Eigen::Vector3d k1 = rate(l_body), k2 = rate(l_body + 0.5 * h * k1), k3 = rate(l_body + 0.5 * h * k2),
+                          k4 = rate(l_body + h * k3);
+    l_body += h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
+  }
+  const double dt = 1e-4;
+  for (int k = 0; k < 5000; ++k) {
+    engine::kick(bodies, 0.5 * dt);
+    engine::drift(bodies, dt);
+    engine::kick(bodies, 0.5 * dt);
+  }
+  const Eigen::Vector3d engine_body = bodies.orientation[i].conjugate() * bodies.angular_momentum[i];
+  INFO("engine " << engine_body.transpose() << ", Euler/RK4 " << l_body.transpose());
+  CHECK((engine_body - l_body).norm() < 1e-4 * l_body.norm());
   CHECK(std::abs(bodies.orientation[i].norm() - 1.0) < 1e-12);
 }
 
@@ -297,12 +345,19 @@ TEST_CASE("stability sweep: the contact-based critical timestep against the larg
   // Five spheres (D = 10 mm, E = 1e8 Pa, no damping) stacked on a wall under gravity, released
   // touching: undamped oscillation, bounded while dt is stable, growing past it.
   const host::ModelPtr prototype = library().create_instance();
-  const io::Material material = elastic(1e8, 0.3, 2500);
+  // Friction on (walls too) and a small sideways velocity per sphere: the tangential modes, which
+  // rotational inertia makes faster than the normal one, are excited as well.
+  const io::Material material = elastic(1e8, 0.3, 2500, 0.3);
   auto make_scene = [&]() {
     auto scene = std::make_unique<engine::Scene>(*prototype, material, Convention::hertz);
     scene->settings.gravity = Eigen::Vector3d(0, 0, -9.81);
-    scene->walls.push_back(engine::Wall{});
-    for (int k = 0; k < 5; ++k) scene->bodies.add({1.0, 1.0, 0.01}, material.density, Eigen::Vector3d(0, 0, 0.005 + 0.01 * k));
+    engine::Wall floor;
+    floor.friction = 0.3;
+    scene->walls.push_back(floor);
+    for (int k = 0; k < 5; ++k) {
+      const std::size_t i = scene->bodies.add({1.0, 1.0, 0.01}, material.density, Eigen::Vector3d(0, 0, 0.005 + 0.01 * k));
+      scene->bodies.velocity[i] = Eigen::Vector3d(1e-4 * (k % 2 == 0 ? 1 : -1), 0, 0);
+    }
     return scene;
   };
   // The estimate, taken once the stack is compressed under its weight.

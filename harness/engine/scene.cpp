@@ -116,23 +116,30 @@ double Scene::strain_energy() const {
 
 double Scene::critical_timestep() const {
   const std::size_t n = bodies.size();
-  std::vector<double> stiffness(n, 0.0), factor(n, 1.0);
-  auto add = [&](std::size_t i, const ContactRecord& c, double k) {
-    const Eigen::Vector3d arm = (c.contact_point - bodies.position[i]).cross(c.axes.normal);
-    const Eigen::Vector3d arm_body = bodies.orientation[i].conjugate() * arm;
-    const double f = 1.0 + bodies.mass[i] * arm_body.cwiseProduct(arm_body).cwiseQuotient(bodies.inertia[i]).sum();
-    stiffness[i] += k;
-    factor[i] = std::max(factor[i], f);
+  // Normal and tangential modes: stiffness sums and the worst off-centre factors per body.
+  std::vector<double> normal(n, 0.0), shear(n, 0.0), normal_factor(n, 1.0), shear_factor(n, 1.0);
+  auto factor = [&](std::size_t i, const Eigen::Vector3d& arm, const Eigen::Vector3d& direction) {
+    const Eigen::Vector3d lever = bodies.orientation[i].conjugate() * arm.cross(direction);
+    return 1.0 + bodies.mass[i] * lever.cwiseProduct(lever).cwiseQuotient(bodies.inertia[i]).sum();
+  };
+  auto add = [&](std::size_t i, const ContactRecord& c, const plugin::EffectiveStiffness& k) {
+    const Eigen::Vector3d arm = c.contact_point - bodies.position[i];
+    normal[i] += k.normal;
+    shear[i] += k.shear;
+    normal_factor[i] = std::max(normal_factor[i], factor(i, arm, c.axes.normal));
+    shear_factor[i] = std::max({shear_factor[i], factor(i, arm, c.axes.shear_s), factor(i, arm, c.axes.shear_t)});
   };
   for (const ContactRecord& c : contacts_) {
     if (!c.active) continue;
-    const double k = c.model->getEffectiveTranslationalStiffness().normal;
+    const plugin::EffectiveStiffness k = c.model->getEffectiveTranslationalStiffness();
     add(c.b, c, k);
     if (c.wall < 0) add(c.a, c, k);
   }
   double critical = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < n; ++i)
-    if (stiffness[i] > 0.0) critical = std::min(critical, std::sqrt(2.0 * bodies.mass[i] / factor[i] / stiffness[i]));
+  for (std::size_t i = 0; i < n; ++i) {
+    if (normal[i] > 0.0) critical = std::min(critical, std::sqrt(2.0 * bodies.mass[i] / (normal_factor[i] * normal[i])));
+    if (shear[i] > 0.0) critical = std::min(critical, std::sqrt(2.0 * bodies.mass[i] / (shear_factor[i] * shear[i])));
+  }
   return critical;
 }
 
@@ -172,7 +179,7 @@ ContactRecord& Scene::find_or_create(std::uint64_t key, std::uint32_t a, std::ui
     m.setProperty(index_.diameter_2, bodies.shape[b].equivalent_diameter);
   }
   c.axes = host::initial_axes(normal);
-  c.seen = steps_;
+  c.seen = passes_;
   contacts_.push_back(std::move(c));
   lookup_[key] = contacts_.size() - 1;
   plugin::ContactState state;
@@ -184,21 +191,39 @@ ContactRecord& Scene::find_or_create(std::uint64_t key, std::uint32_t a, std::ui
 void Scene::update_contact(ContactRecord& c, double gap, const Eigen::Vector3d& normal, const Eigen::Vector3d& point,
                            const Eigen::Vector3d* surface_a, const Eigen::Vector3d& surface_b, double dt,
                            double pebble_radius_a, double pebble_radius_b) {
-  c.seen = steps_ + 1;
+  c.seen = passes_ + 1;
   c.gap = gap;
   c.contact_point = point;
   c.axes = host::transport_axes(c.axes, normal);
   const std::size_t b = c.b;
+  // PFC's second turn of the contact frame: the pair's mean spin about the normal twists the shear
+  // axes (and so the stored shear force) with the bodies.
+  {
+    const Eigen::Vector3d spin = c.wall >= 0 ? omega_[b] : Eigen::Vector3d(0.5 * (omega_[b] + omega_[c.a]));
+    const double twist = spin.dot(c.axes.normal) * dt;
+    if (twist != 0.0 && !initialising_) {
+      const double co = std::cos(twist), si = std::sin(twist);
+      const Eigen::Vector3d s_axis = co * c.axes.shear_s + si * c.axes.shear_t;
+      c.axes.shear_t = c.axes.normal.cross(s_axis);
+      c.axes.shear_s = s_axis;
+    }
+  }
   // Relative velocity of end 2's material point at the contact against end 1's.
   Eigen::Vector3d relative = bodies.velocity[b] + omega_[b].cross(point - bodies.position[b]);
-  double effective_mass = bodies.mass[b];
+  // A body held in all six degrees of freedom counts as infinitely heavy, like a wall.
+  const auto inertial_mass = [&](std::size_t i) {
+    return bodies.fixity[i] == kFixAll ? std::numeric_limits<double>::infinity() : bodies.mass[i];
+  };
+  double effective_mass = inertial_mass(b);
   if (c.wall >= 0) {
     relative -= walls[c.wall].velocity;
   } else {
     const std::size_t a = c.a;
     relative -= bodies.velocity[a] + omega_[a].cross(point - bodies.position[a]);
-    effective_mass = effective_mass_eq18(bodies.mass[a], bodies.mass[b]);
+    effective_mass = effective_mass_eq18(inertial_mass(a), inertial_mass(b));
   }
+  if (std::isinf(effective_mass)) effective_mass = bodies.mass[b];  // two held bodies: any finite value
+  if (initialising_) relative.setZero();  // forces at t = 0: nothing has moved yet
   plugin::ContactState state;
   state.gap = gap;
   state.relative_translation_increment = c.axes.to_local(relative * dt);
@@ -254,7 +279,7 @@ void Scene::retire(ContactRecord& c) {
 void Scene::remove_stale() {
   for (std::size_t i = 0; i < contacts_.size();) {
     ContactRecord& c = contacts_[i];
-    if (c.seen > steps_ || !c.model->isOKToDelete()) {
+    if (c.seen > passes_ || !c.model->isOKToDelete()) {
       ++i;
       continue;
     }
@@ -290,7 +315,8 @@ void Scene::compute_forces(double dt) {
   // half the skin), then bounding spheres, then the exact narrow phase. A pair's detection margin
   // (settings.detection_margin x the smaller shortest semi-axis) is covered by giving each body
   // half its own margin on top of its bounding radius.
-  if (reach_.size() != n) {
+  if (reach_.size() != n || reach_margin_ != settings.detection_margin) {
+    reach_margin_ = settings.detection_margin;
     reach_.resize(n);
     for (std::size_t i = 0; i < n; ++i)
       reach_[i] = bodies.bounding_radius[i] + 0.5 * settings.detection_margin * bodies.axes[i].shortest();
@@ -351,6 +377,7 @@ void Scene::compute_forces(double dt) {
     }
   }
   remove_stale();
+  ++passes_;
   // Cundall's local damping: each force component reduced by alpha |F| against the velocity.
   if (settings.local_damping > 0.0) {
     for (std::size_t i = 0; i < n; ++i) {
@@ -434,7 +461,9 @@ void Scene::clump_wall(std::uint32_t b, std::int32_t w, double dt) {
 
 void Scene::initialise(double dt) {
   if (!(dt > 0.0 && std::isfinite(dt))) throw_out_of_range("dt", dt, positive("s"));
+  initialising_ = true;
   compute_forces(dt);
+  initialising_ = false;
 }
 
 void Scene::step(double dt) {

@@ -81,8 +81,9 @@ class Scene {
   double strain_energy() const;  // stored in the current contacts
   std::uint64_t neighbour_list_rebuilds() const { return broad_phase_.rebuilds(); }
   // The critical timestep of the current contacts, from the plugin's effective (timestep)
-  // stiffness: min over bodies of sqrt(2 m_i / sum k_i), with m_i reduced for off-centre contacts
-  // by 1 + m (r x n)^T I^-1 (r x n) (the worst of its contacts). sqrt(2 m / k) is exact for the
+  // stiffness: min over bodies and over the normal and tangential modes of sqrt(2 m_i / (f sum k_i)),
+  // with f = 1 + m (r x d)^T I^-1 (r x d) the worst off-centre factor of its contacts for direction
+  // d = the normal (normal mode) or a shear axis (tangential mode; 3.5 for a sphere). sqrt(2 m / k) is exact for the
   // highest mode of a chain of equal bodies and for an equal pair, and conservative (by sqrt 2) for a
   // body on a wall. Infinity when nothing touches.
   double critical_timestep() const;
@@ -121,6 +122,9 @@ class Scene {
   std::unordered_map<std::uint64_t, std::size_t> lookup_;
   double time_ = 0.0;
   std::uint64_t steps_ = 0;
+  std::uint64_t passes_ = 0;      // force computations so far (initialise + steps)
+  bool initialising_ = false;     // forces at t = 0: zero increments
+  double reach_margin_ = -1.0;    // detection_margin that reach_ was computed with
   double retired_dashpot_energy_ = 0.0, retired_slip_energy_ = 0.0;
 };
 
