@@ -6,7 +6,8 @@
 //
 // The pack (experiments/lattice_pack.h): bodies on a lattice whose spacing is their extent shrunk
 // by 0.2 %, jittered by 0.05 rad and 1e-4 of the spacing, inside six walls; Table 1 material,
-// paper convention. Each neighbour pair overlaps slightly: about six contacts per body.
+// paper convention. Neighbour pairs along the lattice axes overlap slightly: about three contacts per
+// body once the jitter has opened some of them.
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Geometry>

@@ -272,6 +272,8 @@ int run_collide_command(const CommonOptions& common, const CollideOptions& o) {
   const auto a = parse_body_spec("--a", o.a, common, false);
   config.a = *a;
   config.b = parse_body_spec("--b", o.b, common, true);
+  if (!config.b && (!o.rotate_b.empty() || !o.spin_b.empty()))
+    throw hm::InputError("--b wall is a fixed flat wall: --rotate-b and --spin-b do not apply to it");
   config.rotation_a = parse_rotations("--rotate-a", o.rotate_a);
   config.rotation_b = parse_rotations("--rotate-b", o.rotate_b);
   config.spin_a = parse_vector("--spin-a", o.spin_a);

@@ -48,6 +48,16 @@ CollideResult run_collide(const plugin::ContactModelMechanical& prototype, const
                    config.spin_b.z()})
     require("spin", s, any_finite("rad/s"));
 
+  // The narrow phase is verified down to aspect 0.2 (tests); below 1e-3 the semi-axes' squares
+  // span more than the precision it needs.
+  for (const ShapeParameters* shape : {&config.a, config.b ? &*config.b : nullptr}) {
+    if (shape == nullptr) continue;
+    const SemiAxes s = semi_axes_eq5(*shape);
+    if (s.shortest() < 1e-3 * s.longest())
+      throw InputError(fmt::format("body shape Omega = {:.4g}, S = {:.4g} has semi-axes {:.4g}, {:.4g}, {:.4g} m: the "
+                                   "shortest is below 1e-3 of the longest, outside what the narrow phase supports",
+                                   shape->aspect_ratio, shape->sphericity_index, s.a, s.b, s.c));
+  }
   CollideResult result;
   result.config = config;
   engine::Scene scene(prototype, config.material, config.convention);
@@ -85,11 +95,15 @@ CollideResult run_collide(const plugin::ContactModelMechanical& prototype, const
   result.mass_a = bodies.mass[a];
   result.mass_b = wall ? INFINITY : bodies.mass[b];
 
-  // Timestep: 0.2 x the Rayleigh estimate (with the off-centre reduction), and at least 200
-  // steps in the Hertz contact time of two spheres of the shortest semi-axes (a lower bound).
+  // Timestep: 0.2 x the Rayleigh estimate with the off-centre reduction (the smaller of the two
+  // bodies'), and 200 steps in the Hertz contact time of two spheres of the shortest semi-axes
+  // (an estimate: side contacts of elongated bodies are stiffer and shorter).
   double dt = config.timestep;
-  const engine::TimestepEstimate estimate = engine::estimate_timestep(
-      wall || axes_a.shortest() <= bodies.axes[b].shortest() ? axes_a : bodies.axes[b], config.material);
+  engine::TimestepEstimate estimate = engine::estimate_timestep(axes_a, config.material);
+  if (!wall) {
+    const engine::TimestepEstimate other = engine::estimate_timestep(bodies.axes[b], config.material);
+    if (other.critical < estimate.critical) estimate = other;
+  }
   result.timestep_recommended = estimate.recommended();
   if (dt > estimate.recommended())
     result.warnings.push_back(fmt::format(
@@ -104,8 +118,26 @@ CollideResult run_collide(const plugin::ContactModelMechanical& prototype, const
     const double t_hertz = engine::hertz_contact_time(effective_mass_eq18(result.mass_a, result.mass_b), r_star,
                                                       effective_young_modulus_eq14(m, m), config.speed);
     dt = std::min(estimate.recommended(), t_hertz / 200.0);
+    if (!(dt > 0.0 && dt < 1e-2))
+      throw InputError(fmt::format("the automatic timestep is {:.4g} s, outside (0, 0.01) s: check young_modulus "
+                                   "({:.4g} Pa), density ({:.4g} kg/m^3), --velocity ({:.4g} m/s) and the body sizes",
+                                   dt, config.material.young_modulus, config.material.density, config.speed));
   }
   result.timestep = dt;
+  // Refuse runs that cannot work: a body moving further than its contact margin in one step would
+  // skip contacts; more than 1e8 steps would not finish.
+  const double margin = scene.settings.detection_margin * (wall ? axes_a.shortest() : std::min(axes_a.shortest(), bodies.axes[b].shortest()));
+  const double reach_per_step = (config.speed + config.spin_a.norm() * axes_a.longest() +
+                                 (wall ? 0.0 : config.spin_b.norm() * bodies.axes[b].longest())) * dt;
+  if (reach_per_step > margin)
+    throw InputError(fmt::format("--velocity {:.4g} m/s (with the spins) moves a body {:.4g} m per step of {:.4g} s, more "
+                                 "than its contact margin {:.4g} m: lower --dt or --velocity",
+                                 config.speed, reach_per_step, dt, margin));
+  const double expected_steps = (gap / (config.speed * std::cos(angle)) + 400.0 * dt) / dt;
+  if (!(expected_steps < 1e8))
+    throw InputError(fmt::format("the run would take about {:.3g} steps (more than 1e8): the approach {:.4g} m at "
+                                 "{:.4g} m/s normal speed with dt {:.4g} s; raise --velocity, lower --angle or raise --dt",
+                                 expected_steps, gap, config.speed * std::cos(angle), dt));
 
   result.energy_initial = scene.kinetic_energy();
   result.momentum_initial = total_momentum(bodies);
@@ -125,7 +157,7 @@ CollideResult run_collide(const plugin::ContactModelMechanical& prototype, const
   if (!config.vtu_directory.empty()) io::ensure_directory(config.vtu_directory);
   snapshot();
   // Time to close the gap, then a generous bound on the contact (10x the slowest Hertz estimate).
-  const double max_time = 4.0 * gap / (config.speed * std::cos(angle)) + 1e4 * dt + 0.05;
+  const double max_time = 4.0 * gap / (config.speed * std::cos(angle)) + 1e6 * dt;
   double first_contact = -1.0, last_contact = -1.0;
   bool parted = false;
   // Snapshots: evenly over the expected run (approach plus twice the Hertz contact time).
@@ -135,6 +167,7 @@ CollideResult run_collide(const plugin::ContactModelMechanical& prototype, const
     scene.step(dt);
     if (scene.steps() % every == 0) snapshot();
     bool touching = false;
+    double normal_force = 0.0;  // summed over the pair's contacts (several for clumps)
     for (const engine::ContactRecord& c : scene.contacts()) {
       if (!c.active) continue;
       touching = true;
@@ -143,12 +176,18 @@ CollideResult run_collide(const plugin::ContactModelMechanical& prototype, const
         result.contact_normal = c.axes.normal;  // from end 1 (B or the wall) to end 2 (A)
       }
       result.max_overlap = std::max(result.max_overlap, -c.gap);
-      result.max_normal_force = std::max(result.max_normal_force, c.model->getForce().x());
+      normal_force += c.model->getForce().x();
     }
+    result.max_normal_force = std::max(result.max_normal_force, normal_force);
     if (touching) last_contact = scene.time();
-    if (first_contact >= 0.0 && !touching) {
-      parted = true;
-      break;
+    // Parted: nothing within the contact margin and the centres separating along the first normal
+    // (a turning body can otherwise come back for a second impact).
+    if (first_contact >= 0.0 && !touching && scene.contacts().empty()) {
+      const Eigen::Vector3d relative = bodies.velocity[a] - (wall ? Eigen::Vector3d::Zero() : bodies.velocity[b]);
+      if (relative.dot(result.contact_normal) > 0.0) {
+        parted = true;
+        break;
+      }
     }
   }
   if (first_contact < 0.0)
