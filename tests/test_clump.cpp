@@ -124,3 +124,19 @@ TEST_CASE("clumps in the engine: head-on tip impact as the exact ellipsoids; mom
   CHECK((oblique.momentum_final - oblique.momentum_initial).norm() < 1e-12 * oblique.momentum_initial.norm());
   CHECK(oblique.energy_final < oblique.energy_initial);
 }
+
+TEST_CASE("clump damping does not grow with the number of pebble contacts") {
+  // Table 1 damping (beta = 0.02), tip on tip, head on. The pair's m* is shared among its pebble
+  // contacts by stiffness, so a clump with many touching pebbles keeps the ellipsoids' restitution
+  // (before the sharing, 301 pebbles gave e_n = 0.81 against 0.944).
+  const host::PluginLibrary library(HERTZMORPH_TEST_PLUGIN_PATH);
+  const host::ModelPtr prototype = library.create_instance();
+  experiments::CollideConfig config;
+  config.a = ShapeParameters{0.5, 0.25, 0.0063};
+  config.b = config.a;
+  const double exact = experiments::run_collide(*prototype, config).restitution_normal;
+  config.clump_spheres = 301;
+  const auto clumped = experiments::run_collide(*prototype, config);
+  INFO("exact e_n " << exact << ", 301 pebbles " << clumped.restitution_normal);
+  CHECK(clumped.restitution_normal == Approx(exact).epsilon(0.01));
+}

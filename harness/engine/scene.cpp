@@ -190,7 +190,7 @@ ContactRecord& Scene::find_or_create(std::uint64_t key, std::uint32_t a, std::ui
 
 void Scene::update_contact(ContactRecord& c, double gap, const Eigen::Vector3d& normal, const Eigen::Vector3d& point,
                            const Eigen::Vector3d* surface_a, const Eigen::Vector3d& surface_b, double dt,
-                           double pebble_radius_a, double pebble_radius_b) {
+                           double pebble_radius_a, double pebble_radius_b, double mass_share) {
   c.seen = passes_ + 1;
   c.gap = gap;
   c.contact_point = point;
@@ -223,6 +223,7 @@ void Scene::update_contact(ContactRecord& c, double gap, const Eigen::Vector3d& 
     effective_mass = effective_mass_eq18(inertial_mass(a), inertial_mass(b));
   }
   if (std::isinf(effective_mass)) effective_mass = bodies.mass[b];  // two held bodies: any finite value
+  effective_mass *= mass_share;  // clumps: the pair's m* shared among its pebble contacts
   if (initialising_) relative.setZero();  // forces at t = 0: nothing has moved yet
   plugin::ContactState state;
   state.gap = gap;
@@ -407,13 +408,18 @@ void Scene::make_clump(std::size_t i, int spheres) {
   bodies.clump[i] = static_cast<std::int32_t>(clumps.size() - 1);
 }
 
-// Pebble pairs of two clumps: each touching pair is a contact of its own.
+// Pebble pairs of two clumps: each touching pair is a contact of its own. The pair's m* is shared
+// among its pebble contacts in proportion to their last normal stiffness (equally while none has
+// one yet), so that the dashpots damp the pair like one contact of the summed stiffness instead of
+// growing with the number of pebble contacts.
 void Scene::clump_pair(std::uint32_t a, std::uint32_t b, double dt) {
   if (bodies.clump[a] < 0 || bodies.clump[b] < 0)
     throw EngineError(fmt::format("bodies {} and {}: a clump against an exact ellipsoid is not supported; make both "
                                   "clumps or both exact", a, b));
   const geometry::ClumpTemplate& ta = clumps[bodies.clump[a]];
   const geometry::ClumpTemplate& tb = clumps[bodies.clump[b]];
+  candidates_.clear();
+  double stiffness_sum = 0.0;
   for (std::int32_t i = 0; i < static_cast<std::int32_t>(ta.pebbles.size()); ++i) {
     const geometry::Pebble& pi = ta.pebbles[i];
     const Eigen::Vector3d ci = bodies.position[a] + rotation_[a] * pi.centre;
@@ -426,8 +432,26 @@ void Scene::clump_pair(std::uint32_t a, std::uint32_t b, double dt) {
       if (distance2 > reach * reach) continue;
       const double distance = std::sqrt(distance2);
       if (!(distance > 0.0)) throw EngineError(fmt::format("step {}: pebbles of bodies {} and {} coincide", steps_ + 1, a, b));
-      const Eigen::Vector3d n = d / distance;
-      const double gap = distance - pi.radius - pj.radius;
+      const auto existing = lookup_.find(pair_key(a, b, i, j));
+      const double k = existing != lookup_.end() && contacts_[existing->second].active
+                           ? contacts_[existing->second].model->getEffectiveTranslationalStiffness().normal
+                           : 0.0;
+      stiffness_sum += k;
+      candidates_.push_back({i, j, distance - pi.radius - pj.radius, k, d / distance, ci});
+    }
+  }
+  const std::size_t touching = static_cast<std::size_t>(std::count_if(
+      candidates_.begin(), candidates_.end(), [](const auto& c) { return c.gap < 0.0; }));
+  for (const auto& candidate : candidates_) {
+    const std::int32_t i = candidate.i, j = candidate.j;
+    const geometry::Pebble& pi = ta.pebbles[i];
+    const geometry::Pebble& pj = tb.pebbles[j];
+    const Eigen::Vector3d& n = candidate.normal;
+    const Eigen::Vector3d& ci = candidate.centre_a;
+    const double gap = candidate.gap;
+    const double share = stiffness_sum > 0.0 ? std::max(candidate.stiffness, 1e-3 * stiffness_sum) / stiffness_sum
+                                             : 1.0 / std::max<std::size_t>(1, touching);
+    {
       const Eigen::Vector3d na = rotation_[a].transpose() * n, nb = -(rotation_[b].transpose() * n);
       const Eigen::Vector3d sa = settings.pebble_curvature ? Eigen::Vector3d(pi.centre + pi.radius * na)
                                                            : geometry::surface_point_along(bodies.axes[a], pi.centre, na);
@@ -435,7 +459,8 @@ void Scene::clump_pair(std::uint32_t a, std::uint32_t b, double dt) {
                                                            : geometry::surface_point_along(bodies.axes[b], pj.centre, nb);
       ContactRecord& c = find_or_create(pair_key(a, b, i, j), a, b, -1, n, i, j);
       update_contact(c, gap, n, ci + (pi.radius + 0.5 * gap) * n, &sa, sb, dt,
-                     settings.pebble_curvature ? pi.radius : 0.0, settings.pebble_curvature ? pj.radius : 0.0);
+                     settings.pebble_curvature ? pi.radius : 0.0, settings.pebble_curvature ? pj.radius : 0.0,
+                     std::min(1.0, share));
     }
   }
 }

@@ -103,7 +103,7 @@ class Scene {
   // pebble_radius_a/b > 0: the host hands that pebble's curvature 1/r (pebble_curvature mode).
   void update_contact(ContactRecord& c, double gap, const Eigen::Vector3d& normal, const Eigen::Vector3d& point,
                       const Eigen::Vector3d* surface_a, const Eigen::Vector3d& surface_b, double dt,
-                      double pebble_radius_a = 0.0, double pebble_radius_b = 0.0);
+                      double pebble_radius_a = 0.0, double pebble_radius_b = 0.0, double mass_share = 1.0);
   void clump_pair(std::uint32_t a, std::uint32_t b, double dt);
   void clump_wall(std::uint32_t b, std::int32_t w, double dt);
   void remove_stale();
@@ -118,6 +118,12 @@ class Scene {
   std::vector<double> reach_;  // bounding radius + half the detection margin, per body
   // Per-step caches, refreshed at the start of compute_forces: rotation matrices and angular velocities.
   std::vector<Eigen::Matrix3d> rotation_;
+  struct PebbleCandidate {  // a near pebble pair of two clumps, this step
+    std::int32_t i, j;
+    double gap, stiffness;
+    Eigen::Vector3d normal, centre_a;
+  };
+  std::vector<PebbleCandidate> candidates_;  // reused: no allocation once warm
   std::vector<Eigen::Vector3d> omega_;
   std::unordered_map<std::uint64_t, std::size_t> lookup_;
   double time_ = 0.0;
