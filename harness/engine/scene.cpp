@@ -345,18 +345,25 @@ void Scene::compute_forces(double dt) {
       if (distance > half_width(bodies.axes[a], rotation_[a], d) + half_width(bodies.axes[b], rotation_[b], d) + margin)
         continue;
     }
+    // One look-up of the pair's contact: before the narrow phase for ellipsoids (the warm start),
+    // only once near for spheres.
     const std::uint64_t key = pair_key(a, b);
-    const auto existing = lookup_.find(key);
-    const double warm = existing != lookup_.end() ? contacts_[existing->second].lambda : 0.5;
-    const geometry::EllipsoidContact g =
-        spheres ? sphere_contact(bodies.position[a], bodies.axes[a].a, rotation_[a], bodies.position[b], bodies.axes[b].a,
-                             rotation_[b])
-            : geometry::ellipsoid_contact({bodies.position[a], rotation_[a], bodies.axes[a]},
-                                          {bodies.position[b], rotation_[b], bodies.axes[b]}, warm);
+    auto existing = lookup_.end();
+    geometry::EllipsoidContact g;
+    if (spheres) {
+      g = sphere_contact(bodies.position[a], bodies.axes[a].a, rotation_[a], bodies.position[b], bodies.axes[b].a,
+                         rotation_[b]);
+      if (g.status == geometry::ContactStatus::ok && g.gap < margin) existing = lookup_.find(key);
+    } else {
+      existing = lookup_.find(key);
+      const double warm = existing != lookup_.end() ? contacts_[existing->second].lambda : 0.5;
+      g = geometry::ellipsoid_contact({bodies.position[a], rotation_[a], bodies.axes[a]},
+                                      {bodies.position[b], rotation_[b], bodies.axes[b]}, warm);
+    }
     if (g.status == geometry::ContactStatus::not_converged)
       throw EngineError(fmt::format("step {}: narrow phase did not converge for bodies {} and {}", steps_ + 1, a, b));
     if (g.status != geometry::ContactStatus::ok || g.gap >= margin) continue;
-    ContactRecord& c = find_or_create(key, a, b, -1, g.normal);
+    ContactRecord& c = existing != lookup_.end() ? contacts_[existing->second] : find_or_create(key, a, b, -1, g.normal);
     c.lambda = g.lambda;
     update_contact(c, g.gap, g.normal, g.contact_point, &g.surface_point_a_body, g.surface_point_b_body, dt);
   }
