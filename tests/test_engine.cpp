@@ -157,15 +157,20 @@ TEST_CASE("oblique frictional impact on a wall in gross sliding: tangential rest
   // Gross sliding when tan(theta) >= 3.5 mu (1 + e) = 0.644: then e_t = 1 - mu (1 + e) / tan(theta)
   // and omega R = 2.5 mu (1 + e) v_n, from the impulse mu J_n with J_n = (1 + e) m v_n.
   const double radius = 2.5e-3, speed = 3.9, mu = 0.092;
-  for (double degrees : {45.0, 60.0, 75.0}) {
+  auto impact = [&](double degrees, double damping) {
     experiments::CollideConfig config;
     config.a = ShapeParameters{1.0, 1.0, 2.0 * radius};
     config.b.reset();
     config.speed = speed;
     config.angle = degrees;
     config.material = elastic(380e9, 0.23, 4000, mu);
+    config.material.normal_damping_ratio = damping;
+    config.material.shear_damping_ratio = damping;
     config.convention = Convention::hertz;
-    const auto r = experiments::run_collide(*prototype, config);
+    return experiments::run_collide(*prototype, config);
+  };
+  for (double degrees : {45.0, 60.0, 75.0}) {
+    const auto r = impact(degrees, 0.0);
     const double theta = degrees * kPi / 180.0;
     INFO("angle " << degrees);
     CHECK(r.restitution_normal == Approx(1.0).epsilon(2e-3));
@@ -177,16 +182,7 @@ TEST_CASE("oblique frictional impact on a wall in gross sliding: tangential rest
   // is off while sliding, so the tangential impulse stays mu J_n (a dashpot on top of the Coulomb
   // force would spin the sphere beyond this limit).
   for (double degrees : {60.0, 80.0}) {
-    experiments::CollideConfig config;
-    config.a = ShapeParameters{1.0, 1.0, 2.0 * radius};
-    config.b.reset();
-    config.speed = speed;
-    config.angle = degrees;
-    config.material = elastic(380e9, 0.23, 4000, mu);
-    config.material.normal_damping_ratio = 0.1;
-    config.material.shear_damping_ratio = 0.1;
-    config.convention = Convention::hertz;
-    const auto r = experiments::run_collide(*prototype, config);
+    const auto r = impact(degrees, 0.1);
     const double theta = degrees * kPi / 180.0, e = r.restitution_normal;
     INFO("damped, angle " << degrees << ", e_n " << e);
     CHECK(e < 0.95);
