@@ -2,7 +2,7 @@
 // plugin with PFC's lifecycle (clone + copy on creation, validate, forceDisplacementLaw while
 // active, deletion when the bodies part). The scene does not know which model is loaded.
 //
-// One step (velocity Verlet):  kick(dt/2); drift(dt); move walls; forces; kick(dt/2).
+// One step (velocity Verlet):  kick(dt/2); drift(dt); move walls; forces; servo walls; kick(dt/2).
 #pragma once
 
 #include <cstdint>
