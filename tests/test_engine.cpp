@@ -1,11 +1,14 @@
 // The engine's dynamics against analytic answers computed here (Chung & Ooi 2011 style tests).
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <random>
+#include <set>
 
 #include "engine/integrator.h"
 #include "engine/scene.h"
 #include "engine/timestep.h"
 #include "experiments/collide.h"
+#include "geometry/ellipsoid_contact.h"
 #include "host/plugin_library.h"
 
 using namespace hertzmorph;
@@ -419,4 +422,63 @@ TEST_CASE("a servo wall brings its stress to the target") {
   const double e_star = 1e9 / (2 * 0.91);
   const double delta = std::pow(3.0 * 2.0 / (4.0 * e_star * std::sqrt(0.005)), 2.0 / 3.0);
   CHECK(scene.walls[1].point.z() == Approx(0.01 - 2.0 * delta).epsilon(1e-4));
+}
+
+TEST_CASE("contact bookkeeping under many creations, deletions and neighbour-list rebuilds") {
+  // 300 spheres (mixed sizes) and P3 ellipsoids with random velocities in a box of six walls:
+  // contacts form and break all the time. Every step, the set of active contacts must be exactly
+  // the set of overlapping pairs found by brute force, each pair once.
+  const host::ModelPtr prototype = library().create_instance();
+  engine::Scene scene(*prototype, elastic(1e9, 0.3, 2500, 0.2), Convention::paper);
+  std::mt19937 random(3);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const double box = 0.046;
+  for (int d = 0; d < 3; ++d) {
+    engine::Wall low, high;
+    low.normal = Eigen::Vector3d::Unit(d);
+    high.normal = -Eigen::Vector3d::Unit(d);
+    high.point = box * Eigen::Vector3d::Unit(d);
+    scene.walls.push_back(low);
+    scene.walls.push_back(high);
+  }
+  // On a 7 x 7 x 7 grid of 6.6 mm cells (no initial overlap), random turns, speeds up to 2 m/s.
+  for (int i = 0; i < 300; ++i) {
+    const ShapeParameters shape = i % 3 == 0 ? ShapeParameters{0.5, 0.25, 0.004} : ShapeParameters{1.0, 1.0, 0.003 + 0.002 * unit(random)};
+    const Eigen::Vector3d cell(i % 7 + 0.5, (i / 7) % 7 + 0.5, i / 49 + 0.5);
+    const std::size_t k = scene.bodies.add(shape, 2500.0, cell * (box / 7.0),
+                                           Eigen::Quaterniond(Eigen::AngleAxisd(6.28 * unit(random), Eigen::Vector3d(unit(random), unit(random), 1).normalized())));
+    scene.bodies.velocity[k] = 4.0 * Eigen::Vector3d(unit(random) - 0.5, unit(random) - 0.5, unit(random) - 0.5);
+  }
+  const double dt = 2e-7;
+  scene.initialise(dt);
+  int checked_steps = 0, max_contacts = 0;
+  std::set<std::pair<int, int>> ever;
+  for (int step = 0; step < 8000; ++step) {
+    scene.step(dt);
+    if (step % 50 != 0) continue;
+    std::set<std::pair<int, int>> active;
+    for (const engine::ContactRecord& c : scene.contacts()) {
+      if (!c.active || c.wall >= 0) continue;
+      REQUIRE(c.a < c.b);
+      REQUIRE(active.insert({static_cast<int>(c.a), static_cast<int>(c.b)}).second);  // once per pair
+    }
+    std::set<std::pair<int, int>> overlapping;
+    for (std::uint32_t a = 0; a < scene.bodies.size(); ++a)
+      for (std::uint32_t b = a + 1; b < scene.bodies.size(); ++b) {
+        const double reach = scene.bodies.bounding_radius[a] + scene.bodies.bounding_radius[b];
+        if ((scene.bodies.position[b] - scene.bodies.position[a]).squaredNorm() > reach * reach) continue;
+        const auto g = geometry::ellipsoid_contact({scene.bodies.position[a], scene.bodies.rotation(a), scene.bodies.axes[a]},
+                                                   {scene.bodies.position[b], scene.bodies.rotation(b), scene.bodies.axes[b]});
+        if (g.status == geometry::ContactStatus::ok && g.gap <= 0.0) overlapping.insert({static_cast<int>(a), static_cast<int>(b)});
+      }
+    CHECK(active == overlapping);
+    max_contacts = std::max(max_contacts, static_cast<int>(active.size()));
+    ever.insert(active.begin(), active.end());
+    ++checked_steps;
+  }
+  INFO("neighbour-list rebuilds " << scene.neighbour_list_rebuilds() << ", most pair contacts at once "
+                                  << max_contacts << ", distinct pairs " << ever.size());
+  CHECK(checked_steps == 160);
+  CHECK(scene.neighbour_list_rebuilds() > 5);
+  CHECK(ever.size() > 50);  // contacts came and went many times
 }

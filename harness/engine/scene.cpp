@@ -286,10 +286,12 @@ void Scene::remove_stale() {
     }
     retire(c);
     lookup_.erase(key_of(c));
+    if (c.pair_slot >= 0) pair_contact_[c.pair_slot] = -1;
     if (i + 1 != contacts_.size()) {
       contacts_[i] = std::move(contacts_.back());
       const ContactRecord& moved = contacts_[i];
       lookup_[key_of(moved)] = i;
+      if (moved.pair_slot >= 0) pair_contact_[moved.pair_slot] = static_cast<std::int32_t>(i);
     }
     contacts_.pop_back();
   }
@@ -326,8 +328,20 @@ void Scene::compute_forces(double dt) {
     throw EngineError(fmt::format("the scene has {} bodies and {} walls; at most {} and {}", n, walls.size(),
                                   kWallBase - kMaxWalls - 1, kMaxWalls));
   broad_phase_.update(bodies.position, reach_);
-  for (const BodyPair& pair : broad_phase_.pairs()) {
-    const std::uint32_t a = pair.a, b = pair.b;
+  const std::vector<BodyPair>& pairs = broad_phase_.pairs();
+  if (pair_contact_list_ != broad_phase_.rebuilds()) {  // a new list: map its pairs to contacts once
+    pair_contact_list_ = broad_phase_.rebuilds();
+    pair_contact_.assign(pairs.size(), -1);
+    for (ContactRecord& c : contacts_) c.pair_slot = -1;
+    for (std::size_t p = 0; p < pairs.size(); ++p) {
+      const auto found = lookup_.find(pair_key(pairs[p].a, pairs[p].b));
+      if (found == lookup_.end()) continue;
+      pair_contact_[p] = static_cast<std::int32_t>(found->second);
+      contacts_[found->second].pair_slot = static_cast<std::int32_t>(p);
+    }
+  }
+  for (std::size_t p = 0; p < pairs.size(); ++p) {
+    const std::uint32_t a = pairs[p].a, b = pairs[p].b;
     if (bodies.clump[a] >= 0 || bodies.clump[b] >= 0) {
       clump_pair(a, b, dt);
       continue;
@@ -345,25 +359,22 @@ void Scene::compute_forces(double dt) {
       if (distance > half_width(bodies.axes[a], rotation_[a], d) + half_width(bodies.axes[b], rotation_[b], d) + margin)
         continue;
     }
-    // One look-up of the pair's contact: before the narrow phase for ellipsoids (the warm start),
-    // only once near for spheres.
-    const std::uint64_t key = pair_key(a, b);
-    auto existing = lookup_.end();
-    geometry::EllipsoidContact g;
-    if (spheres) {
-      g = sphere_contact(bodies.position[a], bodies.axes[a].a, rotation_[a], bodies.position[b], bodies.axes[b].a,
-                         rotation_[b]);
-      if (g.status == geometry::ContactStatus::ok && g.gap < margin) existing = lookup_.find(key);
-    } else {
-      existing = lookup_.find(key);
-      const double warm = existing != lookup_.end() ? contacts_[existing->second].lambda : 0.5;
-      g = geometry::ellipsoid_contact({bodies.position[a], rotation_[a], bodies.axes[a]},
-                                      {bodies.position[b], rotation_[b], bodies.axes[b]}, warm);
-    }
+    const std::int32_t existing = pair_contact_[p];  // this pair's contact, or -1
+    geometry::EllipsoidContact g =
+        spheres ? sphere_contact(bodies.position[a], bodies.axes[a].a, rotation_[a], bodies.position[b], bodies.axes[b].a,
+                                 rotation_[b])
+                : geometry::ellipsoid_contact({bodies.position[a], rotation_[a], bodies.axes[a]},
+                                              {bodies.position[b], rotation_[b], bodies.axes[b]},
+                                              existing >= 0 ? contacts_[existing].lambda : 0.5);
     if (g.status == geometry::ContactStatus::not_converged)
       throw EngineError(fmt::format("step {}: narrow phase did not converge for bodies {} and {}", steps_ + 1, a, b));
     if (g.status != geometry::ContactStatus::ok || g.gap >= margin) continue;
-    ContactRecord& c = existing != lookup_.end() ? contacts_[existing->second] : find_or_create(key, a, b, -1, g.normal);
+    if (existing < 0) {
+      ContactRecord& created = find_or_create(pair_key(a, b), a, b, -1, g.normal);
+      pair_contact_[p] = static_cast<std::int32_t>(&created - contacts_.data());
+      created.pair_slot = static_cast<std::int32_t>(p);
+    }
+    ContactRecord& c = contacts_[pair_contact_[p]];
     c.lambda = g.lambda;
     update_contact(c, g.gap, g.normal, g.contact_point, &g.surface_point_a_body, g.surface_point_b_body, dt);
   }

@@ -44,6 +44,7 @@ struct ContactRecord {
   std::uint32_t b = 0;  // body index (end 2)
   std::int32_t wall = -1;  // wall index (end 1) for a body-wall contact, else -1
   std::int32_t pebble_a = -1, pebble_b = -1;  // clumps: the touching pebbles of end 1 and end 2
+  std::int32_t pair_slot = -1;  // exact body pairs: its index in the broad phase's pair list, else -1
   host::ModelPtr model;
   plugin::LocalAxes axes;
   double lambda = 0.5;  // Perram-Wertheim warm start
@@ -115,6 +116,11 @@ class Scene {
   PropertyIndices index_{};
   std::vector<ContactRecord> contacts_;
   BroadPhase broad_phase_;
+  // For each pair of the broad phase's list, the index of its (exact-pair) contact in contacts_, or
+  // -1: the hot loop finds a pair's contact without hashing. Rebuilt with the list; kept in step with
+  // contacts_ on creation and swap-removal (ContactRecord::pair_slot points back).
+  std::vector<std::int32_t> pair_contact_;
+  std::uint64_t pair_contact_list_ = ~std::uint64_t(0);  // broad_phase_.rebuilds() it was built for
   std::vector<double> reach_;  // bounding radius + half the detection margin, per body
   // Per-step caches, refreshed at the start of compute_forces: rotation matrices and angular velocities.
   std::vector<Eigen::Matrix3d> rotation_;
