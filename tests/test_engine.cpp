@@ -482,3 +482,31 @@ TEST_CASE("contact bookkeeping under many creations, deletions and neighbour-lis
   CHECK(scene.neighbour_list_rebuilds() > 5);
   CHECK(ever.size() > 50);  // contacts came and went many times
 }
+
+TEST_CASE("per-axis rotation fixity: held about x and y, free about z") {
+  // A P3 body (long axis along world z) under a constant torque (0.3, -0.2, 0.5) mN m with its
+  // rotation held about x and y at zero: it turns about z only, omega_z = tau_z t / I_zz with
+  // I_zz = m (a^2 + b^2) / 5, and its long axis stays along z.
+  engine::Bodies bodies;
+  const std::size_t i = bodies.add({0.5, 0.25, 0.0063}, 2500.0, Eigen::Vector3d::Zero());
+  bodies.fix(i, engine::kFixRotationX | engine::kFixRotationY);
+  const Eigen::Vector3d torque(3e-4, -2e-4, 5e-4);
+  const double dt = 1e-5;
+  for (int k = 0; k < 1000; ++k) {
+    bodies.torque[i] = torque;
+    engine::kick(bodies, 0.5 * dt);
+    engine::drift(bodies, dt);
+    engine::kick(bodies, 0.5 * dt);
+  }
+  const SemiAxes s = semi_axes_eq5({0.5, 0.25, 0.0063});
+  const double i_zz = bodies.mass[i] * (s.a * s.a + s.b * s.b) / 5.0;
+  const Eigen::Vector3d omega = bodies.angular_velocity(i);
+  CHECK(omega.z() == Approx(5e-4 * 0.01 / i_zz).epsilon(1e-9));
+  CHECK(std::abs(omega.x()) < 1e-12);
+  CHECK(std::abs(omega.y()) < 1e-12);
+  CHECK(bodies.rotation(i).col(2).z() == Approx(1.0).epsilon(1e-12));
+  // Turned by the angle integral of omega_z: tau_z t^2 / (2 I_zz), to first order in dt.
+  const double angle = 5e-4 * 0.01 * 0.01 / (2.0 * i_zz);
+  const Eigen::Vector3d x_axis = bodies.rotation(i).col(0);
+  CHECK(std::atan2(x_axis.y(), x_axis.x()) == Approx(std::remainder(angle, 2.0 * kPi)).epsilon(2e-3));
+}

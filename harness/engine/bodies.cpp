@@ -1,5 +1,7 @@
 #include "engine/bodies.h"
 
+#include <Eigen/LU>
+
 namespace hertzmorph::engine {
 
 std::size_t Bodies::add(const ShapeParameters& parameters, double density, const Eigen::Vector3d& centre,
@@ -26,7 +28,20 @@ std::size_t Bodies::add(const ShapeParameters& parameters, double density, const
 }
 
 Eigen::Vector3d Bodies::angular_velocity(std::size_t i) const {
-  if (fixity[i] & kFixRotation) return prescribed_angular_velocity[i];
+  if (rotation_held(i)) return prescribed_angular_velocity[i];
+  if (rotation_partly_held(i)) {
+    // Rows of held axes: omega_k = prescribed_k; free rows: (I_w omega)_k = L_k.
+    const Eigen::Matrix3d r = rotation(i);
+    const Eigen::Matrix3d world_inertia = r * inertia[i].asDiagonal() * r.transpose();
+    Eigen::Matrix3d system = world_inertia;
+    Eigen::Vector3d rhs = angular_momentum[i];
+    for (int k = 0; k < 3; ++k) {
+      if (!(fixity[i] & (kFixRotationX << k))) continue;
+      system.row(k) = Eigen::Vector3d::Unit(k).transpose();
+      rhs[k] = prescribed_angular_velocity[i][k];
+    }
+    return system.partialPivLu().solve(rhs);
+  }
   const Eigen::Quaterniond& q = orientation[i];
   const Eigen::Vector3d body = q.conjugate() * angular_momentum[i];
   return q * body.cwiseQuotient(inertia[i]);
@@ -43,7 +58,17 @@ void Bodies::fix(std::size_t i, std::uint8_t mask, const Eigen::Vector3d& v, con
   prescribed_angular_velocity[i] = omega;
   for (int k = 0; k < 3; ++k)
     if (mask & (1u << k)) velocity[i][k] = v[k];
-  if (mask & kFixRotation) set_angular_velocity(i, omega);
+  if (mask & kFixRotation) {
+    // Held components take the prescribed values, free ones keep the current motion.
+    Eigen::Vector3d current = Eigen::Vector3d::Zero();
+    {
+      const Eigen::Quaterniond& q = orientation[i];
+      current = q * (q.conjugate() * angular_momentum[i]).cwiseQuotient(inertia[i]);
+    }
+    for (int k = 0; k < 3; ++k)
+      if (mask & (kFixRotationX << k)) current[k] = omega[k];
+    set_angular_velocity(i, current);
+  }
 }
 
 double Bodies::kinetic_energy(std::size_t i) const {

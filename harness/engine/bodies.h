@@ -15,13 +15,19 @@
 namespace hertzmorph::engine {
 
 // Degrees of freedom a body can have fixed (bit mask).
+// Rotations are about the world axes. All three held: the body turns at
+// prescribed_angular_velocity. Some held: those components of omega are prescribed, the others
+// follow the free rows of L = I_w omega (the reaction torque acts only about the held axes).
 enum Fixity : std::uint8_t {
   kFixX = 1,
   kFixY = 2,
   kFixZ = 4,
   kFixTranslation = 7,
-  kFixRotation = 8,  // all three rotations: the body turns at prescribed_angular_velocity
-  kFixAll = 15,
+  kFixRotationX = 8,
+  kFixRotationY = 16,
+  kFixRotationZ = 32,
+  kFixRotation = 56,  // all three rotations
+  kFixAll = 63,
 };
 
 struct Bodies {
@@ -44,7 +50,12 @@ struct Bodies {
   // Constraints.
   std::vector<std::uint8_t> fixity;
   std::vector<Eigen::Vector3d> prescribed_velocity;          // for fixed translations
-  std::vector<Eigen::Vector3d> prescribed_angular_velocity;  // when rotation is fixed
+  std::vector<Eigen::Vector3d> prescribed_angular_velocity;  // for held rotations (world axes)
+
+  bool rotation_held(std::size_t i) const { return (fixity[i] & kFixRotation) == kFixRotation; }
+  bool rotation_partly_held(std::size_t i) const {
+    return (fixity[i] & kFixRotation) != 0 && !rotation_held(i);
+  }
 
   std::size_t size() const { return position.size(); }
 

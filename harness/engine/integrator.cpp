@@ -33,7 +33,9 @@ void kick(Bodies& bodies, double half_step) {
     Eigen::Vector3d& v = bodies.velocity[i];
     const Eigen::Vector3d dv = bodies.force[i] * (bodies.inverse_mass[i] * half_step);
     for (int k = 0; k < 3; ++k) v[k] = (fixed & (1u << k)) ? bodies.prescribed_velocity[i][k] : v[k] + dv[k];
-    if (!(fixed & kFixRotation)) bodies.angular_momentum[i] += bodies.torque[i] * half_step;
+    if (!bodies.rotation_held(i)) bodies.angular_momentum[i] += bodies.torque[i] * half_step;
+    // Partly held: keep L consistent with the held components of omega (their reaction torque).
+    if (bodies.rotation_partly_held(i)) bodies.set_angular_velocity(i, bodies.angular_velocity(i));
   }
 }
 
@@ -41,7 +43,14 @@ void drift(Bodies& bodies, double step) {
   const std::size_t n = bodies.size();
   for (std::size_t i = 0; i < n; ++i) {
     bodies.position[i] += bodies.velocity[i] * step;
-    if (bodies.fixity[i] & kFixRotation) {
+    if (bodies.rotation_partly_held(i)) {
+      // Constrained: turn at the constrained omega over the step (first order in the rotation;
+      // L's free components, unchanged here, carry the motion to the next kick).
+      const Eigen::Vector3d omega = bodies.angular_velocity(i);
+      const double angle = omega.norm() * step;
+      if (angle > 0.0)
+        bodies.orientation[i] = (Eigen::Quaterniond(Eigen::AngleAxisd(angle, omega / omega.norm())) * bodies.orientation[i]).normalized();
+    } else if (bodies.rotation_held(i)) {
       const Eigen::Vector3d& omega = bodies.prescribed_angular_velocity[i];
       const double angle = omega.norm() * step;
       if (angle > 0.0) {
