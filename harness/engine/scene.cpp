@@ -35,13 +35,6 @@ std::uint64_t key_of(const ContactRecord& c) {
   return c.wall >= 0 ? wall_key(c.wall, c.b, c.pebble_b) : pair_key(c.a, c.b, c.pebble_a, c.pebble_b);
 }
 
-// Half-width of an ellipsoid along unit direction d (global): sqrt(d^T M d), M = R diag(a^2, b^2, c^2) R^T.
-double half_width(const SemiAxes& axes, const Eigen::Matrix3d& rotation, const Eigen::Vector3d& d) {
-  const Eigen::Vector3d local = rotation.transpose() * d;
-  return std::sqrt(local.x() * local.x() * axes.a * axes.a + local.y() * local.y() * axes.b * axes.b +
-                   local.z() * local.z() * axes.c * axes.c);
-}
-
 // Two spheres in closed form (the narrow phase's answer for spheres, without its iteration).
 geometry::EllipsoidContact sphere_contact(const Eigen::Vector3d& xa, double ra, const Eigen::Matrix3d& rot_a,
                                           const Eigen::Vector3d& xb, double rb, const Eigen::Matrix3d& rot_b) {
@@ -356,7 +349,8 @@ void Scene::compute_forces(double dt) {
       const Eigen::Vector3d r = bodies.position[b] - bodies.position[a];
       const double distance = r.norm();
       const Eigen::Vector3d d = r / distance;
-      if (distance > half_width(bodies.axes[a], rotation_[a], d) + half_width(bodies.axes[b], rotation_[b], d) + margin)
+      if (distance > half_width(bodies.axes[a], rotation_[a].transpose() * d) +
+                         half_width(bodies.axes[b], rotation_[b].transpose() * d) + margin)
         continue;
     }
     const std::int32_t existing = pair_contact_[p];  // this pair's contact, or -1

@@ -15,13 +15,6 @@
 namespace hertzmorph::experiments {
 namespace {
 
-// Half-width of a rotated ellipsoid along the unit direction d: sqrt(d^T M d).
-double half_width(const SemiAxes& axes, const Eigen::Quaterniond& rotation, const Eigen::Vector3d& d) {
-  const Eigen::Vector3d local = rotation.conjugate() * d;
-  return std::sqrt(local.x() * local.x() * axes.a * axes.a + local.y() * local.y() * axes.b * axes.b +
-                   local.z() * local.z() * axes.c * axes.c);
-}
-
 Eigen::Vector3d total_angular_momentum(const engine::Bodies& bodies) {
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   for (std::size_t i = 0; i < bodies.size(); ++i)
@@ -72,7 +65,7 @@ CollideResult run_collide(const plugin::ContactModelMechanical& prototype, const
   const bool wall = !config.b.has_value();
   if (!wall) {
     b = bodies.add(*config.b, config.material.density, Eigen::Vector3d::Zero(), config.rotation_b);
-    top_of_b = half_width(bodies.axes[b], config.rotation_b, up);
+    top_of_b = half_width(bodies.axes[b], config.rotation_b.conjugate() * up);
   } else {
     engine::Wall floor;
     scene.walls.push_back(floor);
@@ -80,7 +73,7 @@ CollideResult run_collide(const plugin::ContactModelMechanical& prototype, const
     scene.walls.back().young_modulus = config.wall_young_modulus;
   }
   const std::size_t a = bodies.add(config.a, config.material.density,
-                                   Eigen::Vector3d(0.0, 0.0, top_of_b + half_width(axes_a, config.rotation_a, up) + gap),
+                                   Eigen::Vector3d(0.0, 0.0, top_of_b + half_width(axes_a, config.rotation_a.conjugate() * up) + gap),
                                    config.rotation_a);
   const double angle = config.angle * kPi / 180.0;
   bodies.velocity[a] = config.speed * Eigen::Vector3d(std::sin(angle), 0.0, -std::cos(angle));

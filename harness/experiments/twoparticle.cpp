@@ -76,12 +76,9 @@ void check_config(const TwoParticleConfig& c) {
   require("shear_damping_ratio", c.material.shear_damping_ratio, damping_ratio_range());
 }
 
-// The point of an ellipsoid (pose rotation R, semi-axes) whose outward normal is the unit vector
-// d, relative to the centre in the body frame: M d' / sqrt(d'^T M d'), d' = R^T d, M = diag(a^2, b^2, c^2).
+// The body-frame point of a turned ellipsoid whose outward normal is the global direction d.
 Eigen::Vector3d support_point_body(const SemiAxes& axes, const Eigen::Matrix3d& rotation, const Eigen::Vector3d& d) {
-  const Eigen::Vector3d local = rotation.transpose() * d;
-  const Eigen::Vector3d scaled(axes.a * axes.a * local.x(), axes.b * axes.b * local.y(), axes.c * axes.c * local.z());
-  return scaled / std::sqrt(local.dot(scaled));
+  return support_point(axes, rotation.transpose() * d);
 }
 
 Eigen::Matrix3d body_rotation(const SemiAxes& axes, const Eigen::Quaterniond& turn) {

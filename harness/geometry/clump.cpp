@@ -66,12 +66,8 @@ ClumpTemplate bubble_pack(const SemiAxes& axes, int spheres) {
 }
 
 Eigen::Vector3d surface_point_along(const SemiAxes& axes, const Eigen::Vector3d& inside, const Eigen::Vector3d& direction) {
-  const Eigen::Vector3d q(1.0 / (axes.a * axes.a), 1.0 / (axes.b * axes.b), 1.0 / (axes.c * axes.c));
-  const double alpha = direction.cwiseProduct(direction).dot(q);
-  const double beta = inside.cwiseProduct(direction).dot(q);
-  const double gamma = inside.cwiseProduct(inside).dot(q) - 1.0;  // <= 0 inside
-  const double root = std::sqrt(std::max(0.0, beta * beta - alpha * gamma));
-  const double t = beta > 0.0 ? -gamma / (beta + root) : (root - beta) / alpha;
+  double t = 0.0;
+  if (!ray_to_surface(axes, inside, direction, t)) t = 0.0;  // cannot miss from inside; round-off guard
   return inside + t * direction;
 }
 

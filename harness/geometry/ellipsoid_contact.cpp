@@ -16,23 +16,14 @@ Eigen::Matrix3d shape_matrix_inverse(const EllipsoidPose& pose) {  // M = R diag
 }
 
 // Distance t along unit direction d from point p (relative to the centre, global axes) to the
-// ellipsoid surface, the larger root of |p + t d|_Q = 1. Returns false if the line misses.
+// ellipsoid surface (ray_to_surface in the body frame). Returns false if the line misses.
 bool distance_to_surface(const EllipsoidPose& pose, const Eigen::Vector3d& p, const Eigen::Vector3d& d, double& t,
                          Eigen::Vector3d& body_point) {
   const Eigen::Vector3d pb = pose.rotation.transpose() * p;
   const Eigen::Vector3d db = pose.rotation.transpose() * d;
-  const Eigen::Vector3d inv2(1.0 / (pose.axes.a * pose.axes.a), 1.0 / (pose.axes.b * pose.axes.b),
-                             1.0 / (pose.axes.c * pose.axes.c));
-  const double alpha = db.cwiseProduct(db).dot(inv2);
-  const double beta = pb.cwiseProduct(db).dot(inv2);
-  const double gamma = pb.cwiseProduct(pb).dot(inv2) - 1.0;
-  const double discriminant = beta * beta - alpha * gamma;
-  if (!(discriminant >= 0.0)) return false;
-  const double root = std::sqrt(discriminant);
-  // Larger root of alpha t^2 + 2 beta t + gamma = 0, in the form free of cancellation.
-  t = beta > 0.0 ? -gamma / (beta + root) : (root - beta) / alpha;
+  if (!ray_to_surface(pose.axes, pb, db, t)) return false;
   body_point = pb + t * db;
-  return std::isfinite(t);
+  return true;
 }
 
 }  // namespace

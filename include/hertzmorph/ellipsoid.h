@@ -132,6 +132,31 @@ inline Eigen::Vector3d surface_point(const SemiAxes& axes, double polar, double 
           axes.c * std::cos(polar)};
 }
 
+// Support: the surface point whose outward normal is the unit vector d (body frame),
+// M d / sqrt(d^T M d) with M = diag(a^2, b^2, c^2); its distance along d, sqrt(d^T M d), is the
+// ellipsoid's half-width along d.
+inline double half_width(const SemiAxes& axes, const Eigen::Vector3d& d) {
+  return std::sqrt(d.x() * d.x() * axes.a * axes.a + d.y() * d.y() * axes.b * axes.b + d.z() * d.z() * axes.c * axes.c);
+}
+inline Eigen::Vector3d support_point(const SemiAxes& axes, const Eigen::Vector3d& d) {
+  const Eigen::Vector3d scaled(axes.a * axes.a * d.x(), axes.b * axes.b * d.y(), axes.c * axes.c * d.z());
+  return scaled / std::sqrt(d.dot(scaled));
+}
+
+// Where the line p + t d (body frame) leaves the surface: the larger root t of F(p + t d) = 0,
+// in the form free of cancellation. Returns false if the line misses the ellipsoid.
+inline bool ray_to_surface(const SemiAxes& axes, const Eigen::Vector3d& p, const Eigen::Vector3d& d, double& t) {
+  const Eigen::Vector3d q(1.0 / (axes.a * axes.a), 1.0 / (axes.b * axes.b), 1.0 / (axes.c * axes.c));
+  const double alpha = d.cwiseProduct(d).dot(q);
+  const double beta = p.cwiseProduct(d).dot(q);
+  const double gamma = p.cwiseProduct(p).dot(q) - 1.0;
+  const double discriminant = beta * beta - alpha * gamma;
+  if (!(discriminant >= 0.0)) return false;
+  const double root = std::sqrt(discriminant);
+  t = beta > 0.0 ? -gamma / (beta + root) : (root - beta) / alpha;
+  return std::isfinite(t);
+}
+
 // A flat wall: both principal curvatures are zero.
 inline PrincipalCurvatures flat_wall_curvatures() { return {0.0, 0.0}; }
 
