@@ -18,12 +18,21 @@ add_library(harness_core STATIC
   engine/integrator.cpp
   engine/walls.cpp
   engine/scene.cpp
-  engine/timestep.cpp)
+  engine/timestep.cpp
+  engine/scene_state.cpp
+  analysis/micromechanics.cpp
+  experiments/random_pack.cpp
+  experiments/triaxial.cpp
+  experiments/campaign.cpp
+  io/checkpoint.cpp
+  io/progress.cpp
+  io/plot_script.cpp)
 target_include_directories(harness_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_compile_definitions(harness_core PRIVATE HERTZMORPH_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+target_compile_definitions(harness_core PRIVATE HERTZMORPH_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+                           HERTZMORPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(harness_core PUBLIC hertzmorph_physics fmt::fmt nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 
-add_executable(harness main.cpp)
+add_executable(harness main.cpp cli/triaxial_command.cpp)
 target_compile_definitions(harness PRIVATE HERTZMORPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(harness PRIVATE harness_core CLI11::CLI11)
 # The harness loads the plugin at run time; build it whenever the harness is built.

@@ -9,6 +9,7 @@
 #include <iostream>
 #include <optional>
 
+#include "cli/triaxial_command.h"
 #include "experiments/collide.h"
 #include "experiments/twoparticle.h"
 #include "engine/scene.h"
@@ -17,6 +18,7 @@
 #include "host/plugin_library.h"
 #include "io/atomic_file.h"
 #include "io/inputs.h"
+#include "io/plot_script.h"
 #include "version.h"
 
 #ifndef HERTZMORPH_SOURCE_DIR
@@ -239,16 +241,8 @@ int run_validate_command(const CommonOptions& common, const std::string& out_dir
     hm::io::write_file_atomically(report_path, out.dump(2) + "\n");
     if (!json) fmt::print("wrote {}\n", report_path);
     if (plots) {
-      const std::string script = std::string(HERTZMORPH_SOURCE_DIR) + "/scripts/plot_validation.py";
-      // $HERTZMORPH_PYTHON, else Debian's python3 (which python3-matplotlib serves), else python3 on PATH.
-      const char* chosen = std::getenv("HERTZMORPH_PYTHON");
-      const std::string python = chosen != nullptr && chosen[0] != '\0'         ? chosen
-                                 : std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3"
-                                                                               : "python3";
-      const std::string command = fmt::format("\"{}\" \"{}\" \"{}\" \"{}\"{}", python, script, report_path, out_dir,
-                                              json ? " >/dev/null" : "");
-      if (!std::filesystem::exists(script) || std::system(command.c_str()) != 0)
-        std::cerr << "warning: figures not made (needs python3 with matplotlib and " << script
+      if (!hm::io::run_plot_script("plot_validation.py", {report_path, out_dir}, json))
+        std::cerr << "warning: figures not made (needs python3 with matplotlib and scripts/plot_validation.py"
                   << "); the numbers are in " << report_path << "\n";
     }
   }
@@ -380,6 +374,12 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"ellipsoid", "pebble"}))
       ->capture_default_str();
 
+  hm::cli::Paths triaxial_paths;
+  hm::cli::TriaxialOptions triaxial_options;
+  hm::cli::CampaignOptions campaign_options;
+  auto* triaxial = hm::cli::add_triaxial_command(app, triaxial_options, triaxial_paths);
+  auto* campaign = hm::cli::add_campaign_command(app, campaign_options, triaxial_paths);
+
   for (CLI::App* sub : {two, validate, collide}) {
     sub->add_option("--shapes", common.shapes_path, "shape library (default: data/shapes.json)");
     sub->add_option("--material", common.material_path, "material JSON (missing keys take Table 1)");
@@ -409,6 +409,13 @@ int main(int argc, char** argv) {
                                      two_json);
     if (*validate) return run_validate_command(common, validate_out, validate_json, !no_plots);
     if (*collide) return run_collide_command(common, collide_options);
+    triaxial_paths.model = common.model_path;
+    if (*triaxial) return hm::cli::run_triaxial_command(triaxial_paths, triaxial_options);
+    if (*campaign) {
+      std::error_code ec;
+      const std::string self = std::filesystem::read_symlink("/proc/self/exe", ec).string();
+      return hm::cli::run_campaign_command(triaxial_paths, campaign_options, ec ? argv[0] : self.c_str());
+    }
   } catch (const hm::InputError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitBadInput;

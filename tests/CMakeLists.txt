@@ -25,6 +25,7 @@ hertzmorph_test(test_engine)
 hertzmorph_test(test_broad_phase)
 hertzmorph_test(test_vtu)
 hertzmorph_test(test_clump)
+hertzmorph_test(test_triaxial)
 
 # The command line, end to end: the README's main command, exit codes, and the host not being
 # linked against the plugin.
@@ -47,6 +48,16 @@ add_test(NAME cli.shape_and_custom_exits_2
   COMMAND sh ${EXPECT} 2 "give one" ${HARNESS} twoparticle --shape P2 --omega 0.5 --sphericity 0.25 --de 0.0063)
 add_test(NAME cli.validate_twenty_cases_pass
   COMMAND sh -c "\"$0\" validate --no-plots --out \"$1\" | grep -q '20 cases.*all passed'" ${HARNESS} ${CMAKE_CURRENT_BINARY_DIR}/validate_out)
+add_test(NAME cli.triaxial_unknown_sample_exits_2
+  COMMAND sh ${EXPECT} 2 "valid samples are Shape1" ${HARNESS} triaxial --sample Shape9)
+add_test(NAME cli.triaxial_strain_out_of_range_exits_2
+  COMMAND sh ${EXPECT} 2 "--strain [(]final_axial_strain[)] = 0.9 is out of range" ${HARNESS} triaxial --strain 0.9)
+add_test(NAME cli.triaxial_nan_inertial_number_exits_2
+  COMMAND sh ${EXPECT} 2 "--inertial-number [(]loading_value[)] = nan" ${HARNESS} triaxial --inertial-number nan)
+add_test(NAME cli.triaxial_resume_without_checkpoint_exits_2
+  COMMAND sh ${EXPECT} 2 "checkpoint /nonexistent/checkpoint.hmc: cannot open it" ${HARNESS} triaxial --resume /nonexistent)
+add_test(NAME cli.triaxial_custom_particle_needs_all_three_exits_2
+  COMMAND sh ${EXPECT} 2 "needs all of --omega, --sphericity and --de" ${HARNESS} triaxial --omega 0.5)
 add_test(NAME cli.plugin_info_lists_name
   COMMAND sh -c "\"$0\" plugin-info | grep -q 'contactmodelmechanical3dhertzmorph'" ${HARNESS})
 if(CMAKE_SYSTEM_NAME STREQUAL "Linux")

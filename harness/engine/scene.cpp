@@ -76,7 +76,8 @@ Scene::Scene(const plugin::ContactModelMechanical& prototype, const io::Material
             resolve(prototype, "aspect_ratio_1"),      resolve(prototype, "sphericity_1"),
             resolve(prototype, "equivalent_diameter_1"), resolve(prototype, "aspect_ratio_2"),
             resolve(prototype, "sphericity_2"),        resolve(prototype, "equivalent_diameter_2"),
-            resolve(prototype, "normal_force"), prototype.getPropertyIndex("normal_dashpot_force")};
+            resolve(prototype, "normal_force"), prototype.getPropertyIndex("normal_dashpot_force"),
+            prototype.getPropertyIndex("effective_radius")};
 }
 
 std::size_t Scene::active_contacts() const {
@@ -247,6 +248,8 @@ void Scene::update_contact(ContactRecord& c, double gap, const Eigen::Vector3d& 
   const Eigen::Vector3d force = c.axes.to_global(c.model->getForce());  // on end 2
   if (!force.allFinite())
     throw EngineError(fmt::format("step {}: contact force on body {} is not finite", steps_ + 1, b));
+  contact_force_sum_ += force.norm();
+  ++forced_contacts_;
   bodies.force[b] += force;
   bodies.torque[b] += (point - bodies.position[b]).cross(force) + c.axes.to_global(c.model->getMomentOn2());
   if (c.wall >= 0) {
@@ -290,6 +293,19 @@ void Scene::remove_stale() {
   }
 }
 
+void Scene::rebuild_lookup() {
+  lookup_.clear();
+  for (std::size_t i = 0; i < contacts_.size(); ++i) {
+    contacts_[i].pair_slot = -1;
+    lookup_[key_of(contacts_[i])] = i;
+  }
+  pair_contact_.clear();
+  pair_contact_list_ = ~std::uint64_t(0);
+  reach_margin_ = -1.0;
+  reach_.clear();
+  broad_phase_.invalidate();
+}
+
 void Scene::compute_forces(double dt) {
   const std::size_t n = bodies.size();
   rotation_.resize(n);
@@ -302,6 +318,8 @@ void Scene::compute_forces(double dt) {
     bodies.force[i] = bodies.mass[i] * settings.gravity;
     bodies.torque[i].setZero();
   }
+  contact_force_sum_ = 0.0;
+  forced_contacts_ = 0;
   for (Wall& wall : walls) {
     wall.force.setZero();
     wall.elastic_force.setZero();
@@ -391,6 +409,13 @@ void Scene::compute_forces(double dt) {
   }
   remove_stale();
   ++passes_;
+  body_force_sum_ = 0.0;
+  free_bodies_ = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (bodies.fixity[i] != 0) continue;
+    body_force_sum_ += bodies.force[i].norm();
+    ++free_bodies_;
+  }
   // Cundall's local damping: each force component reduced by alpha |F| against the velocity.
   if (settings.local_damping > 0.0) {
     for (std::size_t i = 0; i < n; ++i) {

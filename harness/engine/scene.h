@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
@@ -54,6 +55,20 @@ struct ContactRecord {
   std::uint64_t seen = 0;  // last step this contact's pair was near
 };
 
+// One active contact as the analysis sees it (Scene::contact_samples), global axes.
+struct ContactSample {
+  std::int32_t a = -1;     // body of end 1; -1 for a wall contact
+  std::int32_t b = -1;     // body of end 2
+  std::int32_t wall = -1;  // the wall of a body-wall contact, else -1
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // unit, from end 1 to end 2
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();   // contact point, m
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();   // N, on end 2 (repulsion: along +normal)
+  double normal_force = 0.0;      // N, force . normal (compressive > 0)
+  double shear_force = 0.0;       // N, |force - normal_force normal|
+  double overlap = 0.0;           // m, -gap
+  double effective_radius = 0.0;  // m, the model's R_m (Eq 13; 0 if the model has no such property)
+};
+
 class Scene {
  public:
   Scene(const plugin::ContactModelMechanical& prototype, const io::Material& material, Convention convention);
@@ -89,6 +104,19 @@ class Scene {
   // body on a wall. Infinity when nothing touches.
   double critical_timestep() const;
   const io::Material& material() const { return material_; }
+  // Every active contact, in the scene's contact order.
+  std::vector<ContactSample> contact_samples() const;
+  // PFC's mean unbalanced-force ratio of the last force computation: the mean over free bodies of
+  // |sum of forces| (contacts + gravity, before local damping) over the mean |force| of the active
+  // contacts. 0 when nothing touches.
+  double unbalanced_force_ratio() const;
+  // Friction of the body-body contacts from now on: the existing contacts' models and the new ones.
+  void set_particle_friction(double friction);
+  // The whole dynamic state (bodies, walls, contacts with their models' archives, time, counters)
+  // as JSON; restore_state on a scene made with the same model, material and convention continues
+  // the run bit for bit. Doubles are written shortest-round-trip, so they read back exactly.
+  nlohmann::json save_state() const;
+  void restore_state(const nlohmann::json& state);
   Convention convention() const { return convention_; }
 
  private:
@@ -96,6 +124,7 @@ class Scene {
     unsigned convention, young_1, young_2, poisson_1, poisson_2, friction, normal_damping, shear_damping;
     unsigned aspect_1, sphericity_1, diameter_1, aspect_2, sphericity_2, diameter_2, normal_force;
     unsigned normal_dashpot_force;  // 0 if the loaded model has no such property
+    unsigned effective_radius;      // 0 if the loaded model has no such property
   };
 
   void compute_forces(double dt);
@@ -108,6 +137,8 @@ class Scene {
   void clump_pair(std::uint32_t a, std::uint32_t b, double dt);
   void clump_wall(std::uint32_t b, std::int32_t w, double dt);
   void remove_stale();
+  // After a restore: the key -> contact map from contacts_, and every cache marked stale.
+  void rebuild_lookup();
   void retire(ContactRecord& c);
 
   const plugin::ContactModelMechanical& prototype_;
@@ -138,6 +169,9 @@ class Scene {
   bool initialising_ = false;     // forces at t = 0: zero increments
   double reach_margin_ = -1.0;    // detection_margin that reach_ was computed with
   double retired_dashpot_energy_ = 0.0, retired_slip_energy_ = 0.0;
+  // Unbalanced-force bookkeeping of the last force computation.
+  double body_force_sum_ = 0.0, contact_force_sum_ = 0.0;
+  std::size_t free_bodies_ = 0, forced_contacts_ = 0;
 };
 
 }  // namespace hertzmorph::engine

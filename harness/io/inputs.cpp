@@ -94,7 +94,30 @@ ShapeLibrary load_shapes(const std::string& path) {
                        "); needs aspect_ratio, sphericity, equivalent_diameter");
     }
   }
+  if (in.contains("samples")) {
+    if (!in.at("samples").is_object()) throw InputError("shape file " + path + ": 'samples' must be an object");
+    for (auto it = in.at("samples").begin(); it != in.at("samples").end(); ++it) {
+      const std::string where = "shape file " + path + ", sample " + it.key();
+      const nlohmann::json& p = it.value();
+      if (!p.is_object() || !p.contains("particle") || !p.at("particle").is_string())
+        throw InputError(where + " must be an object with a 'particle' name");
+      SampleDefinition sample;
+      sample.particle = p.at("particle").get<std::string>();
+      if (library.particles.count(sample.particle) == 0)
+        throw InputError(where + ": particle '" + sample.particle + "' is not in the file's particles");
+      if (p.contains("box")) sample.box = number_at(p, "box", where, open_closed(0.0, 10.0, "m"));
+      if (p.contains("porosity_target"))
+        sample.porosity_target = number_at(p, "porosity_target", where, open_open(0.0, 1.0));
+      library.samples[it.key()] = sample;
+      library.sample_names.push_back(it.key());
+    }
+  }
   return library;
+}
+
+const SampleDefinition* ShapeLibrary::find_sample(const std::string& name) const {
+  const auto it = samples.find(name);
+  return it == samples.end() ? nullptr : &it->second;
 }
 
 std::string default_data_directory() {

@@ -23,10 +23,20 @@ struct Material {
 // Table 1 values; a material file may override any of them (missing keys keep Table 1).
 Material load_material(const std::string& path);
 
+// A sample of Section 4: one particle of the library in a cubic box at a target porosity.
+struct SampleDefinition {
+  std::string particle;
+  double box = 0.070;            // m
+  double porosity_target = 0.25;
+};
+
 struct ShapeLibrary {
+  std::map<std::string, SampleDefinition> samples;  // Shape1-5, Size1-5 in data/shapes.json
+  std::vector<std::string> sample_names;            // in the file's order
   std::map<std::string, ShapeParameters> particles;  // by name, in file order is not kept
   std::vector<std::string> names;                    // in the file's order
   const ShapeParameters& find(const std::string& name) const;  // throws InputError listing the names
+  const SampleDefinition* find_sample(const std::string& name) const;  // nullptr if there is no such sample
 };
 
 ShapeLibrary load_shapes(const std::string& path);

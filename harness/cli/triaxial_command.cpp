@@ -1,0 +1,256 @@
+#include "cli/triaxial_command.h"
+
+#include <atomic>
+#include <csignal>
+#include <fmt/format.h>
+#include <iostream>
+
+#include "experiments/campaign.h"
+#include "experiments/triaxial.h"
+#include "hertzmorph/input_error.h"
+#include "host/plugin_library.h"
+#include "io/inputs.h"
+#include "io/plot_script.h"
+
+namespace hertzmorph::cli {
+namespace {
+
+std::atomic<bool> g_interrupted{false};
+extern "C" void on_interrupt(int) { g_interrupted.store(true); }
+
+constexpr int kExitInterrupted = 130;
+
+io::ShapeLibrary load_library(const Paths& paths) {
+  return io::load_shapes(paths.shapes.empty() ? io::default_data_directory() + "/shapes.json" : paths.shapes);
+}
+
+void add_common(CLI::App* sub, Paths& paths) {
+  sub->add_option("--shapes", paths.shapes, "shape library (default: data/shapes.json)");
+  sub->add_option("--material", paths.material, "material JSON (missing keys take Table 1)");
+}
+
+void print_summary(const nlohmann::ordered_json& s, const std::string& out_dir) {
+  const auto& sample = s["sample"];
+  fmt::print("triaxial {}: {} particles, seed {}, box {:.4g} x {:.4g} x {:.4g} mm at the start of shearing\n",
+             sample["name"].get<std::string>(), sample["particles"].get<std::size_t>(), sample["seed"].get<std::uint64_t>(),
+             1e3 * sample["box"][0].get<double>(), 1e3 * sample["box"][1].get<double>(), 1e3 * sample["box"][2].get<double>());
+  fmt::print("  porosity: generated {:.4f}, compacted {:.4f} (target {:.2f}{}), at shearing {:.4f}\n",
+             sample["porosity_generation"].get<double>(), sample["porosity_after_compaction"].get<double>(),
+             sample["porosity_target"].get<double>(), sample["porosity_target_reached"].get<bool>() ? ", reached" : ", not reached",
+             sample["porosity_initial"].get<double>());
+  for (const auto& stage : s["stages"])
+    fmt::print("  {:<11} {:>7} steps, ended by {:<11} unbalanced ratio {:.2e}, p {:.4g} kPa\n",
+               stage["name"].get<std::string>(), stage["steps"].get<std::uint64_t>(), stage["ended_by"].get<std::string>(),
+               stage["unbalanced_force_ratio"].get<double>(), stage["mean_stress"].get<double>() / 1e3);
+  fmt::print("  peak q {:.4g} kPa at axial strain {:.2f} %\n", s["peak"]["deviatoric_stress"].get<double>() / 1e3,
+             100.0 * s["peak"]["axial_strain"].get<double>());
+  fmt::print("  critical state ratio M {:.4f} (mean q/p over axial strain {:.0f}-{:.0f} %)\n",
+             s["critical_state_ratio"].get<double>(), 100.0 * s["critical_state_window"][0].get<double>(),
+             100.0 * s["critical_state_window"][1].get<double>());
+  fmt::print("  K_mor (Eq 33) {:.3f}, strong contacts {:.1f} %, mean normal contact force {:.4g} N\n",
+             s["stress_concentration_factor"].get<double>(), 100.0 * s["strong_contact_fraction"].get<double>(),
+             s["mean_contact_force"].get<double>());
+  std::string fabric;
+  for (const auto& f : s["fabric_anisotropy"])
+    fabric += fmt::format(" {:.0f}%: {:.4f}", 100.0 * f["axial_strain"].get<double>(), f["value"].get<double>());
+  fmt::print("  fabric anisotropy (Eq 29){}\n", fabric);
+  fmt::print("  lateral stress error max {:.3f} %, wall - contact stress difference max {:.3f} %, inertial number max {:.3g}\n",
+             100.0 * s["lateral_stress_error_max"].get<double>(),
+             100.0 * s["wall_contact_stress_difference_max"].get<double>(), s["inertial_number_max"].get<double>());
+  fmt::print("  dt {:.4g} s, {} steps, {:.4g} s simulated, wall time {:.1f} s\n", s["timestep"].get<double>(),
+             s["steps"].get<std::uint64_t>(), s["simulated_time"].get<double>(), s["wall_time"].get<double>());
+  fmt::print("wrote {}/summary.json, history.csv, contacts_start.csv, contacts_end.csv\n", out_dir);
+}
+
+}  // namespace
+
+CLI::App* add_triaxial_command(CLI::App& app, TriaxialOptions& o, Paths& paths) {
+  auto* t = app.add_subcommand("triaxial", "drained triaxial compression of an ellipsoid assembly (Section 4)");
+  o.sample_option = t->add_option("--sample", o.sample, "sample from data/shapes.json (Shape1-5, Size1-5, P1-P5, ...)")
+                        ->capture_default_str();
+  t->add_option("--omega", o.omega, "custom particle: aspect ratio in (0, 1]");
+  t->add_option("--sphericity", o.sphericity, "custom particle: sphericity index S = ab/c^2 in (0, 1]");
+  t->add_option("--de", o.diameter, "custom particle: equivalent diameter in m");
+  t->add_option("--mix", o.mix, "a mix of particles: JSON file {name, particles: [{shape | aspect_ratio, sphericity, "
+                                 "equivalent_diameter; number_fraction}]}");
+  t->add_option("--scale", o.scale, "quick: about 500 particles; paper: the article's 70 mm box")
+      ->check(CLI::IsMember({"quick", "paper"}))
+      ->capture_default_str();
+  t->add_option("--particles", o.particles, "number of particles (0: from the scale)")->capture_default_str();
+  t->add_option("--seed", o.seed, "random seed of the sample")->capture_default_str();
+  t->add_option("--out", o.out_dir, "output directory (default: triaxial_<sample>)");
+  t->add_option("--convention", o.convention, "effective-radius convention")
+      ->check(CLI::IsMember({"paper", "hertz", "elliptic"}))
+      ->capture_default_str();
+  t->add_option("--geometry", o.geometry, "exact ellipsoids or bubble-packed clumps (the article's PFC way)")
+      ->check(CLI::IsMember({"exact", "clump"}))
+      ->capture_default_str();
+  t->add_option("--spheres", o.spheres, "pebbles per clump (--geometry clump)")->capture_default_str();
+  t->add_option("--confining-pressure", o.confining_pressure, "Pa")->capture_default_str();
+  o.target_porosity_option =
+      t->add_option("--target-porosity", o.target_porosity, "compaction target (default: the sample's; reported if not reached)")
+          ->capture_default_str();
+  t->add_option("--strain", o.final_strain, "final axial strain")->capture_default_str();
+  auto* inertial = t->add_option("--inertial-number", o.inertial_number,
+                                 "loading: inertial number I = rate D_e sqrt(rho/p) (default 5e-4)");
+  auto* rate = t->add_option("--strain-rate", o.strain_rate, "loading: initial axial strain rate, 1/s");
+  auto* speed = t->add_option("--wall-speed", o.wall_speed, "loading: closing speed of the platens, m/s (the article: 0.002)");
+  inertial->excludes(rate)->excludes(speed);
+  rate->excludes(speed);
+  t->add_option("--output-interval", o.output_interval, "axial strain between history rows")->capture_default_str();
+  t->add_option("--equilibrium-ratio", o.equilibrium_ratio, "unbalanced-force ratio that ends a preparation stage")
+      ->capture_default_str();
+  t->add_option("--max-stage-steps", o.max_stage_steps, "step cap per preparation stage (0: 40,000 quick, 150,000 paper)")
+      ->capture_default_str();
+  t->add_option("--shearing-local-damping", o.shearing_local_damping, "Cundall local damping while shearing")
+      ->capture_default_str();
+  t->add_option("--dt", o.timestep, "timestep in s (0: 0.3 x the Rayleigh estimate)")->capture_default_str();
+  t->add_option("--checkpoint-interval", o.checkpoint_interval, "s of wall time between checkpoints")->capture_default_str();
+  t->add_option("--stop-at-step", o.stop_at_step, "write a checkpoint at this step and stop (exit 130), to split a run")
+      ->capture_default_str();
+  t->add_option("--resume", o.resume, "continue the run in this directory from its checkpoint (other options ignored)");
+  t->add_flag("--no-vtu", o.no_vtu, "skip the VTU snapshots");
+  t->add_flag("--no-plots", o.no_plots, "skip the PNG figures");
+  t->add_flag("--no-progress", o.no_progress, "no progress line on stderr");
+  add_common(t, paths);
+  return t;
+}
+
+int run_triaxial_command(const Paths& paths, const TriaxialOptions& o) {
+  const auto library = std::make_unique<host::PluginLibrary>(paths.model.empty() ? host::default_plugin_path() : paths.model);
+  const host::ModelPtr prototype = library->create_instance();
+  std::signal(SIGINT, on_interrupt);
+  std::signal(SIGTERM, on_interrupt);
+
+  experiments::TriaxialOutcome outcome;
+  experiments::TriaxialConfig config;
+  if (!o.resume.empty()) {
+    outcome = experiments::resume_triaxial(*prototype, o.resume, &g_interrupted, o.stop_at_step, !o.no_progress);
+    config.out_dir = o.resume;
+  } else {
+    const bool custom = o.omega || o.sphericity || o.diameter;
+    if (custom && (!o.omega || !o.sphericity || !o.diameter))
+      throw InputError("a custom particle needs all of --omega, --sphericity and --de");
+    if (custom && !o.mix.empty()) throw InputError("--mix and a custom particle (--omega ...) exclude each other");
+    if ((custom || !o.mix.empty()) && o.sample_option->count() > 0)
+      throw InputError("--sample names a library sample; leave it out with --mix or --omega/--sphericity/--de");
+    const io::ShapeLibrary shapes = load_library(paths);
+    if (!o.mix.empty()) {
+      config.kinds = experiments::load_mix(o.mix, shapes, config.sample);
+    } else if (custom) {
+      config.sample = "custom";
+      config.kinds = {{"custom", {*o.omega, *o.sphericity, *o.diameter}, 1.0}};
+    } else if (const io::SampleDefinition* sample = shapes.find_sample(o.sample)) {
+      config.sample = o.sample;
+      config.kinds = {{sample->particle, shapes.find(sample->particle), 1.0}};
+      config.paper_box = sample->box;
+      config.target_porosity = sample->porosity_target;
+    } else if (shapes.particles.count(o.sample) > 0) {
+      config.sample = o.sample;
+      config.kinds = {{o.sample, shapes.find(o.sample), 1.0}};
+    } else {
+      std::string list;
+      for (const auto& n : shapes.sample_names) list += (list.empty() ? "" : ", ") + n;
+      for (const auto& n : shapes.names) list += ", " + n;
+      throw InputError("--sample '" + o.sample + "' is unknown; valid samples are " + list);
+    }
+    config.scale = o.scale == "paper" ? experiments::TriaxialScale::paper : experiments::TriaxialScale::quick;
+    config.particles = o.particles;
+    config.seed = o.seed;
+    config.material = paths.material.empty() ? io::Material{} : io::load_material(paths.material);
+    config.convention = *parse_convention(o.convention);
+    config.clump_spheres = o.geometry == "clump" ? o.spheres : 0;
+    if (o.geometry == "clump") require("--spheres", o.spheres, closed_closed(1.0, 4000.0));
+    config.confining_pressure = o.confining_pressure;
+    if (o.target_porosity_option->count() > 0) config.target_porosity = o.target_porosity;
+    config.final_axial_strain = o.final_strain;
+    if (o.strain_rate) {
+      config.loading = experiments::LoadingControl::strain_rate;
+      config.loading_value = *o.strain_rate;
+    } else if (o.wall_speed) {
+      config.loading = experiments::LoadingControl::wall_speed;
+      config.loading_value = *o.wall_speed;
+    } else if (o.inertial_number) {
+      config.loading_value = *o.inertial_number;
+    }
+    config.output_interval = o.output_interval;
+    config.equilibrium_ratio = o.equilibrium_ratio;
+    config.max_stage_steps = o.max_stage_steps;
+    config.shearing_local_damping = o.shearing_local_damping;
+    config.timestep = o.timestep;
+    config.checkpoint_interval = o.checkpoint_interval;
+    config.stop_at_step = o.stop_at_step;
+    config.out_dir = o.out_dir.empty() ? "triaxial_" + config.sample : o.out_dir;
+    config.vtu = !o.no_vtu;
+    config.plots = !o.no_plots;
+    config.progress = !o.no_progress;
+    experiments::check_triaxial_config(config);
+    fmt::print("triaxial {}: scale {}, seed {}, convention {}, geometry {}; output in {}\n", config.sample, o.scale,
+               config.seed, o.convention, o.geometry, config.out_dir);
+    std::fflush(stdout);
+    outcome = experiments::run_triaxial(*prototype, config, &g_interrupted);
+  }
+  if (!outcome.completed) {
+    std::cerr << "interrupted: checkpoint written to " << outcome.out_dir << "/checkpoint.hmc; continue with 'harness "
+              << "triaxial --resume " << outcome.out_dir << "'\n";
+    return kExitInterrupted;
+  }
+  print_summary(outcome.summary, outcome.out_dir);
+  const double inertial = outcome.summary["inertial_number_max"].get<double>();
+  if (inertial > 1e-3)
+    std::cerr << fmt::format("warning: the inertial number reached {:.3g} > 1e-3: the shearing was not quasi-static\n",
+                             inertial);
+  if (outcome.summary["inputs"]["plots"].get<bool>() &&
+      !io::run_plot_script("plot_triaxial.py", {outcome.out_dir}, false))
+    std::cerr << "warning: figures not made (needs python3 with matplotlib and scripts/plot_triaxial.py)\n";
+  return 0;
+}
+
+CLI::App* add_campaign_command(CLI::App& app, CampaignOptions& o, Paths& paths) {
+  auto* c = app.add_subcommand("campaign", "Shape1-5 and Size1-5 triaxial tests with replicates, against the article");
+  c->add_option("--scale", o.scale, "quick or paper")->check(CLI::IsMember({"quick", "paper"}))->capture_default_str();
+  c->add_option("--replicates", o.replicates, "independent samples per sample name")->capture_default_str();
+  c->add_option("--jobs", o.jobs, "runs at once (0: one per core)")->capture_default_str();
+  c->add_option("--seed", o.seed, "base seed; each run's seed is derived from it, the sample and the replicate")
+      ->capture_default_str();
+  c->add_option("--out", o.out_dir, "output directory")->capture_default_str();
+  c->add_option("--convention", o.convention, "effective-radius convention")
+      ->check(CLI::IsMember({"paper", "hertz", "elliptic"}))
+      ->capture_default_str();
+  c->add_option("--geometry", o.geometry, "exact or clump")->check(CLI::IsMember({"exact", "clump"}))->capture_default_str();
+  c->add_option("--spheres", o.spheres, "pebbles per clump")->capture_default_str();
+  c->add_option("--strain", o.final_strain, "final axial strain")->capture_default_str();
+  c->add_option("--particles", o.particles, "particles per sample (0: from the scale)")->capture_default_str();
+  c->add_option("--max-stage-steps", o.max_stage_steps, "step cap per preparation stage (0: the scale's)")->capture_default_str();
+  c->add_flag("--no-plots", o.no_plots, "skip the PNG figures");
+  add_common(c, paths);
+  return c;
+}
+
+int run_campaign_command(const Paths& paths, const CampaignOptions& o, const char* self) {
+  experiments::CampaignConfig config;
+  config.scale = o.scale;
+  config.replicates = static_cast<int>(require("--replicates", o.replicates, closed_closed(1.0, 100.0)));
+  config.jobs = static_cast<int>(require("--jobs", o.jobs, closed_closed(0.0, 256.0)));
+  config.seed = o.seed;
+  config.out_dir = o.out_dir;
+  config.convention = o.convention;
+  config.clump_spheres = o.geometry == "clump" ? static_cast<int>(require("--spheres", o.spheres, closed_closed(1.0, 4000.0))) : 0;
+  config.final_axial_strain = require("--strain", o.final_strain, open_closed(0.0, 0.5));
+  config.max_stage_steps = o.max_stage_steps;
+  config.particles = o.particles;
+  config.harness = self;
+  config.paths = {paths.model, paths.shapes, paths.material};
+  const io::ShapeLibrary shapes = load_library(paths);  // checks the sample names before anything runs
+  for (const std::string& name : experiments::campaign_samples())
+    if (shapes.find_sample(name) == nullptr) throw InputError("the shape library has no sample '" + name + "'");
+  const experiments::CampaignReport report = experiments::run_campaign(config);
+  std::cout << report.markdown;
+  fmt::print("wrote {}/campaign.md and campaign.json ({} of {} runs completed)\n", config.out_dir, report.completed,
+             report.runs);
+  if (!o.no_plots && !io::run_plot_script("plot_campaign.py", {config.out_dir}, false))
+    std::cerr << "warning: figures not made (needs python3 with matplotlib and scripts/plot_campaign.py)\n";
+  return report.completed == report.runs ? 0 : 1;
+}
+
+}  // namespace hertzmorph::cli

@@ -1,0 +1,47 @@
+// The command line of `harness triaxial` and `harness campaign`: options, checks, and the run.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace hertzmorph::cli {
+
+struct Paths {
+  std::string model, shapes, material;  // empty: the defaults
+};
+
+struct TriaxialOptions {
+  std::string sample = "Shape3", mix, scale = "quick", out_dir, convention = "paper", geometry = "exact", resume;
+  std::optional<double> omega, sphericity, diameter;
+  std::optional<double> inertial_number, strain_rate, wall_speed;
+  std::size_t particles = 0;
+  std::uint64_t seed = 1;
+  int spheres = 20;
+  double confining_pressure = 4.0e5, target_porosity = 0.25, final_strain = 0.25, output_interval = 0.0025;
+  double equilibrium_ratio = 1.0e-5, timestep = 0.0, checkpoint_interval = 300.0, shearing_local_damping = 0.0;
+  std::uint64_t max_stage_steps = 0, stop_at_step = 0;
+  bool no_vtu = false, no_plots = false, no_progress = false;
+  CLI::Option* sample_option = nullptr;
+  CLI::Option* target_porosity_option = nullptr;
+};
+
+struct CampaignOptions {
+  std::string scale = "quick", out_dir = "campaign", convention = "paper", geometry = "exact";
+  int replicates = 3, jobs = 0, spheres = 20;
+  std::uint64_t seed = 1;
+  double final_strain = 0.25;
+  std::uint64_t max_stage_steps = 0;
+  std::size_t particles = 0;
+  bool no_plots = false;
+};
+
+CLI::App* add_triaxial_command(CLI::App& app, TriaxialOptions& options, Paths& paths);
+CLI::App* add_campaign_command(CLI::App& app, CampaignOptions& options, Paths& paths);
+
+// Exit codes as main's: 0 done, 1 a run broke, 2 bad input, 130 interrupted (checkpoint written).
+int run_triaxial_command(const Paths& paths, const TriaxialOptions& options);
+int run_campaign_command(const Paths& paths, const CampaignOptions& options, const char* self);
+
+}  // namespace hertzmorph::cli

@@ -1,0 +1,226 @@
+#include "experiments/campaign.h"
+
+#include <cmath>
+#include <fcntl.h>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <map>
+#include <stdexcept>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+
+#include "io/atomic_file.h"
+#include "version.h"
+
+namespace hertzmorph::experiments {
+namespace {
+
+using OrderedJson = nlohmann::ordered_json;
+
+// The article's published values (Table 2: M; Table 3: K_mor), in campaign_samples() order.
+constexpr double kArticleM[10] = {1.25, 1.38, 1.45, 1.52, 1.60, 1.42, 1.44, 1.45, 1.47, 1.49};
+constexpr double kArticleKmor[10] = {2.63, 5.24, 7.81, 10.33, 18.48, 4.71, 5.86, 7.81, 9.71, 11.00};
+
+std::string run_dir(const CampaignConfig& c, const std::string& sample, int replicate) {
+  return fmt::format("{}/{}/rep{}", c.out_dir, sample, replicate + 1);
+}
+
+std::vector<std::string> run_arguments(const CampaignConfig& c, std::size_t s, int r) {
+  const std::string& sample = campaign_samples()[s];
+  std::vector<std::string> a = {c.harness, "triaxial", "--sample", sample, "--scale", c.scale,
+                                "--seed", std::to_string(campaign_seed(c.seed, s, r)), "--out", run_dir(c, sample, r),
+                                "--convention", c.convention, "--strain", fmt::format("{}", c.final_axial_strain),
+                                "--no-vtu", "--no-plots", "--no-progress"};
+  if (c.clump_spheres > 0) a.insert(a.end(), {"--geometry", "clump", "--spheres", std::to_string(c.clump_spheres)});
+  if (c.max_stage_steps > 0) a.insert(a.end(), {"--max-stage-steps", std::to_string(c.max_stage_steps)});
+  if (c.particles > 0) a.insert(a.end(), {"--particles", std::to_string(c.particles)});
+  if (!c.paths.model.empty()) a.insert(a.end(), {"--model", c.paths.model});
+  if (!c.paths.shapes.empty()) a.insert(a.end(), {"--shapes", c.paths.shapes});
+  if (!c.paths.material.empty()) a.insert(a.end(), {"--material", c.paths.material});
+  return a;
+}
+
+// Starts a child with stdout and stderr in log_path; returns its pid.
+pid_t spawn(const std::vector<std::string>& arguments, const std::string& log_path) {
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error("campaign: fork failed");
+  if (pid == 0) {
+    const int fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) {
+      ::dup2(fd, STDOUT_FILENO);
+      ::dup2(fd, STDERR_FILENO);
+      ::close(fd);
+    }
+    std::vector<char*> argv;
+    for (const std::string& a : arguments) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+struct Stats {
+  double mean = 0.0, sd = 0.0;
+  int n = 0;
+};
+Stats stats(const std::vector<double>& v) {
+  Stats s;
+  s.n = static_cast<int>(v.size());
+  if (v.empty()) return s;
+  for (double x : v) s.mean += x;
+  s.mean /= s.n;
+  if (s.n > 1) {
+    for (double x : v) s.sd += (x - s.mean) * (x - s.mean);
+    s.sd = std::sqrt(s.sd / (s.n - 1));
+  }
+  return s;
+}
+std::string pm(const Stats& s, const char* format) {
+  if (s.n == 0) return "-";
+  return fmt::format(fmt::runtime(std::string(format) + " ± " + format), s.mean, s.sd);
+}
+
+}  // namespace
+
+const std::vector<std::string>& campaign_samples() {
+  static const std::vector<std::string> names = {"Shape1", "Shape2", "Shape3", "Shape4", "Shape5",
+                                                 "Size1",  "Size2",  "Size3",  "Size4",  "Size5"};
+  return names;
+}
+
+std::uint64_t campaign_seed(std::uint64_t base, std::size_t sample, int replicate) {
+  std::uint64_t z = base + 0x9E3779B97F4A7C15ULL * (1 + sample * 1000 + static_cast<std::uint64_t>(replicate));
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return (z ^ (z >> 31)) % 1000000000ULL + 1;  // short enough to type back on a command line
+}
+
+CampaignReport run_campaign(const CampaignConfig& config) {
+  io::ensure_directory(config.out_dir);
+  struct Job {
+    std::size_t sample;
+    int replicate;
+  };
+  std::vector<Job> todo;
+  for (std::size_t s = 0; s < campaign_samples().size(); ++s)
+    for (int r = 0; r < config.replicates; ++r)
+      if (!std::filesystem::exists(run_dir(config, campaign_samples()[s], r) + "/summary.json")) todo.push_back({s, r});
+  const int jobs = config.jobs > 0 ? config.jobs : std::max(1u, std::thread::hardware_concurrency());
+  std::map<pid_t, Job> running;
+  std::size_t next = 0, finished = 0;
+  const std::size_t total = todo.size();
+  while (next < total || !running.empty()) {
+    while (next < total && static_cast<int>(running.size()) < jobs) {
+      const Job job = todo[next++];
+      const std::string dir = run_dir(config, campaign_samples()[job.sample], job.replicate);
+      io::ensure_directory(dir);
+      running[spawn(run_arguments(config, job.sample, job.replicate), dir + "/log.txt")] = job;
+    }
+    int status = 0;
+    const pid_t done = ::waitpid(-1, &status, 0);
+    if (done < 0) break;
+    const auto it = running.find(done);
+    if (it == running.end()) continue;
+    ++finished;
+    const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    fmt::print(stderr, "campaign: [{}/{}] {} replicate {} {}\n", finished, total, campaign_samples()[it->second.sample],
+               it->second.replicate + 1,
+               ok ? "done" : fmt::format("FAILED (exit {}; see its log.txt)", WIFEXITED(status) ? WEXITSTATUS(status) : -1));
+    running.erase(it);
+  }
+  return campaign_report(config);
+}
+
+CampaignReport campaign_report(const CampaignConfig& config) {
+  CampaignReport report;
+  OrderedJson samples = OrderedJson::array();
+  std::string table =
+      "| sample | Ω | S | D_e (mm) | particles | porosity at shearing | peak q (kPa) | axial strain at peak (%) | M | M "
+      "(article) | K_mor | K_mor (article) | strong contacts (%) | mean F_n (N) | Δ at the end |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  std::vector<double> peak_means(campaign_samples().size(), 0.0);
+  for (std::size_t s = 0; s < campaign_samples().size(); ++s) {
+    const std::string& name = campaign_samples()[s];
+    std::vector<double> peak, peak_strain, m, kmor, strong, force, delta, porosity, particles, wall_time;
+    OrderedJson runs = OrderedJson::array();
+    OrderedJson sample_info;
+    for (int r = 0; r < config.replicates; ++r) {
+      ++report.runs;
+      const std::string path = run_dir(config, name, r) + "/summary.json";
+      std::ifstream in(path);
+      if (!in) continue;
+      nlohmann::json j;
+      try {
+        j = nlohmann::json::parse(in);
+      } catch (const nlohmann::json::exception&) {
+        continue;
+      }
+      ++report.completed;
+      peak.push_back(j["peak"]["deviatoric_stress"].get<double>() / 1e3);
+      peak_strain.push_back(100.0 * j["peak"]["axial_strain"].get<double>());
+      m.push_back(j["critical_state_ratio"]);
+      kmor.push_back(j["stress_concentration_factor"]);
+      strong.push_back(100.0 * j["strong_contact_fraction"].get<double>());
+      force.push_back(j["mean_contact_force"]);
+      delta.push_back(j["fabric_anisotropy"].empty() ? 0.0 : j["fabric_anisotropy"].back()["value"].get<double>());
+      porosity.push_back(j["sample"]["porosity_initial"]);
+      particles.push_back(j["sample"]["particles"]);
+      wall_time.push_back(j["wall_time"]);
+      sample_info = {{"aspect_ratio", j["sample"]["aspect_ratio"]}, {"sphericity", j["sample"]["sphericity"]},
+                     {"equivalent_diameter", j["sample"]["equivalent_diameter"]}};
+      runs.push_back({{"replicate", r + 1}, {"seed", j["sample"]["seed"]}, {"directory", run_dir(config, name, r)},
+                      {"peak_deviatoric_stress", j["peak"]["deviatoric_stress"]},
+                      {"critical_state_ratio", j["critical_state_ratio"]},
+                      {"stress_concentration_factor", j["stress_concentration_factor"]},
+                      {"strong_contact_fraction", j["strong_contact_fraction"]},
+                      {"final_fabric_anisotropy", delta.back()}, {"wall_time", j["wall_time"]}});
+    }
+    const Stats sp = stats(peak), ss = stats(peak_strain), sm = stats(m), sk = stats(kmor), sst = stats(strong),
+                sf = stats(force), sd = stats(delta), spo = stats(porosity), sn = stats(particles), sw = stats(wall_time);
+    peak_means[s] = sp.mean;
+    auto stat_json = [](const Stats& x) { return OrderedJson{{"mean", x.mean}, {"sd", x.sd}, {"n", x.n}}; };
+    samples.push_back({{"name", name}, {"particle", sample_info}, {"runs", runs},
+                       {"particles", stat_json(sn)}, {"porosity_initial", stat_json(spo)},
+                       {"peak_deviatoric_stress_kPa", stat_json(sp)}, {"peak_axial_strain_percent", stat_json(ss)},
+                       {"critical_state_ratio", stat_json(sm)}, {"critical_state_ratio_article", kArticleM[s]},
+                       {"stress_concentration_factor", stat_json(sk)},
+                       {"stress_concentration_factor_article", kArticleKmor[s]},
+                       {"strong_contact_percent", stat_json(sst)}, {"mean_contact_force", stat_json(sf)},
+                       {"final_fabric_anisotropy", stat_json(sd)}, {"wall_time", stat_json(sw)}});
+    const bool have = !sample_info.is_null();
+    table += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.2f} | {} | {:.2f} | {} | {} | {} |\n", name,
+                         have ? fmt::format("{:.2f}", sample_info["aspect_ratio"].get<double>()) : "-",
+                         have ? fmt::format("{:.2f}", sample_info["sphericity"].get<double>()) : "-",
+                         have ? fmt::format("{:.2f}", 1e3 * sample_info["equivalent_diameter"].get<double>()) : "-",
+                         sn.n ? fmt::format("{:.0f}", sn.mean) : "-", pm(spo, "{:.3f}"), pm(sp, "{:.0f}"), pm(ss, "{:.1f}"),
+                         pm(sm, "{:.3f}"), kArticleM[s], pm(sk, "{:.2f}"), kArticleKmor[s], pm(sst, "{:.1f}"),
+                         pm(sf, "{:.3g}"), pm(sd, "{:.3f}"));
+  }
+  auto ratio = [&](std::size_t a, std::size_t b) { return peak_means[a] > 0.0 ? peak_means[b] / peak_means[a] : 0.0; };
+  const double shape_trend = ratio(0, 4), size_trend = ratio(5, 9);
+  std::string md = fmt::format("# Triaxial campaign, scale {}, {} replicate(s) per sample, convention {}, geometry {}\n\n",
+                               config.scale, config.replicates, config.convention,
+                               config.clump_spheres > 0 ? fmt::format("clumps of {}", config.clump_spheres) : "exact");
+  md += fmt::format("{} of {} runs completed. Values are mean ± standard deviation over the replicates.\n\n", report.completed,
+                    report.runs);
+  md += table;
+  md += fmt::format("\nPeak q, Shape5 / Shape1: {:.3f} (article: 1.15-1.40). Size5 / Size1: {:.3f} (article: 1.20-1.35).\n",
+                    shape_trend, size_trend);
+  report.markdown = md;
+  report.json = {{"scale", config.scale}, {"replicates", config.replicates}, {"convention", config.convention},
+                 {"clump_spheres", config.clump_spheres}, {"base_seed", config.seed},
+                 {"final_axial_strain", config.final_axial_strain}, {"runs", report.runs},
+                 {"completed", report.completed}, {"samples", samples},
+                 {"peak_ratio_shape5_shape1", shape_trend}, {"peak_ratio_size5_size1", size_trend},
+                 {"article", {{"peak_ratio_shape5_shape1", {1.15, 1.40}}, {"peak_ratio_size5_size1", {1.20, 1.35}},
+                              {"strong_contact_percent_shape1", 40.0}, {"strong_contact_percent_shape5_at_least", 60.0}}},
+                 {"hertzmorph_version", kVersion}};
+  io::write_file_atomically(config.out_dir + "/campaign.json", report.json.dump(2) + "\n");
+  io::write_file_atomically(config.out_dir + "/campaign.md", md);
+  return report;
+}
+
+}  // namespace hertzmorph::experiments

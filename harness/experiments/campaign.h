@@ -1,0 +1,50 @@
+// `harness campaign`: the article's ten samples (Shape1-5, Size1-5) with replicates, each a
+// `harness triaxial` child process (run in parallel, one per core), then a table of the results
+// (mean +- standard deviation over replicates) beside the article's Tables 2 and 3.
+// A run whose summary.json exists is not run again, so an interrupted campaign continues.
+#pragma once
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace hertzmorph::experiments {
+
+struct CampaignConfig {
+  std::string scale = "quick";
+  int replicates = 3;
+  int jobs = 0;  // 0: std::thread::hardware_concurrency()
+  std::uint64_t seed = 1;
+  std::string out_dir = "campaign";
+  std::string convention = "paper";
+  int clump_spheres = 0;
+  double final_axial_strain = 0.25;
+  std::uint64_t max_stage_steps = 0;
+  std::size_t particles = 0;
+  std::string harness;  // the harness executable to run
+  struct {
+    std::string model, shapes, material;
+  } paths;
+};
+
+// Shape1..Shape5, Size1..Size5.
+const std::vector<std::string>& campaign_samples();
+
+// The seed of replicate r (0-based) of sample s (its index in campaign_samples()): a SplitMix64
+// hash of the base seed, s and r, so that no two runs share a stream.
+std::uint64_t campaign_seed(std::uint64_t base, std::size_t sample, int replicate);
+
+struct CampaignReport {
+  int runs = 0, completed = 0;
+  nlohmann::ordered_json json;
+  std::string markdown;
+};
+
+// Runs what is missing, then aggregates everything found under out_dir.
+CampaignReport run_campaign(const CampaignConfig& config);
+
+// Aggregates out_dir/<sample>/rep<k>/summary.json (the part of run_campaign after the runs).
+CampaignReport campaign_report(const CampaignConfig& config);
+
+}  // namespace hertzmorph::experiments

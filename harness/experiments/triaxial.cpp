@@ -1,0 +1,780 @@
+#include "experiments/triaxial.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <numeric>
+
+#include "analysis/micromechanics.h"
+#include "engine/scene.h"
+#include "engine/timestep.h"
+#include "hertzmorph/input_error.h"
+#include "io/atomic_file.h"
+#include "io/checkpoint.h"
+#include "io/progress.h"
+#include "io/vtu.h"
+#include "version.h"
+
+namespace hertzmorph::experiments {
+namespace {
+
+using Json = nlohmann::json;
+using OrderedJson = nlohmann::ordered_json;
+
+// Walls: the six faces of the box, normals into the sample.
+enum WallIndex { kXMin = 0, kXMax, kYMin, kYMax, kZMin, kZMax };
+enum Stage { kCompaction = 0, kIsotropic = 1, kShearing = 2, kDone = 3 };
+const char* const kStageNames[] = {"compaction", "isotropic", "shearing", "done"};
+constexpr int kSnapshots = 6;                 // 0, 5, ..., 25 % axial strain (of the final strain, in sixths)
+constexpr std::uint64_t kCheckEvery = 100;    // steps between equilibrium checks
+constexpr std::uint64_t kMinStageSteps = 2000;
+constexpr std::uint64_t kPreparationRowEvery = 2000;
+constexpr double kWallTolerance = 5e-3;       // a preparation stage needs every wall within this of the target
+
+// The history columns (SI units; stresses compressive > 0, strains compressive > 0).
+const std::vector<std::string> kColumns = {
+    "step", "time", "stage", "axial_strain", "volumetric_strain", "sigma_xx_wall", "sigma_yy_wall", "sigma_zz_wall",
+    "sigma1_wall", "sigma3_wall", "sigma1_contact", "sigma3_contact", "mean_stress", "deviatoric_stress",
+    "stress_ratio", "porosity", "coordination_number", "fabric_xx", "fabric_yy", "fabric_zz", "fabric_xz",
+    "fabric_anisotropy", "mean_normal_force", "mean_tangential_force", "strong_contact_fraction",
+    "stress_concentration_factor", "kinetic_energy", "unbalanced_force_ratio", "inertial_number", "box_x", "box_y",
+    "box_z", "contacts"};
+std::size_t column(const char* name) {
+  return static_cast<std::size_t>(std::find(kColumns.begin(), kColumns.end(), name) - kColumns.begin());
+}
+
+struct StageRecord {
+  std::string name, ended_by;  // ended_by: equilibrium, porosity, cap
+  std::uint64_t steps = 0;
+  double unbalanced_force_ratio = 0.0, porosity = 0.0, mean_stress = 0.0;
+};
+
+// Everything the driver needs to continue a run, beyond the scene (saved in checkpoints).
+struct DriverState {
+  int stage = kCompaction;
+  std::uint64_t stage_steps = 0;
+  double timestep = 0.0;
+  double solid_volume = 0.0;
+  double mean_diameter = 0.0;
+  double porosity_initial = 0.0;
+  double box_initial = 0.0;
+  double height0 = 0.0, volume0 = 0.0;  // at the start of shearing
+  double closing_speed = 0.0;           // m/s, the rate the height closes at
+  double next_output = 0.0;             // axial strain of the next history row
+  int next_snapshot = 0;
+  double wall_time = 0.0;               // s, summed over sessions
+  double lateral_error_max = 0.0, inertial_number_max = 0.0, stress_agreement_max = 0.0;
+  std::vector<StageRecord> stages;
+  std::vector<std::vector<double>> rows;
+  std::vector<std::pair<double, double>> fabric;  // (axial strain, Delta) at the snapshots
+  std::vector<io::PvdEntry> frames;
+};
+
+Json to_json(const DriverState& d) {
+  Json stages = Json::array();
+  for (const StageRecord& s : d.stages)
+    stages.push_back({{"name", s.name}, {"ended_by", s.ended_by}, {"steps", s.steps},
+                      {"unbalanced_force_ratio", s.unbalanced_force_ratio}, {"porosity", s.porosity},
+                      {"mean_stress", s.mean_stress}});
+  Json frames = Json::array();
+  for (const io::PvdEntry& f : d.frames) frames.push_back({{"time", f.time}, {"file", f.file}, {"part", f.part}});
+  return {{"stage", d.stage}, {"stage_steps", d.stage_steps}, {"timestep", d.timestep},
+          {"solid_volume", d.solid_volume}, {"mean_diameter", d.mean_diameter},
+          {"porosity_initial", d.porosity_initial}, {"box_initial", d.box_initial}, {"height0", d.height0},
+          {"volume0", d.volume0}, {"closing_speed", d.closing_speed}, {"next_output", d.next_output},
+          {"next_snapshot", d.next_snapshot}, {"wall_time", d.wall_time},
+          {"lateral_error_max", d.lateral_error_max}, {"inertial_number_max", d.inertial_number_max},
+          {"stress_agreement_max", d.stress_agreement_max}, {"stages", stages}, {"rows", d.rows},
+          {"fabric", d.fabric}, {"frames", frames}};
+}
+
+DriverState driver_from_json(const Json& j) {
+  DriverState d;
+  d.stage = j.at("stage");
+  d.stage_steps = j.at("stage_steps");
+  d.timestep = j.at("timestep");
+  d.solid_volume = j.at("solid_volume");
+  d.mean_diameter = j.at("mean_diameter");
+  d.porosity_initial = j.at("porosity_initial");
+  d.box_initial = j.at("box_initial");
+  d.height0 = j.at("height0");
+  d.volume0 = j.at("volume0");
+  d.closing_speed = j.at("closing_speed");
+  d.next_output = j.at("next_output");
+  d.next_snapshot = j.at("next_snapshot");
+  d.wall_time = j.at("wall_time");
+  d.lateral_error_max = j.at("lateral_error_max");
+  d.inertial_number_max = j.at("inertial_number_max");
+  d.stress_agreement_max = j.at("stress_agreement_max");
+  for (const Json& s : j.at("stages"))
+    d.stages.push_back({s.at("name"), s.at("ended_by"), s.at("steps"), s.at("unbalanced_force_ratio"),
+                        s.at("porosity"), s.at("mean_stress")});
+  d.rows = j.at("rows").get<std::vector<std::vector<double>>>();
+  d.fabric = j.at("fabric").get<std::vector<std::pair<double, double>>>();
+  for (const Json& f : j.at("frames")) d.frames.push_back({f.at("time"), f.at("file"), f.at("part")});
+  return d;
+}
+
+const char* scale_name(TriaxialScale s) { return s == TriaxialScale::quick ? "quick" : "paper"; }
+const char* loading_name(LoadingControl l) {
+  return l == LoadingControl::inertial_number ? "--inertial-number (loading_value)" : l == LoadingControl::strain_rate ? "strain_rate" : "wall_speed";
+}
+
+Eigen::Vector3d box_size(const engine::Scene& scene) {
+  return {scene.walls[kXMax].point.x() - scene.walls[kXMin].point.x(),
+          scene.walls[kYMax].point.y() - scene.walls[kYMin].point.y(),
+          scene.walls[kZMax].point.z() - scene.walls[kZMin].point.z()};
+}
+
+void update_wall_areas(engine::Scene& scene) {
+  const Eigen::Vector3d box = box_size(scene);
+  scene.walls[kXMin].servo.area = scene.walls[kXMax].servo.area = box.y() * box.z();
+  scene.walls[kYMin].servo.area = scene.walls[kYMax].servo.area = box.x() * box.z();
+  scene.walls[kZMin].servo.area = scene.walls[kZMax].servo.area = box.x() * box.y();
+}
+
+Eigen::Vector3d wall_stresses(const engine::Scene& scene) {
+  return {0.5 * (engine::wall_stress(scene.walls[kXMin]) + engine::wall_stress(scene.walls[kXMax])),
+          0.5 * (engine::wall_stress(scene.walls[kYMin]) + engine::wall_stress(scene.walls[kYMax])),
+          0.5 * (engine::wall_stress(scene.walls[kZMin]) + engine::wall_stress(scene.walls[kZMax]))};
+}
+
+std::size_t default_particles(const TriaxialConfig& c, double mean_volume) {
+  if (c.particles > 0) return c.particles;
+  if (c.scale == TriaxialScale::quick) return 500;
+  return static_cast<std::size_t>(std::lround((1.0 - c.target_porosity) * std::pow(c.paper_box, 3) / mean_volume));
+}
+
+std::uint64_t stage_cap(const TriaxialConfig& c) {
+  return c.max_stage_steps > 0 ? c.max_stage_steps : (c.scale == TriaxialScale::quick ? 40000 : 150000);
+}
+
+// One history row from the scene as it stands.
+std::vector<double> measure(const engine::Scene& scene, const DriverState& d, double inertial_number) {
+  const std::vector<engine::ContactSample> contacts = scene.contact_samples();
+  const std::vector<engine::ContactSample> pairs = analysis::load_bearing_pairs(contacts);
+  const Eigen::Vector3d box = box_size(scene);
+  const double volume = box.prod();
+  const Eigen::Vector3d wall = wall_stresses(scene);
+  const Eigen::Matrix3d stress = analysis::average_stress(contacts, scene.bodies.position, volume);
+  const Eigen::Matrix3d fabric = analysis::fabric_tensor(pairs);  // Eq 27
+  const analysis::ForceStatistics forces = analysis::force_statistics(pairs);
+  const double sigma1 = wall.z(), sigma3 = 0.5 * (wall.x() + wall.y());
+  const double p = analysis::mean_stress_eq30(sigma1, sigma3), q = analysis::deviatoric_stress_eq31(sigma1, sigma3);
+  const bool shearing = d.stage >= kShearing;
+  std::vector<double> row(kColumns.size(), 0.0);
+  auto set = [&](const char* name, double value) { row[column(name)] = value; };
+  set("step", static_cast<double>(scene.steps()));
+  set("time", scene.time());
+  set("stage", d.stage);
+  set("axial_strain", shearing ? (d.height0 - box.z()) / d.height0 : 0.0);
+  set("volumetric_strain", shearing ? (d.volume0 - volume) / d.volume0 : 0.0);
+  set("sigma_xx_wall", wall.x());
+  set("sigma_yy_wall", wall.y());
+  set("sigma_zz_wall", wall.z());
+  set("sigma1_wall", sigma1);
+  set("sigma3_wall", sigma3);
+  set("sigma1_contact", stress(2, 2));
+  set("sigma3_contact", 0.5 * (stress(0, 0) + stress(1, 1)));
+  set("mean_stress", p);
+  set("deviatoric_stress", q);
+  set("stress_ratio", p > 0.0 ? q / p : 0.0);
+  set("porosity", 1.0 - d.solid_volume / volume);
+  set("coordination_number", analysis::coordination_number(pairs.size(), scene.bodies.size()));
+  set("fabric_xx", fabric(0, 0));
+  set("fabric_yy", fabric(1, 1));
+  set("fabric_zz", fabric(2, 2));
+  set("fabric_xz", fabric(0, 2));
+  set("fabric_anisotropy", analysis::fabric_anisotropy_xz(pairs));  // Eqs 28-29
+  set("mean_normal_force", forces.mean_normal_force);
+  set("mean_tangential_force", forces.mean_tangential_force);
+  set("strong_contact_fraction", forces.strong_fraction);
+  set("stress_concentration_factor", forces.stress_concentration_factor);  // Eq 33
+  set("kinetic_energy", scene.kinetic_energy());
+  set("unbalanced_force_ratio", scene.unbalanced_force_ratio());
+  set("inertial_number", inertial_number);
+  set("box_x", box.x());
+  set("box_y", box.y());
+  set("box_z", box.z());
+  set("contacts", static_cast<double>(pairs.size()));
+  return row;
+}
+
+std::string history_csv(const DriverState& d) {
+  std::string out;
+  for (std::size_t k = 0; k < kColumns.size(); ++k) out += (k ? "," : "") + kColumns[k];
+  out += "\n";
+  for (const auto& row : d.rows) {
+    for (std::size_t k = 0; k < row.size(); ++k) {
+      if (k) out += ",";
+      out += kColumns[k] == "stage" ? std::string(kStageNames[static_cast<int>(row[k])]) : fmt::format("{:.10g}", row[k]);
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+std::string contacts_csv(const engine::Scene& scene) {
+  std::string out = "body_1,body_2,x1,y1,z1,x2,y2,z2,nx,ny,nz,normal_force,tangential_force,overlap,effective_radius\n";
+  for (const engine::ContactSample& c : analysis::load_bearing_pairs(scene.contact_samples())) {
+    const Eigen::Vector3d& xa = scene.bodies.position[c.a];
+    const Eigen::Vector3d& xb = scene.bodies.position[c.b];
+    out += fmt::format("{},{},{:.8g},{:.8g},{:.8g},{:.8g},{:.8g},{:.8g},{:.8g},{:.8g},{:.8g},{:.8g},{:.8g},{:.8g},{:.8g}\n",
+                       c.a, c.b, xa.x(), xa.y(), xa.z(), xb.x(), xb.y(), xb.z(), c.normal.x(), c.normal.y(),
+                       c.normal.z(), c.normal_force, c.shear_force, c.overlap, c.effective_radius);
+  }
+  return out;
+}
+
+double mean(const std::vector<double>& v) {
+  return v.empty() ? 0.0 : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+}
+
+class TriaxialRun {
+ public:
+  TriaxialRun(const plugin::ContactModelMechanical& prototype, const TriaxialConfig& config)
+      : config_(config), scene_(prototype, config.material, config.convention), progress_(config.progress) {}
+
+  // Builds the loose sample (generation) and the walls.
+  void generate();
+  // Replaces the generated state with a checkpoint's.
+  void restore(const Json& checkpoint);
+  TriaxialOutcome run(const std::atomic<bool>* interrupt);
+
+ private:
+  void begin_stage(int stage);
+  void end_stage(const std::string& ended_by);
+  bool preparation_done(std::string& why);
+  void record_row();
+  void snapshot(int index);
+  void write_checkpoint();
+  void write_outputs();
+  OrderedJson summary() const;
+  double inertial_number() const;
+  double axial_strain() const { return (driver_.height0 - box_size(scene_).z()) / driver_.height0; }
+  std::string path(const std::string& name) const { return config_.out_dir + "/" + name; }
+
+  TriaxialConfig config_;
+  engine::Scene scene_;
+  DriverState driver_;
+  io::Progress progress_;
+  std::vector<std::size_t> kind_of_;
+};
+
+void TriaxialRun::generate() {
+  double mean_volume = 0.0, mean_diameter = 0.0, total_fraction = 0.0;
+  for (const ParticleKind& k : config_.kinds) {
+    mean_volume += k.number_fraction * volume(semi_axes_eq5(k.shape));
+    mean_diameter += k.number_fraction * k.shape.equivalent_diameter;
+    total_fraction += k.number_fraction;
+  }
+  mean_volume /= total_fraction;
+  mean_diameter /= total_fraction;
+  const std::size_t count = default_particles(config_, mean_volume);
+  const double solid = static_cast<double>(count) * mean_volume;
+  const double side = std::cbrt(solid / config_.initial_solid_fraction);
+  RandomPackConfig pack;
+  pack.kinds = config_.kinds;
+  pack.count = count;
+  pack.box_min = Eigen::Vector3d::Zero();
+  pack.box_max = Eigen::Vector3d::Constant(side);
+  pack.density = config_.material.density;
+  pack.seed = config_.seed;
+  kind_of_ = random_pack(scene_.bodies, pack);
+  if (config_.clump_spheres > 0)
+    for (std::size_t i = 0; i < scene_.bodies.size(); ++i) scene_.make_clump(i, config_.clump_spheres);
+  double solid_volume = 0.0;
+  for (std::size_t i = 0; i < scene_.bodies.size(); ++i) solid_volume += volume(scene_.bodies.axes[i]);
+
+  const Eigen::Vector3d normals[6] = {Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
+                                      -Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitZ()};
+  for (int w = 0; w < 6; ++w) {
+    engine::Wall wall;
+    wall.normal = normals[w];
+    wall.point = (w % 2 == 0) ? Eigen::Vector3d::Zero() : Eigen::Vector3d::Constant(side);
+    wall.friction = 0.0;  // frictionless walls
+    wall.servo.gain = config_.servo_gain;
+    scene_.walls.push_back(wall);
+  }
+
+  // Timestep: the smallest of the kinds' Rayleigh estimates with the off-centre factor.
+  double dt = config_.timestep;
+  if (dt <= 0.0) {
+    dt = std::numeric_limits<double>::infinity();
+    for (const ParticleKind& k : config_.kinds)
+      dt = std::min(dt, engine::estimate_timestep(semi_axes_eq5(k.shape), config_.material, config_.timestep_safety)
+                            .recommended());
+  }
+  driver_.timestep = dt;
+  driver_.solid_volume = solid_volume;
+  driver_.mean_diameter = mean_diameter;
+  driver_.box_initial = side;
+  driver_.porosity_initial = 1.0 - solid_volume / std::pow(side, 3);
+  scene_.settings.detection_margin = 0.05;
+  scene_.set_particle_friction(config_.generation_friction);
+  begin_stage(kCompaction);
+  scene_.initialise(dt);
+  record_row();
+}
+
+void TriaxialRun::restore(const Json& checkpoint) {
+  driver_ = driver_from_json(checkpoint.at("driver"));
+  scene_.restore_state(checkpoint.at("scene"));
+}
+
+// Walls for each stage: servo on all six (preparation) or on the four lateral ones (shearing).
+void TriaxialRun::begin_stage(int stage) {
+  driver_.stage = stage;
+  driver_.stage_steps = 0;
+  const double dt = driver_.timestep;
+  update_wall_areas(scene_);
+  if (stage == kCompaction || stage == kIsotropic) {
+    scene_.settings.local_damping = config_.preparation_local_damping;
+    // A wall may cross a tenth of the loose box in 10,000 steps.
+    const double max_speed = 0.1 * driver_.box_initial / (1.0e4 * dt);
+    for (engine::Wall& w : scene_.walls) {
+      w.servo.enabled = true;
+      w.servo.target_stress = config_.confining_pressure;
+      w.servo.max_speed = max_speed;
+    }
+    if (stage == kIsotropic) scene_.set_particle_friction(config_.material.friction);
+  } else if (stage == kShearing) {
+    scene_.settings.local_damping = config_.shearing_local_damping;
+    const Eigen::Vector3d box = box_size(scene_);
+    driver_.height0 = box.z();
+    driver_.volume0 = box.prod();
+    const double rho = config_.material.density, p = config_.confining_pressure;
+    const double rate = config_.loading == LoadingControl::inertial_number
+                            ? config_.loading_value / (driver_.mean_diameter * std::sqrt(rho / p))  // I = rate d sqrt(rho/p)
+                        : config_.loading == LoadingControl::strain_rate ? config_.loading_value
+                                                                         : config_.loading_value / driver_.height0;
+    driver_.closing_speed = rate * driver_.height0;
+    for (int w = kXMin; w <= kYMax; ++w) scene_.walls[w].servo.max_speed = std::max(10.0 * driver_.closing_speed, 1e-3);
+    for (int w : {kZMin, kZMax}) {
+      scene_.walls[w].servo.enabled = false;
+      scene_.walls[w].velocity = 0.5 * driver_.closing_speed * scene_.walls[w].normal;
+    }
+    driver_.next_output = 0.0;
+    driver_.next_snapshot = 0;
+  }
+}
+
+void TriaxialRun::end_stage(const std::string& ended_by) {
+  const std::vector<double> row = measure(scene_, driver_, 0.0);
+  driver_.stages.push_back({kStageNames[driver_.stage], ended_by, driver_.stage_steps, scene_.unbalanced_force_ratio(),
+                            row[column("porosity")], row[column("mean_stress")]});
+  if (driver_.rows.empty() || driver_.rows.back()[column("step")] != row[column("step")]) driver_.rows.push_back(row);
+}
+
+bool TriaxialRun::preparation_done(std::string& why) {
+  if (driver_.stage_steps % kCheckEvery != 0) return false;
+  if (driver_.stage_steps >= stage_cap(config_)) {
+    why = "cap";
+    return true;
+  }
+  if (driver_.stage_steps < kMinStageSteps) return false;
+  if (driver_.stage == kCompaction) {
+    const double porosity = 1.0 - driver_.solid_volume / box_size(scene_).prod();
+    if (porosity <= config_.target_porosity) {
+      why = "porosity";
+      return true;
+    }
+  }
+  if (scene_.unbalanced_force_ratio() >= config_.equilibrium_ratio) return false;
+  for (const engine::Wall& w : scene_.walls)
+    if (std::abs(engine::wall_elastic_stress(w) / config_.confining_pressure - 1.0) > kWallTolerance) return false;
+  why = "equilibrium";
+  return true;
+}
+
+double TriaxialRun::inertial_number() const {
+  if (driver_.stage != kShearing) return 0.0;
+  const double p = std::max(analysis::mean_stress_eq30(wall_stresses(scene_).z(), config_.confining_pressure), 1.0);
+  return driver_.closing_speed / box_size(scene_).z() * driver_.mean_diameter * std::sqrt(config_.material.density / p);
+}
+
+void TriaxialRun::record_row() { driver_.rows.push_back(measure(scene_, driver_, inertial_number())); }
+
+void TriaxialRun::snapshot(int index) {
+  const double strain = axial_strain();
+  driver_.fabric.push_back({strain, analysis::fabric_anisotropy_xz(analysis::load_bearing_pairs(scene_.contact_samples()))});
+  if (index == 0) io::write_file_atomically(path("contacts_start.csv"), contacts_csv(scene_));
+  if (index == kSnapshots - 1) io::write_file_atomically(path("contacts_end.csv"), contacts_csv(scene_));
+  if (!config_.vtu) return;
+  io::ensure_directory(path("vtu"));
+  const std::string stem = fmt::format("{:02d}.vtu", static_cast<int>(std::lround(100.0 * config_.final_axial_strain * index / (kSnapshots - 1))));
+  io::write_bodies_vtu(path("vtu/bodies_" + stem), scene_);
+  io::write_contacts_vtu(path("vtu/contacts_" + stem), scene_);
+  driver_.frames.push_back({scene_.time(), "bodies_" + stem, 0});
+  driver_.frames.push_back({scene_.time(), "contacts_" + stem, 1});
+  io::write_pvd(path("vtu/triaxial.pvd"), driver_.frames);
+}
+
+void TriaxialRun::write_checkpoint() {
+  Json payload = {{"kind", "triaxial"}, {"config", triaxial_config_json(config_)}, {"driver", to_json(driver_)},
+                  {"scene", scene_.save_state()}};
+  io::write_checkpoint(path("checkpoint.hmc"), payload);
+  io::write_file_atomically(path("history.csv"), history_csv(driver_));
+}
+
+TriaxialOutcome TriaxialRun::run(const std::atomic<bool>* interrupt) {
+  io::ensure_directory(config_.out_dir);
+  const auto session_start = std::chrono::steady_clock::now();
+  auto last_checkpoint = session_start;
+  const double wall_time_before = driver_.wall_time;
+  const double dt = driver_.timestep;
+  const std::uint64_t cap = stage_cap(config_);
+  TriaxialOutcome outcome;
+  outcome.out_dir = config_.out_dir;
+  while (driver_.stage != kDone) {
+    const auto now = std::chrono::steady_clock::now();
+    driver_.wall_time = wall_time_before + std::chrono::duration<double>(now - session_start).count();
+    if ((interrupt != nullptr && interrupt->load()) || (config_.stop_at_step > 0 && scene_.steps() == config_.stop_at_step)) {
+      progress_.finish();
+      write_checkpoint();
+      return outcome;  // not completed
+    }
+    if (config_.checkpoint_interval > 0.0 &&
+        std::chrono::duration<double>(now - last_checkpoint).count() > config_.checkpoint_interval) {
+      write_checkpoint();
+      last_checkpoint = now;
+    }
+    update_wall_areas(scene_);
+    scene_.step(dt);
+    ++driver_.stage_steps;
+    if (driver_.stage != kShearing) {
+      std::string why;
+      if (driver_.stage_steps % kPreparationRowEvery == 0) record_row();
+      if (driver_.stage_steps % kCheckEvery == 0)
+        progress_.update(kStageNames[driver_.stage], static_cast<double>(driver_.stage_steps) / static_cast<double>(cap),
+                         fmt::format("ratio {:.2e} p {:.4g} kPa", scene_.unbalanced_force_ratio(),
+                                     wall_stresses(scene_).mean() / 1e3));
+      if (preparation_done(why)) {
+        end_stage(why);
+        begin_stage(driver_.stage + 1);
+      }
+      continue;
+    }
+    // Shearing.
+    const double strain = axial_strain();
+    for (int w = kXMin; w <= kYMax; ++w)
+      driver_.lateral_error_max = std::max(
+          driver_.lateral_error_max,
+          std::abs(engine::wall_stress(scene_.walls[w]) - config_.confining_pressure) / config_.confining_pressure);
+    if (strain >= driver_.next_output || strain >= config_.final_axial_strain) {
+      record_row();
+      const std::vector<double>& row = driver_.rows.back();
+      driver_.inertial_number_max = std::max(driver_.inertial_number_max, row[column("inertial_number")]);
+      for (const auto& [w, c] : {std::pair{"sigma1_wall", "sigma1_contact"}, std::pair{"sigma3_wall", "sigma3_contact"}})
+        driver_.stress_agreement_max =
+            std::max(driver_.stress_agreement_max, std::abs(row[column(c)] / row[column(w)] - 1.0));
+      driver_.next_output += config_.output_interval;
+      progress_.update("shearing", strain / config_.final_axial_strain,
+                       fmt::format("strain {:.2f}% q {:.4g} kPa", 100.0 * strain, row[column("deviatoric_stress")] / 1e3));
+    }
+    while (driver_.next_snapshot < kSnapshots &&
+           strain >= config_.final_axial_strain * driver_.next_snapshot / (kSnapshots - 1) - 1e-12)
+      snapshot(driver_.next_snapshot++);
+    if (strain >= config_.final_axial_strain) driver_.stage = kDone;
+  }
+  progress_.finish();
+  driver_.wall_time = wall_time_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - session_start).count();
+  write_outputs();
+  std::error_code ignored;
+  std::filesystem::remove(path("checkpoint.hmc"), ignored);
+  outcome.completed = true;
+  outcome.summary = summary();
+  return outcome;
+}
+
+OrderedJson TriaxialRun::summary() const {
+  const std::size_t strain_col = column("axial_strain"), q_col = column("deviatoric_stress");
+  std::vector<const std::vector<double>*> shear_rows;
+  for (const auto& row : driver_.rows)
+    if (row[column("stage")] == kShearing || row[column("stage")] == kDone) shear_rows.push_back(&row);
+  double peak_q = 0.0, peak_strain = 0.0;
+  std::vector<double> ratio, kmor, strong, force, porosity_window;
+  for (const auto* row : shear_rows) {
+    if ((*row)[q_col] > peak_q) {
+      peak_q = (*row)[q_col];
+      peak_strain = (*row)[strain_col];
+    }
+    // Critical state: the last 5 % of axial strain.
+    if ((*row)[strain_col] >= config_.final_axial_strain - 0.05 - 1e-12) {
+      ratio.push_back((*row)[column("stress_ratio")]);
+      kmor.push_back((*row)[column("stress_concentration_factor")]);
+      strong.push_back((*row)[column("strong_contact_fraction")]);
+      force.push_back((*row)[column("mean_normal_force")]);
+      porosity_window.push_back((*row)[column("porosity")]);
+    }
+  }
+  double shear_start_porosity = 0.0;
+  for (const auto& s : driver_.stages)
+    if (s.name == "isotropic") shear_start_porosity = s.porosity;
+  const double compaction_porosity = driver_.stages.empty() ? 0.0 : driver_.stages.front().porosity;
+
+  OrderedJson kinds = OrderedJson::array();
+  for (const ParticleKind& k : config_.kinds)
+    kinds.push_back({{"name", k.name}, {"aspect_ratio", k.shape.aspect_ratio}, {"sphericity", k.shape.sphericity_index},
+                     {"equivalent_diameter", k.shape.equivalent_diameter}, {"number_fraction", k.number_fraction}});
+  OrderedJson fabric = OrderedJson::array();
+  for (const auto& [strain, value] : driver_.fabric) fabric.push_back({{"axial_strain", strain}, {"value", value}});
+  OrderedJson stages = OrderedJson::array();
+  for (const StageRecord& s : driver_.stages)
+    stages.push_back({{"name", s.name}, {"ended_by", s.ended_by}, {"steps", s.steps},
+                      {"unbalanced_force_ratio", s.unbalanced_force_ratio}, {"porosity", s.porosity},
+                      {"mean_stress", s.mean_stress}});
+  // Force CDFs of the sheared sample.
+  const std::vector<engine::ContactSample> pairs = analysis::load_bearing_pairs(scene_.contact_samples());
+  std::vector<double> normal, tangential;
+  for (const auto& c : pairs) {
+    normal.push_back(c.normal_force);
+    tangential.push_back(c.shear_force);
+  }
+  auto cdf_json = [](const std::vector<analysis::CdfPoint>& cdf) {
+    OrderedJson out = OrderedJson::array();
+    for (const auto& p : cdf) out.push_back({p.value, p.probability});
+    return out;
+  };
+  Eigen::Vector3d shear_box = Eigen::Vector3d::Zero();
+  for (const auto* row : shear_rows) {
+    shear_box = {(*row)[column("box_x")], (*row)[column("box_y")], (*row)[column("box_z")]};
+    break;
+  }
+  OrderedJson s;
+  s["sample"] = {{"name", config_.sample},
+                 {"aspect_ratio", config_.kinds.front().shape.aspect_ratio},
+                 {"sphericity", config_.kinds.front().shape.sphericity_index},
+                 {"equivalent_diameter", config_.kinds.front().shape.equivalent_diameter},
+                 {"kinds", kinds},
+                 {"--particles (particles)", scene_.bodies.size()},
+                 {"seed", config_.seed},
+                 {"box", {shear_box.x(), shear_box.y(), shear_box.z()}},
+                 {"box_generation", driver_.box_initial},
+                 {"porosity_initial", shear_start_porosity},
+                 {"porosity_generation", driver_.porosity_initial},
+                 {"porosity_after_compaction", compaction_porosity},
+                 {"porosity_target", config_.target_porosity},
+                 {"porosity_target_reached", compaction_porosity <= config_.target_porosity}};
+  s["confining_pressure"] = config_.confining_pressure;
+  s["peak"] = {{"deviatoric_stress", peak_q}, {"axial_strain", peak_strain}};
+  s["critical_state_ratio"] = mean(ratio);
+  s["critical_state_window"] = {config_.final_axial_strain - 0.05, config_.final_axial_strain};
+  s["stress_concentration_factor"] = mean(kmor);
+  s["strong_contact_fraction"] = mean(strong);
+  s["mean_contact_force"] = mean(force);
+  s["porosity_critical_state"] = mean(porosity_window);
+  s["fabric_anisotropy"] = fabric;
+  s["lateral_stress_error_max"] = driver_.lateral_error_max;
+  s["wall_contact_stress_difference_max"] = driver_.stress_agreement_max;
+  s["inertial_number_max"] = driver_.inertial_number_max;
+  s["loading"] = {{"closing_speed", driver_.closing_speed},
+                  {"strain_rate_initial", driver_.height0 > 0.0 ? driver_.closing_speed / driver_.height0 : 0.0}};
+  s["contact_force_cdf"] = {{"normal", cdf_json(analysis::empirical_cdf(normal))},
+                            {"tangential", cdf_json(analysis::empirical_cdf(tangential))}};
+  s["stages"] = stages;
+  s["timestep"] = driver_.timestep;
+  s["critical_timestep_contacts"] = scene_.critical_timestep();
+  s["steps"] = scene_.steps();
+  s["simulated_time"] = scene_.time();
+  s["wall_time"] = driver_.wall_time;
+  // A fingerprint of the final state (every body, wall and contact, bit for bit): equal for two
+  // runs exactly when they ended in the same state, e.g. a resumed run and an uninterrupted one.
+  s["state_checksum"] = fmt::format("{:016x}", io::fnv1a64(scene_.save_state().dump()));
+  s["inputs"] = triaxial_config_json(config_);
+  s["hertzmorph_version"] = kVersion;
+  return s;
+}
+
+void TriaxialRun::write_outputs() {
+  io::write_file_atomically(path("history.csv"), history_csv(driver_));
+  io::write_file_atomically(path("summary.json"), summary().dump(2) + "\n");
+}
+
+}  // namespace
+
+void check_triaxial_config(const TriaxialConfig& c) {
+  if (c.kinds.empty()) throw InputError("triaxial: the sample has no particle kinds");
+  for (const ParticleKind& k : c.kinds) {
+    (void)semi_axes_eq5(k.shape);  // checks aspect ratio, sphericity and diameter
+    require("number_fraction", k.number_fraction, Range{0.0, 1.0, false, true, ""});
+  }
+  require("--particles (particles)", static_cast<double>(c.particles), Range{0.0, 1.0e5, true, true, ""});
+  require("paper_box", c.paper_box, Range{0.0, 10.0, false, true, "m"});
+  require("generation_friction", c.generation_friction, friction_range());
+  require("--confining-pressure (confining_pressure)", c.confining_pressure, Range{0.0, 1.0e9, false, true, "Pa"});
+  require("--target-porosity (target_porosity)", c.target_porosity, Range{0.0, 1.0, false, false, ""});
+  require("initial_solid_fraction", c.initial_solid_fraction, Range{0.01, 0.3, true, true, ""});
+  require(c.loading == LoadingControl::inertial_number ? "--inertial-number (loading_value)"
+          : c.loading == LoadingControl::strain_rate   ? "--strain-rate (loading_value)"
+                                                       : "--wall-speed (loading_value)",
+          c.loading_value, Range{0.0, 1.0e3, false, true, ""});
+  require("--strain (final_axial_strain)", c.final_axial_strain, Range{0.0, 0.5, false, true, ""});
+  require("--output-interval (output_interval)", c.output_interval, Range{0.0, 0.1, false, true, ""});
+  require("--equilibrium-ratio (equilibrium_ratio)", c.equilibrium_ratio, Range{0.0, 1.0, false, true, ""});
+  require("preparation_local_damping", c.preparation_local_damping, Range{0.0, 1.0, true, false, ""});
+  require("--shearing-local-damping (shearing_local_damping)", c.shearing_local_damping, Range{0.0, 1.0, true, false, ""});
+  require("timestep_safety", c.timestep_safety, Range{0.0, 1.0, false, true, ""});
+  require("--dt (timestep)", c.timestep, Range{0.0, 1.0, true, true, "s"});
+  require("servo_gain", c.servo_gain, Range{0.0, 1.0, false, false, ""});
+  require("--spheres (clump_spheres)", static_cast<double>(c.clump_spheres), Range{0.0, 4000.0, true, true, ""});
+  if (!std::isfinite(c.checkpoint_interval)) throw_out_of_range("--checkpoint-interval (checkpoint_interval)", c.checkpoint_interval, positive("s"));
+}
+
+nlohmann::ordered_json triaxial_config_json(const TriaxialConfig& c) {
+  OrderedJson kinds = OrderedJson::array();
+  for (const ParticleKind& k : c.kinds)
+    kinds.push_back({{"name", k.name}, {"aspect_ratio", k.shape.aspect_ratio}, {"sphericity", k.shape.sphericity_index},
+                     {"equivalent_diameter", k.shape.equivalent_diameter}, {"number_fraction", k.number_fraction}});
+  return {{"sample", c.sample},
+          {"kinds", kinds},
+          {"scale", scale_name(c.scale)},
+          {"--particles (particles)", c.particles},
+          {"paper_box", c.paper_box},
+          {"seed", c.seed},
+          {"material",
+           {{"young_modulus", c.material.young_modulus}, {"poisson_ratio", c.material.poisson_ratio},
+            {"density", c.material.density}, {"friction", c.material.friction},
+            {"normal_damping_ratio", c.material.normal_damping_ratio},
+            {"shear_damping_ratio", c.material.shear_damping_ratio}}},
+          {"convention", std::string(convention_name(c.convention))},
+          {"geometry", c.clump_spheres > 0 ? "clump" : "exact"},
+          {"clump_spheres", c.clump_spheres},
+          {"generation_friction", c.generation_friction},
+          {"--confining-pressure (confining_pressure)", c.confining_pressure},
+          {"--target-porosity (target_porosity)", c.target_porosity},
+          {"initial_solid_fraction", c.initial_solid_fraction},
+          {"loading", loading_name(c.loading)},
+          {"loading_value", c.loading_value},
+          {"--strain (final_axial_strain)", c.final_axial_strain},
+          {"--output-interval (output_interval)", c.output_interval},
+          {"--equilibrium-ratio (equilibrium_ratio)", c.equilibrium_ratio},
+          {"max_stage_steps", c.max_stage_steps},
+          {"preparation_local_damping", c.preparation_local_damping},
+          {"--shearing-local-damping (shearing_local_damping)", c.shearing_local_damping},
+          {"timestep_safety", c.timestep_safety},
+          {"--dt (timestep)", c.timestep},
+          {"servo_gain", c.servo_gain},
+          {"out_dir", c.out_dir},
+          {"vtu", c.vtu},
+          {"plots", c.plots},
+          {"checkpoint_interval", c.checkpoint_interval}};
+}
+
+TriaxialConfig triaxial_config_from_json(const nlohmann::json& j) {
+  TriaxialConfig c;
+  try {
+    c.sample = j.at("sample");
+    for (const auto& k : j.at("kinds"))
+      c.kinds.push_back({k.at("name"), {k.at("aspect_ratio"), k.at("sphericity"), k.at("equivalent_diameter")},
+                         k.at("number_fraction")});
+    c.scale = j.at("scale") == "paper" ? TriaxialScale::paper : TriaxialScale::quick;
+    c.particles = j.at("--particles (particles)");
+    c.paper_box = j.at("paper_box");
+    c.seed = j.at("seed");
+    const auto& m = j.at("material");
+    c.material = {m.at("young_modulus"), m.at("poisson_ratio"), m.at("density"), m.at("friction"),
+                  m.at("normal_damping_ratio"), m.at("shear_damping_ratio")};
+    const auto convention = parse_convention(j.at("convention").get<std::string>());
+    if (!convention) throw InputError("triaxial configuration: unknown convention " + j.at("convention").dump());
+    c.convention = *convention;
+    c.clump_spheres = j.at("clump_spheres");
+    c.generation_friction = j.at("generation_friction");
+    c.confining_pressure = j.at("confining_pressure");
+    c.target_porosity = j.at("target_porosity");
+    c.initial_solid_fraction = j.at("initial_solid_fraction");
+    const std::string loading = j.at("loading");
+    c.loading = loading == "strain_rate" ? LoadingControl::strain_rate
+                : loading == "wall_speed" ? LoadingControl::wall_speed
+                                          : LoadingControl::inertial_number;
+    c.loading_value = j.at("loading_value");
+    c.final_axial_strain = j.at("final_axial_strain");
+    c.output_interval = j.at("output_interval");
+    c.equilibrium_ratio = j.at("equilibrium_ratio");
+    c.max_stage_steps = j.at("max_stage_steps");
+    c.preparation_local_damping = j.at("preparation_local_damping");
+    c.shearing_local_damping = j.at("shearing_local_damping");
+    c.timestep_safety = j.at("timestep_safety");
+    c.timestep = j.at("timestep");
+    c.servo_gain = j.at("servo_gain");
+    c.out_dir = j.at("out_dir");
+    c.vtu = j.at("vtu");
+    c.plots = j.at("plots");
+    c.checkpoint_interval = j.at("checkpoint_interval");
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(fmt::format("triaxial configuration: {}", e.what()));
+  }
+  check_triaxial_config(c);
+  return c;
+}
+
+std::vector<ParticleKind> load_mix(const std::string& path, const io::ShapeLibrary& shapes, std::string& name) {
+  std::ifstream in(path);
+  if (!in) throw InputError("cannot open mix file " + path);
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError("mix file " + path + " is not valid JSON: " + e.what());
+  }
+  if (!j.is_object() || !j.contains("--particles (particles)") || !j["--particles (particles)"].is_array() || j["--particles (particles)"].empty())
+    throw InputError("mix file " + path + " must hold an object with a non-empty 'particles' array");
+  name = j.value("name", std::filesystem::path(path).stem().string());
+  std::vector<ParticleKind> kinds;
+  double total = 0.0;
+  for (std::size_t i = 0; i < j["--particles (particles)"].size(); ++i) {
+    const nlohmann::json& p = j["--particles (particles)"][i];
+    const std::string where = fmt::format("mix file {}: particles[{}]", path, i);
+    if (!p.is_object()) throw InputError(where + " must be an object");
+    auto number = [&](const char* key) {
+      if (!p.contains(key) || !p[key].is_number())
+        throw InputError(where + ": '" + key + "' must be a number");
+      return p[key].get<double>();
+    };
+    ParticleKind k;
+    if (p.contains("shape")) {
+      if (!p["shape"].is_string()) throw InputError(where + ": 'shape' must be a name from the shape library");
+      k.name = p["shape"].get<std::string>();
+      k.shape = shapes.find(k.name);
+    } else {
+      k.name = fmt::format("kind{}", i + 1);
+      k.shape = {number("aspect_ratio"), number("sphericity"), number("equivalent_diameter")};
+    }
+    k.number_fraction = require(where + ": number_fraction", number("number_fraction"), Range{0.0, 1.0, false, true, ""});
+    (void)semi_axes_eq5(k.shape);
+    total += k.number_fraction;
+    kinds.push_back(k);
+  }
+  if (std::abs(total - 1.0) > 1e-6)
+    throw InputError(fmt::format("mix file {}: the number fractions sum to {}, not 1", path, total));
+  return kinds;
+}
+
+TriaxialOutcome run_triaxial(const plugin::ContactModelMechanical& prototype, const TriaxialConfig& config,
+                             const std::atomic<bool>* interrupt) {
+  check_triaxial_config(config);
+  io::ensure_directory(config.out_dir);
+  TriaxialRun run(prototype, config);
+  run.generate();
+  return run.run(interrupt);
+}
+
+TriaxialOutcome resume_triaxial(const plugin::ContactModelMechanical& prototype, const std::string& out_dir,
+                                const std::atomic<bool>* interrupt, std::uint64_t stop_at_step, bool progress) {
+  const Json checkpoint = io::read_checkpoint(out_dir + "/checkpoint.hmc");
+  if (checkpoint.value("kind", "") != "triaxial")
+    throw InputError("checkpoint " + out_dir + "/checkpoint.hmc is not a triaxial run's");
+  TriaxialConfig config = triaxial_config_from_json(checkpoint.at("config"));
+  config.out_dir = out_dir;
+  config.stop_at_step = stop_at_step;
+  config.progress = progress;
+  TriaxialRun run(prototype, config);
+  run.generate();  // the same bodies and clump templates, then the saved state over them
+  run.restore(checkpoint);
+  return run.run(interrupt);
+}
+
+}  // namespace hertzmorph::experiments

@@ -1,0 +1,94 @@
+// `harness triaxial`: drained triaxial compression of an ellipsoid assembly (Section 4 of the
+// article) with the engine and the loaded plugin, and the sample-scale analysis.
+//
+// Stages (docs/validation.md):
+//   generation   random loose packing in a cube (experiments/random_pack.h), solid fraction 0.2;
+//   compaction   six frictionless servo walls bring the isotropic stress to the confining stress,
+//                particle friction = the generation friction (0.1), local damping on; ends at
+//                equilibrium (unbalanced-force ratio below the threshold, every wall within
+//                0.5 % of the target) or when the porosity reaches the target;
+//   isotropic    particle friction raised to the shearing value (0.3); held at the confining
+//                stress until equilibrium again;
+//   shearing     top and bottom walls approach at a constant speed, lateral walls servo-held at
+//                the confining stress, to the final axial strain.
+// Each stage has a step cap; a stage that ends on its cap says so in the summary (not an error).
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "experiments/random_pack.h"
+#include "hertzmorph/contact_model_mechanical.h"
+#include "hertzmorph/force_law.h"
+#include "io/inputs.h"
+
+namespace hertzmorph::experiments {
+
+enum class TriaxialScale { quick, paper };
+enum class LoadingControl { inertial_number, strain_rate, wall_speed };
+
+struct TriaxialConfig {
+  std::string sample = "Shape3";        // a name from shapes.json, "custom" or a mix's name
+  std::vector<ParticleKind> kinds;      // what the sample is made of
+  TriaxialScale scale = TriaxialScale::quick;
+  std::size_t particles = 0;            // 0: 500 (quick) or what fills the paper box at the target porosity
+  double paper_box = 0.070;             // m, the article's cube
+  std::uint64_t seed = 1;
+  io::Material material;                // Table 1; its friction is the shearing friction
+  Convention convention = Convention::paper;
+  int clump_spheres = 0;                // > 0: bodies are bubble-packed clumps of this many pebbles
+  double generation_friction = 0.1;
+  double confining_pressure = 4.0e5;    // Pa
+  double target_porosity = 0.25;
+  double initial_solid_fraction = 0.2;  // of the loose random packing
+  LoadingControl loading = LoadingControl::inertial_number;
+  double loading_value = 5.0e-4;        // I, or 1/s, or m/s (the rate the height closes at)
+  double final_axial_strain = 0.25;
+  double output_interval = 0.0025;      // axial strain between history rows while shearing
+  double equilibrium_ratio = 1.0e-5;    // unbalanced-force ratio that ends a preparation stage
+  std::uint64_t max_stage_steps = 0;    // per preparation stage; 0: 40,000 (quick) or 150,000 (paper)
+  double preparation_local_damping = 0.7;
+  double shearing_local_damping = 0.0;
+  double timestep_safety = 0.3;         // dt = this x the Rayleigh estimate with the off-centre factor
+  double timestep = 0.0;                // s; 0: automatic
+  double servo_gain = 0.5;
+  // Output.
+  std::string out_dir = "triaxial";
+  bool vtu = true;
+  bool plots = true;
+  bool progress = true;
+  double checkpoint_interval = 300.0;   // s of wall time between checkpoints (<= 0: only on interrupt)
+  // > 0: at this step the run writes a checkpoint and returns as if interrupted (to split a long
+  // run across batch jobs, and for the bit-for-bit resume test). Not saved: a resumed run goes on.
+  std::uint64_t stop_at_step = 0;
+};
+
+// The sample definitions the article uses (shapes.json names) and a mix file's contents become
+// kinds; these check the numbers and name the parameter on error (hertzmorph::InputError).
+void check_triaxial_config(const TriaxialConfig& config);
+nlohmann::ordered_json triaxial_config_json(const TriaxialConfig& config);
+TriaxialConfig triaxial_config_from_json(const nlohmann::json& j);
+
+// A mix file: {"name": "...", "particles": [{"shape": "P3", "number_fraction": 0.5},
+//   {"aspect_ratio": 0.5, "sphericity": 0.25, "equivalent_diameter": 0.005, "number_fraction": 0.5}]}
+std::vector<ParticleKind> load_mix(const std::string& path, const io::ShapeLibrary& shapes, std::string& name);
+
+struct TriaxialOutcome {
+  bool completed = false;    // reached the final strain (false: interrupted, checkpoint written)
+  std::string out_dir;
+  nlohmann::ordered_json summary;  // when completed
+};
+
+// Runs (or, with resume = true, continues from out_dir/checkpoint.hmc) a triaxial test, writing
+// history.csv, summary.json, contacts_*.csv, VTU snapshots and figures into config.out_dir.
+// `interrupt` is polled every step: when set, a checkpoint is written and the run returns.
+TriaxialOutcome run_triaxial(const plugin::ContactModelMechanical& prototype, const TriaxialConfig& config,
+                             const std::atomic<bool>* interrupt = nullptr);
+TriaxialOutcome resume_triaxial(const plugin::ContactModelMechanical& prototype, const std::string& out_dir,
+                                const std::atomic<bool>* interrupt = nullptr, std::uint64_t stop_at_step = 0,
+                                bool progress = true);
+
+}  // namespace hertzmorph::experiments

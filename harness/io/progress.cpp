@@ -1,0 +1,54 @@
+#include "io/progress.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fmt/format.h>
+#include <unistd.h>
+
+namespace hertzmorph::io {
+namespace {
+
+std::string duration(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0.0) return "--";
+  const long s = std::lround(seconds);
+  return s >= 3600 ? fmt::format("{}h{:02d}m", s / 3600, (s / 60) % 60) : fmt::format("{}m{:02d}s", s / 60, s % 60);
+}
+
+}  // namespace
+
+Progress::Progress(bool enabled) : enabled_(enabled), terminal_(enabled && ::isatty(STDERR_FILENO) != 0) {}
+
+void Progress::update(const std::string& stage, double fraction, const std::string& detail) {
+  if (!enabled_) return;
+  const auto now = std::chrono::steady_clock::now();
+  fraction = std::clamp(fraction, 0.0, 1.0);
+  if (stage != stage_) {
+    if (drawn_ && terminal_) std::fputc('\n', stderr);
+    stage_ = stage;
+    stage_start_ = now;
+    stage_start_fraction_ = fraction;
+    last_decile_ = -1;
+    drawn_ = false;
+  }
+  const int decile = static_cast<int>(fraction * 10.0);
+  if (terminal_ ? (drawn_ && now - last_draw_ < std::chrono::milliseconds(500)) : decile == last_decile_) return;
+  last_draw_ = now;
+  last_decile_ = decile;
+  const double elapsed = std::chrono::duration<double>(now - stage_start_).count();
+  const double done = fraction - stage_start_fraction_;
+  const double eta = done > 1e-6 ? elapsed * (1.0 - fraction) / done : -1.0;
+  const int width = 24, filled = static_cast<int>(fraction * width);
+  const std::string bar = std::string(filled, '#') + std::string(width - filled, '.');
+  fmt::print(stderr, "{}{:<11} [{}] {:5.1f}%  {}  elapsed {}  ETA {}{}", terminal_ ? "\r" : "", stage, bar,
+             100.0 * fraction, detail, duration(elapsed), duration(eta), terminal_ ? "\x1b[K" : "\n");
+  std::fflush(stderr);
+  drawn_ = true;
+}
+
+void Progress::finish() {
+  if (enabled_ && terminal_ && drawn_) std::fputc('\n', stderr);
+  drawn_ = false;
+}
+
+}  // namespace hertzmorph::io

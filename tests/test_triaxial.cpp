@@ -1,0 +1,294 @@
+// Triaxial compression: the sample-scale measures against hand calculations, a small test to a
+// short strain (the acceptance criteria), and checkpoints (bit-for-bit resume, refusal
+// of damaged files).
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+#include "analysis/micromechanics.h"
+#include "experiments/lattice_pack.h"
+#include "experiments/random_pack.h"
+#include "experiments/triaxial.h"
+#include "hertzmorph/input_error.h"
+#include "host/plugin_library.h"
+#include "io/checkpoint.h"
+
+using namespace hertzmorph;
+
+namespace {
+
+const host::PluginLibrary& library() {
+  static const host::PluginLibrary lib(HERTZMORPH_TEST_PLUGIN_PATH);
+  return lib;
+}
+
+engine::ContactSample pair(int a, int b, Eigen::Vector3d normal, double force, double radius = 0.0, double overlap = 0.0) {
+  engine::ContactSample c;
+  c.a = a;
+  c.b = b;
+  c.normal = normal.normalized();
+  c.normal_force = force;
+  c.force = force * c.normal;
+  c.effective_radius = radius;
+  c.overlap = overlap;
+  return c;
+}
+
+std::string temp_dir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("hertzmorph_test_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+std::string read(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace
+
+TEST_CASE("fabric tensor (Eq 27) and its x-z anisotropy (Eqs 28-29) by hand") {
+  // Normals along z and x: F = diag(1/2, 0, 1/2); theta = 0 and 90 deg: cos 2theta = +1, -1 -> Delta = 0.
+  std::vector<engine::ContactSample> c = {pair(0, 1, {0, 0, 1}, 1.0), pair(1, 2, {1, 0, 0}, 1.0)};
+  const Eigen::Matrix3d f = analysis::fabric_tensor(c);
+  CHECK(f(0, 0) == Approx(0.5));
+  CHECK(f(2, 2) == Approx(0.5));
+  CHECK(f(1, 1) == Approx(0.0).margin(1e-15));
+  CHECK(f.trace() == Approx(1.0));
+  CHECK(analysis::fabric_anisotropy_xz(c) == Approx(0.0).margin(1e-15));
+  // All vertical: Delta = 1. At 45 deg in x-z: cos 2theta = 0, sin 2theta = 1 -> Delta = 1 too.
+  CHECK(analysis::fabric_anisotropy_xz({pair(0, 1, {0, 0, 1}, 1.0), pair(0, 2, {0, 0, -1}, 1.0)}) == Approx(1.0));
+  CHECK(analysis::fabric_anisotropy_xz({pair(0, 1, {1, 0, 1}, 1.0)}) == Approx(1.0));
+  // Three vertical, one horizontal: (1/4) sqrt((3 - 1)^2 + 0) = 0.5. A y normal does not count.
+  CHECK(analysis::fabric_anisotropy_xz({pair(0, 1, {0, 0, 1}, 1), pair(0, 2, {0, 0, 1}, 1), pair(0, 3, {0, 0, 1}, 1),
+                                        pair(0, 4, {1, 0, 0}, 1), pair(0, 5, {0, 1, 0}, 1)}) == Approx(0.5));
+  // The y normal still counts in Eq 27's N.
+  CHECK(analysis::fabric_tensor({pair(0, 1, {0, 0, 1}, 1), pair(0, 5, {0, 1, 0}, 1)})(1, 1) == Approx(0.5));
+}
+
+TEST_CASE("average stress by hand: a pair along z and a body on a wall") {
+  // Bodies 0 at z = 0 and 1 at z = 0.01 m pressed with 10 N: sigma_zz = F L / V = 10 * 0.01 / 1e-6 = 1e5 Pa.
+  const std::vector<Eigen::Vector3d> x = {{0, 0, 0}, {0, 0, 0.01}};
+  std::vector<engine::ContactSample> c = {pair(0, 1, {0, 0, 1}, 10.0)};
+  Eigen::Matrix3d s = analysis::average_stress(c, x, 1e-6);
+  CHECK(s(2, 2) == Approx(1e5));
+  CHECK(s(0, 0) == Approx(0.0).margin(1e-9));
+  // Body 1 on a wall below it: contact point 0.004 m under its centre, 5 N up on the body:
+  // sigma_zz = -(x_c - x_b) f / V = 0.004 * 5 / 1e-6 = 2e4 Pa.
+  engine::ContactSample w = pair(-1, 1, {0, 0, 1}, 5.0);
+  w.wall = 4;
+  w.point = {0, 0, 0.006};
+  s = analysis::average_stress({w}, x, 1e-6);
+  CHECK(s(2, 2) == Approx(2e4));
+  // An oblique force is symmetrised: branch along z, force along x -> sigma_xz = sigma_zx = F L / (2 V).
+  engine::ContactSample shear = pair(0, 1, {0, 0, 1}, 0.0);
+  shear.force = {3.0, 0.0, 0.0};
+  s = analysis::average_stress({shear}, x, 1e-6);
+  CHECK(s(0, 2) == Approx(0.5 * 3.0 * 0.01 / 1e-6));
+  CHECK(s(2, 0) == Approx(s(0, 2)));
+}
+
+TEST_CASE("p and q (Eqs 30-31), coordination, strong contacts and K_mor (Eq 33) by hand") {
+  CHECK(analysis::mean_stress_eq30(700e3, 400e3) == Approx(500e3));
+  CHECK(analysis::deviatoric_stress_eq31(700e3, 400e3) == Approx(300e3));
+  CHECK(analysis::coordination_number(300, 100) == Approx(6.0));
+  // Normal forces 1, 2, 3, 6 N: mean 3, strong (above the mean) 1 of 4.
+  // Radii 2 mm, overlaps 10, 20, 30, 60 um: A = pi R delta = pi * 2e-3 * {1, 2, 3, 6} e-5 m^2, so F/A is
+  // the same for all: sigma_max = 1 / (pi 2e-8) and <A> = pi 2e-3 * 3e-5, <F> = 3 ->
+  // K_mor = <A> sigma_max / <F> = (pi 6e-8) / (pi 2e-8) / 3 = 1.
+  std::vector<engine::ContactSample> c = {pair(0, 1, {0, 0, 1}, 1.0, 2e-3, 1e-5), pair(0, 2, {0, 0, 1}, 2.0, 2e-3, 2e-5),
+                                          pair(0, 3, {0, 0, 1}, 3.0, 2e-3, 3e-5), pair(0, 4, {0, 0, 1}, 6.0, 2e-3, 6e-5)};
+  analysis::ForceStatistics f = analysis::force_statistics(c);
+  CHECK(f.mean_normal_force == Approx(3.0));
+  CHECK(f.strong_fraction == Approx(0.25));
+  CHECK(f.stress_concentration_factor == Approx(1.0));
+  // Make the 6 N contact's area 6 times smaller (overlap 10 um): sigma_max = 6 / (pi 2e-8);
+  // <A> = pi 2e-3 (1 + 2 + 3 + 1) e-5 / 4 = pi 3.5e-8; K = 3.5e-8 * 6 / 2e-8 / 3 = 3.5.
+  c[3].overlap = 1e-5;
+  f = analysis::force_statistics(c);
+  CHECK(f.stress_concentration_factor == Approx(3.5));
+  CHECK(f.mean_contact_area == Approx(M_PI * 3.5e-8));
+}
+
+TEST_CASE("empirical CDF: ranks and probabilities") {
+  const auto cdf = analysis::empirical_cdf({4.0, 1.0, 3.0, 2.0, 5.0}, 3);
+  REQUIRE(cdf.size() == 3);
+  CHECK(cdf[0].value == 1.0);
+  CHECK(cdf[0].probability == Approx(0.2));
+  CHECK(cdf[1].value == 3.0);
+  CHECK(cdf[1].probability == Approx(0.6));
+  CHECK(cdf[2].value == 5.0);
+  CHECK(cdf[2].probability == Approx(1.0));
+}
+
+TEST_CASE("random packing: no overlaps, inside the box, seeded") {
+  experiments::RandomPackConfig pack;
+  pack.kinds = {{"P3", {0.5, 0.25, 0.0063}, 0.5}, {"P1", {1.0, 1.0, 0.004}, 0.5}};
+  pack.count = 80;
+  pack.box_max = Eigen::Vector3d::Constant(0.045);
+  engine::Bodies bodies, again;
+  const auto kinds = experiments::random_pack(bodies, pack);
+  experiments::random_pack(again, pack);
+  REQUIRE(bodies.size() == 80);
+  CHECK(std::count(kinds.begin(), kinds.end(), 0u) == 40);
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    CHECK(bodies.position[i] == again.position[i]);  // the same seed, the same sample
+    const Eigen::Matrix3d r = bodies.rotation(i);
+    for (int k = 0; k < 3; ++k) {
+      const double half = half_width(bodies.axes[i], r.transpose().col(k));
+      CHECK(bodies.position[i][k] - half >= 0.0);
+      CHECK(bodies.position[i][k] + half <= 0.045);
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      const auto g = geometry::ellipsoid_contact({bodies.position[j], bodies.rotation(j), bodies.axes[j]},
+                                                 {bodies.position[i], r, bodies.axes[i]});
+      if (g.status == geometry::ContactStatus::ok) CHECK(g.gap > 0.0);
+    }
+  }
+  pack.count = 2000;  // cannot fit: a clear error, not a hang
+  engine::Bodies full;
+  CHECK_THROWS_AS(experiments::random_pack(full, pack), InputError);
+}
+
+TEST_CASE("scene state saved and restored continues bit for bit") {
+  const host::ModelPtr prototype = library().create_instance();
+  auto build = [&](engine::Scene& scene) {
+    experiments::LatticePackConfig lattice;
+    lattice.shape = {0.5, 0.25, 0.0063};
+    lattice.count = 27;
+    lattice.squeeze = 3e-3;
+    experiments::build_lattice_pack(scene, lattice);
+    scene.settings.gravity = {0.0, 0.0, -9.81};
+  };
+  const double dt = 1e-6;
+  engine::Scene straight(*prototype, io::Material{}, Convention::paper);
+  build(straight);
+  straight.initialise(dt);
+  for (int k = 0; k < 400; ++k) straight.step(dt);
+
+  engine::Scene first(*prototype, io::Material{}, Convention::paper);
+  build(first);
+  first.initialise(dt);
+  for (int k = 0; k < 150; ++k) first.step(dt);
+  const std::string saved = first.save_state().dump();
+  engine::Scene second(*prototype, io::Material{}, Convention::paper);
+  build(second);
+  second.restore_state(nlohmann::json::parse(saved));
+  for (int k = 150; k < 400; ++k) second.step(dt);
+  REQUIRE(straight.active_contacts() > 0);
+  CHECK(second.save_state().dump() == straight.save_state().dump());
+  // A state for another convention is refused.
+  engine::Scene other(*prototype, io::Material{}, Convention::hertz);
+  CHECK_THROWS_AS(other.restore_state(nlohmann::json::parse(saved)), engine::EngineError);
+}
+
+namespace {
+
+experiments::TriaxialConfig small_config(const std::string& out, std::size_t particles, double strain) {
+  experiments::TriaxialConfig c;
+  c.sample = "Shape3";
+  c.kinds = {{"P3", {0.5, 0.25, 0.0063}, 1.0}};
+  c.particles = particles;
+  c.final_axial_strain = strain;
+  c.output_interval = 0.001;
+  c.out_dir = out;
+  c.vtu = false;
+  c.plots = false;
+  c.progress = false;
+  c.checkpoint_interval = 0.0;
+  return c;
+}
+
+const nlohmann::ordered_json& small_triaxial() {
+  static const nlohmann::ordered_json summary = [] {
+    const host::ModelPtr prototype = library().create_instance();
+    const auto outcome = experiments::run_triaxial(*prototype, small_config(temp_dir("triaxial"), 100, 0.03));
+    REQUIRE(outcome.completed);
+    return outcome.summary;
+  }();
+  return summary;
+}
+
+}  // namespace
+
+TEST_CASE("small triaxial: lateral stress within 2 %, wall and contact stress within 5 %") {
+  const auto& s = small_triaxial();
+  CHECK(s["sample"]["particles"] == 100);
+  CHECK(s["lateral_stress_error_max"].get<double>() < 0.02);
+  CHECK(s["wall_contact_stress_difference_max"].get<double>() < 0.05);
+  // Both preparation stages reached equilibrium at the confining stress.
+  for (const auto& stage : s["stages"]) {
+    CHECK(stage["ended_by"] == "equilibrium");
+    CHECK(stage["mean_stress"].get<double>() == Approx(4e5).epsilon(0.01));
+  }
+  CHECK(s["inertial_number_max"].get<double>() < 1e-3);
+}
+
+TEST_CASE("small triaxial: q > 0 at the peak and the fabric anisotropy grows") {
+  const auto& s = small_triaxial();
+  // A frictional dense sample under 400 kPa: the peak q is of the order of the confining stress.
+  CHECK(s["peak"]["deviatoric_stress"].get<double>() > 0.2 * 4e5);
+  const auto& fabric = s["fabric_anisotropy"];
+  REQUIRE(fabric.size() == 6);
+  CHECK(fabric.front()["axial_strain"].get<double>() < 1e-4);
+  CHECK(fabric.back()["axial_strain"].get<double>() == Approx(0.03).epsilon(0.01));
+  CHECK(fabric.back()["value"].get<double>() > fabric.front()["value"].get<double>());
+}
+
+TEST_CASE("triaxial resumed from a checkpoint ends bit for bit as an uninterrupted run") {
+  const host::ModelPtr prototype = library().create_instance();
+  auto config = small_config(temp_dir("straight"), 40, 0.008);
+  const auto straight = experiments::run_triaxial(*prototype, config);
+  REQUIRE(straight.completed);
+  REQUIRE(straight.summary["peak"]["deviatoric_stress"].get<double>() > 1e5);  // a loaded sample, not a gas
+  const std::uint64_t steps = straight.summary["steps"];
+  std::uint64_t shearing_from = 0;
+  for (const auto& stage : straight.summary["stages"]) shearing_from += stage["steps"].get<std::uint64_t>();
+  REQUIRE(steps > shearing_from + 3000);
+
+  config.out_dir = temp_dir("split");
+  config.stop_at_step = shearing_from + 2000;  // while shearing
+  const auto first = experiments::run_triaxial(*prototype, config);
+  REQUIRE_FALSE(first.completed);
+  REQUIRE(std::filesystem::exists(config.out_dir + "/checkpoint.hmc"));
+  const auto resumed = experiments::resume_triaxial(*prototype, config.out_dir, nullptr, 0, false);
+  REQUIRE(resumed.completed);
+  CHECK(resumed.summary["state_checksum"] == straight.summary["state_checksum"]);
+  CHECK(resumed.summary["steps"] == straight.summary["steps"]);
+  CHECK(resumed.summary["peak"]["deviatoric_stress"].get<double>() == straight.summary["peak"]["deviatoric_stress"].get<double>());
+  CHECK(read(config.out_dir + "/history.csv") == read(straight.out_dir + "/history.csv"));
+  CHECK_FALSE(std::filesystem::exists(config.out_dir + "/checkpoint.hmc"));  // removed when done
+}
+
+TEST_CASE("checkpoints: a truncated or altered file is refused with a clear message") {
+  const std::string dir = temp_dir("checkpoint");
+  const std::string path = dir + "/c.hmc";
+  io::write_checkpoint(path, {{"kind", "triaxial"}, {"value", 1.25}});
+  CHECK(io::read_checkpoint(path)["value"] == 1.25);
+  const std::string good = read(path);
+  auto expect_refusal = [&](const std::string& contents, const std::string& what) {
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << contents;
+    try {
+      io::read_checkpoint(path);
+      FAIL("accepted a damaged checkpoint: " << what);
+    } catch (const InputError& e) {
+      CHECK_THAT(e.what(), Catch::Contains(what));
+      CHECK_THAT(e.what(), Catch::Contains(path));
+    }
+  };
+  expect_refusal(good.substr(0, good.size() - 3), "truncated");
+  std::string altered = good;
+  altered[altered.size() - 3] = altered[altered.size() - 3] == '2' ? '3' : '2';
+  expect_refusal(altered, "checksum mismatch");
+  expect_refusal("garbage\n{}", "not a hertzmorph checkpoint");
+  std::string other = good;
+  other.replace(other.find("version=") + 8, 1, "9");
+  expect_refusal(other, "resumes only with the version");
+  CHECK_THROWS_AS(io::read_checkpoint(dir + "/missing.hmc"), InputError);
+}
