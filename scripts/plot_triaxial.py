@@ -27,7 +27,6 @@ also used by plot_campaign.py; they raise InputError rather than exit.
 import csv
 import io
 import json
-import math
 import os
 import sys
 import tempfile
@@ -188,7 +187,7 @@ def png_bytes(fig, budget=PNG_BUDGET):
     return data
 
 
-def save(fig, out_dir, name, prog=PROG):
+def save(fig, out_dir, name):
     """Writes fig as out_dir/name atomically: a temporary file in out_dir, then os.replace."""
     data = png_bytes(fig)
     fd, tmp = tempfile.mkstemp(prefix=f".{name}.", suffix=".png", dir=out_dir)
@@ -390,11 +389,14 @@ def fig12(s, summary, out_dir):
 
 def stress_check(s, summary, out_dir):
     eps = 100.0 * s["axial_strain"]
+    every = max(1, eps.size // 40)  # at most ~40 contact-stress markers per curve
     fig, ax = plt.subplots(figsize=(6, 4), layout="constrained")
     ax.plot(eps, s["sigma1_wall"] / 1e3, "-", color="tab:blue", lw=1.8, label="$\\sigma_1$ walls")
-    ax.plot(eps, s["sigma1_contact"] / 1e3, "o", color="tab:blue", mfc="none", ms=4, label="$\\sigma_1$ contacts")
+    ax.plot(eps, s["sigma1_contact"] / 1e3, "o", color="tab:blue", mfc="none", ms=4, markevery=every,
+            label="$\\sigma_1$ contacts")
     ax.plot(eps, s["sigma3_wall"] / 1e3, "-", color="tab:red", lw=1.8, label="$\\sigma_3$ walls")
-    ax.plot(eps, s["sigma3_contact"] / 1e3, "s", color="tab:red", mfc="none", ms=4, label="$\\sigma_3$ contacts")
+    ax.plot(eps, s["sigma3_contact"] / 1e3, "s", color="tab:red", mfc="none", ms=4, markevery=every,
+            label="$\\sigma_3$ contacts")
     p = summary.get("confining_pressure")
     if isinstance(p, (int, float)):
         ax.axhline(p / 1e3, color="0.3", ls="--", lw=1.0, label=f"confining pressure {p / 1e3:.0f} kPa")

@@ -120,7 +120,7 @@ DriverState driver_from_json(const Json& j) {
 
 const char* scale_name(TriaxialScale s) { return s == TriaxialScale::quick ? "quick" : "paper"; }
 const char* loading_name(LoadingControl l) {
-  return l == LoadingControl::inertial_number ? "--inertial-number (loading_value)" : l == LoadingControl::strain_rate ? "strain_rate" : "wall_speed";
+  return l == LoadingControl::inertial_number ? "loading_value" : l == LoadingControl::strain_rate ? "strain_rate" : "wall_speed";
 }
 
 Eigen::Vector3d box_size(const engine::Scene& scene) {
@@ -550,7 +550,7 @@ OrderedJson TriaxialRun::summary() const {
                  {"sphericity", config_.kinds.front().shape.sphericity_index},
                  {"equivalent_diameter", config_.kinds.front().shape.equivalent_diameter},
                  {"kinds", kinds},
-                 {"--particles (particles)", scene_.bodies.size()},
+                 {"particles", scene_.bodies.size()},
                  {"seed", config_.seed},
                  {"box", {shear_box.x(), shear_box.y(), shear_box.z()}},
                  {"box_generation", driver_.box_initial},
@@ -632,7 +632,7 @@ nlohmann::ordered_json triaxial_config_json(const TriaxialConfig& c) {
   return {{"sample", c.sample},
           {"kinds", kinds},
           {"scale", scale_name(c.scale)},
-          {"--particles (particles)", c.particles},
+          {"particles", c.particles},
           {"paper_box", c.paper_box},
           {"seed", c.seed},
           {"material",
@@ -644,19 +644,19 @@ nlohmann::ordered_json triaxial_config_json(const TriaxialConfig& c) {
           {"geometry", c.clump_spheres > 0 ? "clump" : "exact"},
           {"clump_spheres", c.clump_spheres},
           {"generation_friction", c.generation_friction},
-          {"--confining-pressure (confining_pressure)", c.confining_pressure},
-          {"--target-porosity (target_porosity)", c.target_porosity},
+          {"confining_pressure", c.confining_pressure},
+          {"target_porosity", c.target_porosity},
           {"initial_solid_fraction", c.initial_solid_fraction},
           {"loading", loading_name(c.loading)},
           {"loading_value", c.loading_value},
-          {"--strain (final_axial_strain)", c.final_axial_strain},
-          {"--output-interval (output_interval)", c.output_interval},
-          {"--equilibrium-ratio (equilibrium_ratio)", c.equilibrium_ratio},
+          {"final_axial_strain", c.final_axial_strain},
+          {"output_interval", c.output_interval},
+          {"equilibrium_ratio", c.equilibrium_ratio},
           {"max_stage_steps", c.max_stage_steps},
           {"preparation_local_damping", c.preparation_local_damping},
-          {"--shearing-local-damping (shearing_local_damping)", c.shearing_local_damping},
+          {"shearing_local_damping", c.shearing_local_damping},
           {"timestep_safety", c.timestep_safety},
-          {"--dt (timestep)", c.timestep},
+          {"timestep", c.timestep},
           {"servo_gain", c.servo_gain},
           {"out_dir", c.out_dir},
           {"vtu", c.vtu},
@@ -672,7 +672,7 @@ TriaxialConfig triaxial_config_from_json(const nlohmann::json& j) {
       c.kinds.push_back({k.at("name"), {k.at("aspect_ratio"), k.at("sphericity"), k.at("equivalent_diameter")},
                          k.at("number_fraction")});
     c.scale = j.at("scale") == "paper" ? TriaxialScale::paper : TriaxialScale::quick;
-    c.particles = j.at("--particles (particles)");
+    c.particles = j.at("particles");
     c.paper_box = j.at("paper_box");
     c.seed = j.at("seed");
     const auto& m = j.at("material");
@@ -720,13 +720,13 @@ std::vector<ParticleKind> load_mix(const std::string& path, const io::ShapeLibra
   } catch (const nlohmann::json::exception& e) {
     throw InputError("mix file " + path + " is not valid JSON: " + e.what());
   }
-  if (!j.is_object() || !j.contains("--particles (particles)") || !j["--particles (particles)"].is_array() || j["--particles (particles)"].empty())
+  if (!j.is_object() || !j.contains("particles") || !j["particles"].is_array() || j["particles"].empty())
     throw InputError("mix file " + path + " must hold an object with a non-empty 'particles' array");
   name = j.value("name", std::filesystem::path(path).stem().string());
   std::vector<ParticleKind> kinds;
   double total = 0.0;
-  for (std::size_t i = 0; i < j["--particles (particles)"].size(); ++i) {
-    const nlohmann::json& p = j["--particles (particles)"][i];
+  for (std::size_t i = 0; i < j["particles"].size(); ++i) {
+    const nlohmann::json& p = j["particles"][i];
     const std::string where = fmt::format("mix file {}: particles[{}]", path, i);
     if (!p.is_object()) throw InputError(where + " must be an object");
     auto number = [&](const char* key) {

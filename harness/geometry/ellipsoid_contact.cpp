@@ -1,6 +1,5 @@
 #include "geometry/ellipsoid_contact.h"
 
-#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 
@@ -26,6 +25,22 @@ bool distance_to_surface(const EllipsoidPose& pose, const Eigen::Vector3d& p, co
   return true;
 }
 
+// The inverse of a symmetric positive-definite 3 x 3 matrix from its adjugate (closed form; a
+// third of the cost of a Cholesky factorisation and its solves at this size). G is a convex
+// combination of two shape matrices, so det G > 0.
+Eigen::Matrix3d symmetric_inverse(const Eigen::Matrix3d& g) {
+  const double c00 = g(1, 1) * g(2, 2) - g(1, 2) * g(1, 2);
+  const double c01 = g(0, 2) * g(1, 2) - g(0, 1) * g(2, 2);
+  const double c02 = g(0, 1) * g(1, 2) - g(0, 2) * g(1, 1);
+  const double c11 = g(0, 0) * g(2, 2) - g(0, 2) * g(0, 2);
+  const double c12 = g(0, 1) * g(0, 2) - g(0, 0) * g(1, 2);
+  const double c22 = g(0, 0) * g(1, 1) - g(0, 1) * g(0, 1);
+  const double inverse_det = 1.0 / (g(0, 0) * c00 + g(0, 1) * c01 + g(0, 2) * c02);
+  Eigen::Matrix3d inverse;
+  inverse << c00, c01, c02, c01, c11, c12, c02, c12, c22;
+  return inverse * inverse_det;
+}
+
 }  // namespace
 
 EllipsoidContact ellipsoid_contact(const EllipsoidPose& a, const EllipsoidPose& b, double lambda_guess) {
@@ -43,13 +58,13 @@ EllipsoidContact ellipsoid_contact(const EllipsoidPose& a, const EllipsoidPose& 
   for (int iteration = 1; iteration <= kMaxIterations; ++iteration) {
     out.iterations = iteration;
     const Eigen::Matrix3d g = (1.0 - lambda) * ma + lambda * mb;
-    const Eigen::LLT<Eigen::Matrix3d> factor(g);
-    z = factor.solve(r);
+    const Eigen::Matrix3d inverse = symmetric_inverse(g);
+    z = inverse * r;
     const Eigen::Vector3d dz = difference * z;
     const double rz = r.dot(z), zdz = z.dot(dz);
     const double first = (1.0 - 2.0 * lambda) * rz - lambda * (1.0 - lambda) * zdz;
     const double second =
-        -2.0 * rz - 2.0 * (1.0 - 2.0 * lambda) * zdz + 2.0 * lambda * (1.0 - lambda) * dz.dot(factor.solve(dz));
+        -2.0 * rz - 2.0 * (1.0 - 2.0 * lambda) * zdz + 2.0 * lambda * (1.0 - lambda) * dz.dot(inverse * dz);
     const double newton = second < 0.0 ? -first / second : 0.0;
     // Converged: the Newton step is below tolerance (or S' is zero to round-off).
     if ((second < 0.0 && std::abs(newton) < kLambdaTolerance) || std::abs(first) <= 1e-15 * rz) {
@@ -73,7 +88,7 @@ EllipsoidContact ellipsoid_contact(const EllipsoidPose& a, const EllipsoidPose& 
   }
   {
     const Eigen::Matrix3d g = (1.0 - lambda) * ma + lambda * mb;
-    z = g.llt().solve(r);
+    z = symmetric_inverse(g) * r;
   }
   out.contact_function = lambda * (1.0 - lambda) * r.dot(z);
   const Eigen::Vector3d x0 = a.position + (1.0 - lambda) * (ma * z);
