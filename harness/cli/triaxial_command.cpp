@@ -54,8 +54,9 @@ void print_summary(const nlohmann::ordered_json& s, const std::string& out_dir) 
   for (const auto& f : s["fabric_anisotropy"])
     fabric += fmt::format(" {:.0f}%: {:.4f}", 100.0 * f["axial_strain"].get<double>(), f["value"].get<double>());
   fmt::print("  fabric anisotropy (Eq 29){}\n", fabric);
-  fmt::print("  lateral stress error max {:.3f} %, wall - contact stress difference max {:.3f} %, inertial number max {:.3g}\n",
-             100.0 * s["lateral_stress_error_max"].get<double>(),
+  fmt::print("  sigma_3 error max {:.3f} % (worst single wall {:.3f} %), wall - contact stress difference max {:.3f} %, "
+             "inertial number max {:.3g}\n",
+             100.0 * s["lateral_stress_error_max"].get<double>(), 100.0 * s["lateral_wall_stress_error_max"].get<double>(),
              100.0 * s["wall_contact_stress_difference_max"].get<double>(), s["inertial_number_max"].get<double>());
   fmt::print("  dt {:.4g} s, {} steps, {:.4g} s simulated, wall time {:.1f} s\n", s["timestep"].get<double>(),
              s["steps"].get<std::uint64_t>(), s["simulated_time"].get<double>(), s["wall_time"].get<double>());

@@ -66,7 +66,7 @@ struct DriverState {
   double next_output = 0.0;             // axial strain of the next history row
   int next_snapshot = 0;
   double wall_time = 0.0;               // s, summed over sessions
-  double lateral_error_max = 0.0, inertial_number_max = 0.0, stress_agreement_max = 0.0;
+  double lateral_error_max = 0.0, lateral_wall_error_max = 0.0, inertial_number_max = 0.0, stress_agreement_max = 0.0;
   std::vector<StageRecord> stages;
   std::vector<std::vector<double>> rows;
   std::vector<std::pair<double, double>> fabric;  // (axial strain, Delta) at the snapshots
@@ -86,7 +86,8 @@ Json to_json(const DriverState& d) {
           {"porosity_initial", d.porosity_initial}, {"box_initial", d.box_initial}, {"height0", d.height0},
           {"volume0", d.volume0}, {"closing_speed", d.closing_speed}, {"next_output", d.next_output},
           {"next_snapshot", d.next_snapshot}, {"wall_time", d.wall_time},
-          {"lateral_error_max", d.lateral_error_max}, {"inertial_number_max", d.inertial_number_max},
+          {"lateral_error_max", d.lateral_error_max}, {"lateral_wall_error_max", d.lateral_wall_error_max},
+          {"inertial_number_max", d.inertial_number_max},
           {"stress_agreement_max", d.stress_agreement_max}, {"stages", stages}, {"rows", d.rows},
           {"fabric", d.fabric}, {"frames", frames}};
 }
@@ -107,6 +108,7 @@ DriverState driver_from_json(const Json& j) {
   d.next_snapshot = j.at("next_snapshot");
   d.wall_time = j.at("wall_time");
   d.lateral_error_max = j.at("lateral_error_max");
+  d.lateral_wall_error_max = j.at("lateral_wall_error_max");
   d.inertial_number_max = j.at("inertial_number_max");
   d.stress_agreement_max = j.at("stress_agreement_max");
   for (const Json& s : j.at("stages"))
@@ -460,10 +462,16 @@ TriaxialOutcome TriaxialRun::run(const std::atomic<bool>* interrupt) {
     }
     // Shearing.
     const double strain = axial_strain();
-    for (int w = kXMin; w <= kYMax; ++w)
-      driver_.lateral_error_max = std::max(
-          driver_.lateral_error_max,
-          std::abs(engine::wall_stress(scene_.walls[w]) - config_.confining_pressure) / config_.confining_pressure);
+    // Every step: sigma_3 (the mean of the four lateral walls, what enters p and q) and each wall.
+    double lateral_sum = 0.0;
+    for (int w = kXMin; w <= kYMax; ++w) {
+      const double stress = engine::wall_stress(scene_.walls[w]);
+      lateral_sum += stress;
+      driver_.lateral_wall_error_max =
+          std::max(driver_.lateral_wall_error_max, std::abs(stress / config_.confining_pressure - 1.0));
+    }
+    driver_.lateral_error_max =
+        std::max(driver_.lateral_error_max, std::abs(0.25 * lateral_sum / config_.confining_pressure - 1.0));
     if (strain >= driver_.next_output || strain >= config_.final_axial_strain) {
       record_row();
       const std::vector<double>& row = driver_.rows.back();
@@ -568,7 +576,8 @@ OrderedJson TriaxialRun::summary() const {
   s["mean_contact_force"] = mean(force);
   s["porosity_critical_state"] = mean(porosity_window);
   s["fabric_anisotropy"] = fabric;
-  s["lateral_stress_error_max"] = driver_.lateral_error_max;
+  s["lateral_stress_error_max"] = driver_.lateral_error_max;            // sigma_3, every step of shearing
+  s["lateral_wall_stress_error_max"] = driver_.lateral_wall_error_max;  // the worst single lateral wall
   s["wall_contact_stress_difference_max"] = driver_.stress_agreement_max;
   s["inertial_number_max"] = driver_.inertial_number_max;
   s["loading"] = {{"closing_speed", driver_.closing_speed},

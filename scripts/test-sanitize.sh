@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# The sanitizer stage: a Debug build (-O1 so the engine tests stay within CI time) with
+# AddressSanitizer and UndefinedBehaviorSanitizer, then the whole test suite. Any report fails
+# the run (ASan aborts on an error; UBSan is built with -fno-sanitize-recover).
+# Usage: scripts/test-sanitize.sh [build-dir]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build="${1:-build-asan}"
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-g -O1" -DHERTZMORPH_SANITIZE=ON \
+  -DHERTZMORPH_BUILD_TESTS=ON -DHERTZMORPH_BUILD_BENCH=OFF
+cmake --build "$build" -j"$(nproc)"
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+ctest --test-dir "$build" --output-on-failure -j"$(nproc)"
