@@ -15,6 +15,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(HERTZMORPH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HERTZMORPH_BUILD_TESTS "Build the Catch2 tests" ON)
 option(HERTZMORPH_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(HERTZMORPH_FUZZ "Build the libFuzzer targets of tests/fuzz (needs clang)" OFF)
 
 # Stable artefact paths that scripts rely on: build/bin/harness and
 # build/lib/contactmodelmechanical3dhertzmorph.so
@@ -55,6 +56,10 @@ if(HERTZMORPH_BUILD_TESTS)
   enable_testing()
   find_package(Catch2 2 REQUIRED)
   add_subdirectory(tests)
+endif()
+
+if(HERTZMORPH_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 if(HERTZMORPH_BUILD_BENCH)
