@@ -494,6 +494,9 @@ void HertzMorphModel::restore(const std::string& archived) {
       if (index == 0 || index >= kFirstReadOnly)
         throw InputError("restore: property '" + it.key() + "' is not a settable property");
       const nlohmann::json& v = it.value();
+      // Young's modulus 0 is the unset default (a model archived before the host set it), which
+      // setProperty refuses: it restores as unset.
+      if ((index == kYoungModulus1 || index == kYoungModulus2) && v.is_number() && v.get<double>() == 0.0) continue;
       PropertyValue value;
       if (v.is_string()) value = v.get<std::string>();
       else if (v.is_boolean()) value = v.get<bool>();

@@ -6,4 +6,4 @@ export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
 $SUDO apt-get install -y -qq --no-install-recommends \
   g++ cmake make libeigen3-dev catch2 libfmt-dev nlohmann-json3-dev libcli11-dev libbenchmark-dev \
-  python3 python3-matplotlib >/dev/null
+  python3 python3-matplotlib clang libclang-rt-14-dev >/dev/null

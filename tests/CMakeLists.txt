@@ -26,6 +26,7 @@ hertzmorph_test(test_broad_phase)
 hertzmorph_test(test_vtu)
 hertzmorph_test(test_clump)
 hertzmorph_test(test_triaxial)
+hertzmorph_test(test_hostile)
 hertzmorph_test(test_fuzz_regressions)
 
 # The command line, end to end: the README's main command, exit codes, and the host not being
