@@ -4,6 +4,7 @@
 #include <cmath>
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
+#include <utility>
 
 #include "hertzmorph/input_error.h"
 #include "hertzmorph/rotation.h"
@@ -77,6 +78,17 @@ double as_number(unsigned index, const PropertyValue& value, const Range& range)
 
 const Range kReferenceGapRange = any_finite("m");
 const Range kDiameterOrUnset = closed_closed(0.0, 1e3, "m (0 = no shape: use the host's curvatures)");
+
+// An equivalent diameter: 0 (no shape) or a diameter Eq 5 accepts, so that validate cannot refuse
+// a value setProperty took.
+double as_diameter(unsigned index, const PropertyValue& value) {
+  const double diameter = as_number(index, value, kDiameterOrUnset);
+  if (diameter != 0.0 && !equivalent_diameter_range().contains(diameter))
+    throw InputError(std::string(property_name(index)) + " = " + format_number(diameter) +
+                     " is out of range; valid values are 0 (no shape: use the host's curvatures) or " +
+                     equivalent_diameter_range().to_string());
+  return diameter;
+}
 
 // Local axes handed to the model must be finite and orthonormal.
 void check_axes(const char* which, const LocalAxes& axes) {
@@ -195,10 +207,10 @@ bool HertzMorphModel::setProperty(unsigned index, const PropertyValue& value) {
     case kReferenceGap: next.reference_gap = as_number(index, value, kReferenceGapRange); break;
     case kAspectRatio1: next.shape[0].aspect_ratio = as_number(index, value, aspect_ratio_range()); break;
     case kSphericity1: next.shape[0].sphericity_index = as_number(index, value, sphericity_index_range()); break;
-    case kEquivalentDiameter1: next.shape[0].equivalent_diameter = as_number(index, value, kDiameterOrUnset); break;
+    case kEquivalentDiameter1: next.shape[0].equivalent_diameter = as_diameter(index, value); break;
     case kAspectRatio2: next.shape[1].aspect_ratio = as_number(index, value, aspect_ratio_range()); break;
     case kSphericity2: next.shape[1].sphericity_index = as_number(index, value, sphericity_index_range()); break;
-    case kEquivalentDiameter2: next.shape[1].equivalent_diameter = as_number(index, value, kDiameterOrUnset); break;
+    case kEquivalentDiameter2: next.shape[1].equivalent_diameter = as_diameter(index, value); break;
     default: break;
   }
   properties_ = next;
@@ -356,9 +368,8 @@ bool HertzMorphModel::forceDisplacementLaw(ContactState& state, double timestep)
   r.timestep_stiffness = {std::max(tangent, r.normal_stiffness) * derived_.normal_timestep_factor,
                           r.shear_stiffness * derived_.shear_timestep_factor};
 
+  ContactEnergies e = energies_ ? *energies_ : ContactEnergies{};  // committed with the results
   if (state.energy_tracking) {
-    if (!energies_) energies_ = std::make_unique<ContactEnergies>();
-    ContactEnergies& e = *energies_;
     e.strain = normal_strain_energy(r.hertz_force, r.overlap) + shear_strain_energy(r.shear_force, r.shear_stiffness);
     e.dashpot -= r.normal_dashpot_force * du.x() + r.shear_dashpot_force.dot(shear_increment);
     if (r.slipping && r.shear_stiffness > 0.0) {
@@ -367,6 +378,38 @@ bool HertzMorphModel::forceDisplacementLaw(ContactState& state, double timestep)
       const Eigen::Vector2d slip_increment = shear_increment - elastic_increment;
       e.slip -= 0.5 * (previous_shear + r.shear_force).dot(slip_increment);
     }
+  }
+  // Finite inputs can still overflow the law (an overlap, a modulus, a curvature, an increment or a
+  // timestep near double's limits): refuse the step rather than store an infinite or NaN result.
+  const std::pair<const char*, double> outputs[] = {
+      {"overlap (reference_gap - gap)", r.overlap},
+      {"effective_radius", r.effective_radius},
+      {"hertz_force", r.hertz_force},
+      {"normal_dashpot_force", r.normal_dashpot_force},
+      {"normal_force", r.hertz_force + r.normal_dashpot_force},
+      {"normal_stiffness", r.normal_stiffness},
+      {"shear_stiffness", r.shear_stiffness},
+      {"shear_force s", r.shear_force.x()},
+      {"shear_force t", r.shear_force.y()},
+      {"shear_dashpot_force s", r.shear_dashpot_force.x()},
+      {"shear_dashpot_force t", r.shear_dashpot_force.y()},
+      {"force s", r.shear_force.x() + r.shear_dashpot_force.x()},
+      {"force t", r.shear_force.y() + r.shear_dashpot_force.y()},
+      {"normal timestep stiffness", r.timestep_stiffness.normal},
+      {"shear timestep stiffness", r.timestep_stiffness.shear},
+      {"strain energy", e.strain},
+      {"slip energy", e.slip},
+      {"dashpot energy", e.dashpot}};
+  for (const auto& [name, value] : outputs)
+    if (!std::isfinite(value))
+      throw InputError(std::string("forceDisplacementLaw: ") + name + " = " + format_number(value) + " from gap = " +
+                       format_number(state.gap) + " m, reference_gap = " + format_number(p.reference_gap) +
+                       " m, relative_translation_increment = (" + format_number(du.x()) + ", " +
+                       format_number(du.y()) + ", " + format_number(du.z()) + ") m, timestep = " +
+                       format_number(timestep) + " s; valid range is a state and properties whose results are finite");
+  if (state.energy_tracking) {
+    if (!energies_) energies_ = std::make_unique<ContactEnergies>();
+    *energies_ = e;
   }
   results_ = r;
   return true;
@@ -474,9 +517,10 @@ void HertzMorphModel::restore(const std::string& archived) {
       throw InputError("restore: the archive is not a hertzmorph model archive");
     if (!in.contains("archive_version") || !in.at("archive_version").is_number_integer())
       throw InputError("restore: archive_version must be an integer; valid value is " + std::to_string(kArchiveVersion));
-    const int version = in.at("archive_version").get<int>();
+    // Compared as a JSON number: get<int>() would wrap 4294967297 to 1.
+    const nlohmann::json& version = in.at("archive_version");
     if (version != kArchiveVersion)
-      throw InputError("restore: archive_version = " + std::to_string(version) + " is not supported; valid value is " +
+      throw InputError("restore: archive_version = " + version.dump() + " is not supported; valid value is " +
                        std::to_string(kArchiveVersion));
     // Rebuild on a scratch model so that a bad archive leaves *this unchanged.
     HertzMorphModel* scratch = new HertzMorphModel();

@@ -60,6 +60,15 @@ add_test(NAME cli.triaxial_resume_without_checkpoint_exits_2
   COMMAND sh ${EXPECT} 2 "checkpoint /nonexistent/checkpoint.hmc: cannot open it" ${HARNESS} triaxial --resume /nonexistent)
 add_test(NAME cli.triaxial_custom_particle_needs_all_three_exits_2
   COMMAND sh ${EXPECT} 2 "needs all of --omega, --sphericity and --de" ${HARNESS} triaxial --omega 0.5)
+# A tiny triaxial end to end, then the same split in two by --stop-at-step (exit 130) and --resume:
+# short enough for the sanitizer stage, which skips the two long triaxial test cases.
+set(TINY triaxial --particles 30 --strain 0.004 --max-stage-steps 2000 --no-plots --no-progress --checkpoint-interval 0)
+add_test(NAME cli.triaxial_tiny_run_writes_summary
+  COMMAND sh -c "d=\"$1\"; shift; rm -rf \"$d\" && \"$0\" \"$@\" --out \"$d\" && test -s \"$d/summary.json\" && test -s \"$d/vtu/triaxial.pvd\""
+          ${HARNESS} ${CMAKE_CURRENT_BINARY_DIR}/tiny_triaxial ${TINY})
+add_test(NAME cli.triaxial_stop_and_resume
+  COMMAND sh -c "d=\"$1\"; shift; rm -rf \"$d\"; \"$0\" \"$@\" --out \"$d\" --stop-at-step 3000; test $? -eq 130 && test -s \"$d/checkpoint.hmc\" && \"$0\" triaxial --resume \"$d\" --no-progress && test -s \"$d/summary.json\" && test ! -e \"$d/checkpoint.hmc\""
+          ${HARNESS} ${CMAKE_CURRENT_BINARY_DIR}/tiny_resume ${TINY})
 add_test(NAME cli.plugin_info_lists_name
   COMMAND sh -c "\"$0\" plugin-info | grep -q 'contactmodelmechanical3dhertzmorph'" ${HARNESS})
 if(CMAKE_SYSTEM_NAME STREQUAL "Linux")

@@ -217,7 +217,8 @@ const nlohmann::ordered_json& small_triaxial() {
 
 }  // namespace
 
-TEST_CASE("small triaxial: lateral stress within 2 %, wall and contact stress within 5 %") {
+// One run serves all the acceptance checks (ctest runs each TEST_CASE in its own process).
+TEST_CASE("small triaxial: sigma_3 within 2 %, wall and contact stress within 5 %, q > 0, growing anisotropy") {
   const auto& s = small_triaxial();
   CHECK(s["sample"]["particles"] == 100);
   CHECK(s["lateral_stress_error_max"].get<double>() < 0.02);
@@ -228,10 +229,6 @@ TEST_CASE("small triaxial: lateral stress within 2 %, wall and contact stress wi
     CHECK(stage["mean_stress"].get<double>() == Approx(4e5).epsilon(0.01));
   }
   CHECK(s["inertial_number_max"].get<double>() < 1e-3);
-}
-
-TEST_CASE("small triaxial: q > 0 at the peak and the fabric anisotropy grows") {
-  const auto& s = small_triaxial();
   // A frictional dense sample under 400 kPa: the peak q is of the order of the confining stress.
   CHECK(s["peak"]["deviatoric_stress"].get<double>() > 0.2 * 4e5);
   const auto& fabric = s["fabric_anisotropy"];

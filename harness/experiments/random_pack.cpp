@@ -116,7 +116,7 @@ std::vector<std::size_t> random_pack(engine::Bodies& bodies, const RandomPackCon
       if (!done)
         throw InputError(fmt::format(
             "random pack: could not place body {} of {} ({}) without overlap in {} attempts; the box "
-            "{:.4g} x {:.4g} x {:.4g} m is too small for the count (a loose solid fraction of at most about 0.25 works)",
+            "{:.4g} x {:.4g} x {:.4g} m is too small for the count (a loose solid fraction of about 0.2 works; less in a box of few bodies)",
             bodies.size() - first + 1, config.count, config.kinds[kind].name, config.max_attempts, extent.x(), extent.y(),
             extent.z()));
     }

@@ -4,10 +4,12 @@
 //
 // Invariants (any violation aborts; so does any exception other than hertzmorph::InputError):
 //   - restore either succeeds or throws InputError, and a failed restore leaves archive() unchanged;
+//   - what it accepts is a "hertzmorph" archive whose archive_version is the integer 1;
 //   - after a successful restore, archive() restores into a fresh clone to the identical text;
 //   - the restored model then either refuses a normal contact step with InputError or computes
 //     finite forces from it.
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "fuzz_input.h"
@@ -60,15 +62,21 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string before = model.model->archive();
   try {
     model.model->restore(text);
-  } catch (const InputError&) {
+  } catch (const std::exception& error) {
+    if (!hertzmorph::fuzz::is_refusal(error)) throw;  // uncaught: the fuzzer reports it
     HERTZMORPH_FUZZ_CHECK(model.model->archive() == before, text);
     return 0;
   }
+  // What was accepted is a hertzmorph archive of version 1, exactly.
+  const nlohmann::json accepted = nlohmann::json::parse(text);
+  HERTZMORPH_FUZZ_CHECK(accepted.at("archive_version").is_number_integer() && accepted.at("archive_version") == 1 &&
+                            accepted.at("model") == "hertzmorph",
+                        text);
   const std::string restored = model.model->archive();
   Owned copy{model.model->clone()};
   try {
     copy.model->restore(restored);
-  } catch (const InputError& error) {
+  } catch (const std::exception& error) {
     hertzmorph::fuzz::fail("a restored model's archive restores", std::string(error.what()) + "\n" + restored);
   }
   HERTZMORPH_FUZZ_CHECK(copy.model->archive() == restored, restored);
@@ -80,7 +88,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       HERTZMORPH_FUZZ_CHECK(model.model->getForce().allFinite(), restored);
       for (unsigned i = 1; i <= 3; ++i) HERTZMORPH_FUZZ_CHECK(std::isfinite(model.model->getEnergy(i)), restored);
     }
-  } catch (const InputError&) {
+  } catch (const std::exception& error) {
+    if (!hertzmorph::fuzz::is_refusal(error)) throw;
   }
   return 0;
 }

@@ -8,8 +8,12 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <exception>
 #include <limits>
+#include <stdexcept>
 #include <string>
+
+#include "hertzmorph/input_error.h"
 
 namespace hertzmorph::fuzz {
 
@@ -22,6 +26,27 @@ namespace hertzmorph::fuzz {
   do {                                           \
     if (!(condition)) ::hertzmorph::fuzz::fail(#condition, (detail)); \
   } while (false)
+
+// Known defects in files the fuzz stage does not own, reported but not yet fixed. The targets are
+// strict by default (each aborts the run); HERTZMORPH_FUZZ_TOLERATE_KNOWN=1 tolerates exactly
+// these, so that a long run can look past them for new defects. Delete each when it is fixed.
+//   format_number: include/hertzmorph/input_error.h's format_number calls std::stod, which throws
+//     std::out_of_range("stod") for a subnormal number, so an error message about a value like
+//     -1e-310 escapes as std::out_of_range instead of hertzmorph::InputError.
+inline bool tolerate_known_defects() {
+  static const bool tolerate = [] {
+    const char* value = std::getenv("HERTZMORPH_FUZZ_TOLERATE_KNOWN");
+    return value != nullptr && value[0] == '1';
+  }();
+  return tolerate;
+}
+
+// True if `error` is a refusal of an input: a hertzmorph::InputError, or a tolerated known defect.
+inline bool is_refusal(const std::exception& error) {
+  if (dynamic_cast<const InputError*>(&error) != nullptr) return true;
+  return tolerate_known_defects() && dynamic_cast<const std::out_of_range*>(&error) != nullptr &&
+         std::strcmp(error.what(), "stod") == 0;
+}
 
 class Input {
  public:

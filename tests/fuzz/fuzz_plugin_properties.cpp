@@ -104,7 +104,8 @@ void surface_geometry(Input& in, const ContactModelMechanical& model, int end, E
     geometry.shear_s_body = std::cos(turn) * s0 + std::sin(turn) * t0;
     geometry.shear_t_body = n.cross(geometry.shear_s_body);
     geometry.has_shear_axes = true;
-  } catch (const InputError&) {  // no shape set (D_e = 0): a raw point
+  } catch (const std::exception& error) {  // no shape set (D_e = 0): a raw point
+    if (!hertzmorph::fuzz::is_refusal(error)) throw;
     geometry.surface_point_body = any_vector(in);
     geometry.has_surface_point = in.flag();
   }
@@ -193,7 +194,7 @@ void check_round_trip(const ContactModelMechanical& model) {
   Owned copy{model.clone()};
   try {
     copy.model->restore(archived);
-  } catch (const InputError& error) {
+  } catch (const std::exception& error) {
     hertzmorph::fuzz::fail("archive() restores", std::string(error.what()) + "\n" + archived);
   }
   HERTZMORPH_FUZZ_CHECK(copy.model->archive() == archived, archived);
@@ -212,8 +213,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   double timestep = 1e-8;
 
   for (int operation = 0; operation < 256 && !in.exhausted(); ++operation) {
-    const std::string before = m.archive();
     const std::uint8_t op = in.byte() % 12;
+    const bool may_change = op == 0 || op == 3 || op == 4 || op == 6 || op == 9;  // and may throw
+    const std::string before = may_change ? m.archive() : std::string();
     try {
       switch (op) {
         case 0: {
@@ -275,8 +277,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         case 10: edit_state(in, m, state, timestep); break;
         default: preset(in, m, state); break;
       }
-    } catch (const InputError&) {
-      HERTZMORPH_FUZZ_CHECK(m.archive() == before, "operation " + std::to_string(op));
+    } catch (const std::exception& error) {
+      if (!hertzmorph::fuzz::is_refusal(error)) throw;  // uncaught: the fuzzer reports it
+      HERTZMORPH_FUZZ_CHECK(!may_change || m.archive() == before, "operation " + std::to_string(op));
     }
   }
   check_round_trip(m);

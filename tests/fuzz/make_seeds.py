@@ -124,6 +124,7 @@ write("fuzz_archive_restore", "valid_no_energies",
       json.dumps({**archive, "history": {"shear_force": [0.0, 0.0], "slip": True}}, separators=(",", ":")))
 write("fuzz_archive_restore", "truncated", text[: len(text) // 2])
 write("fuzz_archive_restore", "wrong_version", text.replace('"archive_version":1', '"archive_version":2'))
+write("fuzz_archive_restore", "version_wraps_to_1", text.replace('"archive_version":1', '"archive_version":4294967297'))
 write("fuzz_archive_restore", "wrong_types",
       text.replace('"dashpot_mode":0', '"dashpot_mode":"0"').replace('"slip":false', '"slip":1'))
 write("fuzz_archive_restore", "garbage", b"\x00\xff{\"model\":\"hertzmorph\",[]]\xc3\x28")
