@@ -224,6 +224,7 @@ CLI::App* add_campaign_command(CLI::App& app, CampaignOptions& o, Paths& paths) 
   c->add_option("--particles", o.particles, "particles per sample (0: from the scale)")->capture_default_str();
   c->add_option("--max-stage-steps", o.max_stage_steps, "step cap per preparation stage (0: the scale's)")->capture_default_str();
   c->add_flag("--no-plots", o.no_plots, "skip the PNG figures");
+  c->add_flag("--report-only", o.report_only, "run nothing: the table and figures from the runs already in --out");
   add_common(c, paths);
   return c;
 }
@@ -243,9 +244,24 @@ int run_campaign_command(const Paths& paths, const CampaignOptions& o, const cha
   config.harness = self;
   config.paths = {paths.model, paths.shapes, paths.material};
   const io::ShapeLibrary shapes = load_library(paths);  // checks the sample names before anything runs
-  for (const std::string& name : experiments::campaign_samples())
-    if (shapes.find_sample(name) == nullptr) throw InputError("the shape library has no sample '" + name + "'");
-  const experiments::CampaignReport report = experiments::run_campaign(config);
+  for (std::size_t k = 0; k < experiments::campaign_samples().size(); ++k) {
+    const std::string& name = experiments::campaign_samples()[k];
+    const io::SampleDefinition* sample = shapes.find_sample(name);
+    if (sample == nullptr) throw InputError("the shape library has no sample '" + name + "'");
+    // A sample defined exactly as an earlier one (Size3 = Shape3) shares its runs.
+    for (std::size_t j = 0; j < k; ++j) {
+      const io::SampleDefinition* earlier = shapes.find_sample(experiments::campaign_samples()[j]);
+      const ShapeParameters a = shapes.find(sample->particle), b = shapes.find(earlier->particle);
+      if (a.aspect_ratio == b.aspect_ratio && a.sphericity_index == b.sphericity_index &&
+          a.equivalent_diameter == b.equivalent_diameter && sample->box == earlier->box &&
+          sample->porosity_target == earlier->porosity_target) {
+        config.same_as[name] = experiments::campaign_samples()[j];
+        break;
+      }
+    }
+  }
+  const experiments::CampaignReport report =
+      o.report_only ? experiments::campaign_report(config) : experiments::run_campaign(config);
   std::cout << report.markdown;
   fmt::print("wrote {}/campaign.md and campaign.json ({} of {} runs completed)\n", config.out_dir, report.completed,
              report.runs);

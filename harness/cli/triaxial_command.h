@@ -34,7 +34,7 @@ struct CampaignOptions {
   double final_strain = 0.25;
   std::uint64_t max_stage_steps = 0;
   std::size_t particles = 0;
-  bool no_plots = false;
+  bool no_plots = false, report_only = false;
 };
 
 CLI::App* add_triaxial_command(CLI::App& app, TriaxialOptions& options, Paths& paths);

@@ -1,5 +1,6 @@
 #include "experiments/campaign.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fcntl.h>
 #include <filesystem>
@@ -23,12 +24,20 @@ using OrderedJson = nlohmann::ordered_json;
 constexpr double kArticleM[10] = {1.25, 1.38, 1.45, 1.52, 1.60, 1.42, 1.44, 1.45, 1.47, 1.49};
 constexpr double kArticleKmor[10] = {2.63, 5.24, 7.81, 10.33, 18.48, 4.71, 5.86, 7.81, 9.71, 11.00};
 
+const std::string& canonical(const CampaignConfig& c, const std::string& sample) {
+  const auto it = c.same_as.find(sample);
+  return it == c.same_as.end() ? sample : it->second;
+}
+
 std::string run_dir(const CampaignConfig& c, const std::string& sample, int replicate) {
-  return fmt::format("{}/{}/rep{}", c.out_dir, sample, replicate + 1);
+  return fmt::format("{}/{}/rep{}", c.out_dir, canonical(c, sample), replicate + 1);
 }
 
 std::vector<std::string> run_arguments(const CampaignConfig& c, std::size_t s, int r) {
   const std::string& sample = campaign_samples()[s];
+  const std::string dir = run_dir(c, sample, r);
+  if (std::filesystem::exists(dir + "/checkpoint.hmc"))  // an interrupted run: continue it
+    return {c.harness, "triaxial", "--resume", dir, "--no-progress"};
   std::vector<std::string> a = {c.harness, "triaxial", "--sample", sample, "--scale", c.scale,
                                 "--seed", std::to_string(campaign_seed(c.seed, s, r)), "--out", run_dir(c, sample, r),
                                 "--convention", c.convention, "--strain", fmt::format("{}", c.final_axial_strain),
@@ -47,7 +56,7 @@ pid_t spawn(const std::vector<std::string>& arguments, const std::string& log_pa
   const pid_t pid = ::fork();
   if (pid < 0) throw std::runtime_error("campaign: fork failed");
   if (pid == 0) {
-    const int fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
     if (fd >= 0) {
       ::dup2(fd, STDOUT_FILENO);
       ::dup2(fd, STDERR_FILENO);
@@ -105,9 +114,11 @@ CampaignReport run_campaign(const CampaignConfig& config) {
     int replicate;
   };
   std::vector<Job> todo;
-  for (std::size_t s = 0; s < campaign_samples().size(); ++s)
+  for (std::size_t s = 0; s < campaign_samples().size(); ++s) {
+    if (canonical(config, campaign_samples()[s]) != campaign_samples()[s]) continue;  // shares another's runs
     for (int r = 0; r < config.replicates; ++r)
       if (!std::filesystem::exists(run_dir(config, campaign_samples()[s], r) + "/summary.json")) todo.push_back({s, r});
+  }
   const int jobs = config.jobs > 0 ? config.jobs : std::max(1u, std::thread::hardware_concurrency());
   std::map<pid_t, Job> running;
   std::size_t next = 0, finished = 0;
@@ -147,8 +158,9 @@ CampaignReport campaign_report(const CampaignConfig& config) {
     std::vector<double> peak, peak_strain, m, kmor, strong, force, delta, porosity, particles, wall_time;
     OrderedJson runs = OrderedJson::array();
     OrderedJson sample_info;
+    const bool own = canonical(config, name) == name;  // else its rows are another sample's runs
     for (int r = 0; r < config.replicates; ++r) {
-      ++report.runs;
+      if (own) ++report.runs;
       const std::string path = run_dir(config, name, r) + "/summary.json";
       std::ifstream in(path);
       if (!in) continue;
@@ -158,7 +170,7 @@ CampaignReport campaign_report(const CampaignConfig& config) {
       } catch (const nlohmann::json::exception&) {
         continue;
       }
-      ++report.completed;
+      if (own) ++report.completed;
       peak.push_back(j["peak"]["deviatoric_stress"].get<double>() / 1e3);
       peak_strain.push_back(100.0 * j["peak"]["axial_strain"].get<double>());
       m.push_back(j["critical_state_ratio"]);
@@ -182,7 +194,7 @@ CampaignReport campaign_report(const CampaignConfig& config) {
                 sf = stats(force), sd = stats(delta), spo = stats(porosity), sn = stats(particles), sw = stats(wall_time);
     peak_means[s] = sp.mean;
     auto stat_json = [](const Stats& x) { return OrderedJson{{"mean", x.mean}, {"sd", x.sd}, {"n", x.n}}; };
-    samples.push_back({{"name", name}, {"particle", sample_info}, {"runs", runs},
+    samples.push_back({{"name", name}, {"runs_of", canonical(config, name)}, {"particle", sample_info}, {"runs", runs},
                        {"particles", stat_json(sn)}, {"porosity_initial", stat_json(spo)},
                        {"peak_deviatoric_stress_kPa", stat_json(sp)}, {"peak_axial_strain_percent", stat_json(ss)},
                        {"critical_state_ratio", stat_json(sm)}, {"critical_state_ratio_article", kArticleM[s]},
@@ -191,13 +203,14 @@ CampaignReport campaign_report(const CampaignConfig& config) {
                        {"strong_contact_percent", stat_json(sst)}, {"mean_contact_force", stat_json(sf)},
                        {"final_fabric_anisotropy", stat_json(sd)}, {"wall_time", stat_json(sw)}});
     const bool have = !sample_info.is_null();
-    table += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.2f} | {} | {:.2f} | {} | {} | {} |\n", name,
+    const std::string shared = canonical(config, name) != name ? fmt::format(" (= {})", canonical(config, name)) : "";
+    table += fmt::format("| {}{} | {} | {} | {} | {} | {} | {} | {} | {} | {:.2f} | {} | {:.2f} | {} | {} | {} |\n", name, shared,
                          have ? fmt::format("{:.2f}", sample_info["aspect_ratio"].get<double>()) : "-",
                          have ? fmt::format("{:.2f}", sample_info["sphericity"].get<double>()) : "-",
                          have ? fmt::format("{:.2f}", 1e3 * sample_info["equivalent_diameter"].get<double>()) : "-",
                          sn.n ? fmt::format("{:.0f}", sn.mean) : "-", pm(spo, "{:.3f}"), pm(sp, "{:.0f}"), pm(ss, "{:.1f}"),
                          pm(sm, "{:.3f}"), kArticleM[s], pm(sk, "{:.2f}"), kArticleKmor[s], pm(sst, "{:.1f}"),
-                         pm(sf, "{:.3g}"), pm(sd, "{:.3f}"));
+                         pm(sf, "{:.1f}"), pm(sd, "{:.3f}"));
   }
   auto ratio = [&](std::size_t a, std::size_t b) { return peak_means[a] > 0.0 ? peak_means[b] / peak_means[a] : 0.0; };
   const double shape_trend = ratio(0, 4), size_trend = ratio(5, 9);

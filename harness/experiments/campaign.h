@@ -1,10 +1,13 @@
 // `harness campaign`: the article's ten samples (Shape1-5, Size1-5) with replicates, each a
 // `harness triaxial` child process (run in parallel, one per core), then a table of the results
 // (mean +- standard deviation over replicates) beside the article's Tables 2 and 3.
-// A run whose summary.json exists is not run again, so an interrupted campaign continues.
+// A run whose summary.json exists is not run again and one with a checkpoint is resumed, so an
+// interrupted campaign continues. Two samples with the same definition (Size3 is Shape3: P3 at
+// 6.30 mm in the same box) share their runs.
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -23,6 +26,8 @@ struct CampaignConfig {
   std::uint64_t max_stage_steps = 0;
   std::size_t particles = 0;
   std::string harness;  // the harness executable to run
+  // Samples whose definition equals an earlier one's: name -> that earlier sample (its runs serve both).
+  std::map<std::string, std::string> same_as;
   struct {
     std::string model, shapes, material;
   } paths;
