@@ -72,7 +72,8 @@ def read_csv_columns(path, required, text_columns=()):
     """Numeric columns of a CSV file with a header row, as {name: np.array}; text columns stay lists of str."""
     try:
         with open(path, newline="", encoding="utf-8") as f:
-            reader = csv.reader(f)
+            # Lines starting with '#' (the provenance line hertzmorph writes first) are comments.
+            reader = csv.reader(line for line in f if not line.startswith("#"))
             header = next(reader, None)
             if header is None:
                 raise InputError(f"{path!r} is empty")

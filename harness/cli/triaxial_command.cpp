@@ -197,6 +197,13 @@ int run_triaxial_command(const Paths& paths, const TriaxialOptions& o) {
     return kExitInterrupted;
   }
   print_summary(outcome.summary, outcome.out_dir);
+  for (const auto& stage : outcome.summary["stages"]) {
+    const double p = stage["mean_stress"].get<double>(), target = outcome.summary["confining_pressure"].get<double>();
+    if (stage["ended_by"] == "cap" && std::abs(p / target - 1.0) > 0.01)
+      std::cerr << fmt::format("warning: the {} stage ended on its step cap at p = {:.4g} kPa, not the confining {:.4g} kPa; "
+                               "raise --max-stage-steps\n",
+                               stage["name"].get<std::string>(), p / 1e3, target / 1e3);
+  }
   const double inertial = outcome.summary["inertial_number_max"].get<double>();
   if (inertial > 1e-3)
     std::cerr << fmt::format("warning: the inertial number reached {:.3g} > 1e-3: the shearing was not quasi-static\n",

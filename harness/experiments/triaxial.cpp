@@ -205,8 +205,17 @@ std::vector<double> measure(const engine::Scene& scene, const DriverState& d, do
   return row;
 }
 
-std::string history_csv(const DriverState& d) {
-  std::string out;
+// The first line of every CSV the run writes: what made it (all inputs are in summary.json).
+std::string provenance(const TriaxialConfig& c) {
+  return fmt::format("# hertzmorph {}, harness triaxial, sample {}, seed {}, convention {}, geometry {}, scale {}; "
+                     "SI units; every input in summary.json\n",
+                     kVersion, c.sample, c.seed, convention_name(c.convention),
+                     c.clump_spheres > 0 ? fmt::format("clump({})", c.clump_spheres) : std::string("exact"),
+                     scale_name(c.scale));
+}
+
+std::string history_csv(const DriverState& d, const TriaxialConfig& c) {
+  std::string out = provenance(c);
   for (std::size_t k = 0; k < kColumns.size(); ++k) out += (k ? "," : "") + kColumns[k];
   out += "\n";
   for (const auto& row : d.rows) {
@@ -219,8 +228,8 @@ std::string history_csv(const DriverState& d) {
   return out;
 }
 
-std::string contacts_csv(const engine::Scene& scene) {
-  std::string out = "body_1,body_2,x1,y1,z1,x2,y2,z2,nx,ny,nz,normal_force,tangential_force,overlap,effective_radius\n";
+std::string contacts_csv(const engine::Scene& scene, const TriaxialConfig& c) {
+  std::string out = provenance(c) + "body_1,body_2,x1,y1,z1,x2,y2,z2,nx,ny,nz,normal_force,tangential_force,overlap,effective_radius\n";
   for (const engine::ContactSample& c : analysis::load_bearing_pairs(scene.contact_samples())) {
     const Eigen::Vector3d& xa = scene.bodies.position[c.a];
     const Eigen::Vector3d& xb = scene.bodies.position[c.b];
@@ -403,8 +412,8 @@ void TriaxialRun::record_row() { driver_.rows.push_back(measure(scene_, driver_,
 void TriaxialRun::snapshot(int index) {
   const double strain = axial_strain();
   driver_.fabric.push_back({strain, analysis::fabric_anisotropy_xz(analysis::load_bearing_pairs(scene_.contact_samples()))});
-  if (index == 0) io::write_file_atomically(path("contacts_start.csv"), contacts_csv(scene_));
-  if (index == kSnapshots - 1) io::write_file_atomically(path("contacts_end.csv"), contacts_csv(scene_));
+  if (index == 0) io::write_file_atomically(path("contacts_start.csv"), contacts_csv(scene_, config_));
+  if (index == kSnapshots - 1) io::write_file_atomically(path("contacts_end.csv"), contacts_csv(scene_, config_));
   if (!config_.vtu) return;
   io::ensure_directory(path("vtu"));
   const std::string stem = fmt::format("{:02d}.vtu", static_cast<int>(std::lround(100.0 * config_.final_axial_strain * index / (kSnapshots - 1))));
@@ -419,7 +428,7 @@ void TriaxialRun::write_checkpoint() {
   Json payload = {{"kind", "triaxial"}, {"config", triaxial_config_json(config_)}, {"driver", to_json(driver_)},
                   {"scene", scene_.save_state()}};
   io::write_checkpoint(path("checkpoint.hmc"), payload);
-  io::write_file_atomically(path("history.csv"), history_csv(driver_));
+  io::write_file_atomically(path("history.csv"), history_csv(driver_, config_));
 }
 
 TriaxialOutcome TriaxialRun::run(const std::atomic<bool>* interrupt) {
@@ -476,9 +485,11 @@ TriaxialOutcome TriaxialRun::run(const std::atomic<bool>* interrupt) {
       record_row();
       const std::vector<double>& row = driver_.rows.back();
       driver_.inertial_number_max = std::max(driver_.inertial_number_max, row[column("inertial_number")]);
+      // Wall against contact stress, where the walls carry load (a gas has none: no ratio).
       for (const auto& [w, c] : {std::pair{"sigma1_wall", "sigma1_contact"}, std::pair{"sigma3_wall", "sigma3_contact"}})
-        driver_.stress_agreement_max =
-            std::max(driver_.stress_agreement_max, std::abs(row[column(c)] / row[column(w)] - 1.0));
+        if (row[column(w)] > 0.01 * config_.confining_pressure)
+          driver_.stress_agreement_max =
+              std::max(driver_.stress_agreement_max, std::abs(row[column(c)] / row[column(w)] - 1.0));
       driver_.next_output += config_.output_interval;
       progress_.update("shearing", strain / config_.final_axial_strain,
                        fmt::format("strain {:.2f}% q {:.4g} kPa", 100.0 * strain, row[column("deviatoric_stress")] / 1e3));
@@ -586,7 +597,8 @@ OrderedJson TriaxialRun::summary() const {
                             {"tangential", cdf_json(analysis::empirical_cdf(tangential))}};
   s["stages"] = stages;
   s["timestep"] = driver_.timestep;
-  s["critical_timestep_contacts"] = scene_.critical_timestep();
+  if (const double critical = scene_.critical_timestep(); std::isfinite(critical))
+    s["critical_timestep_contacts"] = critical;  // absent when nothing touches
   s["steps"] = scene_.steps();
   s["simulated_time"] = scene_.time();
   s["wall_time"] = driver_.wall_time;
@@ -599,7 +611,7 @@ OrderedJson TriaxialRun::summary() const {
 }
 
 void TriaxialRun::write_outputs() {
-  io::write_file_atomically(path("history.csv"), history_csv(driver_));
+  io::write_file_atomically(path("history.csv"), history_csv(driver_, config_));
   io::write_file_atomically(path("summary.json"), summary().dump(2) + "\n");
 }
 

@@ -32,7 +32,12 @@ namespace hertzmorph::fuzz {
 // these, so that a long run can look past them for new defects. Delete each when it is fixed.
 //   format_number: include/hertzmorph/input_error.h's format_number calls std::stod, which throws
 //     std::out_of_range("stod") for a subnormal number, so an error message about a value like
-//     -1e-310 escapes as std::out_of_range instead of hertzmorph::InputError.
+//     -1e-310 escapes as std::out_of_range instead of hertzmorph::InputError (every target).
+//   load_mix: harness/experiments/triaxial.cpp reads the mix's "name" with j.value(), which throws
+//     nlohmann::json::type_error when it is not a string (fuzz_json_inputs).
+//   triaxial_config_from_json: harness/experiments/triaxial.cpp converts "particles", "seed",
+//     "max_stage_steps" and "clump_spheres" with nlohmann's get, a static_cast from double that is
+//     undefined behaviour for 1e300 or -5.5 (UBSan: float-cast-overflow) (fuzz_json_inputs).
 inline bool tolerate_known_defects() {
   static const bool tolerate = [] {
     const char* value = std::getenv("HERTZMORPH_FUZZ_TOLERATE_KNOWN");

@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <unistd.h>
+#include <utility>
 
 #include "experiments/triaxial.h"
 #include "fuzz_input.h"
@@ -62,6 +63,23 @@ void check_shapes(const io::ShapeLibrary& library) {
     HERTZMORPH_FUZZ_CHECK(library.particles.count(sample.particle) == 1, name);
 }
 
+// The known triaxial_config_from_json defect (fuzz_input.h): a non-integral number in an integer
+// field that the conversion to that type cannot represent.
+bool integer_field_out_of_range(const nlohmann::json& j) {
+  if (!j.is_object()) return false;
+  const std::pair<const char*, std::pair<double, double>> fields[] = {  // the open range that converts
+      {"particles", {-1.0, 0x1p64}},
+      {"seed", {-1.0, 0x1p64}},
+      {"max_stage_steps", {-1.0, 0x1p64}},
+      {"clump_spheres", {-0x1p31 - 1.0, 0x1p31}}};
+  for (const auto& [name, range] : fields) {
+    if (!j.contains(name) || !j.at(name).is_number_float()) continue;
+    const double value = j.at(name).get<double>();
+    if (!(value > range.first && value < range.second)) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
@@ -82,6 +100,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       } catch (const nlohmann::json::parse_error&) {
         return 0;
       }
+      if (hertzmorph::fuzz::tolerate_known_defects() && integer_field_out_of_range(j)) return 0;
       const experiments::TriaxialConfig config = experiments::triaxial_config_from_json(j);
       (void)experiments::triaxial_config_json(config);  // what is accepted can be written back
       return 0;
@@ -106,7 +125,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       }
       default: (void)io::read_checkpoint(scratch_path()); break;
     }
-  } catch (const InputError&) {
+  } catch (const nlohmann::json::type_error&) {
+    if (!(loader == 2 && hertzmorph::fuzz::tolerate_known_defects())) throw;  // the known load_mix defect
+  } catch (const std::exception& error) {
+    if (!hertzmorph::fuzz::is_refusal(error)) throw;  // uncaught: the fuzzer reports it
   }
   return 0;
 }

@@ -2,12 +2,15 @@
 // (harness/geometry/ellipsoid_contact.cpp), with arbitrary pairs of ellipsoids: semi-axes from
 // 1e-6 m to 1 m (each body's axes within 1:100 of its longest, the two bodies up to six decades
 // apart), unit quaternions from the bytes (a zero one is skipped), centres anywhere within
-// +-10 x the larger longest semi-axis, and a lambda guess (any double, NaN included).
+// +-10 x the larger longest semi-axis (or within a third, a tenth or a thirtieth of that, so that
+// touching pairs are common), and a lambda guess (any double, NaN included).
 //
 // Invariants (any violation aborts):
 //   - 1 <= iterations <= 60 (ellipsoid_contact.cpp's kMaxIterations); no hang (libFuzzer -timeout);
 //   - status ok: gap, normal, contact point, both surface points, lambda and contact_function
-//     finite; |normal| = 1 to 1e-9; lambda in [0, 1]; each surface point on its ellipsoid;
+//     finite; |normal| = 1 to 1e-9; lambda in [0, 1]; each surface point on its ellipsoid; the
+//     gap's sign agrees with S(lambda) < 1 (overlap) away from touching; B against A, when it
+//     is ok too, gives the same gap and the opposite normal (to 1e-4);
 //     for an overlap (gap < 0) the contact point lies in both bounding spheres
 //     (|x - centre| <= longest semi-axis (1 + 1e-6) + |gap|);
 //   - no_solution and not_converged are allowed answers.
@@ -66,7 +69,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   a.axes = decode_axes(in);
   b.axes = decode_axes(in);
   if (!decode_rotation(in, a.rotation) || !decode_rotation(in, b.rotation)) return 0;
-  const double reach = 10.0 * std::max(a.axes.longest(), b.axes.longest());
+  const double longest = std::max(a.axes.longest(), b.axes.longest());
+  const double reach = 10.0 * longest * std::pow(10.0, -0.5 * (in.byte() % 4));  // near contact more often
   for (EllipsoidPose* pose : {&a, &b})
     for (int i = 0; i < 3; ++i) pose->position[i] = (2.0 * in.unit32() - 1.0) * reach;
   const double lambda_guess = in.flag() ? in.number() : 0.5;
@@ -83,6 +87,19 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   HERTZMORPH_FUZZ_CHECK(c.lambda >= 0.0 && c.lambda <= 1.0, describe(a, b, c));
   HERTZMORPH_FUZZ_CHECK(std::abs(implicit_surface(a.axes, c.surface_point_a_body)) <= 1e-6, describe(a, b, c));
   HERTZMORPH_FUZZ_CHECK(std::abs(implicit_surface(b.axes, c.surface_point_b_body)) <= 1e-6, describe(a, b, c));
+  // The gap's sign agrees with Perram-Wertheim's S (S < 1: overlap), away from touching.
+  HERTZMORPH_FUZZ_CHECK(!(c.contact_function < 1.0 - 1e-9 && c.gap > 1e-9 * longest) &&
+                            !(c.contact_function > 1.0 + 1e-9 && c.gap < -1e-9 * longest),
+                        describe(a, b, c));
+  // The pair taken the other way round gives the same gap and the opposite normal. Loosely: with
+  // sizes decades apart lambda* is ~1e-6 from 0 or 1, S' is round-off noise there and the two
+  // orders agree to ~1e-6 (for a tiny body deep inside a huge one, one order may even end on the
+  // iteration cap: not_converged, an allowed answer).
+  const EllipsoidContact swapped = ellipsoid_contact(b, a);
+  HERTZMORPH_FUZZ_CHECK(swapped.status != ContactStatus::ok ||
+                            (std::abs(swapped.gap - c.gap) <= 1e-4 * std::abs(c.gap) + 1e-12 * longest &&
+                             (swapped.normal + c.normal).norm() <= 1e-4),
+                        describe(a, b, c) + "\nswapped: " + describe(b, a, swapped));
   if (c.gap < 0.0) {
     for (const EllipsoidPose* pose : {&a, &b})
       HERTZMORPH_FUZZ_CHECK((c.contact_point - pose->position).norm() <=

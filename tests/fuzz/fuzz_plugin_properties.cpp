@@ -8,7 +8,8 @@
 //
 // Invariants (any violation aborts; so does any exception other than hertzmorph::InputError):
 //   - a call that throws InputError leaves archive() unchanged (the interface's contract);
-//   - a setProperty that succeeds is read back by getProperty;
+//   - a setProperty that succeeds is read back by getProperty, and a shape it took is one Eq 5
+//     (semi_axes_eq5, which validate uses) accepts, or no shape (D_e = 0);
 //   - getPropertyIndex returns 0 or the index of exactly that name;
 //   - after forceDisplacementLaw returns true: the force, the stiffnesses, every read-only result
 //     and the energies are finite; after it returns false (or a reset) the force is zero;
@@ -175,6 +176,20 @@ void preset(Input& in, ContactModelMechanical& model, ContactState& state) {
   state.effective_mass = 1e-4;
 }
 
+// A shape that setProperty took is one validate takes: no shape (D_e = 0) or one Eq 5 accepts.
+void check_shape_usable(const ContactModelMechanical& model, int end) {
+  const std::string suffix = end == 0 ? "_1" : "_2";
+  const ShapeParameters shape{as_double(model.getProperty(model.getPropertyIndex("aspect_ratio" + suffix))),
+                              as_double(model.getProperty(model.getPropertyIndex("sphericity" + suffix))),
+                              as_double(model.getProperty(model.getPropertyIndex("equivalent_diameter" + suffix)))};
+  if (shape.equivalent_diameter == 0.0) return;
+  try {
+    (void)semi_axes_eq5(shape);
+  } catch (const std::exception& error) {
+    hertzmorph::fuzz::fail("a shape setProperty took is valid for Eq 5", error.what());
+  }
+}
+
 void check_finite_results(const ContactModelMechanical& model) {
   const Eigen::Vector3d force = model.getForce();
   HERTZMORPH_FUZZ_CHECK(force.allFinite(), model.archive());
@@ -231,6 +246,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             HERTZMORPH_FUZZ_CHECK(as_double(back) == static_cast<double>(*i), std::to_string(index));
           else
             HERTZMORPH_FUZZ_CHECK(back == value, std::to_string(index));
+          if (index >= 11 && index <= 16) check_shape_usable(m, index <= 13 ? 0 : 1);
           break;
         }
         case 1: (void)m.getProperty(in.byte() % 31); (void)m.getPropertyReadOnly(in.byte() % 31); break;

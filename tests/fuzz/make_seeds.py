@@ -89,8 +89,8 @@ def quaternion(w, x, y, z):
     return b"".join(u16(v & 0xFFFF) for v in (w, x, y, z))
 
 
-def position(*fractions):  # each coordinate (2u - 1) * 10 * the larger longest semi-axis
-    return b"".join(u32(int((f + 1.0) / 2.0 * 4294967295)) for f in fractions)
+def position(*fractions):  # reach byte 0: each coordinate (2u - 1) * 10 * the larger longest semi-axis
+    return b"\x00" + b"".join(u32(int((f + 1.0) / 2.0 * 4294967295)) for f in fractions)
 
 
 IDENTITY = quaternion(1000, 0, 0, 0)
