@@ -3,10 +3,13 @@
 // loads it.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "hertzmorph/input_error.h"
 #include "host/plugin_library.h"
+#include "io/inputs.h"
 
 using namespace hertzmorph;
 using namespace hertzmorph::plugin;
@@ -120,4 +123,25 @@ TEST_CASE("fuzz regression: restore refuses an archive_version that wraps to 1 a
   CHECK_THROWS_WITH(target->restore(wrapped), Catch::Contains("archive_version = 4294967297 is not supported"));
   CHECK(target->archive() == unchanged);
   CHECK_NOTHROW(target->restore(archived));  // version 1 itself still restores
+}
+
+// A directed input for fuzz_json_inputs (libFuzzer's 4096-byte inputs cannot nest deeply enough):
+// a material file whose friction is an array nested 200,000 deep. The error message held
+// value.dump(), which recurses once per level and overflowed the stack (a segfault from 1e5
+// levels in a Release build). An array or object is now named by its type.
+TEST_CASE("fuzz regression: a deeply nested value in a material file is refused, not a stack overflow") {
+  const std::filesystem::path path = std::filesystem::temp_directory_path() / "hertzmorph_fuzz_regression_deep.json";
+  {
+    std::ofstream out(path);
+    out << "{\"friction\": " << std::string(200000, '[') << std::string(200000, ']') << "}";
+  }
+  CHECK_THROWS_WITH(io::load_material(path.string()),
+                    Catch::Contains("friction must be a number in [0, inf), got a JSON array"));
+  // Scalars are still quoted in full.
+  {
+    std::ofstream out(path);
+    out << R"({"friction": "high"})";
+  }
+  CHECK_THROWS_WITH(io::load_material(path.string()), Catch::Contains(R"(friction must be a number in [0, inf), got "high")"));
+  std::filesystem::remove(path);
 }

@@ -26,8 +26,12 @@ nlohmann::json read_json(const std::string& path) {
 
 double number_at(const nlohmann::json& object, const std::string& key, const std::string& where, const Range& range) {
   const nlohmann::json& value = object.at(key);
-  if (!value.is_number())
-    throw InputError(where + ": " + key + " must be a number in " + range.to_string() + ", got " + value.dump());
+  if (!value.is_number()) {
+    // An array or object is named by its type: dump() recurses, and a deeply nested value would
+    // overflow the stack.
+    const std::string got = value.is_structured() ? std::string("a JSON ") + value.type_name() : value.dump();
+    throw InputError(where + ": " + key + " must be a number in " + range.to_string() + ", got " + got);
+  }
   return require(where + ": " + key, value.get<double>(), range);
 }
 

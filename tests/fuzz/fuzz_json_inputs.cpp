@@ -7,9 +7,10 @@
 // The file is written to a per-process path under /tmp (overwritten each time).
 //
 // Invariants (any violation aborts): the only exception a loader throws is hertzmorph::InputError
-// (for 3, the bytes are parsed with nlohmann::json first, and a parse error there is fine); no
-// sanitizer report; what a loader accepts is in range (a material's numbers are finite and
-// positive where they must be, every shape's semi-axes finite).
+// (for 3, the bytes are parsed with nlohmann::json first, and a parse error there, or a number
+// beyond double's range, is fine); no sanitizer report; what a loader accepts is in range (a
+// material's numbers are finite and positive where they must be, every shape and mix kind valid
+// for Eq 5, every sample's particle in the library).
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
@@ -97,7 +98,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       nlohmann::json j;
       try {
         j = nlohmann::json::parse(data, data + size);
-      } catch (const nlohmann::json::parse_error&) {
+      } catch (const nlohmann::json::exception&) {  // a parse error, or a number out of double's range
         return 0;
       }
       if (hertzmorph::fuzz::tolerate_known_defects() && integer_field_out_of_range(j)) return 0;
