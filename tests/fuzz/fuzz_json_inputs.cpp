@@ -4,7 +4,7 @@
 //   2 experiments::load_mix (harness/experiments/triaxial.cpp)  mix files, against data/shapes.json
 //   3 experiments::triaxial_config_from_json (triaxial.cpp)     a run's configuration (checkpoints, summaries)
 //   4 io::read_checkpoint (harness/io/checkpoint.cpp)     checksummed checkpoint files
-// The file is written to a per-process path under /tmp (overwritten each time).
+// The file is written to a per-process path under /tmp and removed after loading.
 //
 // Invariants (any violation aborts): the only exception a loader throws is hertzmorph::InputError
 // (for 3, the bytes are parsed with nlohmann::json first, and a parse error there, or a number
@@ -107,6 +107,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       return 0;
     }
     write_file(scratch_path(), data, size);
+    struct Remove {
+      ~Remove() { std::remove(scratch_path().c_str()); }
+    } remove_after_loading;
     switch (loader) {
       case 0: {
         const io::Material m = io::load_material(scratch_path());
