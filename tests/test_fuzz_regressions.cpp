@@ -145,3 +145,13 @@ TEST_CASE("fuzz regression: a deeply nested value in a material file is refused,
   CHECK_THROWS_WITH(io::load_material(path.string()), Catch::Contains(R"(friction must be a number in [0, inf), got "high")"));
   std::filesystem::remove(path);
 }
+
+// fuzz_plugin_properties and fuzz_json_inputs (known_defects/*format_number_subnormal): an error
+// about a subnormal value escaped as std::out_of_range, because format_number checked its
+// rounding with std::stod, which throws on subnormals. It now uses std::strtod.
+TEST_CASE("fuzz regression: a subnormal value is named in the error, not thrown as out_of_range") {
+  CHECK(std::strtod(format_number(-4.9e-324).c_str(), nullptr) == -4.9e-324);
+  CHECK_THROWS_AS(require("friction", -1e-310, friction_range()), InputError);
+  const ModelPtr model = table1_model();
+  CHECK_THROWS_AS(model->setProperty(model->getPropertyIndex("friction"), -4.9e-324), InputError);
+}

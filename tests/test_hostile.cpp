@@ -94,10 +94,10 @@ TEST_CASE("sizes six decades apart: a 1 um sphere on a 1 m sphere follows Hertz"
 TEST_CASE("overlaps from 1e-12 m to 10 % of the minor axis: narrow phase and Eq 15 hold") {
   const SemiAxes axes = semi_axes_eq5({0.5, 0.25, 0.0063});  // P3
   const host::ModelPtr model = library().create_instance();
-  for (const std::string& name : {"young_modulus_1", "young_modulus_2"}) model->setProperty(model->getPropertyIndex(name), 1e10);
-  for (const std::string& name : {"poisson_ratio_1", "poisson_ratio_2"}) model->setProperty(model->getPropertyIndex(name), 0.3);
+  for (const char* name : {"young_modulus_1", "young_modulus_2"}) model->setProperty(model->getPropertyIndex(name), 1e10);
+  for (const char* name : {"poisson_ratio_1", "poisson_ratio_2"}) model->setProperty(model->getPropertyIndex(name), 0.3);
   model->setProperty(model->getPropertyIndex("friction"), 0.3);
-  for (const std::string& k : {"1", "2"}) {
+  for (const std::string k : {"1", "2"}) {
     model->setProperty(model->getPropertyIndex("aspect_ratio_" + k), 0.5);
     model->setProperty(model->getPropertyIndex("sphericity_" + k), 0.25);
     model->setProperty(model->getPropertyIndex("equivalent_diameter_" + k), 0.0063);

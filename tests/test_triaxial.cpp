@@ -289,3 +289,24 @@ TEST_CASE("checkpoints: a truncated or altered file is refused with a clear mess
   expect_refusal(other, "resumes only with the version");
   CHECK_THROWS_AS(io::read_checkpoint(dir + "/missing.hmc"), InputError);
 }
+
+// Fuzz findings (tests/fuzz/known_defects/): a mix file whose name is not a string threw a JSON
+// type_error, and integer fields given as huge doubles (1e300) were undefined behaviour in the
+// conversion. Both are now InputError.
+TEST_CASE("fuzz regression: a mix name that is not a string, and huge integer fields in a configuration") {
+  const std::string dir = temp_dir("mix");
+  {
+    std::ofstream(dir + "/mix.json") << R"({"name": 5, "particles": [{"aspect_ratio": 0.5, "sphericity": 0.25, "equivalent_diameter": 0.0063, "number_fraction": 1}]})";
+  }
+  std::string name;
+  CHECK_THROWS_AS(experiments::load_mix(dir + "/mix.json", io::ShapeLibrary{}, name), InputError);
+  auto config = nlohmann::json::parse(experiments::triaxial_config_json(small_config(dir, 10, 0.01)).dump());
+  CHECK_NOTHROW(experiments::triaxial_config_from_json(config));
+  for (const char* key : {"particles", "seed", "max_stage_steps", "clump_spheres"}) {
+    auto bad = config;
+    bad[key] = 1e300;
+    CHECK_THROWS_AS(experiments::triaxial_config_from_json(bad), InputError);
+    bad[key] = -5.5;
+    CHECK_THROWS_AS(experiments::triaxial_config_from_json(bad), InputError);
+  }
+}

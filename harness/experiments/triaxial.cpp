@@ -687,7 +687,21 @@ nlohmann::ordered_json triaxial_config_json(const TriaxialConfig& c) {
 
 TriaxialConfig triaxial_config_from_json(const nlohmann::json& j) {
   TriaxialConfig c;
+  // Integer fields: a JSON integer in range (a double such as 1e300 would overflow the conversion).
+  auto integer = [&](const char* key, double low, double high) {
+    const nlohmann::json& v = j.at(key);
+    if (!v.is_number_integer())
+      throw InputError(fmt::format("triaxial configuration: {} must be an integer, got {}", key, v.dump()));
+    const double value = v.is_number_unsigned() ? static_cast<double>(v.get<std::uint64_t>())
+                                                : static_cast<double>(v.get<std::int64_t>());
+    require(fmt::format("triaxial configuration: {}", key), value, closed_closed(low, high));
+    return value;
+  };
   try {
+    integer("particles", 0.0, 1e5);
+    integer("seed", 0.0, 1.8e19);
+    integer("max_stage_steps", 0.0, 1e12);
+    integer("clump_spheres", 0.0, 4000.0);
     c.sample = j.at("sample");
     for (const auto& k : j.at("kinds"))
       c.kinds.push_back({k.at("name"), {k.at("aspect_ratio"), k.at("sphericity"), k.at("equivalent_diameter")},
@@ -743,7 +757,8 @@ std::vector<ParticleKind> load_mix(const std::string& path, const io::ShapeLibra
   }
   if (!j.is_object() || !j.contains("particles") || !j["particles"].is_array() || j["particles"].empty())
     throw InputError("mix file " + path + " must hold an object with a non-empty 'particles' array");
-  name = j.value("name", std::filesystem::path(path).stem().string());
+  if (j.contains("name") && !j["name"].is_string()) throw InputError("mix file " + path + ": 'name' must be a string");
+  name = j.contains("name") ? j["name"].get<std::string>() : std::filesystem::path(path).stem().string();
   std::vector<ParticleKind> kinds;
   double total = 0.0;
   for (std::size_t i = 0; i < j["particles"].size(); ++i) {

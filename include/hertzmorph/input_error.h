@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -23,7 +24,7 @@ inline std::string format_number(double value) {
     std::ostringstream out;
     out.precision(digits);
     out << value;
-    if (digits == 17 || !std::isfinite(value) || std::stod(out.str()) == value) return out.str();
+    if (digits == 17 || !std::isfinite(value) || std::strtod(out.str().c_str(), nullptr) == value) return out.str();
   }
   return {};
 }

@@ -32,7 +32,8 @@ namespace hertzmorph::fuzz {
 // these, so that a long run can look past them for new defects. Delete each when it is fixed.
 //   format_number: include/hertzmorph/input_error.h's format_number calls std::stod, which throws
 //     std::out_of_range("stod") for a subnormal number, so an error message about a value like
-//     -1e-310 escapes as std::out_of_range instead of hertzmorph::InputError (every target).
+//     -1e-310 escapes as std::out_of_range instead of hertzmorph::InputError (all but the
+//     narrow phase).
 //   load_mix: harness/experiments/triaxial.cpp reads the mix's "name" with j.value(), which throws
 //     nlohmann::json::type_error when it is not a string (fuzz_json_inputs).
 //   triaxial_config_from_json: harness/experiments/triaxial.cpp converts "particles", "seed",
