@@ -32,6 +32,8 @@ if(MSVC)
   add_compile_options(/W4)
 else()
   add_compile_options(-Wall -Wextra -Wpedantic)
+  # The math library's errno is never read: sqrt and friends compile to single instructions.
+  add_compile_options(-fno-math-errno)
 endif()
 
 if(HERTZMORPH_SANITIZE)
@@ -43,6 +45,12 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3.2 REQUIRED)
 find_package(CLI11 REQUIRED)
+# Threads for contact detection and forces (SceneSettings::threads); without OpenMP the engine runs
+# serially with the same results.
+option(HERTZMORPH_OPENMP "Use OpenMP threads in the engine when the compiler has them" ON)
+if(HERTZMORPH_OPENMP)
+  find_package(OpenMP COMPONENTS CXX)
+endif()
 
 # Layer 1 and the shared plugin interface: header-only, pure functions.
 add_library(hertzmorph_physics INTERFACE)

@@ -355,8 +355,10 @@ bool HertzMorphModel::forceDisplacementLaw(ContactState& state, double timestep)
     r.shear_force = update.force;
     r.slipping = update.slipping;
   } else {
+    // Frictionless: no shear force and no shear history. Any tangential motion is sliding (the
+    // Coulomb limit is zero), so no shear dashpot acts either, as in Eq 23 with mu = 0.
     r.shear_force.setZero();
-    r.slipping = false;
+    r.slipping = shear_increment.squaredNorm() > 0.0;
   }
   // While slipping the tangential force is the Coulomb force alone: no shear dashpot on top of it
   // (PFC's dashpot modes 2 and 3), so that |F_s| never exceeds mu F_n.

@@ -26,13 +26,18 @@ add_library(harness_core STATIC
   experiments/campaign.cpp
   io/checkpoint.cpp
   io/progress.cpp
-  io/plot_script.cpp)
+  io/plot_script.cpp
+  experiments/bed.cpp
+  io/lammps_data.cpp)
 target_include_directories(harness_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_definitions(harness_core PRIVATE HERTZMORPH_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
                            HERTZMORPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(harness_core PUBLIC hertzmorph_physics fmt::fmt nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(harness_core PUBLIC OpenMP::OpenMP_CXX)
+endif()
 
-add_executable(harness main.cpp cli/triaxial_command.cpp)
+add_executable(harness main.cpp cli/triaxial_command.cpp cli/bench_command.cpp)
 target_compile_definitions(harness PRIVATE HERTZMORPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(harness PRIVATE harness_core CLI11::CLI11)
 # The harness loads the plugin at run time; build it whenever the harness is built.

@@ -9,6 +9,7 @@
 #include <iostream>
 #include <optional>
 
+#include "cli/bench_command.h"
 #include "cli/triaxial_command.h"
 #include "experiments/collide.h"
 #include "experiments/twoparticle.h"
@@ -379,6 +380,8 @@ int main(int argc, char** argv) {
   hm::cli::CampaignOptions campaign_options;
   auto* triaxial = hm::cli::add_triaxial_command(app, triaxial_options, triaxial_paths);
   auto* campaign = hm::cli::add_campaign_command(app, campaign_options, triaxial_paths);
+  hm::cli::BenchOptions bench_options;
+  auto* bench = hm::cli::add_bench_command(app, bench_options, triaxial_paths);
 
   for (CLI::App* sub : {two, validate, collide}) {
     sub->add_option("--shapes", common.shapes_path, "shape library (default: data/shapes.json)");
@@ -411,6 +414,7 @@ int main(int argc, char** argv) {
     if (*collide) return run_collide_command(common, collide_options);
     triaxial_paths.model = common.model_path;
     if (*triaxial) return hm::cli::run_triaxial_command(triaxial_paths, triaxial_options);
+    if (*bench) return hm::cli::run_bench_command(triaxial_paths, bench_options);
     if (*campaign) {
       std::error_code ec;
       const std::string self = std::filesystem::read_symlink("/proc/self/exe", ec).string();

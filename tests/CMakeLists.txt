@@ -28,6 +28,7 @@ hertzmorph_test(test_clump)
 hertzmorph_test(test_triaxial)
 hertzmorph_test(test_hostile)
 hertzmorph_test(test_fuzz_regressions)
+hertzmorph_test(test_parallel)
 
 # The command line, end to end: the README's main command, exit codes, and the host not being
 # linked against the plugin.

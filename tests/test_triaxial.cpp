@@ -1,6 +1,7 @@
 // Triaxial compression: the sample-scale measures against hand calculations, a small test to a
 // short strain (the issue's acceptance criteria), and checkpoints (bit-for-bit resume, refusal
 // of damaged files).
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
@@ -235,7 +236,12 @@ TEST_CASE("small triaxial: sigma_3 within 2 %, wall and contact stress within 5 
   REQUIRE(fabric.size() == 6);
   CHECK(fabric.front()["axial_strain"].get<double>() < 1e-4);
   CHECK(fabric.back()["axial_strain"].get<double>() == Approx(0.03).epsilon(0.01));
-  CHECK(fabric.back()["value"].get<double>() > fabric.front()["value"].get<double>());
+  // Delta (Eq 29) is a magnitude: it starts at the sample's noise level (about 1/sqrt(contacts), in
+  // whatever direction compaction left), may first fall while shearing turns the fabric toward the
+  // loading axis, then grows. So the end value is compared with the run's smallest, not the first.
+  double smallest = fabric.front()["value"].get<double>();
+  for (const auto& f : fabric) smallest = std::min(smallest, f["value"].get<double>());
+  CHECK(fabric.back()["value"].get<double>() > 1.5 * smallest);
 }
 
 TEST_CASE("triaxial resumed from a checkpoint ends bit for bit as an uninterrupted run") {

@@ -42,9 +42,11 @@ Eigen::Vector3d Bodies::angular_velocity(std::size_t i) const {
     }
     return system.partialPivLu().solve(rhs);
   }
+  const Eigen::Vector3d& inertia_i = inertia[i];
+  if (inertia_i.x() == inertia_i.y() && inertia_i.y() == inertia_i.z()) return angular_momentum[i] / inertia_i.x();
   const Eigen::Quaterniond& q = orientation[i];
   const Eigen::Vector3d body = q.conjugate() * angular_momentum[i];
-  return q * body.cwiseQuotient(inertia[i]);
+  return q * body.cwiseQuotient(inertia_i);
 }
 
 void Bodies::set_angular_velocity(std::size_t i, const Eigen::Vector3d& omega) {

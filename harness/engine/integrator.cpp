@@ -1,5 +1,7 @@
 #include "engine/integrator.h"
 
+#include "engine/parallel.h"
+
 namespace hertzmorph::engine {
 namespace {
 
@@ -17,6 +19,17 @@ void rotate_about_body_axis(Eigen::Quaterniond& q, const Eigen::Vector3d& angula
 
 Eigen::Quaterniond free_rotation(const Eigen::Quaterniond& orientation, const Eigen::Vector3d& angular_momentum,
                                  const Eigen::Vector3d& inertia, double step) {
+  if (inertia.x() == inertia.y() && inertia.y() == inertia.z()) {
+    // Isotropic (a sphere): omega = L / I is constant in the world frame, so the exact motion is one
+    // turn by |omega| step about it.
+    const double speed = angular_momentum.norm() / inertia.x();
+    const double half = 0.5 * speed * step;
+    if (!(half > 0.0)) return orientation;
+    const Eigen::Vector3d axis = angular_momentum / angular_momentum.norm();
+    const Eigen::Quaterniond turn(std::cos(half), std::sin(half) * axis.x(), std::sin(half) * axis.y(),
+                                  std::sin(half) * axis.z());
+    return (turn * orientation).normalized();
+  }
   Eigen::Quaterniond q = orientation;
   rotate_about_body_axis(q, angular_momentum, inertia, 0, 0.5 * step);
   rotate_about_body_axis(q, angular_momentum, inertia, 1, 0.5 * step);
@@ -26,9 +39,8 @@ Eigen::Quaterniond free_rotation(const Eigen::Quaterniond& orientation, const Ei
   return q.normalized();
 }
 
-void kick(Bodies& bodies, double half_step) {
-  const std::size_t n = bodies.size();
-  for (std::size_t i = 0; i < n; ++i) {
+void kick(Bodies& bodies, double half_step, int threads) {
+  parallel_for(bodies.size(), threads, [&](std::size_t i) {
     const std::uint8_t fixed = bodies.fixity[i];
     Eigen::Vector3d& v = bodies.velocity[i];
     const Eigen::Vector3d dv = bodies.force[i] * (bodies.inverse_mass[i] * half_step);
@@ -36,12 +48,11 @@ void kick(Bodies& bodies, double half_step) {
     if (!bodies.rotation_held(i)) bodies.angular_momentum[i] += bodies.torque[i] * half_step;
     // Partly held: keep L consistent with the held components of omega (their reaction torque).
     if (bodies.rotation_partly_held(i)) bodies.set_angular_velocity(i, bodies.angular_velocity(i));
-  }
+  });
 }
 
-void drift(Bodies& bodies, double step) {
-  const std::size_t n = bodies.size();
-  for (std::size_t i = 0; i < n; ++i) {
+void drift(Bodies& bodies, double step, int threads) {
+  parallel_for(bodies.size(), threads, [&](std::size_t i) {
     bodies.position[i] += bodies.velocity[i] * step;
     if (bodies.rotation_partly_held(i)) {
       // Constrained: turn at the constrained omega over the step (first order in the rotation;
@@ -60,7 +71,7 @@ void drift(Bodies& bodies, double step) {
     } else {
       bodies.orientation[i] = free_rotation(bodies.orientation[i], bodies.angular_momentum[i], bodies.inertia[i], step);
     }
-  }
+  });
 }
 
 }  // namespace hertzmorph::engine

@@ -5,6 +5,7 @@
 //   kick(dt/2):  v += F/m dt/2,  L += tau dt/2          (world frame)
 //   drift(dt):   x += v dt;  free rotation over dt:  X(dt/2) Y(dt/2) Z(dt) Y(dt/2) X(dt/2),
 //                each an exact rotation about one body axis at omega_k = (R^T L)_k / I_k
+//                (isotropic bodies, spheres: the single exact turn about omega = L / I)
 //   forces at the new positions, then kick(dt/2)
 //
 // The free rotation never changes L (world), so |L| is conserved exactly without torque, and
@@ -16,8 +17,9 @@
 
 namespace hertzmorph::engine {
 
-void kick(Bodies& bodies, double half_step);
-void drift(Bodies& bodies, double step);
+// Each body on its own: `threads` > 1 splits the bodies among threads with identical results.
+void kick(Bodies& bodies, double half_step, int threads = 1);
+void drift(Bodies& bodies, double step, int threads = 1);
 
 // The free rotation of one body over `step` at constant world angular momentum (exposed for tests).
 Eigen::Quaterniond free_rotation(const Eigen::Quaterniond& orientation, const Eigen::Vector3d& angular_momentum,

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "engine/integrator.h"
+#include "engine/parallel.h"
 #include "geometry/ellipsoid_contact.h"
 #include "host/contact_axes.h"
 
@@ -35,9 +36,9 @@ std::uint64_t key_of(const ContactRecord& c) {
   return c.wall >= 0 ? wall_key(c.wall, c.b, c.pebble_b) : pair_key(c.a, c.b, c.pebble_a, c.pebble_b);
 }
 
-// Two spheres in closed form (the narrow phase's answer for spheres, without its iteration).
-geometry::EllipsoidContact sphere_contact(const Eigen::Vector3d& xa, double ra, const Eigen::Matrix3d& rot_a,
-                                          const Eigen::Vector3d& xb, double rb, const Eigen::Matrix3d& rot_b) {
+// Two spheres in closed form (the narrow phase's answer for spheres, without its iteration). The
+// body-frame surface points are left to the caller (only needed when a model uses them).
+geometry::EllipsoidContact sphere_contact(const Eigen::Vector3d& xa, double ra, const Eigen::Vector3d& xb, double rb) {
   geometry::EllipsoidContact c;
   const Eigen::Vector3d r = xb - xa;
   const double distance = r.norm();
@@ -46,23 +47,41 @@ geometry::EllipsoidContact sphere_contact(const Eigen::Vector3d& xa, double ra, 
   c.normal = r / distance;
   c.gap = distance - ra - rb;
   c.contact_point = xa + (ra + 0.5 * c.gap) * c.normal;
-  c.surface_point_a_body = rot_a.transpose() * (ra * c.normal);
-  c.surface_point_b_body = rot_b.transpose() * (-rb * c.normal);
   return c;
 }
 
-void describe_end(plugin::EndGeometry& end, const SemiAxes& axes, const Eigen::Vector3d& point,
-                  const Eigen::Matrix3d& rotation, const plugin::LocalAxes& local, double pebble_radius) {
+// One end's geometry for the model. point_body: the contact point on the end's surface in its body
+// frame (nullptr for a sphere in a spheres-only scene, where no model needs it); rotation: the body's
+// rotation when the model needs the shear axes in the body frame (the `elliptic` convention), else nullptr.
+void describe_end(plugin::EndGeometry& end, const SemiAxes& axes, const Eigen::Vector3d* point_body,
+                  const Eigen::Matrix3d* rotation, const plugin::LocalAxes& local, double pebble_radius) {
   const PrincipalCurvatures k = pebble_radius > 0.0 ? PrincipalCurvatures{1.0 / pebble_radius, 1.0 / pebble_radius}
                                 : axes.is_sphere()  ? PrincipalCurvatures{1.0 / axes.a, 1.0 / axes.a}
-                                                    : principal_curvatures(axes, point);
+                                                    : principal_curvatures(axes, *point_body);
   end.principal_curvature[0] = k.major;
   end.principal_curvature[1] = k.minor;
-  end.surface_point_body = point;
-  end.has_surface_point = true;
-  end.shear_s_body = rotation.transpose() * local.shear_s;
-  end.shear_t_body = rotation.transpose() * local.shear_t;
-  end.has_shear_axes = true;
+  if (point_body != nullptr) {
+    end.surface_point_body = *point_body;
+    end.has_surface_point = true;
+  }
+  if (rotation != nullptr) {
+    end.shear_s_body = rotation->transpose() * local.shear_s;
+    end.shear_t_body = rotation->transpose() * local.shear_t;
+    end.has_shear_axes = true;
+  }
+}
+
+// cos and sin of a small angle: Taylor series below 1e-3 rad (truncation under 1e-21, below double
+// precision), libm above.
+void small_angle_cos_sin(double angle, double& co, double& si) {
+  if (std::abs(angle) < 1e-3) {
+    const double a2 = angle * angle;
+    co = 1.0 - 0.5 * a2 * (1.0 - a2 / 12.0);
+    si = angle * (1.0 - a2 / 6.0 * (1.0 - a2 / 20.0));
+    return;
+  }
+  co = std::cos(angle);
+  si = std::sin(angle);
 }
 
 }  // namespace
@@ -196,7 +215,8 @@ void Scene::update_contact(ContactRecord& c, double gap, const Eigen::Vector3d& 
     const Eigen::Vector3d spin = c.wall >= 0 ? omega_[b] : Eigen::Vector3d(0.5 * (omega_[b] + omega_[c.a]));
     const double twist = spin.dot(c.axes.normal) * dt;
     if (twist != 0.0 && !initialising_) {
-      const double co = std::cos(twist), si = std::sin(twist);
+      double co = 1.0, si = 0.0;
+      small_angle_cos_sin(twist, co, si);
       const Eigen::Vector3d s_axis = co * c.axes.shear_s + si * c.axes.shear_t;
       c.axes.shear_t = c.axes.normal.cross(s_axis);
       c.axes.shear_s = s_axis;
@@ -224,9 +244,13 @@ void Scene::update_contact(ContactRecord& c, double gap, const Eigen::Vector3d& 
   state.relative_translation_increment = c.axes.to_local(relative * dt);
   state.effective_mass = effective_mass;
   state.energy_tracking = settings.energy_tracking;
-  if (surface_a != nullptr)
-    describe_end(state.end1, bodies.axes[c.a], *surface_a, rotation_[c.a], c.axes, pebble_radius_a);
-  describe_end(state.end2, bodies.axes[b], surface_b, rotation_[b], c.axes, pebble_radius_b);
+  // Shear axes in the body frames only for a model that uses the curvature's orientation.
+  const bool shear_axes = convention_ == Convention::elliptic || !settings.specialise;
+  if (c.wall < 0)
+    describe_end(state.end1, bodies.axes[c.a], surface_a, shear_axes ? &rotation_[c.a] : nullptr, c.axes,
+                 pebble_radius_a);
+  describe_end(state.end2, bodies.axes[b], spheres_only_ ? nullptr : &surface_b, shear_axes ? &rotation_[b] : nullptr,
+               c.axes, pebble_radius_b);
   const bool active = c.model->checkActivity(gap);
   state.activated = active && !c.active;
   if (active) {
@@ -245,25 +269,41 @@ void Scene::update_contact(ContactRecord& c, double gap, const Eigen::Vector3d& 
         "({:.4g} m); the timestep {:.3g} s is too large or the bodies move too fast",
         steps_ + 1, time_ + dt, c.wall >= 0 ? fmt::format("wall {}", c.wall) : fmt::format("body {}", c.a), b, -gap,
         settings.overlap_limit, settings.overlap_limit * shortest, dt));
-  const Eigen::Vector3d force = c.axes.to_global(c.model->getForce());  // on end 2
-  if (!force.allFinite())
+  c.force = c.axes.to_global(c.model->getForce());  // on end 2
+  if (!c.force.allFinite())
     throw EngineError(fmt::format("step {}: contact force on body {} is not finite", steps_ + 1, b));
-  contact_force_sum_ += force.norm();
-  ++forced_contacts_;
-  bodies.force[b] += force;
-  bodies.torque[b] += (point - bodies.position[b]).cross(force) + c.axes.to_global(c.model->getMomentOn2());
+  c.moment_2 = c.axes.to_global(c.model->getMomentOn2());
   if (c.wall >= 0) {
-    walls[c.wall].force -= force;
-    double dashpot = 0.0;
+    c.dashpot = 0.0;
     if (index_.normal_dashpot_force != 0) {
       const plugin::PropertyValue value = c.model->getProperty(index_.normal_dashpot_force);
-      if (const auto* d = std::get_if<double>(&value)) dashpot = *d;
+      if (const auto* d = std::get_if<double>(&value)) c.dashpot = *d;
     }
-    walls[c.wall].elastic_force -= force - dashpot * c.axes.normal;
-    walls[c.wall].normal_stiffness += c.model->getEffectiveTranslationalStiffness().normal;
+    c.normal_stiffness = c.model->getEffectiveTranslationalStiffness().normal;
   } else {
-    bodies.force[c.a] -= force;
-    bodies.torque[c.a] += (point - bodies.position[c.a]).cross(-force) + c.axes.to_global(c.model->getMomentOn1());
+    c.moment_1 = c.axes.to_global(c.model->getMomentOn1());
+  }
+}
+
+void Scene::accumulate() {
+  const std::uint64_t pass = passes_ + 1;
+  for (const ContactRecord& c : contacts_) {
+    if (c.seen != pass || !c.active) continue;
+    contact_force_sum_ += c.force.norm();
+    ++forced_contacts_;
+    const std::size_t b = c.b;
+    bodies.force[b] += c.force;
+    bodies.torque[b] += (c.contact_point - bodies.position[b]).cross(c.force) + c.moment_2;
+    if (c.wall >= 0) {
+      Wall& wall = walls[c.wall];
+      wall.force -= c.force;
+      wall.elastic_force -= c.force - c.dashpot * c.axes.normal;
+      wall.normal_stiffness += c.normal_stiffness;
+    } else {
+      const std::size_t a = c.a;
+      bodies.force[a] -= c.force;
+      bodies.torque[a] += (c.contact_point - bodies.position[a]).cross(-c.force) + c.moment_1;
+    }
   }
 }
 
@@ -308,16 +348,19 @@ void Scene::rebuild_lookup() {
 
 void Scene::compute_forces(double dt) {
   const std::size_t n = bodies.size();
+  const int threads = std::max(1, settings.threads);
   rotation_.resize(n);
   omega_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    rotation_[i] = bodies.rotation(i);
+  spheres_only_ = settings.specialise && convention_ != Convention::elliptic;
+  for (std::size_t i = 0; i < n && spheres_only_; ++i)
+    spheres_only_ = bodies.axes[i].is_sphere() && bodies.clump[i] < 0;
+  // Spheres only: no rotation matrix is used (no body-frame points, no curvature, no half-widths).
+  parallel_for(n, threads, [&](std::size_t i) {
+    if (!spheres_only_) rotation_[i] = bodies.rotation(i);
     omega_[i] = bodies.angular_velocity(i);
-  }
-  for (std::size_t i = 0; i < n; ++i) {
     bodies.force[i] = bodies.mass[i] * settings.gravity;
     bodies.torque[i].setZero();
-  }
+  });
   contact_force_sum_ = 0.0;
   forced_contacts_ = 0;
   for (Wall& wall : walls) {
@@ -325,10 +368,8 @@ void Scene::compute_forces(double dt) {
     wall.elastic_force.setZero();
     wall.normal_stiffness = 0.0;
   }
-  // Body pairs: the Verlet list of the broad phase (rebuilt only when something moved more than
-  // half the skin), then bounding spheres, then the exact narrow phase. A pair's detection margin
-  // (settings.detection_margin x the smaller shortest semi-axis) is covered by giving each body
-  // half its own margin on top of its bounding radius.
+  // A pair's detection margin (settings.detection_margin x the smaller shortest semi-axis) is
+  // covered by giving each body half its own margin on top of its bounding radius.
   if (reach_.size() != n || reach_margin_ != settings.detection_margin) {
     reach_margin_ = settings.detection_margin;
     reach_.resize(n);
@@ -338,75 +379,11 @@ void Scene::compute_forces(double dt) {
   if (n >= kWallBase - kMaxWalls || walls.size() > kMaxWalls)
     throw EngineError(fmt::format("the scene has {} bodies and {} walls; at most {} and {}", n, walls.size(),
                                   kWallBase - kMaxWalls - 1, kMaxWalls));
-  broad_phase_.update(bodies.position, reach_);
-  const std::vector<BodyPair>& pairs = broad_phase_.pairs();
-  if (pair_contact_list_ != broad_phase_.rebuilds()) {  // a new list: map its pairs to contacts once
-    pair_contact_list_ = broad_phase_.rebuilds();
-    pair_contact_.assign(pairs.size(), -1);
-    for (ContactRecord& c : contacts_) c.pair_slot = -1;
-    for (std::size_t p = 0; p < pairs.size(); ++p) {
-      const auto found = lookup_.find(pair_key(pairs[p].a, pairs[p].b));
-      if (found == lookup_.end()) continue;
-      pair_contact_[p] = static_cast<std::int32_t>(found->second);
-      contacts_[found->second].pair_slot = static_cast<std::int32_t>(p);
-    }
-  }
-  for (std::size_t p = 0; p < pairs.size(); ++p) {
-    const std::uint32_t a = pairs[p].a, b = pairs[p].b;
-    if (bodies.clump[a] >= 0 || bodies.clump[b] >= 0) {
-      clump_pair(a, b, dt);
-      continue;
-    }
-    const double margin = settings.detection_margin * std::min(bodies.axes[a].shortest(), bodies.axes[b].shortest());
-    const double reach = bodies.bounding_radius[a] + bodies.bounding_radius[b] + margin;
-    if ((bodies.position[b] - bodies.position[a]).squaredNorm() > reach * reach) continue;
-    const bool spheres = bodies.axes[a].is_sphere() && bodies.axes[b].is_sphere();
-    // Separating-axis test along the line of centres: if the two bodies' extents along it do not
-    // reach each other (plus the margin), they are apart; cheaper than the narrow phase.
-    if (!spheres) {
-      const Eigen::Vector3d r = bodies.position[b] - bodies.position[a];
-      const double distance = r.norm();
-      const Eigen::Vector3d d = r / distance;
-      if (distance > half_width(bodies.axes[a], rotation_[a].transpose() * d) +
-                         half_width(bodies.axes[b], rotation_[b].transpose() * d) + margin)
-        continue;
-    }
-    const std::int32_t existing = pair_contact_[p];  // this pair's contact, or -1
-    geometry::EllipsoidContact g =
-        spheres ? sphere_contact(bodies.position[a], bodies.axes[a].a, rotation_[a], bodies.position[b], bodies.axes[b].a,
-                                 rotation_[b])
-                : geometry::ellipsoid_contact({bodies.position[a], rotation_[a], bodies.axes[a]},
-                                              {bodies.position[b], rotation_[b], bodies.axes[b]},
-                                              existing >= 0 ? contacts_[existing].lambda : 0.5);
-    if (g.status == geometry::ContactStatus::not_converged)
-      throw EngineError(fmt::format("step {}: narrow phase did not converge for bodies {} and {}", steps_ + 1, a, b));
-    if (g.status != geometry::ContactStatus::ok || g.gap >= margin) continue;
-    if (existing < 0) {
-      ContactRecord& created = find_or_create(pair_key(a, b), a, b, -1, g.normal);
-      pair_contact_[p] = static_cast<std::int32_t>(&created - contacts_.data());
-      created.pair_slot = static_cast<std::int32_t>(p);
-    }
-    ContactRecord& c = contacts_[pair_contact_[p]];
-    c.lambda = g.lambda;
-    update_contact(c, g.gap, g.normal, g.contact_point, &g.surface_point_a_body, g.surface_point_b_body, dt);
-  }
-  // Body-wall contacts, closed form.
-  for (std::uint32_t b = 0; b < n; ++b) {
-    const geometry::EllipsoidPose p{bodies.position[b], rotation_[b], bodies.axes[b]};
-    for (std::int32_t w = 0; w < static_cast<std::int32_t>(walls.size()); ++w) {
-      const Wall& wall = walls[w];
-      const double margin = settings.detection_margin * bodies.axes[b].shortest();
-      if ((p.position - wall.point).dot(wall.normal) > bodies.bounding_radius[b] + margin) continue;
-      if (bodies.clump[b] >= 0) {
-        clump_wall(b, w, dt);
-        continue;
-      }
-      const WallContact g = ellipsoid_wall_contact(p, wall);
-      if (g.gap >= margin) continue;
-      ContactRecord& c = find_or_create(wall_key(w, b), b, b, w, wall.normal);
-      update_contact(c, g.gap, wall.normal, g.contact_point, nullptr, g.surface_point_body, dt);
-    }
-  }
+  fresh_pairs_.resize(threads);
+  fresh_walls_.resize(threads);
+  body_pairs(dt);
+  wall_contacts(dt);
+  accumulate();
   remove_stale();
   ++passes_;
   body_force_sum_ = 0.0;
@@ -426,6 +403,137 @@ void Scene::compute_forces(double dt) {
         bodies.torque[i][k] -= settings.local_damping * std::abs(bodies.torque[i][k]) *
                                (omega[k] > 0.0 ? 1.0 : omega[k] < 0.0 ? -1.0 : 0.0);
       }
+    }
+  }
+}
+
+// Body pairs: the Verlet list of the broad phase (rebuilt only when something moved more than half
+// the skin), then bounding spheres, a separating axis, and the exact narrow phase. Pairs that have a
+// contact are updated in parallel (each pair owns its contact); new contacts are created after, on
+// one thread, in pair order; clump pairs run on one thread.
+void Scene::body_pairs(double dt) {
+  const int threads = static_cast<int>(fresh_pairs_.size());
+  broad_phase_.update(bodies.position, reach_);
+  const std::vector<BodyPair>& pairs = broad_phase_.pairs();
+  if (pair_contact_list_ != broad_phase_.rebuilds()) {  // a new list: map its pairs to contacts once
+    pair_contact_list_ = broad_phase_.rebuilds();
+    pair_contact_.assign(pairs.size(), -1);
+    for (ContactRecord& c : contacts_) c.pair_slot = -1;
+    for (std::size_t p = 0; p < pairs.size(); ++p) {
+      const auto found = lookup_.find(pair_key(pairs[p].a, pairs[p].b));
+      if (found == lookup_.end()) continue;
+      pair_contact_[p] = static_cast<std::int32_t>(found->second);
+      contacts_[found->second].pair_slot = static_cast<std::int32_t>(p);
+    }
+  }
+  for (auto& list : fresh_pairs_) list.clear();
+  bool any_clump = false;
+  for (std::size_t i = 0; i < bodies.size() && !any_clump; ++i) any_clump = bodies.clump[i] >= 0;
+  parallel_for(pairs.size(), threads, [&](std::size_t p) {
+    const std::uint32_t a = pairs[p].a, b = pairs[p].b;
+    if (any_clump && (bodies.clump[a] >= 0 || bodies.clump[b] >= 0)) return;
+    const double margin = settings.detection_margin * std::min(bodies.axes[a].shortest(), bodies.axes[b].shortest());
+    const double reach = bodies.bounding_radius[a] + bodies.bounding_radius[b] + margin;
+    const Eigen::Vector3d r = bodies.position[b] - bodies.position[a];
+    if (r.squaredNorm() > reach * reach) return;
+    const bool spheres = bodies.axes[a].is_sphere() && bodies.axes[b].is_sphere();
+    // Separating-axis test along the line of centres: if the two bodies' extents along it do not
+    // reach each other (plus the margin), they are apart; cheaper than the narrow phase.
+    if (!spheres) {
+      const double distance = r.norm();
+      const Eigen::Vector3d d = r / distance;
+      if (distance > half_width(bodies.axes[a], rotation_[a].transpose() * d) +
+                         half_width(bodies.axes[b], rotation_[b].transpose() * d) + margin)
+        return;
+    }
+    const std::int32_t existing = pair_contact_[p];  // this pair's contact, or -1
+    const geometry::EllipsoidContact g =
+        spheres ? sphere_contact(bodies.position[a], bodies.axes[a].a, bodies.position[b], bodies.axes[b].a)
+                : geometry::ellipsoid_contact({bodies.position[a], rotation_[a], bodies.axes[a]},
+                                              {bodies.position[b], rotation_[b], bodies.axes[b]},
+                                              existing >= 0 ? contacts_[existing].lambda : 0.5);
+    if (g.status == geometry::ContactStatus::not_converged)
+      throw EngineError(fmt::format("step {}: narrow phase did not converge for bodies {} and {}", steps_ + 1, a, b));
+    if (g.status != geometry::ContactStatus::ok || g.gap >= margin) return;
+    if (existing < 0) {
+      fresh_pairs_[thread_index()].push_back({p, g});
+      return;
+    }
+    pair_update(contacts_[existing], g, dt);
+  });
+  for (const auto& list : fresh_pairs_)
+    for (const FreshPair& fresh : list) {
+      const std::uint32_t a = pairs[fresh.pair].a, b = pairs[fresh.pair].b;
+      ContactRecord& created = find_or_create(pair_key(a, b), a, b, -1, fresh.geometry.normal);
+      pair_contact_[fresh.pair] = static_cast<std::int32_t>(&created - contacts_.data());
+      created.pair_slot = static_cast<std::int32_t>(fresh.pair);
+      pair_update(created, fresh.geometry, dt);
+    }
+  if (any_clump)
+    for (const BodyPair& pair : pairs)
+      if (bodies.clump[pair.a] >= 0 || bodies.clump[pair.b] >= 0) clump_pair(pair.a, pair.b, dt);
+}
+
+// One exact pair's contact from its narrow-phase result.
+void Scene::pair_update(ContactRecord& c, const geometry::EllipsoidContact& g, double dt) {
+  c.lambda = g.lambda;
+  if (spheres_only_) {
+    update_contact(c, g.gap, g.normal, g.contact_point, nullptr, Eigen::Vector3d::Zero(), dt);
+    return;
+  }
+  // Body-frame surface points: the model needs them for the curvature of a non-spherical end.
+  const Eigen::Vector3d sa = bodies.axes[c.a].is_sphere() ? Eigen::Vector3d(rotation_[c.a].transpose() * (bodies.axes[c.a].a * g.normal))
+                                                          : g.surface_point_a_body;
+  const Eigen::Vector3d sb = bodies.axes[c.b].is_sphere() ? Eigen::Vector3d(rotation_[c.b].transpose() * (-bodies.axes[c.b].a * g.normal))
+                                                          : g.surface_point_b_body;
+  update_contact(c, g.gap, g.normal, g.contact_point, &sa, sb, dt);
+}
+
+// Body-wall contacts, closed form; in parallel over bodies (each body owns its wall contacts).
+void Scene::wall_contacts(double dt) {
+  const int threads = static_cast<int>(fresh_walls_.size());
+  for (auto& list : fresh_walls_) list.clear();
+  if (walls.empty()) return;
+  const std::int32_t wall_count = static_cast<std::int32_t>(walls.size());
+  parallel_for(bodies.size(), threads, [&](std::size_t i) {
+    const std::uint32_t b = static_cast<std::uint32_t>(i);
+    if (bodies.clump[b] >= 0) return;  // below, on one thread
+    for (std::int32_t w = 0; w < wall_count; ++w) {
+      const Wall& wall = walls[w];
+      const double margin = settings.detection_margin * bodies.axes[b].shortest();
+      const double height = (bodies.position[b] - wall.point).dot(wall.normal);
+      if (height > bodies.bounding_radius[b] + margin) continue;
+      WallContact g;
+      if (bodies.axes[b].is_sphere()) {
+        const double radius = bodies.axes[b].a;
+        g.gap = height - radius;
+        g.contact_point = bodies.position[b] - (radius + 0.5 * g.gap) * wall.normal;
+        if (!spheres_only_) g.surface_point_body = rotation_[b].transpose() * (-radius * wall.normal);
+      } else {
+        g = ellipsoid_wall_contact({bodies.position[b], rotation_[b], bodies.axes[b]}, wall);
+      }
+      if (g.gap >= margin) continue;
+      const auto found = lookup_.find(wall_key(w, b));
+      if (found == lookup_.end()) {
+        fresh_walls_[thread_index()].push_back({b, w, g});
+        continue;
+      }
+      update_contact(contacts_[found->second], g.gap, wall.normal, g.contact_point, nullptr, g.surface_point_body, dt);
+    }
+  });
+  for (const auto& list : fresh_walls_)
+    for (const FreshWall& fresh : list) {
+      ContactRecord& c = find_or_create(wall_key(fresh.wall, fresh.body), fresh.body, fresh.body, fresh.wall,
+                                        walls[fresh.wall].normal);
+      update_contact(c, fresh.geometry.gap, walls[fresh.wall].normal, fresh.geometry.contact_point, nullptr,
+                     fresh.geometry.surface_point_body, dt);
+    }
+  for (std::uint32_t b = 0; b < bodies.size(); ++b) {
+    if (bodies.clump[b] < 0) continue;
+    for (std::int32_t w = 0; w < wall_count; ++w) {
+      const double margin = settings.detection_margin * bodies.axes[b].shortest();
+      if ((bodies.position[b] - walls[w].point).dot(walls[w].normal) > bodies.bounding_radius[b] + margin) continue;
+      clump_wall(b, w, dt);
     }
   }
 }
@@ -529,17 +637,19 @@ void Scene::initialise(double dt) {
 }
 
 void Scene::step(double dt) {
-  kick(bodies, 0.5 * dt);
-  drift(bodies, dt);
+  const int threads = std::max(1, settings.threads);
+  kick(bodies, 0.5 * dt, threads);
+  drift(bodies, dt, threads);
   for (Wall& wall : walls) wall.point += wall.velocity * dt;
   compute_forces(dt);
   for (Wall& wall : walls) update_servo(wall, dt);
-  kick(bodies, 0.5 * dt);
+  kick(bodies, 0.5 * dt, threads);
   time_ += dt;
   ++steps_;
-  for (std::size_t i = 0; i < bodies.size(); ++i)
+  parallel_for(bodies.size(), threads, [&](std::size_t i) {
     if (!bodies.velocity[i].allFinite() || !bodies.angular_momentum[i].allFinite())
       throw EngineError(fmt::format("step {}: body {} has a non-finite velocity", steps_, i));
+  });
 }
 
 }  // namespace hertzmorph::engine

@@ -38,6 +38,12 @@ struct SceneSettings {
   // Clumps: true hands the model each pebble's curvature (PFC's default); false (the article's
   // way) the ellipsoid's curvature where the pebble's normal meets the ellipsoid.
   bool pebble_curvature = false;
+  // Threads for contact detection and force evaluation (OpenMP). Forces are always summed in the
+  // contact order, so results do not depend on the thread count.
+  int threads = 1;
+  // Specialised kernels where the scene allows them (spheres, no friction, no damping, ...); false
+  // runs the general ones everywhere (for benchmarks; results are bitwise identical).
+  bool specialise = true;
 };
 
 struct ContactRecord {
@@ -53,6 +59,12 @@ struct ContactRecord {
   Eigen::Vector3d contact_point = Eigen::Vector3d::Zero();
   bool active = false;
   std::uint64_t seen = 0;  // last step this contact's pair was near
+  // The last update's results in global axes, summed into bodies and walls in contact order.
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();     // N, on end 2
+  Eigen::Vector3d moment_1 = Eigen::Vector3d::Zero();  // N m, the model's moments beyond the force's lever arm
+  Eigen::Vector3d moment_2 = Eigen::Vector3d::Zero();
+  double dashpot = 0.0;           // N, the normal dashpot force (wall contacts: the servo leaves it out)
+  double normal_stiffness = 0.0;  // N/m, the timestep stiffness (wall contacts: the servo's gain)
 };
 
 // One active contact as the analysis sees it (Scene::contact_samples), global axes.
@@ -128,6 +140,11 @@ class Scene {
   };
 
   void compute_forces(double dt);
+  void body_pairs(double dt);  // exact (non-clump) body pairs of the neighbour list
+  void wall_contacts(double dt);
+  void pair_update(ContactRecord& c, const geometry::EllipsoidContact& g, double dt);
+  // Sums the contacts updated in this pass into bodies and walls, in contact order.
+  void accumulate();
   ContactRecord& find_or_create(std::uint64_t key, std::uint32_t a, std::uint32_t b, std::int32_t wall,
                                 const Eigen::Vector3d& normal, std::int32_t pebble_a = -1, std::int32_t pebble_b = -1);
   // pebble_radius_a/b > 0: the host hands that pebble's curvature 1/r (pebble_curvature mode).
@@ -162,6 +179,19 @@ class Scene {
   };
   std::vector<PebbleCandidate> candidates_;  // reused: no allocation once warm
   std::vector<Eigen::Vector3d> omega_;
+  // Contacts found this pass that do not exist yet, per thread (joined in thread order = item order).
+  struct FreshPair {
+    std::size_t pair;
+    geometry::EllipsoidContact geometry;
+  };
+  struct FreshWall {
+    std::uint32_t body;
+    std::int32_t wall;
+    WallContact geometry;
+  };
+  std::vector<std::vector<FreshPair>> fresh_pairs_;
+  std::vector<std::vector<FreshWall>> fresh_walls_;
+  bool spheres_only_ = false;  // every body is an exact sphere (set each pass)
   std::unordered_map<std::uint64_t, std::size_t> lookup_;
   double time_ = 0.0;
   std::uint64_t steps_ = 0;

@@ -126,13 +126,7 @@ Json Scene::save_state() const {
                  {"seen", r.seen},
                  {"model", r.model->archive()}});
 
-  return {{"material",
-           {{"young_modulus", material_.young_modulus},
-            {"poisson_ratio", material_.poisson_ratio},
-            {"density", material_.density},
-            {"friction", material_.friction},
-            {"normal_damping_ratio", material_.normal_damping_ratio},
-            {"shear_damping_ratio", material_.shear_damping_ratio}}},
+  return {{"material", io::material_json(material_)},
           {"convention", std::string(convention_name(convention_))},
           {"settings",
            {{"gravity", vec(settings.gravity)},
@@ -161,13 +155,7 @@ void Scene::restore_state(const Json& state) {
     if (state.at("clump_templates").get<std::size_t>() != clumps.size())
       throw EngineError("checkpoint: the number of clump templates differs from this scene's");
     const Json& m = state.at("material");
-    io::Material material;
-    material.young_modulus = m.at("young_modulus");
-    material.poisson_ratio = m.at("poisson_ratio");
-    material.density = m.at("density");
-    material.friction = m.at("friction");
-    material.normal_damping_ratio = m.at("normal_damping_ratio");
-    material.shear_damping_ratio = m.at("shear_damping_ratio");
+    const io::Material material = io::material_from_json(m);
 
     const Json& s = state.at("settings");
     SceneSettings restored_settings;

@@ -656,11 +656,7 @@ nlohmann::ordered_json triaxial_config_json(const TriaxialConfig& c) {
           {"particles", c.particles},
           {"paper_box", c.paper_box},
           {"seed", c.seed},
-          {"material",
-           {{"young_modulus", c.material.young_modulus}, {"poisson_ratio", c.material.poisson_ratio},
-            {"density", c.material.density}, {"friction", c.material.friction},
-            {"normal_damping_ratio", c.material.normal_damping_ratio},
-            {"shear_damping_ratio", c.material.shear_damping_ratio}}},
+          {"material", io::material_json(c.material)},
           {"convention", std::string(convention_name(c.convention))},
           {"geometry", c.clump_spheres > 0 ? "clump" : "exact"},
           {"clump_spheres", c.clump_spheres},
@@ -710,9 +706,7 @@ TriaxialConfig triaxial_config_from_json(const nlohmann::json& j) {
     c.particles = j.at("particles");
     c.paper_box = j.at("paper_box");
     c.seed = j.at("seed");
-    const auto& m = j.at("material");
-    c.material = {m.at("young_modulus"), m.at("poisson_ratio"), m.at("density"), m.at("friction"),
-                  m.at("normal_damping_ratio"), m.at("shear_damping_ratio")};
+    c.material = io::material_from_json(j.at("material"));
     const auto convention = parse_convention(j.at("convention").get<std::string>());
     if (!convention) throw InputError("triaxial configuration: unknown convention " + j.at("convention").dump());
     c.convention = *convention;

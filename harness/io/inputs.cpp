@@ -68,6 +68,23 @@ Material load_material(const std::string& path) {
   return m;
 }
 
+nlohmann::json material_json(const Material& m) {
+  return {{"young_modulus", m.young_modulus}, {"poisson_ratio", m.poisson_ratio},
+          {"density", m.density},             {"friction", m.friction},
+          {"normal_damping_ratio", m.normal_damping_ratio}, {"shear_damping_ratio", m.shear_damping_ratio}};
+}
+
+Material material_from_json(const nlohmann::json& j) {
+  Material m;
+  m.young_modulus = j.at("young_modulus").get<double>();
+  m.poisson_ratio = j.at("poisson_ratio").get<double>();
+  m.density = j.at("density").get<double>();
+  m.friction = j.at("friction").get<double>();
+  m.normal_damping_ratio = j.at("normal_damping_ratio").get<double>();
+  m.shear_damping_ratio = j.at("shear_damping_ratio").get<double>();
+  return m;
+}
+
 const ShapeParameters& ShapeLibrary::find(const std::string& name) const {
   const auto it = particles.find(name);
   if (it == particles.end()) {

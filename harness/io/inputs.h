@@ -4,6 +4,7 @@
 #pragma once
 
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,10 @@ struct Material {
 
 // Table 1 values; a material file may override any of them (missing keys keep Table 1).
 Material load_material(const std::string& path);
+// The six fields as a JSON object (for outputs, checkpoints and cache keys), and back: every key is
+// required and must be a number (throws nlohmann::json's exceptions otherwise).
+nlohmann::json material_json(const Material& material);
+Material material_from_json(const nlohmann::json& j);
 
 // A sample of Section 4: one particle of the library in a cubic box at a target porosity.
 struct SampleDefinition {

@@ -1,0 +1,158 @@
+#include "cli/bench_command.h"
+
+#include <cstdlib>
+#include <fmt/format.h>
+#include <iostream>
+#include <thread>
+
+#include "experiments/bed.h"
+#include "hertzmorph/input_error.h"
+#include "host/plugin_library.h"
+#include "io/atomic_file.h"
+#include "io/inputs.h"
+#include "io/lammps_data.h"
+#include "version.h"
+
+namespace hertzmorph::cli {
+namespace {
+
+// $XDG_CACHE_HOME/hertzmorph, else $HOME/.cache/hertzmorph, else /tmp/hertzmorph-cache.
+std::string default_cache_directory() {
+  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg != nullptr && xdg[0] != '\0')
+    return std::string(xdg) + "/hertzmorph";
+  if (const char* home = std::getenv("HOME"); home != nullptr && home[0] != '\0')
+    return std::string(home) + "/.cache/hertzmorph";
+  return "/tmp/hertzmorph-cache";
+}
+
+int run_bed(const Paths& paths, const BedOptions& o) {
+  const io::ShapeLibrary library =
+      io::load_shapes(paths.shapes.empty() ? io::default_data_directory() + "/shapes.json" : paths.shapes);
+  const io::Material material = paths.material.empty() ? io::Material{} : io::load_material(paths.material);
+  experiments::BedConfig config;
+  config.shape_name = o.shape;
+  config.shape = library.find(o.shape);
+  config.particles = static_cast<std::size_t>(require("--particles", static_cast<double>(o.particles), closed_closed(1.0, 1e6)));
+  config.box_width = require("--box", o.box, positive("m"));
+  config.timestep = require("--dt", o.timestep, open_closed(0.0, 1e-3, "s"));
+  config.seed = o.seed;
+  const auto convention = parse_convention(o.convention);
+  if (!convention) throw InputError("--convention = '" + o.convention + "'; valid values are paper, hertz, elliptic");
+  config.convention = *convention;
+  require("--steps", static_cast<double>(o.steps), closed_closed(1.0, 1e9));
+  require("--threads", o.threads, closed_closed(1.0, 256.0));
+  require("--repeat", o.repeat, closed_closed(1.0, 100.0));
+
+  const host::PluginLibrary plugin(paths.model.empty() ? host::default_plugin_path() : paths.model);
+  const host::ModelPtr prototype = plugin.create_instance();
+  const std::string cache = o.cache_dir.empty() ? default_cache_directory() : o.cache_dir;
+  bool built = false;
+  experiments::BedBuildReport report;
+  if (!o.json) fmt::print(stderr, "bench bed: preparing the settled bed (cached in {}) ...\n", cache);
+  const nlohmann::json state = experiments::cached_bed_state(*prototype, material, config, cache, built, report);
+  if (!o.export_lammps.empty()) {
+    engine::Scene scene(*prototype, material, config.convention);
+    scene.restore_state(state);
+    double top = 0.0;
+    for (std::size_t i = 0; i < scene.bodies.size(); ++i)
+      top = std::max(top, scene.bodies.position[i].z() + scene.bodies.bounding_radius[i]);
+    // The box: the walls' planes at the sides and floor, twice the bed's height above (open top).
+    io::write_file_atomically(
+        o.export_lammps,
+        io::lammps_data(scene.bodies, Eigen::Vector3d::Zero(), Eigen::Vector3d(config.box_width, config.box_width, 2.0 * top),
+                        fmt::format("hertzmorph {} settled bed, {} {} particles, seed {}, box {} m", kVersion,
+                                    scene.bodies.size(), o.shape, config.seed, config.box_width)));
+    if (!o.json) fmt::print(stderr, "bench bed: wrote {}\n", o.export_lammps);
+  }
+  engine::SceneSettings settings;
+  settings.threads = o.threads;
+  settings.specialise = !o.no_skips;
+  const experiments::BedTiming t =
+      experiments::time_bed(*prototype, material, config, state, o.steps, o.repeat, settings);
+  const double contacts_per_particle = static_cast<double>(t.contacts) / static_cast<double>(t.particles);
+  const double coordination = 2.0 * static_cast<double>(t.body_contacts) / static_cast<double>(t.particles);
+  if (o.json) {
+    const nlohmann::json out = {
+        {"benchmark", "bed"},
+        {"version", kVersion},
+        {"shape", o.shape},
+        {"aspect_ratio", config.shape.aspect_ratio},
+        {"sphericity", config.shape.sphericity_index},
+        {"equivalent_diameter", config.shape.equivalent_diameter},
+        {"particles", t.particles},
+        {"steps", o.steps},
+        {"timestep", config.timestep},
+        {"box_width", config.box_width},
+        {"seed", config.seed},
+        {"convention", o.convention},
+        {"threads", o.threads},
+        {"deterministic", true},
+        {"specialised_kernels", settings.specialise},
+        {"hardware_threads", std::thread::hardware_concurrency()},
+        {"contacts", t.contacts},
+        {"body_contacts", t.body_contacts},
+        {"wall_contacts", t.wall_contacts},
+        {"contacts_per_particle", contacts_per_particle},
+        {"coordination_number", coordination},
+        {"repetitions", t.seconds},
+        {"wall_seconds", t.median_seconds},
+        {"particle_steps_per_second", t.particle_steps_per_second},
+        {"neighbour_list_rebuilds", t.neighbour_list_rebuilds},
+        {"max_speed_at_end", t.max_speed},
+        {"bed", {{"built_now", built}, {"fall_steps", report.fall_steps}, {"settle_steps", report.settle_steps},
+                 {"unbalanced_force_ratio", report.unbalanced_force_ratio}, {"height", report.height},
+                 {"build_seconds", report.seconds}}},
+        {"material", io::material_json(material)}};
+    std::cout << out.dump(2) << "\n";
+    return 0;
+  }
+  fmt::print("bench bed: {} ({}), {} particles in a {:.4g} mm box, bed height {:.4g} mm ({} in {:.1f} s; {} + {} "
+             "settling steps)\n",
+             o.shape, o.convention, t.particles, 1e3 * config.box_width, 1e3 * report.height,
+             built ? "built" : "cached, built", report.seconds, report.fall_steps, report.settle_steps);
+  fmt::print("  contacts per particle {:.3f} ({} body-body, {} body-wall; coordination number {:.3f})\n",
+             contacts_per_particle, t.body_contacts, t.wall_contacts, coordination);
+  std::string each;
+  for (double s : t.seconds) each += fmt::format(" {:.4f}", s);
+  fmt::print("  {} steps of {:.3g} s on {} thread{}: wall seconds {:.4f} (median of {}:{})\n", o.steps,
+             config.timestep, o.threads, o.threads == 1 ? "" : "s", t.median_seconds, t.seconds.size(), each);
+  fmt::print("  particle_steps_per_second {:.4g}\n", t.particle_steps_per_second);
+  return 0;
+}
+
+}  // namespace
+
+CLI::App* add_bench_command(CLI::App& app, BenchOptions& options, Paths& paths) {
+  auto* bench = app.add_subcommand("bench", "benchmarks: the settled bed (bench bed)");
+  bench->require_subcommand(1);
+  auto* bed = bench->add_subcommand("bed", "particle-steps per second of a settled bed under gravity in a box with five walls");
+  options.bed_command = bed;
+  BedOptions& o = options.bed;
+  bed->add_option("--shape", o.shape, "particle name from data/shapes.json (P1-P5, S1-S5)")->capture_default_str();
+  bed->add_option("--particles", o.particles, "number of bodies")->capture_default_str();
+  bed->add_option("--steps", o.steps, "timed steps")->capture_default_str();
+  bed->add_option("--threads", o.threads, "threads for detection and forces")->capture_default_str();
+  bed->add_flag("--deterministic", o.deterministic,
+                "results independent of the thread count (always so: forces are summed in contact order)");
+  bed->add_option("--repeat", o.repeat, "timed repetitions from the same bed; the median is reported")->capture_default_str();
+  bed->add_option("--box", o.box, "side of the square floor, m")->capture_default_str();
+  bed->add_option("--dt", o.timestep, "timestep, s")->capture_default_str();
+  bed->add_option("--seed", o.seed, "seed of the bed's lattice jitter and orientations")->capture_default_str();
+  bed->add_option("--convention", o.convention, "effective-radius convention")
+      ->check(CLI::IsMember({"paper", "hertz", "elliptic"}))
+      ->capture_default_str();
+  bed->add_option("--cache", o.cache_dir, "directory for settled beds (default $XDG_CACHE_HOME/hertzmorph or ~/.cache/hertzmorph)");
+  bed->add_flag("--no-skips", o.no_skips, "run the general kernels even where the scene allows specialised ones");
+  bed->add_flag("--json", o.json, "print the result as JSON");
+  bed->add_option("--export-lammps", o.export_lammps, "also write the settled bed as a LAMMPS data file (spheres only)");
+  bed->add_option("--shapes", paths.shapes, "shape library (default: data/shapes.json)");
+  bed->add_option("--material", paths.material, "material JSON (missing keys take Table 1)");
+  return bench;
+}
+
+int run_bench_command(const Paths& paths, const BenchOptions& options) {
+  if (*options.bed_command) return run_bed(paths, options.bed);
+  return 2;
+}
+
+}  // namespace hertzmorph::cli

@@ -1,0 +1,31 @@
+// The command line of `harness bench`: `bench bed` (the settled-bed throughput benchmark) and the
+// suite of error-against-cost measurements (`bench suite`).
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <string>
+
+#include "cli/triaxial_command.h"
+
+namespace hertzmorph::cli {
+
+struct BedOptions {
+  std::string shape = "P3", convention = "paper", cache_dir, export_lammps;
+  std::size_t particles = 1000;
+  std::uint64_t steps = 5000, seed = 1;
+  int threads = 1, repeat = 1;
+  double box = 0.100, timestep = 1.0e-6;
+  bool json = false, deterministic = false, no_skips = false;
+};
+
+struct BenchOptions {
+  BedOptions bed;
+  CLI::App* bed_command = nullptr;
+};
+
+CLI::App* add_bench_command(CLI::App& app, BenchOptions& options, Paths& paths);
+// Exit codes as main's: 0 done, 1 a run broke, 2 bad input.
+int run_bench_command(const Paths& paths, const BenchOptions& options);
+
+}  // namespace hertzmorph::cli

@@ -1,0 +1,95 @@
+// Loops over independent items on the scene's threads (OpenMP when the build has it, else serial).
+//
+// Invariant for every use: iteration i writes only to data that belongs to item i (its own contact,
+// its own body, its own slot), so no two threads write the same memory; anything shared is summed
+// afterwards on one thread in a fixed order, which keeps results independent of the thread count.
+// A static schedule gives thread t one contiguous block of items, so per-thread lists joined in
+// thread order come out in item order whatever the number of threads.
+#pragma once
+
+#include <cstddef>
+#include <exception>
+#include <limits>
+#include <vector>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace hertzmorph::engine {
+
+inline int thread_index() {
+#ifdef _OPENMP
+  return omp_get_thread_num();
+#else
+  return 0;
+#endif
+}
+
+inline bool parallel_available() {
+#ifdef _OPENMP
+  return true;
+#else
+  return false;
+#endif
+}
+
+// The first exception (lowest item index) thrown inside a parallel loop, rethrown after it: the same
+// item's error whatever the thread count.
+class FirstError {
+ public:
+  void record(std::size_t item, std::exception_ptr error) {
+#ifdef _OPENMP
+#pragma omp critical(hertzmorph_first_error)
+#endif
+    {
+      if (item < item_) {
+        item_ = item;
+        error_ = error;
+      }
+    }
+  }
+  void rethrow() {
+    if (error_) {
+      std::exception_ptr e = error_;
+      error_ = nullptr;
+      item_ = std::numeric_limits<std::size_t>::max();
+      std::rethrow_exception(e);
+    }
+  }
+
+ private:
+  std::size_t item_ = std::numeric_limits<std::size_t>::max();
+  std::exception_ptr error_;
+};
+
+// for (i = 0; i < count; ++i) body(i), on `threads` threads (serial when 1 or without OpenMP);
+// exceptions are caught per item and the lowest item's rethrown after the loop.
+template <class Body>
+void parallel_for(std::size_t count, int threads, Body&& body) {
+  FirstError first;
+#ifdef _OPENMP
+  const long long n = static_cast<long long>(count);
+#pragma omp parallel for if (threads > 1) num_threads(threads) schedule(static)
+  for (long long i = 0; i < n; ++i) {
+    try {
+      body(static_cast<std::size_t>(i));
+    } catch (...) {
+      first.record(static_cast<std::size_t>(i), std::current_exception());
+    }
+  }
+#else
+  (void)threads;
+  for (std::size_t i = 0; i < count; ++i) {
+    try {
+      body(i);
+    } catch (...) {
+      first.record(i, std::current_exception());
+      break;
+    }
+  }
+#endif
+  first.rethrow();
+}
+
+}  // namespace hertzmorph::engine

@@ -1,0 +1,126 @@
+// Threads and specialised kernels change how the work is done, never the result: a scene stepped on
+// 1, 2 or 3 threads, or with the specialised kernels switched off, ends in the same state bit for bit
+// (the whole saved state: positions, orientations, momenta, every contact's frame and its model's
+// history, written as shortest round-trip doubles). Also a settled bed for `harness bench bed`.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <filesystem>
+#include <unistd.h>
+
+#include "engine/parallel.h"
+#include "engine/scene.h"
+#include "experiments/bed.h"
+#include "experiments/lattice_pack.h"
+#include "host/plugin_library.h"
+
+using namespace hertzmorph;
+
+namespace {
+
+const host::PluginLibrary& library() {
+  static const host::PluginLibrary lib(HERTZMORPH_TEST_PLUGIN_PATH);
+  return lib;
+}
+
+// A confined, jittered lattice of 64 bodies under gravity, Table 1 material (friction, dashpots),
+// the walls frictional, stepped 400 times at 2e-7 s from a start with random velocities and spins.
+std::string run(const ShapeParameters& shape, int threads, bool specialise, Convention convention = Convention::paper) {
+  const host::ModelPtr prototype = library().create_instance();
+  engine::Scene scene(*prototype, io::Material{}, convention);
+  experiments::LatticePackConfig config;
+  config.shape = shape;
+  config.count = 64;
+  config.squeeze = 3e-3;
+  config.jitter_angle = 0.2;
+  experiments::build_lattice_pack(scene, config);
+  for (engine::Wall& wall : scene.walls) wall.friction = 0.3;
+  scene.settings.gravity = Eigen::Vector3d(0.0, 0.0, -9.81);
+  scene.settings.threads = threads;
+  scene.settings.specialise = specialise;
+  scene.settings.energy_tracking = true;
+  for (std::size_t i = 0; i < scene.bodies.size(); ++i) {
+    const double s = std::sin(1.0 + static_cast<double>(i)), c = std::cos(2.0 + 3.0 * static_cast<double>(i));
+    scene.bodies.velocity[i] = Eigen::Vector3d(0.02 * s, -0.02 * c, 0.01 * s * c);
+    scene.bodies.set_angular_velocity(i, Eigen::Vector3d(5.0 * c, 3.0 * s, -4.0 * s * c));
+  }
+  scene.initialise(2e-7);
+  for (int k = 0; k < 400; ++k) scene.step(2e-7);
+  REQUIRE(scene.active_contacts() > 50);  // the comparison covers many contacts
+  return scene.save_state().dump();
+}
+
+}  // namespace
+
+TEST_CASE("the thread count does not change a single bit: P3 ellipsoids") {
+  const ShapeParameters p3{0.5, 0.25, 0.0063};
+  const std::string one = run(p3, 1, true);
+  CHECK(run(p3, 2, true) == one);
+  CHECK(run(p3, 3, true) == one);
+  if (!engine::parallel_available()) WARN("built without OpenMP: the threaded runs ran serially");
+}
+
+TEST_CASE("the thread count does not change a single bit: spheres") {
+  const ShapeParameters p1{1.0, 1.0, 0.0063};
+  const std::string one = run(p1, 1, true);
+  CHECK(run(p1, 2, true) == one);
+}
+
+TEST_CASE("specialised kernels give the general kernels' result bit for bit") {
+  // Spheres: no rotation matrices, body-frame points or shear axes; ellipsoids: no shear axes in the
+  // body frames (only the elliptic convention reads them).
+  const ShapeParameters p1{1.0, 1.0, 0.0063}, p3{0.5, 0.25, 0.0063};
+  CHECK(run(p1, 1, false) == run(p1, 1, true));
+  CHECK(run(p3, 1, false) == run(p3, 1, true));
+  // The elliptic convention keeps the shear axes: still identical.
+  CHECK(run(p3, 2, false, Convention::elliptic) == run(p3, 1, true, Convention::elliptic));
+}
+
+TEST_CASE("bench bed: a small bed settles in the box, is cached, and is timed") {
+  const host::ModelPtr prototype = library().create_instance();
+  experiments::BedConfig config;
+  config.shape_name = "P1";
+  config.shape = {1.0, 1.0, 0.0063};
+  config.particles = 40;
+  config.box_width = 0.03;
+  const auto cache = std::filesystem::temp_directory_path() / ("hertzmorph_test_bed_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(cache);
+  bool built = false;
+  experiments::BedBuildReport report;
+  const nlohmann::json state = experiments::cached_bed_state(*prototype, io::Material{}, config, cache.string(), built, report);
+  CHECK(built);
+  // 40 spheres of 6.3 mm on a 30 mm floor: 4 x 4 = 16 per full layer (spacing 1.05 x 6.3 = 6.615
+  // mm), 9 in the offset layers: 16 + 9 + 15 = 40 in three layers. Settled, the bed is lower than
+  // the three layers' lattice (0.5 + 2 x 0.75 + 0.5 spacings = 16.5 mm) and at least one diameter.
+  CHECK(report.height < 0.0165);
+  CHECK(report.height > 0.0063);
+  engine::Scene scene(*prototype, io::Material{}, config.convention);
+  scene.restore_state(state);
+  REQUIRE(scene.bodies.size() == 40);
+  for (std::size_t i = 0; i < scene.bodies.size(); ++i) {
+    const Eigen::Vector3d& x = scene.bodies.position[i];
+    // Inside the walls, within the 10 % overlap the engine allows.
+    CHECK(x.x() > 0.9 * 0.00315);
+    CHECK(x.x() < 0.03 - 0.9 * 0.00315);
+    CHECK(x.y() > 0.9 * 0.00315);
+    CHECK(x.y() < 0.03 - 0.9 * 0.00315);
+    CHECK(x.z() > 0.9 * 0.00315);
+    CHECK(scene.bodies.velocity[i].norm() == 0.0);
+  }
+  // The second call finds the cache.
+  bool built_again = true;
+  const nlohmann::json cached = experiments::cached_bed_state(*prototype, io::Material{}, config, cache.string(),
+                                                              built_again, report);
+  CHECK_FALSE(built_again);
+  CHECK(cached == state);
+  engine::SceneSettings settings;
+  const experiments::BedTiming t = experiments::time_bed(*prototype, io::Material{}, config, state, 50, 3, settings);
+  CHECK(t.particles == 40);
+  CHECK(t.seconds.size() == 3);
+  CHECK(t.contacts > 40);  // every body rests on something
+  CHECK(t.particle_steps_per_second == Approx(40.0 * 50.0 / t.median_seconds));
+  // Left nearly at rest, the bed stays so for 50 steps of 1e-6 s under gravity: far below the
+  // 2.5e-3 m/s that a body released in free fall reaches in the 2.5e-4 s of the whole build's last
+  // 250 steps.
+  CHECK(t.max_speed < 2.5e-3);
+  std::filesystem::remove_all(cache);
+}
