@@ -1,16 +1,20 @@
 #include "cli/bench_command.h"
 
+#include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fmt/format.h>
 #include <iostream>
 #include <thread>
 
 #include "experiments/bed.h"
+#include "experiments/bench_suite.h"
 #include "hertzmorph/input_error.h"
 #include "host/plugin_library.h"
 #include "io/atomic_file.h"
 #include "io/inputs.h"
 #include "io/lammps_data.h"
+#include "io/plot_script.h"
 #include "version.h"
 
 namespace hertzmorph::cli {
@@ -120,10 +124,60 @@ int run_bed(const Paths& paths, const BedOptions& o) {
   return 0;
 }
 
+std::string machine_description() {
+  std::string model;
+  if (std::FILE* f = std::fopen("/proc/cpuinfo", "r")) {
+    char line[512];
+    while (std::fgets(line, sizeof line, f) != nullptr) {
+      const std::string text(line);
+      if (text.rfind("model name", 0) == 0) {
+        model = text.substr(text.find(':') + 2);
+        if (!model.empty() && model.back() == '\n') model.pop_back();
+        break;
+      }
+    }
+    std::fclose(f);
+  }
+  return fmt::format("{} ({} hardware threads)", model.empty() ? "unknown CPU" : model, std::thread::hardware_concurrency());
+}
+
+int run_suite(const Paths& paths, const SuiteOptions& o) {
+  experiments::BenchSuiteConfig config;
+  config.sections = o.sections;
+  config.repeat = static_cast<int>(require("--repeat", o.repeat, closed_closed(1.0, 100.0)));
+  config.scratch_directory = std::filesystem::temp_directory_path().string();
+  const host::PluginLibrary plugin(paths.model.empty() ? host::default_plugin_path() : paths.model);
+  const host::ModelPtr prototype = plugin.create_instance();
+  io::ensure_directory(o.out_dir);
+  fmt::print(stderr, "bench suite: sections");
+  for (const auto& s : o.sections) fmt::print(stderr, " {}", s);
+  fmt::print(stderr, ", {} repetitions each ...\n", config.repeat);
+  nlohmann::ordered_json out;
+  out["benchmark"] = "suite";
+  out["version"] = kVersion;
+  out["machine"] = machine_description();
+  out["build"] = "Release, one thread";
+  out["repeat"] = config.repeat;
+  out["sections"] = o.sections;
+  out["results"] = experiments::run_bench_suite(*prototype, config);
+  const std::string path = o.out_dir + "/bench.json";
+  io::write_file_atomically(path, out.dump(2) + "\n");
+  fmt::print("bench suite: wrote {}\n", path);
+  for (const auto& [section, seconds] : out["results"]["section_seconds"].items())
+    fmt::print("  {:<9} {:.1f} s\n", section, seconds.get<double>());
+  if (!o.no_plots) {
+    if (io::run_plot_script("plot_bench.py", {path, o.out_dir}, false))
+      fmt::print("  figures: {}/bench_*.png\n", o.out_dir);
+    else
+      fmt::print(stderr, "warning: the figures were not made (scripts/plot_bench.py needs Python with matplotlib)\n");
+  }
+  return 0;
+}
+
 }  // namespace
 
 CLI::App* add_bench_command(CLI::App& app, BenchOptions& options, Paths& paths) {
-  auto* bench = app.add_subcommand("bench", "benchmarks: the settled bed (bench bed)");
+  auto* bench = app.add_subcommand("bench", "benchmarks: the settled bed (bench bed) and the error-against-cost suite (bench suite)");
   bench->require_subcommand(1);
   auto* bed = bench->add_subcommand("bed", "particle-steps per second of a settled bed under gravity in a box with five walls");
   options.bed_command = bed;
@@ -147,11 +201,19 @@ CLI::App* add_bench_command(CLI::App& app, BenchOptions& options, Paths& paths) 
   bed->add_option("--export-lammps", o.export_lammps, "also write the settled bed as a LAMMPS data file (spheres only)");
   bed->add_option("--shapes", paths.shapes, "shape library (default: data/shapes.json)");
   bed->add_option("--material", paths.material, "material JSON (missing keys take Table 1)");
+  auto* suite = bench->add_subcommand("suite", "error against run time (Pareto fronts): impacts, narrow phase, geometry, triaxial");
+  options.suite_command = suite;
+  SuiteOptions& so = options.suite;
+  suite->add_option("--out", so.out_dir, "directory for bench.json and the PNG fronts")->capture_default_str();
+  suite->add_option("--sections", so.sections, "which sections (impacts narrow geometry triaxial)")->delimiter(',');
+  suite->add_option("--repeat", so.repeat, "timed repetitions per point; medians are reported")->capture_default_str();
+  suite->add_flag("--no-plots", so.no_plots, "skip the PNG figures");
   return bench;
 }
 
 int run_bench_command(const Paths& paths, const BenchOptions& options) {
   if (*options.bed_command) return run_bed(paths, options.bed);
+  if (*options.suite_command) return run_suite(paths, options.suite);
   return 2;
 }
 

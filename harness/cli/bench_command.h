@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "cli/triaxial_command.h"
 
@@ -19,9 +20,18 @@ struct BedOptions {
   bool json = false, deterministic = false, no_skips = false;
 };
 
+struct SuiteOptions {
+  std::string out_dir = "bench_results";
+  std::vector<std::string> sections{"impacts", "narrow", "geometry", "triaxial"};
+  int repeat = 3;
+  bool no_plots = false;
+};
+
 struct BenchOptions {
   BedOptions bed;
+  SuiteOptions suite;
   CLI::App* bed_command = nullptr;
+  CLI::App* suite_command = nullptr;
 };
 
 CLI::App* add_bench_command(CLI::App& app, BenchOptions& options, Paths& paths);

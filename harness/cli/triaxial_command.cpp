@@ -113,6 +113,7 @@ CLI::App* add_triaxial_command(CLI::App& app, TriaxialOptions& o, Paths& paths) 
   t->add_flag("--no-vtu", o.no_vtu, "skip the VTU snapshots");
   t->add_flag("--no-plots", o.no_plots, "skip the PNG figures");
   t->add_flag("--no-progress", o.no_progress, "no progress line on stderr");
+  t->add_option("--threads", o.threads, "engine threads (results do not depend on it)")->capture_default_str();
   add_common(t, paths);
   return t;
 }
@@ -123,10 +124,12 @@ int run_triaxial_command(const Paths& paths, const TriaxialOptions& o) {
   std::signal(SIGINT, on_interrupt);
   std::signal(SIGTERM, on_interrupt);
 
+  const int threads = static_cast<int>(require("--threads", o.threads, closed_closed(1.0, 256.0)));
   experiments::TriaxialOutcome outcome;
   experiments::TriaxialConfig config;
   if (!o.resume.empty()) {
-    outcome = experiments::resume_triaxial(*prototype, o.resume, &g_interrupted, o.stop_at_step, !o.no_progress);
+    outcome = experiments::resume_triaxial(*prototype, o.resume, &g_interrupted, o.stop_at_step, !o.no_progress,
+                                           threads);
     config.out_dir = o.resume;
   } else {
     const bool custom = o.omega || o.sphericity || o.diameter;
@@ -181,6 +184,7 @@ int run_triaxial_command(const Paths& paths, const TriaxialOptions& o) {
     config.timestep = o.timestep;
     config.checkpoint_interval = o.checkpoint_interval;
     config.stop_at_step = o.stop_at_step;
+    config.threads = threads;
     config.out_dir = o.out_dir.empty() ? "triaxial_" + config.sample : o.out_dir;
     config.vtu = !o.no_vtu;
     config.plots = !o.no_plots;

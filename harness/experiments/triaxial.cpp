@@ -325,6 +325,7 @@ void TriaxialRun::generate() {
   driver_.box_initial = side;
   driver_.porosity_initial = 1.0 - solid_volume / std::pow(side, 3);
   scene_.settings.detection_margin = 0.05;
+  scene_.settings.threads = config_.threads;
   scene_.set_particle_friction(config_.generation_friction);
   begin_stage(kCompaction);
   scene_.initialise(dt);
@@ -334,6 +335,7 @@ void TriaxialRun::generate() {
 void TriaxialRun::restore(const Json& checkpoint) {
   driver_ = driver_from_json(checkpoint.at("driver"));
   scene_.restore_state(checkpoint.at("scene"));
+  scene_.settings.threads = config_.threads;
 }
 
 // Walls for each stage: servo on all six (preparation) or on the four lateral ones (shearing).
@@ -602,6 +604,7 @@ OrderedJson TriaxialRun::summary() const {
   s["steps"] = scene_.steps();
   s["simulated_time"] = scene_.time();
   s["wall_time"] = driver_.wall_time;
+  s["threads"] = config_.threads;  // of this (last) session; results do not depend on it
   // A fingerprint of the final state (every body, wall and contact, bit for bit): equal for two
   // runs exactly when they ended in the same state, e.g. a resumed run and an uninterrupted one.
   s["state_checksum"] = fmt::format("{:016x}", io::fnv1a64(scene_.save_state().dump()));
@@ -793,7 +796,8 @@ TriaxialOutcome run_triaxial(const plugin::ContactModelMechanical& prototype, co
 }
 
 TriaxialOutcome resume_triaxial(const plugin::ContactModelMechanical& prototype, const std::string& out_dir,
-                                const std::atomic<bool>* interrupt, std::uint64_t stop_at_step, bool progress) {
+                                const std::atomic<bool>* interrupt, std::uint64_t stop_at_step, bool progress,
+                                int threads) {
   const Json checkpoint = io::read_checkpoint(out_dir + "/checkpoint.hmc");
   if (checkpoint.value("kind", "") != "triaxial")
     throw InputError("checkpoint " + out_dir + "/checkpoint.hmc is not a triaxial run's");
@@ -801,6 +805,7 @@ TriaxialOutcome resume_triaxial(const plugin::ContactModelMechanical& prototype,
   config.out_dir = out_dir;
   config.stop_at_step = stop_at_step;
   config.progress = progress;
+  config.threads = threads;
   TriaxialRun run(prototype, config);
   run.generate();  // the same bodies and clump templates, then the saved state over them
   run.restore(checkpoint);

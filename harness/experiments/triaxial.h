@@ -64,6 +64,8 @@ struct TriaxialConfig {
   // > 0: at this step the run writes a checkpoint and returns as if interrupted (to split a long
   // run across batch jobs, and for the bit-for-bit resume test). Not saved: a resumed run goes on.
   std::uint64_t stop_at_step = 0;
+  // Engine threads (results do not depend on it). Not saved: a resumed run takes its own.
+  int threads = 1;
 };
 
 // The sample definitions the article uses (shapes.json names) and a mix file's contents become
@@ -89,6 +91,6 @@ TriaxialOutcome run_triaxial(const plugin::ContactModelMechanical& prototype, co
                              const std::atomic<bool>* interrupt = nullptr);
 TriaxialOutcome resume_triaxial(const plugin::ContactModelMechanical& prototype, const std::string& out_dir,
                                 const std::atomic<bool>* interrupt = nullptr, std::uint64_t stop_at_step = 0,
-                                bool progress = true);
+                                bool progress = true, int threads = 1);
 
 }  // namespace hertzmorph::experiments

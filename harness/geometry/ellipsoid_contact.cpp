@@ -7,7 +7,6 @@ namespace hertzmorph::geometry {
 namespace {
 
 constexpr int kMaxIterations = 60;
-constexpr double kLambdaTolerance = 1e-13;
 
 Eigen::Matrix3d shape_matrix_inverse(const EllipsoidPose& pose) {  // M = R diag(a^2, b^2, c^2) R^T
   const Eigen::Vector3d squares(pose.axes.a * pose.axes.a, pose.axes.b * pose.axes.b, pose.axes.c * pose.axes.c);
@@ -43,7 +42,8 @@ Eigen::Matrix3d symmetric_inverse(const Eigen::Matrix3d& g) {
 
 }  // namespace
 
-EllipsoidContact ellipsoid_contact(const EllipsoidPose& a, const EllipsoidPose& b, double lambda_guess) {
+EllipsoidContact ellipsoid_contact(const EllipsoidPose& a, const EllipsoidPose& b, double lambda_guess,
+                                   double lambda_tolerance) {
   EllipsoidContact out;
   const Eigen::Matrix3d ma = shape_matrix_inverse(a);
   const Eigen::Matrix3d mb = shape_matrix_inverse(b);
@@ -67,7 +67,7 @@ EllipsoidContact ellipsoid_contact(const EllipsoidPose& a, const EllipsoidPose& 
         -2.0 * rz - 2.0 * (1.0 - 2.0 * lambda) * zdz + 2.0 * lambda * (1.0 - lambda) * dz.dot(inverse * dz);
     const double newton = second < 0.0 ? -first / second : 0.0;
     // Converged: the Newton step is below tolerance (or S' is zero to round-off).
-    if ((second < 0.0 && std::abs(newton) < kLambdaTolerance) || std::abs(first) <= 1e-15 * rz) {
+    if ((second < 0.0 && std::abs(newton) < lambda_tolerance) || std::abs(first) <= 1e-15 * rz) {
       lambda = std::clamp(lambda + newton, low, high);
       converged = true;
       break;

@@ -39,7 +39,13 @@ struct EllipsoidContact {
   int iterations = 0;
 };
 
-// lambda_guess: the previous step's maximiser (warm start), or 0.5.
-EllipsoidContact ellipsoid_contact(const EllipsoidPose& a, const EllipsoidPose& b, double lambda_guess = 0.5);
+// The engine's tolerance on the Newton step in lambda (the knee of the front in docs/performance.md:
+// looser saves under one iteration, tighter is below round-off).
+inline constexpr double kLambdaTolerance = 1e-13;
+
+// lambda_guess: the previous step's maximiser (warm start), or 0.5. lambda_tolerance: converged when
+// the Newton step in lambda is below it (or S' is zero to round-off).
+EllipsoidContact ellipsoid_contact(const EllipsoidPose& a, const EllipsoidPose& b, double lambda_guess = 0.5,
+                                   double lambda_tolerance = kLambdaTolerance);
 
 }  // namespace hertzmorph::geometry
