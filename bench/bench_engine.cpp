@@ -1,6 +1,6 @@
 // Engine benchmarks: the ellipsoid narrow phase per pair (warm and cold start), and whole
 // time steps of dense confined packs (particle-steps per second) for spheres and P3 ellipsoids
-// at 1,000 and 10,000 bodies, to show the cost per particle-step stays flat in N.
+// at 1,000, 10,000 and 100,000 bodies, to show the cost per particle-step stays flat in N.
 //
 //   ./build/bin/bench_engine --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
 //
@@ -120,9 +120,9 @@ void pack_steps(benchmark::State& state, ShapeParameters shape) {
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK_CAPTURE(pack_steps, spheres, ShapeParameters{1.0, 1.0, 0.0063})
-    ->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
+    ->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(pack_steps, ellipsoids_p3, ShapeParameters{0.5, 0.25, 0.0063})
-    ->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
+    ->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -383,32 +383,42 @@ bool HertzMorphModel::forceDisplacementLaw(ContactState& state, double timestep)
   }
   // Finite inputs can still overflow the law (an overlap, a modulus, a curvature, an increment or a
   // timestep near double's limits): refuse the step rather than store an infinite or NaN result.
-  const std::pair<const char*, double> outputs[] = {
-      {"overlap (reference_gap - gap)", r.overlap},
-      {"effective_radius", r.effective_radius},
-      {"hertz_force", r.hertz_force},
-      {"normal_dashpot_force", r.normal_dashpot_force},
-      {"normal_force", r.hertz_force + r.normal_dashpot_force},
-      {"normal_stiffness", r.normal_stiffness},
-      {"shear_stiffness", r.shear_stiffness},
-      {"shear_force s", r.shear_force.x()},
-      {"shear_force t", r.shear_force.y()},
-      {"shear_dashpot_force s", r.shear_dashpot_force.x()},
-      {"shear_dashpot_force t", r.shear_dashpot_force.y()},
-      {"force s", r.shear_force.x() + r.shear_dashpot_force.x()},
-      {"force t", r.shear_force.y() + r.shear_dashpot_force.y()},
-      {"normal timestep stiffness", r.timestep_stiffness.normal},
-      {"shear timestep stiffness", r.timestep_stiffness.shear},
-      {"strain energy", e.strain},
-      {"slip energy", e.slip},
-      {"dashpot energy", e.dashpot}};
-  for (const auto& [name, value] : outputs)
-    if (!std::isfinite(value))
-      throw InputError(std::string("forceDisplacementLaw: ") + name + " = " + format_number(value) + " from gap = " +
-                       format_number(state.gap) + " m, reference_gap = " + format_number(p.reference_gap) +
-                       " m, relative_translation_increment = (" + format_number(du.x()) + ", " +
-                       format_number(du.y()) + ", " + format_number(du.z()) + ") m, timestep = " +
-                       format_number(timestep) + " s; valid range is a state and properties whose results are finite");
+  // Any NaN or infinity makes this sum non-finite (so might an overflow of the sum alone: then the
+  // named check below finds nothing and the step goes on).
+  const double magnitude_sum = std::abs(r.overlap) + std::abs(r.effective_radius) + std::abs(r.hertz_force) +
+                               std::abs(r.normal_dashpot_force) + std::abs(r.normal_stiffness) +
+                               std::abs(r.shear_stiffness) + r.shear_force.cwiseAbs().sum() +
+                               r.shear_dashpot_force.cwiseAbs().sum() + std::abs(r.timestep_stiffness.normal) +
+                               std::abs(r.timestep_stiffness.shear) + std::abs(e.strain) + std::abs(e.slip) +
+                               std::abs(e.dashpot);
+  if (!std::isfinite(magnitude_sum)) {
+    const std::pair<const char*, double> outputs[] = {
+        {"overlap (reference_gap - gap)", r.overlap},
+        {"effective_radius", r.effective_radius},
+        {"hertz_force", r.hertz_force},
+        {"normal_dashpot_force", r.normal_dashpot_force},
+        {"normal_force", r.hertz_force + r.normal_dashpot_force},
+        {"normal_stiffness", r.normal_stiffness},
+        {"shear_stiffness", r.shear_stiffness},
+        {"shear_force s", r.shear_force.x()},
+        {"shear_force t", r.shear_force.y()},
+        {"shear_dashpot_force s", r.shear_dashpot_force.x()},
+        {"shear_dashpot_force t", r.shear_dashpot_force.y()},
+        {"force s", r.shear_force.x() + r.shear_dashpot_force.x()},
+        {"force t", r.shear_force.y() + r.shear_dashpot_force.y()},
+        {"normal timestep stiffness", r.timestep_stiffness.normal},
+        {"shear timestep stiffness", r.timestep_stiffness.shear},
+        {"strain energy", e.strain},
+        {"slip energy", e.slip},
+        {"dashpot energy", e.dashpot}};
+    for (const auto& [name, value] : outputs)
+      if (!std::isfinite(value))
+        throw InputError(std::string("forceDisplacementLaw: ") + name + " = " + format_number(value) + " from gap = " +
+                         format_number(state.gap) + " m, reference_gap = " + format_number(p.reference_gap) +
+                         " m, relative_translation_increment = (" + format_number(du.x()) + ", " +
+                         format_number(du.y()) + ", " + format_number(du.z()) + ") m, timestep = " +
+                         format_number(timestep) + " s; valid range is a state and properties whose results are finite");
+  }
   if (state.energy_tracking) {
     if (!energies_) energies_ = std::make_unique<ContactEnergies>();
     *energies_ = e;

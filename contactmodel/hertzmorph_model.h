@@ -65,7 +65,9 @@ struct ContactEnergies {
   double dashpot = 0.0;  // accumulated
 };
 
-class HertzMorphModel final : public ContactModelMechanical {
+// Cache-line aligned (also on the heap, through C++17's aligned new): the host may run the law of
+// different contacts on different threads, and two models sharing a line would slow both.
+class alignas(64) HertzMorphModel final : public ContactModelMechanical {
  public:
   HertzMorphModel() = default;
 

@@ -3,8 +3,8 @@
 // Invariant for every use: iteration i writes only to data that belongs to item i (its own contact,
 // its own body, its own slot), so no two threads write the same memory; anything shared is summed
 // afterwards on one thread in a fixed order, which keeps results independent of the thread count.
-// A static schedule gives thread t one contiguous block of items, so per-thread lists joined in
-// thread order come out in item order whatever the number of threads.
+// Items are handed out in chunks of 64 as threads come free (dynamic schedule: touching pairs are
+// not spread evenly over the pair list), so per-thread lists must be sorted by item after joining.
 #pragma once
 
 #include <cstddef>
@@ -70,7 +70,7 @@ void parallel_for(std::size_t count, int threads, Body&& body) {
   FirstError first;
 #ifdef _OPENMP
   const long long n = static_cast<long long>(count);
-#pragma omp parallel for if (threads > 1) num_threads(threads) schedule(static)
+#pragma omp parallel for if (threads > 1) num_threads(threads) schedule(dynamic, 64)
   for (long long i = 0; i < n; ++i) {
     try {
       body(static_cast<std::size_t>(i));

@@ -461,8 +461,12 @@ void Scene::body_pairs(double dt) {
     }
     pair_update(contacts_[existing], g, dt);
   });
-  for (const auto& list : fresh_pairs_)
-    for (const FreshPair& fresh : list) {
+  // New contacts in pair order, whichever thread found them.
+  std::vector<FreshPair>& fresh_pairs = fresh_pairs_.front();
+  for (std::size_t t = 1; t < fresh_pairs_.size(); ++t)
+    fresh_pairs.insert(fresh_pairs.end(), fresh_pairs_[t].begin(), fresh_pairs_[t].end());
+  std::sort(fresh_pairs.begin(), fresh_pairs.end(), [](const FreshPair& x, const FreshPair& y) { return x.pair < y.pair; });
+  for (const FreshPair& fresh : fresh_pairs) {
       const std::uint32_t a = pairs[fresh.pair].a, b = pairs[fresh.pair].b;
       ContactRecord& created = find_or_create(pair_key(a, b), a, b, -1, fresh.geometry.normal);
       pair_contact_[fresh.pair] = static_cast<std::int32_t>(&created - contacts_.data());
@@ -521,8 +525,14 @@ void Scene::wall_contacts(double dt) {
       update_contact(contacts_[found->second], g.gap, wall.normal, g.contact_point, nullptr, g.surface_point_body, dt);
     }
   });
-  for (const auto& list : fresh_walls_)
-    for (const FreshWall& fresh : list) {
+  // New wall contacts in (body, wall) order, whichever thread found them.
+  std::vector<FreshWall>& fresh_walls = fresh_walls_.front();
+  for (std::size_t t = 1; t < fresh_walls_.size(); ++t)
+    fresh_walls.insert(fresh_walls.end(), fresh_walls_[t].begin(), fresh_walls_[t].end());
+  std::sort(fresh_walls.begin(), fresh_walls.end(), [](const FreshWall& x, const FreshWall& y) {
+    return x.body != y.body ? x.body < y.body : x.wall < y.wall;
+  });
+  for (const FreshWall& fresh : fresh_walls) {
       ContactRecord& c = find_or_create(wall_key(fresh.wall, fresh.body), fresh.body, fresh.body, fresh.wall,
                                         walls[fresh.wall].normal);
       update_contact(c, fresh.geometry.gap, walls[fresh.wall].normal, fresh.geometry.contact_point, nullptr,

@@ -46,7 +46,9 @@ struct SceneSettings {
   bool specialise = true;
 };
 
-struct ContactRecord {
+// Cache-line aligned: threads update different contacts at once, and two records sharing a line
+// would make every update a cache miss for the other thread (false sharing).
+struct alignas(64) ContactRecord {
   std::uint32_t a = 0;  // body index (end 1); unused for a wall contact
   std::uint32_t b = 0;  // body index (end 2)
   std::int32_t wall = -1;  // wall index (end 1) for a body-wall contact, else -1

@@ -24,7 +24,13 @@ inline plugin::LocalAxes transport_axes(const plugin::LocalAxes& previous, const
   const Eigen::Vector3d n = new_normal.normalized();
   plugin::LocalAxes axes;
   axes.normal = n;
-  const Eigen::Vector3d s = rotate_between(previous.normal, n, previous.shear_s);
+  // The minimal rotation taking the old normal m to n, applied to a vector v normal to m (Rodrigues'
+  // formula reduced): R v = v - (v . n) / (1 + m . n) (m + n). No square root, no cross product;
+  // near a half turn (m . n -> -1) the general form handles the ill-defined axis.
+  const double cosine = previous.normal.dot(n);
+  const Eigen::Vector3d s = cosine > -0.5 ? Eigen::Vector3d(previous.shear_s - previous.shear_s.dot(n) / (1.0 + cosine) *
+                                                                                   (previous.normal + n))
+                                          : rotate_between(previous.normal, n, previous.shear_s);
   axes.shear_s = (s - s.dot(n) * n).normalized();  // remove round-off drift out of the plane
   axes.shear_t = n.cross(axes.shear_s);
   return axes;
