@@ -39,9 +39,10 @@ struct EllipsoidContact {
   int iterations = 0;
 };
 
-// The engine's tolerance on the Newton step in lambda (the knee of the front in docs/performance.md:
-// looser saves under one iteration, tighter is below round-off).
-inline constexpr double kLambdaTolerance = 1e-13;
+// The engine's tolerance on the Newton step in lambda: the knee of the narrow-phase front in
+// docs/performance.md. Newton converges quadratically, so after a step below 1e-7 lambda is within
+// about 1e-14 and the depth is at round-off (5e-13 relative, as with 1e-13), one iteration sooner.
+inline constexpr double kLambdaTolerance = 1e-7;
 
 // lambda_guess: the previous step's maximiser (warm start), or 0.5. lambda_tolerance: converged when
 // the Newton step in lambda is below it (or S' is zero to round-off).
