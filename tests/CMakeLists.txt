@@ -70,6 +70,16 @@ add_test(NAME cli.triaxial_tiny_run_writes_summary
 add_test(NAME cli.triaxial_stop_and_resume
   COMMAND sh -c "d=\"$1\"; shift; rm -rf \"$d\"; \"$0\" \"$@\" --out \"$d\" --stop-at-step 3000; test $? -eq 130 && test -s \"$d/checkpoint.hmc\" && \"$0\" triaxial --resume \"$d\" --no-progress && test -s \"$d/summary.json\" && test ! -e \"$d/checkpoint.hmc\""
           ${HARNESS} ${CMAKE_CURRENT_BINARY_DIR}/tiny_resume ${TINY})
+add_test(NAME cli.bench_bed_zero_particles_exits_2
+  COMMAND sh ${EXPECT} 2 "--particles = 0 is out of range" ${HARNESS} bench bed --particles 0)
+add_test(NAME cli.bench_bed_nan_dt_exits_2
+  COMMAND sh ${EXPECT} 2 "--dt = nan" ${HARNESS} bench bed --dt nan)
+add_test(NAME cli.bench_suite_unknown_section_exits_2
+  COMMAND sh ${EXPECT} 2 "section 'fast' is unknown" ${HARNESS} bench suite --sections fast --out ${CMAKE_CURRENT_BINARY_DIR}/bench_unknown)
+# A tiny bed end to end: built into a fresh cache, timed on two threads, JSON fields present.
+add_test(NAME cli.bench_bed_tiny_json
+  COMMAND sh -c "d=\"$1\"; shift; rm -rf \"$d\" && \"$0\" bench bed --shape P1 --particles 40 --box 0.03 --steps 20 --threads 2 --json --cache \"$d\" > \"$d.json\" && grep -q '\"particle_steps_per_second\"' \"$d.json\" && grep -q '\"contacts_per_particle\"' \"$d.json\" && grep -q '\"built_now\": true' \"$d.json\""
+          ${HARNESS} ${CMAKE_CURRENT_BINARY_DIR}/bench_bed_cache)
 add_test(NAME cli.plugin_info_lists_name
   COMMAND sh -c "\"$0\" plugin-info | grep -q 'contactmodelmechanical3dhertzmorph'" ${HARNESS})
 if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
