@@ -18,6 +18,7 @@
 #include "engine/timestep.h"
 #include "experiments/lattice_pack.h"
 #include "geometry/ellipsoid_contact.h"
+#include "geometry/pair_samples.h"
 #include "host/plugin_library.h"
 
 namespace {
@@ -32,36 +33,10 @@ const host::PluginLibrary& library() {
   return loaded;
 }
 
-// 1,024 random P3 pairs overlapping by about 0.1 % of the minor semi-axis, random orientations.
-struct PairSet {
-  std::vector<geometry::EllipsoidPose> a, b;
-  std::vector<double> lambda;
-  PairSet() {
-    const SemiAxes axes = semi_axes_eq5({0.5, 0.25, 0.0063});
-    std::mt19937_64 random(7);
-    std::uniform_real_distribution<double> unit(-1.0, 1.0);
-    for (int i = 0; i < 1024; ++i) {
-      auto turn = [&] {
-        return Eigen::AngleAxisd(3.14159 * unit(random), Eigen::Vector3d(unit(random), unit(random), unit(random)).normalized())
-            .toRotationMatrix();
-      };
-      geometry::EllipsoidPose pa{Eigen::Vector3d::Zero(), turn(), axes}, pb{Eigen::Vector3d::Zero(), turn(), axes};
-      const Eigen::Vector3d direction = Eigen::Vector3d(unit(random), unit(random), unit(random)).normalized();
-      double near = 0.0, far = 4.0 * axes.c;  // bisection on the distance for gap = -2.5e-6 m
-      for (int k = 0; k < 60; ++k) {
-        pb.position = 0.5 * (near + far) * direction;
-        (geometry::ellipsoid_contact(pa, pb).gap < -2.5e-6 ? near : far) = 0.5 * (near + far);
-      }
-      pb.position = near * direction;
-      a.push_back(pa);
-      b.push_back(pb);
-      lambda.push_back(geometry::ellipsoid_contact(pa, pb).lambda);
-    }
-  }
-};
-
+// 1,024 random P3 pairs overlapping by 2.5e-6 m (about 0.1 % of the minor semi-axis).
+using PairSet = geometry::PairSamples;
 const PairSet& pairs() {
-  static const PairSet set;
+  static const PairSet set = geometry::random_overlapping_pairs({0.5, 0.25, 0.0063}, 1024, 2.5e-6, 7);
   return set;
 }
 

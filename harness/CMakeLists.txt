@@ -29,7 +29,8 @@ add_library(harness_core STATIC
   io/plot_script.cpp
   experiments/bed.cpp
   io/lammps_data.cpp
-  experiments/bench_suite.cpp)
+  experiments/bench_suite.cpp
+  geometry/pair_samples.cpp)
 target_include_directories(harness_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_definitions(harness_core PRIVATE HERTZMORPH_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
                            HERTZMORPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

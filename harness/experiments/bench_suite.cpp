@@ -5,12 +5,12 @@
 #include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
-#include <random>
 
 #include "experiments/collide.h"
 #include "experiments/triaxial.h"
 #include "experiments/twoparticle.h"
 #include "geometry/ellipsoid_contact.h"
+#include "geometry/pair_samples.h"
 #include "hertzmorph/input_error.h"
 
 namespace hertzmorph::experiments {
@@ -82,39 +82,8 @@ Json impacts(const plugin::ContactModelMechanical& prototype, int repeat) {
   return points;
 }
 
-// 1,024 random P3 pairs, each overlapping by 2.5e-6 m along a random direction (as bench_engine).
-struct PairSet {
-  std::vector<geometry::EllipsoidPose> a, b;
-  std::vector<double> lambda;  // converged, for the warm start
-};
-
-PairSet make_pairs() {
-  PairSet set;
-  const SemiAxes axes = semi_axes_eq5({0.5, 0.25, 0.0063});
-  std::mt19937_64 random(7);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  for (int i = 0; i < 1024; ++i) {
-    auto turn = [&] {
-      return Eigen::AngleAxisd(3.14159 * unit(random), Eigen::Vector3d(unit(random), unit(random), unit(random)).normalized())
-          .toRotationMatrix();
-    };
-    geometry::EllipsoidPose pa{Eigen::Vector3d::Zero(), turn(), axes}, pb{Eigen::Vector3d::Zero(), turn(), axes};
-    const Eigen::Vector3d direction = Eigen::Vector3d(unit(random), unit(random), unit(random)).normalized();
-    double near = 0.0, far = 4.0 * axes.c;
-    for (int k = 0; k < 60; ++k) {
-      pb.position = 0.5 * (near + far) * direction;
-      (geometry::ellipsoid_contact(pa, pb).gap < -2.5e-6 ? near : far) = 0.5 * (near + far);
-    }
-    pb.position = near * direction;
-    set.a.push_back(pa);
-    set.b.push_back(pb);
-    set.lambda.push_back(geometry::ellipsoid_contact(pa, pb).lambda);
-  }
-  return set;
-}
-
 Json narrow_phase(int repeat) {
-  const PairSet set = make_pairs();
+  const geometry::PairSamples set = geometry::random_overlapping_pairs({0.5, 0.25, 0.0063}, 1024, 2.5e-6, 7);
   std::vector<geometry::EllipsoidContact> reference;
   for (std::size_t i = 0; i < set.a.size(); ++i)
     reference.push_back(geometry::ellipsoid_contact(set.a[i], set.b[i], 0.5, 1e-15));
