@@ -39,10 +39,12 @@ struct EllipsoidContact {
   int iterations = 0;
 };
 
-// The engine's tolerance on the Newton step in lambda: the knee of the narrow-phase front in
-// docs/performance.md. Newton converges quadratically, so after a step below 1e-7 lambda is within
-// about 1e-14 and the depth is at round-off (5e-13 relative, as with 1e-13), one iteration sooner.
-inline constexpr double kLambdaTolerance = 1e-7;
+// The engine's tolerance on the Newton step in lambda. The narrow-phase front in
+// docs/performance.md has its knee at 1e-7 for ordinary pairs (round-off depth one iteration
+// sooner), but the tolerance is absolute: for extreme size ratios lambda itself is ~1e-12, and the
+// fuzzer found a 1 um sphere against a 1 m plate where 1e-7 stopped one step early with the
+// surface point off the small body. So it stays at 1e-13 until the test is made relative to lambda.
+inline constexpr double kLambdaTolerance = 1e-13;
 
 // lambda_guess: the previous step's maximiser (warm start), or 0.5. lambda_tolerance: converged when
 // the Newton step in lambda is below it (or S' is zero to round-off).
