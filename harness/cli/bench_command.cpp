@@ -146,9 +146,7 @@ int run_suite(const Paths& paths, const SuiteOptions& o) {
   config.sections = o.sections;
   config.repeat = static_cast<int>(require("--repeat", o.repeat, closed_closed(1.0, 100.0)));
   config.scratch_directory = std::filesystem::temp_directory_path().string();
-  for (const std::string& section : o.sections)
-    if (section != "impacts" && section != "narrow" && section != "geometry" && section != "triaxial")
-      throw InputError("--sections: section '" + section + "' is unknown; valid sections are impacts, narrow, geometry, triaxial");
+  experiments::check_bench_sections(o.sections);  // before anything is written
   const host::PluginLibrary plugin(paths.model.empty() ? host::default_plugin_path() : paths.model);
   const host::ModelPtr prototype = plugin.create_instance();
   io::ensure_directory(o.out_dir);

@@ -9,6 +9,7 @@
 #include <random>
 #include <sstream>
 
+#include "experiments/bench_suite.h"
 #include "experiments/random_pack.h"
 #include "hertzmorph/input_error.h"
 #include "io/atomic_file.h"
@@ -194,10 +195,7 @@ BedTiming time_bed(const plugin::ContactModelMechanical& prototype, const io::Ma
         t.max_speed = std::max(t.max_speed, scene.bodies.velocity[i].norm());
     }
   }
-  std::vector<double> sorted = t.seconds;
-  std::sort(sorted.begin(), sorted.end());
-  t.median_seconds = sorted.size() % 2 == 1 ? sorted[sorted.size() / 2]
-                                            : 0.5 * (sorted[sorted.size() / 2 - 1] + sorted[sorted.size() / 2]);
+  t.median_seconds = median(t.seconds);
   t.particle_steps_per_second = static_cast<double>(t.particles) * static_cast<double>(steps) / t.median_seconds;
   return t;
 }

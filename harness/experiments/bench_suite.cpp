@@ -21,12 +21,6 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
-double median(std::vector<double> values) {
-  std::sort(values.begin(), values.end());
-  const std::size_t n = values.size();
-  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-}
-
 double relative(double value, double reference) { return std::abs(value - reference) / std::abs(reference); }
 
 // Hertz's elastic impact of two equal spheres (radius R, mass m, relative speed v):
@@ -217,11 +211,21 @@ Json triaxial_front(const plugin::ContactModelMechanical& prototype, const std::
 
 }  // namespace
 
-Json run_bench_suite(const plugin::ContactModelMechanical& prototype, const BenchSuiteConfig& config) {
-  require("repeat", config.repeat, closed_closed(1.0, 100.0));
-  for (const std::string& section : config.sections)
+double median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+void check_bench_sections(const std::vector<std::string>& sections) {
+  for (const std::string& section : sections)
     if (section != "impacts" && section != "narrow" && section != "geometry" && section != "triaxial")
       throw InputError("bench suite: section '" + section + "' is unknown; valid sections are impacts, narrow, geometry, triaxial");
+}
+
+Json run_bench_suite(const plugin::ContactModelMechanical& prototype, const BenchSuiteConfig& config) {
+  require("repeat", config.repeat, closed_closed(1.0, 100.0));
+  check_bench_sections(config.sections);
   Json out = Json::object();
   for (const std::string& section : config.sections) {
     const auto start = Clock::now();

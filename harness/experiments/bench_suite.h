@@ -29,6 +29,12 @@ struct BenchSuiteConfig {
   std::string scratch_directory = "/tmp";  // for the triaxial runs' own output
 };
 
+// The median of timed repetitions (values must not be empty).
+double median(std::vector<double> values);
+
+// Throws InputError naming the first section that is not impacts, narrow, geometry or triaxial.
+void check_bench_sections(const std::vector<std::string>& sections);
+
 // The sections' points as JSON ({"impacts": [...], ...}); throws InputError on an unknown section.
 nlohmann::ordered_json run_bench_suite(const plugin::ContactModelMechanical& prototype, const BenchSuiteConfig& config);
 
