@@ -21,6 +21,18 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
+// The median wall time of `repeat` calls of run().
+template <class Run>
+double median_seconds(int repeat, Run&& run) {
+  std::vector<double> seconds;
+  for (int k = 0; k < repeat; ++k) {
+    const auto start = Clock::now();
+    run();
+    seconds.push_back(seconds_since(start));
+  }
+  return median(seconds);
+}
+
 double relative(double value, double reference) { return std::abs(value - reference) / std::abs(reference); }
 
 // Hertz's elastic impact of two equal spheres (radius R, mass m, relative speed v):
@@ -48,13 +60,8 @@ Json impacts(const plugin::ContactModelMechanical& prototype, int repeat) {
     config.convention = Convention::hertz;
     config.energy_tracking = false;
     config.timestep = duration / steps_per_contact;
-    std::vector<double> seconds;
     CollideResult r;
-    for (int k = 0; k < repeat; ++k) {
-      const auto start = Clock::now();
-      r = run_collide(prototype, config);
-      seconds.push_back(seconds_since(start));
-    }
+    const double seconds = median_seconds(repeat, [&] { r = run_collide(prototype, config); });
     const double duration_error = relative(r.contact_duration, duration);
     const double overlap_error = relative(r.max_overlap, overlap);
     const double restitution_error = std::abs(r.restitution_normal - 1.0);
@@ -71,7 +78,7 @@ Json impacts(const plugin::ContactModelMechanical& prototype, int repeat) {
                       {"max_overlap_error", overlap_error},
                       {"restitution_error", restitution_error},
                       {"error", std::max({duration_error, overlap_error, restitution_error})},
-                      {"seconds", median(seconds)}});
+                      {"seconds", seconds}});
   }
   return points;
 }
@@ -135,13 +142,8 @@ Json geometry_front(const plugin::ContactModelMechanical& prototype, int repeat)
           config.spheres = spheres;
           config.pebble_curvature = std::string(curvature) == "pebble";
         }
-        std::vector<double> seconds;
         TwoParticleResult r;
-        for (int k = 0; k < repeat; ++k) {
-          const auto start = Clock::now();
-          r = run_twoparticle(prototype, config);
-          seconds.push_back(seconds_since(start));
-        }
+        const double seconds = median_seconds(repeat, [&] { r = run_twoparticle(prototype, config); });
         const double steps = static_cast<double>(r.normal_steps + r.shear_steps);
         const double force_error = relative(r.hertz.dem, r.hertz.theory);
         const double shear_error = relative(r.shear_elastic.dem, r.shear_elastic.theory);
@@ -157,8 +159,8 @@ Json geometry_front(const plugin::ContactModelMechanical& prototype, int repeat)
                           {"surface_error_max", r.clump_surface_error_max},
                           {"error", std::max(force_error, shear_error)},
                           {"steps", steps},
-                          {"seconds", median(seconds)},
-                          {"seconds_per_step", median(seconds) / steps}});
+                          {"seconds", seconds},
+                          {"seconds_per_step", seconds / steps}});
       }
   return points;
 }
