@@ -16,6 +16,9 @@ option(HERTZMORPH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSan
 option(HERTZMORPH_BUILD_TESTS "Build the Catch2 tests" ON)
 option(HERTZMORPH_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(HERTZMORPH_FUZZ "Build the libFuzzer targets of tests/fuzz (needs clang)" OFF)
+# Only the plugin (contactmodel/ and hertzmorph_physics), e.g. for scripts/build-windows-dll.sh:
+# no harness, tests, fuzzers or benchmarks, and no fmt, CLI11, Catch2 or OpenMP.
+option(HERTZMORPH_PLUGIN_ONLY "Build only the contact-model plugin" OFF)
 
 # Stable artefact paths that scripts rely on: build/bin/harness and
 # build/lib/contactmodelmechanical3dhertzmorph.so
@@ -41,15 +44,43 @@ if(HERTZMORPH_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(fmt REQUIRED)
-find_package(nlohmann_json 3.2 REQUIRED)
-find_package(CLI11 REQUIRED)
-# Threads for contact detection and forces (SceneSettings::threads); without OpenMP the engine runs
-# serially with the same results.
-option(HERTZMORPH_OPENMP "Use OpenMP threads in the engine when the compiler has them" ON)
-if(HERTZMORPH_OPENMP)
-  find_package(OpenMP COMPONENTS CXX)
+if(HERTZMORPH_PLUGIN_ONLY)
+  # The plugin's two header-only libraries. A cross build cannot find_package the build machine's
+  # (outside the target root): name the directory holding Eigen/ (/usr/include/eigen3) and the one
+  # holding nlohmann/ -- never /usr/include itself (glibc's headers); build-windows-dll.sh links it.
+  set(HERTZMORPH_EIGEN_INCLUDE_DIR "" CACHE PATH "Directory holding Eigen/Core (empty: find_package)")
+  set(HERTZMORPH_JSON_INCLUDE_DIR "" CACHE PATH "Directory holding nlohmann/json.hpp (empty: find_package)")
+  foreach(dep "EIGEN;Eigen3::Eigen;Eigen/Core" "JSON;nlohmann_json::nlohmann_json;nlohmann/json.hpp")
+    list(GET dep 0 name)
+    list(GET dep 1 target)
+    list(GET dep 2 header)
+    set(dir "${HERTZMORPH_${name}_INCLUDE_DIR}")
+    if(dir)
+      get_filename_component(real "${dir}" REALPATH)
+      if(NOT EXISTS "${dir}/${header}" OR real MATCHES "^/usr(/local)?/include/?$")
+        message(FATAL_ERROR "HERTZMORPH_${name}_INCLUDE_DIR=${dir}: needs ${header} and must not be /usr/include")
+      endif()
+      add_library(${target} INTERFACE IMPORTED)
+      set_target_properties(${target} PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${dir}")
+    endif()
+  endforeach()
+  if(NOT TARGET Eigen3::Eigen)
+    find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+  endif()
+  if(NOT TARGET nlohmann_json::nlohmann_json)
+    find_package(nlohmann_json 3.2 REQUIRED)
+  endif()
+else()
+  find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+  find_package(fmt REQUIRED)
+  find_package(nlohmann_json 3.2 REQUIRED)
+  find_package(CLI11 REQUIRED)
+  # Threads for contact detection and forces (SceneSettings::threads); without OpenMP the engine
+  # runs serially with the same results.
+  option(HERTZMORPH_OPENMP "Use OpenMP threads in the engine when the compiler has them" ON)
+  if(HERTZMORPH_OPENMP)
+    find_package(OpenMP COMPONENTS CXX)
+  endif()
 endif()
 
 # Layer 1 and the shared plugin interface: header-only, pure functions.
@@ -58,6 +89,9 @@ target_include_directories(hertzmorph_physics INTERFACE ${CMAKE_CURRENT_SOURCE_D
 target_link_libraries(hertzmorph_physics INTERFACE Eigen3::Eigen)
 
 add_subdirectory(contactmodel)
+if(HERTZMORPH_PLUGIN_ONLY)
+  return()  # nothing below: harness, tests, fuzzers, benchmarks
+endif()
 add_subdirectory(harness)
 
 if(HERTZMORPH_BUILD_TESTS)

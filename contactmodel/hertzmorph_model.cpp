@@ -30,6 +30,7 @@ enum Property : unsigned {
   kAspectRatio2,
   kSphericity2,
   kEquivalentDiameter2,
+  kShearCombination,
   kFirstReadOnly,
   kForce = kFirstReadOnly,
   kNormalForce,
@@ -50,6 +51,7 @@ constexpr std::array<const char*, kPropertyCount> kPropertyNames = {
     "poisson_ratio_2",      "friction",              "normal_damping_ratio", "shear_damping_ratio",
     "dashpot_mode",         "reference_gap",         "aspect_ratio_1",     "sphericity_1",
     "equivalent_diameter_1", "aspect_ratio_2",       "sphericity_2",       "equivalent_diameter_2",
+    "shear_combination",
     "force",                "normal_force",          "hertz_force",        "normal_dashpot_force",
     "shear_force",          "shear_dashpot_force",   "effective_radius",   "normal_stiffness",
     "shear_stiffness",      "overlap",               "slip"};
@@ -155,6 +157,7 @@ PropertyValue HertzMorphModel::getProperty(unsigned index) const {
     case kAspectRatio2: return p.shape[1].aspect_ratio;
     case kSphericity2: return p.shape[1].sphericity_index;
     case kEquivalentDiameter2: return p.shape[1].equivalent_diameter;
+    case kShearCombination: return std::string(p.shear_combination == ShearCombination::mean ? "mean" : "pfc");
     case kForce: return getForce();
     case kNormalForce: return r.hertz_force + r.normal_dashpot_force;
     case kHertzForce: return r.hertz_force;
@@ -197,11 +200,19 @@ bool HertzMorphModel::setProperty(unsigned index, const PropertyValue& value) {
     case kShearDampingRatio: next.shear_damping_ratio = as_number(index, value, damping_ratio_range()); break;
     case kDashpotMode: {
       const auto* mode = std::get_if<long long>(&value);
-      if (mode == nullptr || (*mode != 0 && *mode != 1))
-        throw InputError("dashpot_mode expects the integer 0 (full dashpots) or 1 (no tension from the normal "
-                         "dashpot), got " +
+      if (mode == nullptr || *mode < 0 || *mode > 3)
+        throw InputError("dashpot_mode expects an integer in [0, 3] (PFC's dp_mode: 0 full dashpots, 1 no tension "
+                         "from the normal dashpot, 2 no shear dashpot while slipping, 3 both), got " +
                          (mode ? std::to_string(*mode) : std::string("a ") + type_name(value)));
       next.dashpot_mode = *mode;
+      break;
+    }
+    case kShearCombination: {
+      const auto* text = std::get_if<std::string>(&value);
+      if (text == nullptr || (*text != "mean" && *text != "pfc"))
+        throw InputError("shear_combination expects 'mean' (the article's Eq 22) or 'pfc' (PFC Hertz's rule), got " +
+                         (text ? "'" + *text + "'" : std::string("a ") + type_name(value)));
+      next.shear_combination = *text == "mean" ? ShearCombination::mean : ShearCombination::pfc;
       break;
     }
     case kReferenceGap: next.reference_gap = as_number(index, value, kReferenceGapRange); break;
@@ -228,7 +239,9 @@ void HertzMorphModel::update_derived() {
   }
   DerivedCoefficients d;
   d.effective_modulus = effective_young_modulus_eq14(properties_.material[0], properties_.material[1]);
-  d.shear = effective_shear_eq22(properties_.material[0], properties_.material[1]);
+  d.shear = properties_.shear_combination == ShearCombination::mean
+                ? effective_shear_eq22(properties_.material[0], properties_.material[1])
+                : effective_shear_pfc_hertz(properties_.material[0], properties_.material[1]);
   d.shear_stiffness_prefactor = shear_stiffness_prefactor_eq21(d.shear.shear_modulus, d.shear.poisson_ratio);
   d.normal_timestep_factor = dashpot_timestep_factor(properties_.normal_damping_ratio);
   d.shear_timestep_factor = dashpot_timestep_factor(properties_.shear_damping_ratio);
@@ -345,7 +358,7 @@ bool HertzMorphModel::forceDisplacementLaw(ContactState& state, double timestep)
   if (p.normal_damping_ratio > 0.0) {
     r.normal_dashpot_force = normal_dashpot_force_eq19(p.normal_damping_ratio, state.effective_mass,
                                                        r.normal_stiffness, -du.x() / timestep);
-    if (p.dashpot_mode == 1 && r.hertz_force + r.normal_dashpot_force < 0.0)
+    if ((p.dashpot_mode == 1 || p.dashpot_mode == 3) && r.hertz_force + r.normal_dashpot_force < 0.0)
       r.normal_dashpot_force = -r.hertz_force;
   }
   const Eigen::Vector2d previous_shear = r.shear_force;
@@ -360,10 +373,10 @@ bool HertzMorphModel::forceDisplacementLaw(ContactState& state, double timestep)
     r.shear_force.setZero();
     r.slipping = shear_increment.squaredNorm() > 0.0;
   }
-  // While slipping the tangential force is the Coulomb force alone: no shear dashpot on top of it
-  // (PFC's dashpot modes 2 and 3), so that |F_s| never exceeds mu F_n.
+  // Modes 2 and 3 (the default 2): while slipping the tangential force is the Coulomb force alone,
+  // no shear dashpot on top of it, so that |F_s| never exceeds mu F_n. Modes 0 and 1 keep it.
   r.shear_dashpot_force.setZero();
-  if (p.shear_damping_ratio > 0.0 && !r.slipping)
+  if (p.shear_damping_ratio > 0.0 && !(r.slipping && p.dashpot_mode >= 2))
     r.shear_dashpot_force = shear_dashpot_force_eq26(p.shear_damping_ratio, state.effective_mass, r.shear_stiffness,
                                                      shear_increment / timestep);
   const double tangent = hertz_tangent_stiffness(r.hertz_force, r.overlap);
@@ -378,7 +391,8 @@ bool HertzMorphModel::forceDisplacementLaw(ContactState& state, double timestep)
       // Shear displacement not taken up elastically is slip; it dissipates the mean force times it.
       const Eigen::Vector2d elastic_increment = -(r.shear_force - previous_shear) / r.shear_stiffness;
       const Eigen::Vector2d slip_increment = shear_increment - elastic_increment;
-      e.slip -= 0.5 * (previous_shear + r.shear_force).dot(slip_increment);
+      // Only dissipation accumulates (PFC clamps the increment the same way).
+      e.slip -= std::min(0.0, 0.5 * (previous_shear + r.shear_force).dot(slip_increment));
     }
   }
   // Finite inputs can still overflow the law (an overlap, a modulus, a curvature, an increment or a
@@ -448,22 +462,58 @@ EffectiveStiffness HertzMorphModel::getEffectiveTranslationalStiffness() const {
   return results_.timestep_stiffness;
 }
 
-void HertzMorphModel::propagateStateInformation(const ContactModelMechanical& old_model, const LocalAxes& old_axes,
+void HertzMorphModel::propagateStateInformation(ContactModelMechanical& old_model, const LocalAxes& old_axes,
                                                 const LocalAxes& new_axes) {
   check_axes("old_axes", old_axes);
   check_axes("new_axes", new_axes);
-  const auto* old = dynamic_cast<const HertzMorphModel*>(&old_model);
+  auto* old = dynamic_cast<HertzMorphModel*>(&old_model);
   if (old == nullptr)
     throw InputError("propagateStateInformation: the old model is '" + old_model.getName() +
                      "', expected 'hertzmorph'");
-  // The old elastic shear force, in global axes; turn it with the normal, then read it in the
-  // new shear axes.
+  if (old == this) return;  // handing a model to itself changes nothing
+  // The old elastic shear force, in global axes; turn it with the normal (the minimal rotation
+  // taking the old normal to the new one), read it in the new shear axes and add it to ours.
   const Eigen::Vector3d old_shear =
       old->results_.shear_force.x() * old_axes.shear_s + old->results_.shear_force.y() * old_axes.shear_t;
   const Eigen::Vector3d turned = rotate_between(old_axes.normal, new_axes.normal, old_shear);
-  results_.shear_force = Eigen::Vector2d(new_axes.shear_s.dot(turned), new_axes.shear_t.dot(turned));
-  results_.slipping = old->results_.slipping;
-  if (old->energies_) energies_ = std::make_unique<ContactEnergies>(*old->energies_);
+  results_.shear_force += Eigen::Vector2d(new_axes.shear_s.dot(turned), new_axes.shear_t.dot(turned));
+  old->results_.shear_force.setZero();
+  old->results_.shear_dashpot_force.setZero();
+  // Energies move across: added to ours, zeroed in the old model.
+  if (old->energies_) {
+    if (!energies_) energies_ = std::make_unique<ContactEnergies>();
+    energies_->strain += old->energies_->strain;
+    energies_->slip += old->energies_->slip;
+    energies_->dashpot += old->energies_->dashpot;
+    *old->energies_ = ContactEnergies{};
+  }
+}
+
+void HertzMorphModel::setForce(const Eigen::Vector3d& local_force, double gap) {
+  if (!local_force.allFinite())
+    throw InputError("setForce: force = (" + format_number(local_force.x()) + ", " + format_number(local_force.y()) +
+                     ", " + format_number(local_force.z()) + ") N is not finite; valid range is finite values");
+  require("setForce: gap", gap, any_finite("m"));
+  double reference_gap = properties_.reference_gap;
+  if (local_force.x() > 0.0) {
+    // The overlap at which Eq 15 gives this force with the contact's current effective radius.
+    if (!derived_.current) update_derived();
+    if (!(results_.effective_radius > 0.0) || properties_.convention == Convention::elliptic)
+      throw InputError("setForce: a normal force needs the contact's effective radius from a step of the law "
+                       "(and is not supported under the elliptic convention); valid normal force before that is 0");
+    const double unit_overlap_force =
+        hertz_normal_force_eq15(properties_.convention, derived_.effective_modulus, results_.effective_radius, 1.0);
+    reference_gap = gap + std::cbrt(std::pow(local_force.x() / unit_overlap_force, 2.0));
+    require("setForce: reference_gap", reference_gap, kReferenceGapRange);
+  }
+  properties_.reference_gap = reference_gap;
+  results_.shear_force = local_force.tail<2>();
+  results_.shear_dashpot_force.setZero();
+  results_.normal_dashpot_force = 0.0;
+  if (local_force.x() > 0.0) {
+    results_.overlap = reference_gap - gap;
+    results_.hertz_force = local_force.x();
+  }
 }
 
 namespace {
@@ -531,9 +581,10 @@ void HertzMorphModel::restore(const std::string& archived) {
       throw InputError("restore: archive_version must be an integer; valid value is " + std::to_string(kArchiveVersion));
     // Compared as a JSON number: get<int>() would wrap 4294967297 to 1.
     const nlohmann::json& version = in.at("archive_version");
-    if (version != kArchiveVersion)
-      throw InputError("restore: archive_version = " + version.dump() + " is not supported; valid value is " +
+    if (version != kArchiveVersion && version != 1)
+      throw InputError("restore: archive_version = " + version.dump() + " is not supported; valid values are 1, " +
                        std::to_string(kArchiveVersion));
+    const bool version_1 = version == 1;  // no shear_combination; dashpot_mode 0, 1 meant PFC's 2, 3
     // Rebuild on a scratch model so that a bad archive leaves *this unchanged.
     HertzMorphModel* scratch = new HertzMorphModel();
     struct Destroyer {
@@ -543,7 +594,7 @@ void HertzMorphModel::restore(const std::string& archived) {
     const nlohmann::json& properties = in.at("properties");
     if (!properties.is_object()) throw InputError("restore: 'properties' must be an object");
     for (unsigned i = 1; i < kFirstReadOnly; ++i)
-      if (!properties.contains(property_name(i)))
+      if (!properties.contains(property_name(i)) && !(version_1 && i == kShearCombination))
         throw InputError(std::string("restore: the archive lacks property '") + property_name(i) + "'");
     for (auto it = properties.begin(); it != properties.end(); ++it) {
       const unsigned index = getPropertyIndex(it.key());
@@ -559,6 +610,12 @@ void HertzMorphModel::restore(const std::string& archived) {
       else if (v.is_number_integer()) value = v.get<long long>();
       else if (v.is_number()) value = v.get<double>();
       else throw InputError("restore: property '" + it.key() + "' has an unsupported JSON type");
+      if (version_1 && index == kDashpotMode) {
+        const auto* mode = std::get_if<long long>(&value);
+        if (mode == nullptr || (*mode != 0 && *mode != 1))
+          throw InputError("restore: a version 1 archive's dashpot_mode must be 0 or 1");
+        value = *mode + 2;
+      }
       scratch->setProperty(index, value);
     }
     const nlohmann::json& history = in.at("history");

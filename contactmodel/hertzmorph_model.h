@@ -15,7 +15,12 @@
 namespace hertzmorph::plugin {
 
 inline constexpr int kModelMinorVersion = 0;
-inline constexpr int kArchiveVersion = 1;
+// 2: dashpot_mode in PFC's numbering, shear_combination (an archive of version 1 is read with its
+// dashpot_mode 0, 1 as PFC's 2, 3).
+inline constexpr int kArchiveVersion = 2;
+
+// How the two ends' shear moduli and Poisson ratios combine for Eq 21.
+enum class ShearCombination { mean, pfc };
 
 // Settable properties. Invariant: every field holds a value accepted by setProperty.
 struct ModelProperties {
@@ -24,7 +29,10 @@ struct ModelProperties {
   double friction = 0.0;
   double normal_damping_ratio = 0.0;
   double shear_damping_ratio = 0.0;
-  long long dashpot_mode = 0;  // 0: full dashpots; 1: the normal dashpot never makes F_n < 0
+  // PFC Hertz's dp_mode: 0 full dashpots; 1 the normal dashpot never makes F_n < 0; 2 no shear
+  // dashpot while slipping; 3 both (1 and 2). The article's model is 2 (the default).
+  long long dashpot_mode = 2;
+  ShearCombination shear_combination = ShearCombination::mean;  // mean: Eq 22; pfc: PFC Hertz's rule
   double reference_gap = 0.0;  // m; active while gap <= reference_gap
   ShapeParameters shape[2] = {{1.0, 1.0, 0.0}, {1.0, 1.0, 0.0}};  // D_e = 0: no shape
 };
@@ -86,9 +94,12 @@ class alignas(64) HertzMorphModel final : public ContactModelMechanical {
 
   bool validate(ContactState& state, double timestep) override;
   bool checkActivity(double gap) const override { return gap <= properties_.reference_gap; }
+  double getActivityDistance() const override { return properties_.reference_gap; }
+  bool isSliding() const override { return results_.slipping; }
   bool forceDisplacementLaw(ContactState& state, double timestep) override;
-  void propagateStateInformation(const ContactModelMechanical& old_model, const LocalAxes& old_axes,
+  void propagateStateInformation(ContactModelMechanical& old_model, const LocalAxes& old_axes,
                                  const LocalAxes& new_axes) override;
+  void setForce(const Eigen::Vector3d& local_force, double gap) override;
   void resetForcesAndMoments() override;
   bool isOKToDelete() const override { return true; }
 

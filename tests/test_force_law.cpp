@@ -38,6 +38,31 @@ TEST_CASE("Eq 14 and Eq 22 for one and for two materials") {
   CHECK(shear.poisson_ratio == Approx(0.26));
 }
 
+TEST_CASE("PFC Hertz's rule for two materials' shear modulus and Poisson ratio, beside Eq 22") {
+  // Table 1 (10 GPa, 0.3: G_1 = 1e10 / 2.6 = 3.846154e9) on 200 GPa, 0.25 (G_2 = 2e11 / 2.5 = 8e10).
+  const ElasticMaterial rock{1e10, 0.3}, steel{2e11, 0.25};
+  // E* = 1 / (0.7 / 7.692308e9 + 0.75 / 1.6e11) = 1 / (9.1e-11 + 4.6875e-12) = 1.0450686e10 Pa
+  // g  = 1 / (1.7 / 3.846154e9 + 1.75 / 8e10)   = 1 / (4.42e-10 + 2.1875e-11) = 2.1557532e9 Pa
+  // nu = (4 g - E*) / (2 g - E*) = (8.6230127e9 - 1.0450686e10) / (4.3115063e9 - 1.0450686e10)
+  //    = -1.8276731e9 / -6.1391795e9 = 0.29770642;  G = 2 g (2 - nu) = 4.3115063e9 * 1.7022936 = 7.3394495e9 Pa
+  const EffectiveShear pfc = effective_shear_pfc_hertz(rock, steel);
+  CHECK(pfc.poisson_ratio == Approx(0.29770642).epsilon(1e-7));
+  CHECK(pfc.shear_modulus == Approx(7.3394495e9).epsilon(1e-7));
+  // Its normal part G / (1 - nu) is Eq 14's E_e: 7.3394495e9 / 0.70229358 = 1.0450686e10.
+  CHECK(pfc.shear_modulus / (1.0 - pfc.poisson_ratio) == Approx(effective_young_modulus_eq14(rock, steel)).epsilon(1e-12));
+  // Eq 22's arithmetic means for the same pair: G_e = (3.846154e9 + 8e10) / 2 = 4.1923077e10, nu_e = 0.275,
+  // 5.7 times PFC's G.
+  const EffectiveShear mean = effective_shear_eq22(rock, steel);
+  CHECK(mean.shear_modulus == Approx(4.1923077e10).epsilon(1e-7));
+  // One material: both rules give G and nu back.
+  const EffectiveShear same = effective_shear_pfc_hertz(rock, rock);
+  CHECK(same.shear_modulus == Approx(3.846154e9).epsilon(1e-6));
+  CHECK(same.poisson_ratio == Approx(0.3).epsilon(1e-12));
+  // Equal Poisson ratios: G is the harmonic mean 2 G_1 G_2 / (G_1 + G_2); 3.8 and 80 GPa give 7.255 GPa.
+  const ElasticMaterial soft{3.8e9 * 2.6, 0.3}, hard{80e9 * 2.6, 0.3};
+  CHECK(effective_shear_pfc_hertz(soft, hard).shear_modulus == Approx(2.0 * 3.8e9 * 80e9 / 83.8e9).epsilon(1e-12));
+}
+
 TEST_CASE("Eq 15 Hertz normal force, both conventions") {
   const double e_e = 5.4945055e9, r_m = 1.25e-3, overlap = 5e-6;
   // paper: (4/3) E_e sqrt(R_m) delta^1.5 = 7.326007e9 * 0.0353553 * 1.118034e-8 = 2.895859 N

@@ -110,19 +110,20 @@ TEST_CASE("fuzz regression: setProperty refuses an equivalent diameter that Eq 5
 
 // fuzz_archive_restore (seed version_wraps_to_1): archive_version 4294967297 was read with
 // get<int>(), which wraps it to 1, so an archive of an unknown version was accepted.
-TEST_CASE("fuzz regression: restore refuses an archive_version that wraps to 1 as an int") {
+TEST_CASE("fuzz regression: restore refuses an archive_version that wraps to a valid one as an int") {
   const ModelPtr model = table1_model();
   const std::string archived = model->archive();
   std::string wrapped = archived;
-  const std::string version = "\"archive_version\":1";
+  const std::string version = "\"archive_version\":2";
   const auto at = wrapped.find(version);
   REQUIRE(at != std::string::npos);
-  wrapped.replace(at, version.size(), "\"archive_version\":4294967297");
+  // 4294967298 = 2^32 + 2 wraps to 2 (the current version) as a 32-bit int.
+  wrapped.replace(at, version.size(), "\"archive_version\":4294967298");
   const ModelPtr target = library().create_instance();
   const std::string unchanged = target->archive();
-  CHECK_THROWS_WITH(target->restore(wrapped), Catch::Contains("archive_version = 4294967297 is not supported"));
+  CHECK_THROWS_WITH(target->restore(wrapped), Catch::Contains("archive_version = 4294967298 is not supported"));
   CHECK(target->archive() == unchanged);
-  CHECK_NOTHROW(target->restore(archived));  // version 1 itself still restores
+  CHECK_NOTHROW(target->restore(archived));  // version 2 itself still restores
 }
 
 // A directed input for fuzz_json_inputs (libFuzzer's 4096-byte inputs cannot nest deeply enough):

@@ -71,7 +71,7 @@ TEST_CASE("plugin exports: name, versions, createInstance") {
 TEST_CASE("properties by name and 1-based index, read-only ones refused") {
   const ModelPtr model = library().create_instance();
   const auto names = split_names(model->getProperties());
-  REQUIRE(names.size() == 27);
+  REQUIRE(names.size() == 28);
   CHECK(names.front() == "convention");
   for (unsigned i = 1; i <= names.size(); ++i) CHECK(model->getPropertyIndex(names[i - 1]) == i);
   CHECK(model->getPropertyIndex("no_such_property") == 0);
@@ -83,7 +83,7 @@ TEST_CASE("properties by name and 1-based index, read-only ones refused") {
   }
   CHECK_FALSE(model->getPropertyReadOnly(index_of(*model, "friction")));
   CHECK_THROWS_WITH(model->getProperty(0), Catch::Contains("property index 0 is unknown"));
-  CHECK_THROWS_WITH(model->setProperty(99, 1.0), Catch::Contains("valid range is [1, 27]"));
+  CHECK_THROWS_WITH(model->setProperty(99, 1.0), Catch::Contains("valid range is [1, 28]"));
 }
 
 TEST_CASE("set/get round trip of every settable property") {
@@ -102,8 +102,13 @@ TEST_CASE("set/get round trip of every settable property") {
     CHECK(timestep_changes == (std::string(name) != "friction" && std::string(name) != "reference_gap"));
     CHECK(number(*model, name) == value);
   }
-  set(*model, "dashpot_mode", 1LL);
-  CHECK(std::get<long long>(model->getProperty(index_of(*model, "dashpot_mode"))) == 1);
+  // PFC's dp_mode numbering; the default is 2 (no shear dashpot while slipping), the article's.
+  CHECK(std::get<long long>(model->getProperty(index_of(*model, "dashpot_mode"))) == 2);
+  set(*model, "dashpot_mode", 3LL);
+  CHECK(std::get<long long>(model->getProperty(index_of(*model, "dashpot_mode"))) == 3);
+  CHECK(std::get<std::string>(model->getProperty(index_of(*model, "shear_combination"))) == "mean");
+  set(*model, "shear_combination", std::string("pfc"));
+  CHECK(std::get<std::string>(model->getProperty(index_of(*model, "shear_combination"))) == "pfc");
   // An integer is accepted where a number is expected.
   set(*model, "young_modulus_1", 5000000000LL);
   CHECK(number(*model, "young_modulus_1") == 5e9);
@@ -131,7 +136,9 @@ TEST_CASE("bad property values throw naming property, value and range, and chang
       {"friction", true, "got a bool"},
       {"convention", std::string("classic"), "convention = 'classic' is unknown; valid values are paper, hertz"},
       {"convention", 1.0, "convention expects a string"},
-      {"dashpot_mode", 2LL, "dashpot_mode expects the integer 0"},
+      {"dashpot_mode", 4LL, "dashpot_mode expects an integer in [0, 3]"},
+      {"dashpot_mode", -1LL, "dashpot_mode expects an integer in [0, 3]"},
+      {"shear_combination", std::string("harmonic"), "shear_combination expects 'mean'"},
       {"reference_gap", Eigen::Vector3d(1, 2, 3), "reference_gap expects a number"},
   };
   for (const Bad& b : bad) {
@@ -379,10 +386,23 @@ TEST_CASE("archive and restore round trip; bad archives refused with the model u
   CHECK_THROWS_WITH(restored->restore(R"({"model":"hertzmorph","archive_version":1,"properties":{},"history":{}})"),
                     Catch::Contains("lacks property 'convention'"));
   std::string fractional = saved;
-  fractional.replace(fractional.find("\"archive_version\":1"), std::string("\"archive_version\":1").size(),
+  fractional.replace(fractional.find("\"archive_version\":2"), std::string("\"archive_version\":2").size(),
                      "\"archive_version\":1.5");
   CHECK_THROWS_WITH(restored->restore(fractional), Catch::Contains("archive_version must be an integer"));
   CHECK(restored->archive() == unchanged);
+
+  // A version 1 archive (before PFC's dashpot numbering): no shear_combination (it restores as
+  // "mean"), and its dashpot_mode 0 / 1 were what PFC calls 2 / 3.
+  std::string version_1 = saved;
+  version_1.replace(version_1.find("\"archive_version\":2"), std::string("\"archive_version\":2").size(),
+                    "\"archive_version\":1");
+  version_1.replace(version_1.find("\"dashpot_mode\":2"), std::string("\"dashpot_mode\":2").size(),
+                    "\"dashpot_mode\":1");
+  version_1.replace(version_1.find(",\"shear_combination\":\"mean\""), std::string(",\"shear_combination\":\"mean\"").size(), "");
+  const ModelPtr old = library().create_instance();
+  old->restore(version_1);
+  CHECK(std::get<long long>(old->getProperty(index_of(*old, "dashpot_mode"))) == 3);
+  CHECK(std::get<std::string>(old->getProperty(index_of(*old, "shear_combination"))) == "mean");
 }
 
 TEST_CASE("clone and copy: properties travel, history does not") {
@@ -397,24 +417,43 @@ TEST_CASE("clone and copy: properties travel, history does not") {
   CHECK(contact->getForce().norm() == 0.0);
 }
 
-TEST_CASE("propagateStateInformation turns the shear force with the contact normal") {
-  const ModelPtr old_model = table1_model(*library().create_instance());
-  ContactState state = sphere_state(-4e-6, 2e-3);
-  state.relative_translation_increment = {0.0, -1e-8, 0.0};  // shear force +k_s 1e-8 along s
-  old_model->validate(state, 1e-8);
-  old_model->forceDisplacementLaw(state, 1e-8);
+TEST_CASE("propagateStateInformation turns the old shear force into the new axes, adds it and zeroes the old") {
+  // A contact with shear force +k_s 1e-8 along s, and energies tracked.
+  const auto sheared_model = [] {
+    ModelPtr model = table1_model(*library().create_instance());
+    ContactState state = sphere_state(-4e-6, 2e-3);
+    state.relative_translation_increment = {0.0, -1e-8, 0.0};
+    state.energy_tracking = true;
+    model->validate(state, 1e-8);
+    model->forceDisplacementLaw(state, 1e-8);
+    return model;
+  };
+  const auto shear_of = [](const ContactModelMechanical& model) {
+    return std::get<Eigen::Vector3d>(model.getProperty(index_of(model, "shear_force")));
+  };
+  ModelPtr old_model = sheared_model();
   const double magnitude = old_model->getForce().y();
   REQUIRE(magnitude > 0.0);
+  const double old_strain = old_model->getEnergy(1);
+  REQUIRE(old_strain > 0.0);
 
   // Old axes: n = x, s = y, t = z. New normal n' = y (a quarter turn about z): the old s = y
   // turns into -x. The new axes' s' = -x, t' = z, so the force is +magnitude along s'.
   LocalAxes old_axes;  // defaults: x, y, z
   LocalAxes new_axes{{0.0, 1.0, 0.0}, {-1.0, 0.0, 0.0}, {0.0, 0.0, 1.0}};
-  const ModelPtr new_model = table1_model(*library().create_instance());
+  ModelPtr new_model = table1_model(*library().create_instance());
   new_model->propagateStateInformation(*old_model, old_axes, new_axes);
-  Eigen::Vector3d shear = std::get<Eigen::Vector3d>(new_model->getProperty(index_of(*new_model, "shear_force")));
-  CHECK(shear.y() == Approx(magnitude));
-  CHECK(shear.z() == Approx(0.0).margin(1e-15));
+  CHECK(shear_of(*new_model).y() == Approx(magnitude));
+  CHECK(shear_of(*new_model).z() == Approx(0.0).margin(1e-15));
+  // PFC's semantics: the old model's shear force and energies are zeroed, the new one has them.
+  CHECK(shear_of(*old_model).norm() == 0.0);
+  CHECK(old_model->getEnergy(1) == 0.0);
+  CHECK(new_model->getEnergy(1) == old_strain);
+  // A second hand-over ADDS: another old contact with the same force, same axes, doubles it.
+  ModelPtr second_old = sheared_model();
+  new_model->propagateStateInformation(*second_old, old_axes, new_axes);
+  CHECK(shear_of(*new_model).y() == Approx(2.0 * magnitude));
+  CHECK(new_model->getEnergy(1) == Approx(2.0 * old_strain));
 
   // Same normal turn, new in-plane axes rotated by 30 degrees: components (cos 30, -sin 30).
   const double angle = kPi / 6.0;
@@ -422,22 +461,89 @@ TEST_CASE("propagateStateInformation turns the shear force with the contact norm
   tilted.normal = {0.0, 1.0, 0.0};
   tilted.shear_s = Eigen::Vector3d(-std::cos(angle), 0.0, std::sin(angle));
   tilted.shear_t = tilted.normal.cross(tilted.shear_s);
+  old_model = sheared_model();
+  new_model = table1_model(*library().create_instance());
   new_model->propagateStateInformation(*old_model, old_axes, tilted);
-  shear = std::get<Eigen::Vector3d>(new_model->getProperty(index_of(*new_model, "shear_force")));
-  CHECK(shear.y() == Approx(magnitude * std::cos(angle)));
-  CHECK(shear.z() == Approx(-magnitude * std::sin(angle)));
-  CHECK(shear.tail<2>().norm() == Approx(magnitude));
+  CHECK(shear_of(*new_model).y() == Approx(magnitude * std::cos(angle)));
+  CHECK(shear_of(*new_model).z() == Approx(-magnitude * std::sin(angle)));
+  CHECK(shear_of(*new_model).tail<2>().norm() == Approx(magnitude));
 
   // Antiparallel normals (the contact flipped): a half turn about an axis normal to the old
   // normal; the shear vector keeps its magnitude and stays in the new shear plane.
   LocalAxes flipped{{-1.0, 0.0, 0.0}, {0.0, 1.0, 0.0}, {0.0, 0.0, -1.0}};
+  old_model = sheared_model();
+  new_model = table1_model(*library().create_instance());
   new_model->propagateStateInformation(*old_model, old_axes, flipped);
-  shear = std::get<Eigen::Vector3d>(new_model->getProperty(index_of(*new_model, "shear_force")));
-  CHECK(shear.tail<2>().norm() == Approx(magnitude));
-  // Axes that are not orthonormal, or NaN, are refused.
+  CHECK(shear_of(*new_model).tail<2>().norm() == Approx(magnitude));
+  // Axes that are not orthonormal, or NaN, are refused, and neither model changes.
+  old_model = sheared_model();
   LocalAxes broken{{std::nan(""), 0.0, 0.0}, {0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}};
   CHECK_THROWS_WITH(new_model->propagateStateInformation(*old_model, old_axes, broken),
                     Catch::Contains("not finite orthonormal"));
+  CHECK(shear_of(*old_model).y() == Approx(magnitude));
+}
+
+TEST_CASE("dashpot modes 0-3 as PFC's dp_mode, and the pfc shear combination for two materials") {
+  // A slipping contact (friction 0.001: the trial 642450 N/m x 2e-8 m = 0.0128 N exceeds 0.001 x 2.621 N)
+  // with shear dashpots: modes 0 and 1 keep the shear dashpot while
+  // slipping, modes 2 (the default) and 3 drop it. C_s = 2 beta sqrt(m* k_s) with k_s = 642450 N/m (the
+  // sphere case above), beta 0.1, m* 1e-4: 1.603060 N s/m; at 2 m/s along s: -3.206119 N.
+  for (long long mode : {0LL, 1LL, 2LL, 3LL}) {
+    INFO("dashpot_mode " << mode);
+    const ModelPtr model = table1_model(*library().create_instance(), 0.1, 0.001);
+    set(*model, "dashpot_mode", mode);
+    ContactState state = sphere_state(-4e-6, 2e-3);
+    state.relative_translation_increment = {0.0, 2e-8, 0.0};
+    model->validate(state, 1e-8);
+    model->forceDisplacementLaw(state, 1e-8);
+    REQUIRE(model->isSliding());
+    const double dashpot_s =
+        std::get<Eigen::Vector3d>(model->getProperty(index_of(*model, "shear_dashpot_force"))).y();
+    if (mode < 2) CHECK(dashpot_s == Approx(-3.206119).epsilon(1e-6));
+    else CHECK(dashpot_s == 0.0);
+  }
+  // Two materials, rock (10 GPa, 0.3) on steel (200 GPa, 0.25): Eq 21's prefactor
+  // P = 2 G^(2/3) (3 (1 - nu))^(1/3) / (2 - nu) with Eq 22's means (G 4.1923077e10, nu 0.275) is
+  // 1.8128537e7, with PFC's rule (G 7.3394495e9, nu 0.29770642; tests/test_force_law.cpp) 5.6883264e6:
+  // the same contact's k_s differs by the ratio 0.31377747, and the normal force not at all.
+  double shear_stiffness[2], normal_force[2];
+  int i = 0;
+  for (const char* rule : {"mean", "pfc"}) {
+    const ModelPtr model = table1_model(*library().create_instance());
+    set(*model, "young_modulus_2", 2e11);
+    set(*model, "poisson_ratio_2", 0.25);
+    set(*model, "shear_combination", std::string(rule));
+    ContactState state = sphere_state(-4e-6, 2e-3);
+    model->validate(state, 1e-8);
+    model->forceDisplacementLaw(state, 1e-8);
+    shear_stiffness[i] = number(*model, "shear_stiffness");
+    normal_force[i++] = number(*model, "hertz_force");
+  }
+  CHECK(shear_stiffness[1] / shear_stiffness[0] == Approx(0.31377747).epsilon(1e-7));
+  CHECK(normal_force[1] == normal_force[0]);
+}
+
+TEST_CASE("setForce sets the shear history and moves the reference gap to give the normal force") {
+  ModelPtr model = table1_model(*library().create_instance());
+  ContactState state = sphere_state(-4e-6, 2e-3);
+  model->validate(state, 1e-8);
+  model->forceDisplacementLaw(state, 1e-8);
+  // Spheres of radius 2 mm: R_m = 2 mm (Eq 13), E_e = 1e10 / (2 (1 - 0.09)) = 5.494505e9 Pa, paper
+  // convention F = (4/3) E_e sqrt(R_m) delta^1.5. A force of 1 N needs
+  // delta = (1 / (4/3 * 5.494505e9 * sqrt(2e-3)))^(2/3) = (1 / 3.276290e8)^(2/3) = 2.104158e-6 m, so at
+  // gap -4e-6 m the reference gap becomes -4e-6 + 2.104158e-6 = -1.895842e-6 m.
+  model->setForce(Eigen::Vector3d(1.0, 0.1, -0.2), -4e-6);  // |F_s| 0.224 N < 0.3 x 1 N
+  CHECK(number(*model, "reference_gap") == Approx(-1.895842e-6).epsilon(1e-6));
+  CHECK(model->getActivityDistance() == Approx(-1.895842e-6).epsilon(1e-6));
+  CHECK(model->getForce().x() == 1.0);
+  CHECK(model->getForce().y() == 0.1);
+  CHECK(model->getForce().z() == -0.2);
+  // The next step at the same gap gives the same normal force and builds on the shear history.
+  model->forceDisplacementLaw(state, 1e-8);
+  CHECK(model->getForce().x() == Approx(1.0).epsilon(1e-9));
+  CHECK(model->getForce().y() == Approx(0.1).epsilon(1e-12));
+  CHECK(!model->isSliding());
+  CHECK_THROWS_WITH(model->setForce(Eigen::Vector3d(std::nan(""), 0, 0), -4e-6), Catch::Contains("not finite"));
 }
 
 TEST_CASE("host axes transport keeps the frame orthonormal and turns minimally") {

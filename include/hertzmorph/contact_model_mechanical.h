@@ -5,7 +5,10 @@
 //   prototype = createInstance();  model = prototype->clone(); model->copy(*prototype);
 //   model->validate(state, dt)            when created, after a property change, each batch
 //   model->forceDisplacementLaw(state, dt) every step while checkActivity(gap) is true
-//   model->propagateStateInformation(old, old_axes, new_axes) when the local axes are replaced
+//   new_model->propagateStateInformation(old, old_axes, new_axes) when the host replaces a
+//                                          contact's axes: the old model's shear force is turned
+//                                          into the new axes and ADDED to the new model's, the old
+//                                          model's is ZEROED, its energies move across (PFC's way)
 //   model->resetForcesAndMoments()        when the contact goes inactive
 //   if (model->isOKToDelete()) model->destroy();   never `delete` across the library boundary
 //
@@ -128,14 +131,28 @@ class HERTZMORPH_INTERFACE_VISIBLE ContactModelMechanical {
   // Lifecycle.
   virtual bool validate(ContactState& state, double timestep) = 0;  // returns checkActivity(gap)
   virtual bool checkActivity(double gap) const = 0;
+  // The largest gap at which the contact is active (PFC's activity distance, the model's rgap): a
+  // host keeps a contact while its gap is below this (and its own detection margin).
+  virtual double getActivityDistance() const = 0;
+  virtual bool isSliding() const = 0;
   virtual bool forceDisplacementLaw(ContactState& state, double timestep) = 0;  // false if inactive
-  virtual void propagateStateInformation(const ContactModelMechanical& old_model, const LocalAxes& old_axes,
+  // Hands old_model's state over to this model (see the lifecycle above); old_model is changed
+  // (its shear force and energies are zeroed). Throws InputError for axes that are not orthonormal
+  // or a model of another type, leaving both models unchanged.
+  virtual void propagateStateInformation(ContactModelMechanical& old_model, const LocalAxes& old_axes,
                                          const LocalAxes& new_axes) = 0;
+  // Sets the contact's force (local axes, normal > 0 compressive) at the current gap, as PFC's
+  // setForce: the shear components become the shear history, and the normal one moves the
+  // reference gap so that the law gives that normal force at this gap (models that cannot do
+  // that throw InputError).
+  virtual void setForce(const Eigen::Vector3d& local_force, double gap) = 0;
   virtual void resetForcesAndMoments() = 0;
   virtual bool isOKToDelete() const = 0;
 
   // Results, in local axes: force on end 2 (normal > 0 compressive) and extra moments
-  // on each end (beyond the lever arm of the force, which the host adds).
+  // on each end (beyond the lever arm of the force, which the host adds). PFC 6+ models return
+  // the total moment, lever arm included (they ask the contact for it); this interface keeps the
+  // lever arm with the host, which knows the geometry (docs/model.md, D11).
   virtual Eigen::Vector3d getForce() const = 0;
   virtual Eigen::Vector3d getMomentOn1() const = 0;
   virtual Eigen::Vector3d getMomentOn2() const = 0;

@@ -196,7 +196,9 @@ void check_finite_results(const ContactModelMechanical& model) {
   const EffectiveStiffness k = model.getEffectiveTranslationalStiffness();
   HERTZMORPH_FUZZ_CHECK(std::isfinite(k.normal) && std::isfinite(k.shear) && k.normal >= 0.0 && k.shear >= 0.0,
                         model.archive());
-  for (unsigned i = 17; i <= 27; ++i) {
+  const unsigned count = static_cast<unsigned>(split_names(model.getProperties()).size());
+  for (unsigned i = 1; i <= count; ++i) {
+    if (!model.getPropertyReadOnly(i)) continue;
     const PropertyValue value = model.getProperty(i);
     if (const auto* d = std::get_if<double>(&value)) HERTZMORPH_FUZZ_CHECK(std::isfinite(*d), std::to_string(i));
     if (const auto* v = std::get_if<Eigen::Vector3d>(&value)) HERTZMORPH_FUZZ_CHECK(v->allFinite(), std::to_string(i));
@@ -228,8 +230,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   double timestep = 1e-8;
 
   for (int operation = 0; operation < 256 && !in.exhausted(); ++operation) {
-    const std::uint8_t op = in.byte() % 12;
-    const bool may_change = op == 0 || op == 3 || op == 4 || op == 6 || op == 9;  // and may throw
+    const std::uint8_t op = in.byte() % 13;
+    const bool may_change = op == 0 || op == 3 || op == 4 || op == 6 || op == 9 || op == 11;  // and may throw
     const std::string before = may_change ? m.archive() : std::string();
     try {
       switch (op) {
@@ -281,7 +283,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         case 7: check_round_trip(m); break;
         case 8: {
           other.model->copy(m);
-          for (unsigned i = 1; i <= 16; ++i) HERTZMORPH_FUZZ_CHECK(other.model->getProperty(i) == m.getProperty(i), "");
+          const unsigned count = static_cast<unsigned>(split_names(m.getProperties()).size());
+          for (unsigned i = 1; i <= count; ++i)
+            if (!m.getPropertyReadOnly(i)) HERTZMORPH_FUZZ_CHECK(other.model->getProperty(i) == m.getProperty(i), "");
           break;
         }
         case 9: {
@@ -291,6 +295,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
           break;
         }
         case 10: edit_state(in, m, state, timestep); break;
+        case 11: {
+          const double x = in.number(), y = in.number(), z = in.number();
+          m.setForce(Eigen::Vector3d(x, y, z), state.gap);  // the law's next step (op 4) checks the results
+          break;
+        }
         default: preset(in, m, state); break;
       }
     } catch (const std::exception& error) {
