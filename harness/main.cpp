@@ -257,6 +257,7 @@ struct CollideOptions {
   int spheres = 10;
   std::vector<std::string> rotate_a, rotate_b;
   std::vector<double> spin_a, spin_b;
+  std::string material_a, material_b;  // material files of each body (default: --material)
   bool json = false;
 };
 
@@ -277,6 +278,11 @@ int run_collide_command(const CommonOptions& common, const CollideOptions& o) {
   config.angle = hm::require("--angle", o.angle, hm::closed_open(0.0, 90.0, "degrees"));
   config.convention = *hm::parse_convention(o.convention);
   config.material = load_material(common);
+  if (!o.material_a.empty()) config.material_a = hm::io::load_material(o.material_a);
+  if (!o.material_b.empty()) {
+    if (!config.b) throw hm::InputError("--material-b: --b wall has no body material (a wall takes body a's)");
+    config.material_b = hm::io::load_material(o.material_b);
+  }
   config.timestep = hm::require("--dt", o.timestep, hm::closed_open(0.0, 1e-2, "s (0 = automatic)"));
   const auto library = load_plugin(common);
   const hm::host::ModelPtr prototype = library->create_instance();
@@ -365,6 +371,9 @@ int main(int argc, char** argv) {
   collide->add_option("--convention", collide_options.convention, "effective-radius convention")
       ->check(CLI::IsMember({"paper", "hertz", "elliptic"}))
       ->capture_default_str();
+  collide->add_option("--material-a", collide_options.material_a,
+                      "body a's own material JSON (a mixed pair; missing keys take Table 1; default --material)");
+  collide->add_option("--material-b", collide_options.material_b, "body b's own material JSON (default --material)");
   collide->add_flag("--json", collide_options.json, "print the result as JSON");
   collide->add_option("--vtu", collide_options.vtu_directory, "directory for ParaView snapshots (collide.pvd)");
   collide->add_option("--geometry", collide_options.geometry, "exact ellipsoids or bubble-packed clumps")

@@ -5,14 +5,21 @@ target_link_libraries(test_main PUBLIC Catch2::Catch2)
 
 # A shared library that is not a contact-model plugin (no entry points), for the host's refusal test.
 add_library(not_a_plugin MODULE not_a_plugin.cpp)
+# The project's model behind a wrapper that records the host's lifecycle calls (test_lifecycle).
+add_library(recording_plugin MODULE recording_plugin.cpp ${PROJECT_SOURCE_DIR}/contactmodel/hertzmorph_model.cpp)
+set_target_properties(recording_plugin PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+target_compile_definitions(recording_plugin PRIVATE HERTZMORPH_BUILDING_PLUGIN)
+target_include_directories(recording_plugin PRIVATE ${PROJECT_SOURCE_DIR}/contactmodel)
+target_link_libraries(recording_plugin PRIVATE hertzmorph_physics nlohmann_json::nlohmann_json)
 
 function(hertzmorph_test name)
   add_executable(${name} ${name}.cpp $<TARGET_OBJECTS:test_main>)
   target_link_libraries(${name} PRIVATE harness_core Catch2::Catch2)
   target_compile_definitions(${name} PRIVATE
     HERTZMORPH_TEST_PLUGIN_PATH="$<TARGET_FILE:contactmodelmechanical3dhertzmorph>"
-    HERTZMORPH_TEST_NOT_A_PLUGIN_PATH="$<TARGET_FILE:not_a_plugin>")
-  add_dependencies(${name} contactmodelmechanical3dhertzmorph not_a_plugin)
+    HERTZMORPH_TEST_NOT_A_PLUGIN_PATH="$<TARGET_FILE:not_a_plugin>"
+    HERTZMORPH_TEST_RECORDING_PLUGIN_PATH="$<TARGET_FILE:recording_plugin>")
+  add_dependencies(${name} contactmodelmechanical3dhertzmorph not_a_plugin recording_plugin)
   catch_discover_tests(${name} TEST_PREFIX "${name}.")
 endfunction()
 
@@ -29,6 +36,8 @@ hertzmorph_test(test_triaxial)
 hertzmorph_test(test_hostile)
 hertzmorph_test(test_fuzz_regressions)
 hertzmorph_test(test_parallel)
+hertzmorph_test(test_lifecycle)
+target_link_libraries(test_lifecycle PRIVATE ${CMAKE_DL_LIBS})
 
 # The command line, end to end: the README's main command, exit codes, and the host not being
 # linked against the plugin.
@@ -70,6 +79,13 @@ add_test(NAME cli.triaxial_tiny_run_writes_summary
 add_test(NAME cli.triaxial_stop_and_resume
   COMMAND sh -c "d=\"$1\"; shift; rm -rf \"$d\"; \"$0\" \"$@\" --out \"$d\" --stop-at-step 3000; test $? -eq 130 && test -s \"$d/checkpoint.hmc\" && \"$0\" triaxial --resume \"$d\" --no-progress && test -s \"$d/summary.json\" && test ! -e \"$d/checkpoint.hmc\""
           ${HARNESS} ${CMAKE_CURRENT_BINARY_DIR}/tiny_resume ${TINY})
+# A mixed assembly (P1 and P5, two materials: data/mix_p1_p5_glass.json) end to end, and a mixed pair in collide.
+add_test(NAME cli.triaxial_tiny_mixed_materials
+  COMMAND sh -c "d=\"$1\"; shift; rm -rf \"$d\" && \"$0\" \"$@\" --out \"$d\" && grep -q '\"young_modulus\": 70000000000.0' \"$d/summary.json\""
+          ${HARNESS} ${CMAKE_CURRENT_BINARY_DIR}/tiny_mixed ${TINY} --mix ${PROJECT_SOURCE_DIR}/data/mix_p1_p5_glass.json)
+add_test(NAME cli.collide_mixed_pair
+  COMMAND sh -c "\"$0\" collide --a P5 --b P1 --material-a \"$1\" --json | tr -d ' \\n' | grep -q '\"material_a\":{\"density\":2500.0,\"friction\":0.5'"
+          ${HARNESS} ${PROJECT_SOURCE_DIR}/data/material_glass.json)
 add_test(NAME cli.bench_bed_zero_particles_exits_2
   COMMAND sh ${EXPECT} 2 "--particles = 0 is out of range" ${HARNESS} bench bed --particles 0)
 add_test(NAME cli.bench_bed_nan_dt_exits_2
@@ -85,4 +101,18 @@ add_test(NAME cli.plugin_info_lists_name
 if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
   add_test(NAME cli.harness_not_linked_to_plugin
     COMMAND sh -c "! ldd \"$0\" | grep -q contactmodelmechanical" ${HARNESS})
+endif()
+
+# The PFC adapter (contactmodel/pfc, built when Qt 5 Core is found) driven as PFC drives a
+# contact-model DLL, through a fake PFC host, against the native plugin: docs/pfc.md.
+if(TARGET contactmodelmechanical3dhertzmorph_pfc)
+  add_executable(test_pfc_adapter pfc/test_pfc_adapter.cpp pfc/fake_pfc_host.cpp $<TARGET_OBJECTS:test_main>)
+  target_include_directories(test_pfc_adapter PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/pfc)
+  target_link_libraries(test_pfc_adapter PRIVATE harness_core pfc_sdk_standin Catch2::Catch2 ${CMAKE_DL_LIBS})
+  target_compile_definitions(test_pfc_adapter PRIVATE
+    HERTZMORPH_TEST_PLUGIN_PATH="$<TARGET_FILE:contactmodelmechanical3dhertzmorph>"
+    HERTZMORPH_TEST_PFC_PLUGIN_PATH="$<TARGET_FILE:contactmodelmechanical3dhertzmorph_pfc>"
+    HERTZMORPH_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+  add_dependencies(test_pfc_adapter contactmodelmechanical3dhertzmorph contactmodelmechanical3dhertzmorph_pfc)
+  catch_discover_tests(test_pfc_adapter TEST_PREFIX "test_pfc_adapter.")
 endif()

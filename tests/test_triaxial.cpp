@@ -130,7 +130,7 @@ TEST_CASE("empirical CDF: ranks and probabilities") {
 
 TEST_CASE("random packing: no overlaps, inside the box, seeded") {
   experiments::RandomPackConfig pack;
-  pack.kinds = {{"P3", {0.5, 0.25, 0.0063}, 0.5}, {"P1", {1.0, 1.0, 0.004}, 0.5}};
+  pack.kinds = {{"P3", {0.5, 0.25, 0.0063}, 0.5, std::nullopt}, {"P1", {1.0, 1.0, 0.004}, 0.5, std::nullopt}};
   pack.count = 80;
   pack.box_max = Eigen::Vector3d::Constant(0.045);
   engine::Bodies bodies, again;
@@ -194,7 +194,7 @@ namespace {
 experiments::TriaxialConfig small_config(const std::string& out, std::size_t particles, double strain) {
   experiments::TriaxialConfig c;
   c.sample = "Shape3";
-  c.kinds = {{"P3", {0.5, 0.25, 0.0063}, 1.0}};
+  c.kinds = {{"P3", {0.5, 0.25, 0.0063}, 1.0, std::nullopt}};
   c.particles = particles;
   c.final_axial_strain = strain;
   c.output_interval = 0.001;

@@ -143,15 +143,15 @@ int run_triaxial_command(const Paths& paths, const TriaxialOptions& o) {
       config.kinds = experiments::load_mix(o.mix, shapes, config.sample);
     } else if (custom) {
       config.sample = "custom";
-      config.kinds = {{"custom", {*o.omega, *o.sphericity, *o.diameter}, 1.0}};
+      config.kinds = {{"custom", {*o.omega, *o.sphericity, *o.diameter}, 1.0, std::nullopt}};
     } else if (const io::SampleDefinition* sample = shapes.find_sample(o.sample)) {
       config.sample = o.sample;
-      config.kinds = {{sample->particle, shapes.find(sample->particle), 1.0}};
+      config.kinds = {{sample->particle, shapes.find(sample->particle), 1.0, std::nullopt}};
       config.paper_box = sample->box;
       config.target_porosity = sample->porosity_target;
     } else if (shapes.particles.count(o.sample) > 0) {
       config.sample = o.sample;
-      config.kinds = {{o.sample, shapes.find(o.sample), 1.0}};
+      config.kinds = {{o.sample, shapes.find(o.sample), 1.0, std::nullopt}};
     } else {
       std::string list;
       for (const auto& n : shapes.sample_names) list += (list.empty() ? "" : ", ") + n;

@@ -5,13 +5,14 @@
 namespace hertzmorph::engine {
 
 std::size_t Bodies::add(const ShapeParameters& parameters, double density, const Eigen::Vector3d& centre,
-                        const Eigen::Quaterniond& rotation) {
+                        const Eigen::Quaterniond& rotation, std::uint32_t material_index) {
   const SemiAxes semi = semi_axes_eq5(parameters);
   const double body_mass = hertzmorph::mass(semi, density);
   shape.push_back(parameters);
   axes.push_back(semi);
   bounding_radius.push_back(semi.longest());
   clump.push_back(-1);
+  material.push_back(material_index);
   position.push_back(centre);
   orientation.push_back(rotation.normalized());
   velocity.push_back(Eigen::Vector3d::Zero());

@@ -36,6 +36,9 @@ struct Bodies {
   std::vector<SemiAxes> axes;
   std::vector<double> bounding_radius;  // m, the longest semi-axis
   std::vector<std::int32_t> clump;      // index of the body's clump template in the scene, -1: exact ellipsoid
+  // Index of the body's material in the scene's materials (Scene::add_material; 0: the scene's own).
+  // A contact takes its two ends' materials, as PFC's contacts inherit their pieces' properties.
+  std::vector<std::uint32_t> material;
   // State.
   std::vector<Eigen::Vector3d> position;          // m
   std::vector<Eigen::Quaterniond> orientation;    // body -> world
@@ -61,7 +64,7 @@ struct Bodies {
 
   // Adds a body of the given shape and density at rest; returns its index.
   std::size_t add(const ShapeParameters& parameters, double density, const Eigen::Vector3d& centre,
-                  const Eigen::Quaterniond& rotation = Eigen::Quaterniond::Identity());
+                  const Eigen::Quaterniond& rotation = Eigen::Quaterniond::Identity(), std::uint32_t material_index = 0);
 
   Eigen::Matrix3d rotation(std::size_t i) const { return orientation[i].toRotationMatrix(); }
   // omega = R I^-1 R^T L, or the prescribed value for a body whose rotation is fixed.

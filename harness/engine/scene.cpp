@@ -84,10 +84,20 @@ void small_angle_cos_sin(double angle, double& co, double& si) {
   si = std::sin(angle);
 }
 
+// The 1-based index of an energy by name in a model's getEnergies(), 0 if it has none of that name.
+unsigned energy_index(const plugin::ContactModelMechanical& model, std::string_view name) {
+  const std::vector<std::string> names = plugin::split_names(model.getEnergies());
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (names[i] == name) return static_cast<unsigned>(i + 1);
+  return 0;
+}
+
 }  // namespace
 
 Scene::Scene(const plugin::ContactModelMechanical& prototype, const io::Material& material, Convention convention)
-    : prototype_(prototype), material_(material), convention_(convention) {
+    : prototype_(prototype), materials_{material}, convention_(convention) {
+  activity_distance_ = std::max(0.0, prototype.getActivityDistance());
+  energy_index_ = {energy_index(prototype, "strain"), energy_index(prototype, "slip"), energy_index(prototype, "dashpot")};
   index_ = {resolve(prototype, "convention"),          resolve(prototype, "young_modulus_1"),
             resolve(prototype, "young_modulus_2"),     resolve(prototype, "poisson_ratio_1"),
             resolve(prototype, "poisson_ratio_2"),     resolve(prototype, "friction"),
@@ -111,20 +121,32 @@ double Scene::kinetic_energy() const {
 
 double Scene::dashpot_energy() const {
   double sum = retired_dashpot_energy_;
-  for (const ContactRecord& c : contacts_) sum += c.model->getEnergy(3);
+  if (energy_index_.dashpot != 0)
+    for (const ContactRecord& c : contacts_) sum += c.model->getEnergy(energy_index_.dashpot);
   return sum;
 }
 
 double Scene::slip_energy() const {
   double sum = retired_slip_energy_;
-  for (const ContactRecord& c : contacts_) sum += c.model->getEnergy(2);
+  if (energy_index_.slip != 0)
+    for (const ContactRecord& c : contacts_) sum += c.model->getEnergy(energy_index_.slip);
   return sum;
 }
 
 double Scene::strain_energy() const {
   double sum = 0.0;
-  for (const ContactRecord& c : contacts_) sum += c.model->getEnergy(1);
+  if (energy_index_.strain != 0)
+    for (const ContactRecord& c : contacts_) sum += c.model->getEnergy(energy_index_.strain);
   return sum;
+}
+
+std::uint32_t Scene::add_material(const io::Material& material) {
+  materials_.push_back(material);
+  return static_cast<std::uint32_t>(materials_.size() - 1);
+}
+
+void Scene::begin_cycles() {
+  for (ContactRecord& c : contacts_) c.needs_validate = true;
 }
 
 double Scene::critical_timestep() const {
@@ -169,15 +191,24 @@ ContactRecord& Scene::find_or_create(std::uint64_t key, std::uint32_t a, std::ui
   c.model = host::make_contact_model(prototype_);
   plugin::ContactModelMechanical& m = *c.model;
   m.setProperty(index_.convention, std::string(convention_name(convention_)));
+  // Each end's material (PFC's inheritance from the pieces): a wall's own elastic constants where it
+  // has them, else the body's; friction the smaller of the ends' (a wall's own friction for a wall
+  // contact); damping ratios the mean of the ends'.
+  if (bodies.material[b] >= materials_.size() || (wall < 0 && bodies.material[a] >= materials_.size()))
+    throw EngineError(fmt::format("body {} refers to material {}, but the scene has {} materials",
+                                  bodies.material[b] >= materials_.size() ? b : a,
+                                  std::max(bodies.material[a], bodies.material[b]), materials_.size()));
+  const io::Material& material_2 = materials_[bodies.material[b]];
+  const io::Material& material_1 = wall >= 0 ? material_2 : materials_[bodies.material[a]];
   const bool own_wall_material = wall >= 0 && walls[wall].young_modulus > 0.0;
-  m.setProperty(index_.young_1, own_wall_material ? walls[wall].young_modulus : material_.young_modulus);
-  m.setProperty(index_.young_2, material_.young_modulus);
+  m.setProperty(index_.young_1, own_wall_material ? walls[wall].young_modulus : material_1.young_modulus);
+  m.setProperty(index_.young_2, material_2.young_modulus);
   m.setProperty(index_.poisson_1,
-                wall >= 0 && walls[wall].poisson_ratio >= 0.0 ? walls[wall].poisson_ratio : material_.poisson_ratio);
-  m.setProperty(index_.poisson_2, material_.poisson_ratio);
-  m.setProperty(index_.friction, wall >= 0 ? walls[wall].friction : material_.friction);
-  m.setProperty(index_.normal_damping, material_.normal_damping_ratio);
-  m.setProperty(index_.shear_damping, material_.shear_damping_ratio);
+                wall >= 0 && walls[wall].poisson_ratio >= 0.0 ? walls[wall].poisson_ratio : material_1.poisson_ratio);
+  m.setProperty(index_.poisson_2, material_2.poisson_ratio);
+  m.setProperty(index_.friction, wall >= 0 ? walls[wall].friction : std::min(material_1.friction, material_2.friction));
+  m.setProperty(index_.normal_damping, 0.5 * (material_1.normal_damping_ratio + material_2.normal_damping_ratio));
+  m.setProperty(index_.shear_damping, 0.5 * (material_1.shear_damping_ratio + material_2.shear_damping_ratio));
   // Shapes go to the model (it computes the curvature at the body-frame point), except for the
   // pebbles of clumps in pebble_curvature mode, whose curvature the host hands over.
   const bool pebbles = settings.pebble_curvature && (pebble_a >= 0 || pebble_b >= 0);
@@ -193,11 +224,9 @@ ContactRecord& Scene::find_or_create(std::uint64_t key, std::uint32_t a, std::ui
   }
   c.axes = host::initial_axes(normal);
   c.seen = passes_;
+  c.needs_validate = true;  // validated with its first state (update_contact), as PFC at creation
   contacts_.push_back(std::move(c));
   lookup_[key] = contacts_.size() - 1;
-  plugin::ContactState state;
-  state.gap = 1.0;  // validated before its first step; activity is decided there
-  contacts_.back().model->validate(state, 0.0);
   return contacts_.back();
 }
 
@@ -207,7 +236,10 @@ void Scene::update_contact(ContactRecord& c, double gap, const Eigen::Vector3d& 
   c.seen = passes_ + 1;
   c.gap = gap;
   c.contact_point = point;
-  c.axes = host::transport_axes(c.axes, normal);
+  if (c.axes.normal.dot(normal) < kAxesReplacementCosine && c.active)
+    replace_axes(c, normal);
+  else
+    c.axes = host::transport_axes(c.axes, normal);
   const std::size_t b = c.b;
   // PFC's second turn of the contact frame: the pair's mean spin about the normal twists the shear
   // axes (and so the stored shear force) with the bodies.
@@ -251,6 +283,10 @@ void Scene::update_contact(ContactRecord& c, double gap, const Eigen::Vector3d& 
                  pebble_radius_a);
   describe_end(state.end2, bodies.axes[b], spheres_only_ ? nullptr : &surface_b, shear_axes ? &rotation_[b] : nullptr,
                c.axes, pebble_radius_b);
+  if (c.needs_validate) {
+    c.model->validate(state, dt);
+    c.needs_validate = false;
+  }
   const bool active = c.model->checkActivity(gap);
   state.activated = active && !c.active;
   if (active) {
@@ -308,9 +344,24 @@ void Scene::accumulate() {
 }
 
 void Scene::retire(ContactRecord& c) {
-  retired_dashpot_energy_ += c.model->getEnergy(3);
-  retired_slip_energy_ += c.model->getEnergy(2);
+  if (energy_index_.dashpot != 0) retired_dashpot_energy_ += c.model->getEnergy(energy_index_.dashpot);
+  if (energy_index_.slip != 0) retired_slip_energy_ += c.model->getEnergy(energy_index_.slip);
   c.model->resetForcesAndMoments();
+}
+
+// PFC's hand-over (a ball moving from one wall facet to the next): a new model, cloned from the old
+// one with its properties copied, takes the old one's shear force turned into the new axes and its
+// energies (propagateStateInformation adds them to the new model and zeroes the old one's); the old
+// model is then freed. The new model is validated before its first law call.
+void Scene::replace_axes(ContactRecord& c, const Eigen::Vector3d& normal) {
+  host::ModelPtr fresh = host::make_contact_model(*c.model);
+  const plugin::LocalAxes fresh_axes = host::initial_axes(normal);
+  fresh->propagateStateInformation(*c.model, c.axes, fresh_axes);
+  retire(c);  // its energies were handed over (zero now); frees nothing the new model needs
+  c.model = std::move(fresh);
+  c.axes = fresh_axes;
+  c.needs_validate = true;
+  ++axes_replacements_;
 }
 
 void Scene::remove_stale() {
@@ -374,7 +425,7 @@ void Scene::compute_forces(double dt) {
     reach_margin_ = settings.detection_margin;
     reach_.resize(n);
     for (std::size_t i = 0; i < n; ++i)
-      reach_[i] = bodies.bounding_radius[i] + 0.5 * settings.detection_margin * bodies.axes[i].shortest();
+      reach_[i] = bodies.bounding_radius[i] + 0.5 * detection_margin(bodies.axes[i].shortest());
   }
   if (n >= kWallBase - kMaxWalls || walls.size() > kMaxWalls)
     throw EngineError(fmt::format("the scene has {} bodies and {} walls; at most {} and {}", n, walls.size(),
@@ -432,7 +483,7 @@ void Scene::body_pairs(double dt) {
   parallel_for(pairs.size(), threads, [&](std::size_t p) {
     const std::uint32_t a = pairs[p].a, b = pairs[p].b;
     if (any_clump && (bodies.clump[a] >= 0 || bodies.clump[b] >= 0)) return;
-    const double margin = settings.detection_margin * std::min(bodies.axes[a].shortest(), bodies.axes[b].shortest());
+    const double margin = detection_margin(std::min(bodies.axes[a].shortest(), bodies.axes[b].shortest()));
     const double reach = bodies.bounding_radius[a] + bodies.bounding_radius[b] + margin;
     const Eigen::Vector3d r = bodies.position[b] - bodies.position[a];
     if (r.squaredNorm() > reach * reach) return;
@@ -504,7 +555,7 @@ void Scene::wall_contacts(double dt) {
     if (bodies.clump[b] >= 0) return;  // below, on one thread
     for (std::int32_t w = 0; w < wall_count; ++w) {
       const Wall& wall = walls[w];
-      const double margin = settings.detection_margin * bodies.axes[b].shortest();
+      const double margin = detection_margin(bodies.axes[b].shortest());
       const double height = (bodies.position[b] - wall.point).dot(wall.normal);
       if (height > bodies.bounding_radius[b] + margin) continue;
       WallContact g;
@@ -541,7 +592,7 @@ void Scene::wall_contacts(double dt) {
   for (std::uint32_t b = 0; b < bodies.size(); ++b) {
     if (bodies.clump[b] < 0) continue;
     for (std::int32_t w = 0; w < wall_count; ++w) {
-      const double margin = settings.detection_margin * bodies.axes[b].shortest();
+      const double margin = detection_margin(bodies.axes[b].shortest());
       if ((bodies.position[b] - walls[w].point).dot(walls[w].normal) > bodies.bounding_radius[b] + margin) continue;
       clump_wall(b, w, dt);
     }
@@ -581,7 +632,7 @@ void Scene::clump_pair(std::uint32_t a, std::uint32_t b, double dt) {
     for (std::int32_t j = 0; j < static_cast<std::int32_t>(tb.pebbles.size()); ++j) {
       const geometry::Pebble& pj = tb.pebbles[j];
       const Eigen::Vector3d d = bodies.position[b] + rotation_[b] * pj.centre - ci;
-      const double margin = settings.detection_margin * std::min(pi.radius, pj.radius);
+      const double margin = detection_margin(std::min(pi.radius, pj.radius));
       const double reach = pi.radius + pj.radius + margin;
       const double distance2 = d.squaredNorm();
       if (distance2 > reach * reach) continue;
@@ -629,7 +680,7 @@ void Scene::clump_wall(std::uint32_t b, std::int32_t w, double dt) {
     const geometry::Pebble& p = t.pebbles[j];
     const Eigen::Vector3d centre = bodies.position[b] + rotation_[b] * p.centre;
     const double gap = (centre - wall.point).dot(wall.normal) - p.radius;
-    if (gap >= settings.detection_margin * p.radius) continue;
+    if (gap >= detection_margin(p.radius)) continue;
     const Eigen::Vector3d surface = settings.pebble_curvature
                                         ? Eigen::Vector3d(p.centre + p.radius * n_body)
                                         : geometry::surface_point_along(bodies.axes[b], p.centre, n_body);

@@ -60,6 +60,9 @@ struct alignas(64) ContactRecord {
   double gap = 0.0;
   Eigen::Vector3d contact_point = Eigen::Vector3d::Zero();
   bool active = false;
+  // PFC's lifecycle: the model is validated (with this step's state) before its next law call when
+  // the contact is new, after a property change that asked for it, and at each begin_cycles().
+  bool needs_validate = true;
   std::uint64_t seen = 0;  // last step this contact's pair was near
   // The last update's results in global axes, summed into bodies and walls in contact order.
   Eigen::Vector3d force = Eigen::Vector3d::Zero();     // N, on end 2
@@ -99,6 +102,19 @@ class Scene {
   // Forces at the current positions (call once before the first step; steps keep them current).
   void initialise(double dt);
   void step(double dt);
+  // The start of a run of cycles (PFC's `cycle N`): every contact's model is validated before its
+  // next law call. Experiments call it at the start of each stage and after a restore.
+  void begin_cycles();
+
+  // Materials: index 0 is the scene's own (the constructor's); bodies refer to them by index
+  // (Bodies::material). A contact takes E, nu of each end, the smaller friction of the two (PFC's
+  // inheritance) and the mean of their damping ratios.
+  std::uint32_t add_material(const io::Material& material);
+  const std::vector<io::Material>& materials() const { return materials_; }
+  // Normal jumps larger than this angle in one step (cosine below it) replace a contact's axes: a new
+  // model takes the old one's state by propagateStateInformation (PFC's hand-over), instead of the
+  // frame transport, which is meant for small turns.
+  static constexpr double kAxesReplacementCosine = 0.5;  // 60 degrees
 
   double time() const { return time_; }
   std::uint64_t steps() const { return steps_; }
@@ -110,6 +126,8 @@ class Scene {
   double slip_energy() const;
   double strain_energy() const;  // stored in the current contacts
   std::uint64_t neighbour_list_rebuilds() const { return broad_phase_.rebuilds(); }
+  // Contacts whose axes were replaced (normal jumps past kAxesReplacementCosine) so far.
+  std::uint64_t axes_replacements() const { return axes_replacements_; }
   // The critical timestep of the current contacts, from the plugin's effective (timestep)
   // stiffness: min over bodies and over the normal and tangential modes of sqrt(2 m_i / (f sum k_i)),
   // with f = 1 + m (r x d)^T I^-1 (r x d) the worst off-centre factor of its contacts for direction
@@ -117,14 +135,15 @@ class Scene {
   // highest mode of a chain of equal bodies and for an equal pair, and conservative (by sqrt 2) for a
   // body on a wall. Infinity when nothing touches.
   double critical_timestep() const;
-  const io::Material& material() const { return material_; }
+  const io::Material& material() const { return materials_.front(); }
   // Every active contact, in the scene's contact order.
   std::vector<ContactSample> contact_samples() const;
   // PFC's mean unbalanced-force ratio of the last force computation: the mean over free bodies of
   // |sum of forces| (contacts + gravity, before local damping) over the mean |force| of the active
   // contacts. 0 when nothing touches.
   double unbalanced_force_ratio() const;
-  // Friction of the body-body contacts from now on: the existing contacts' models and the new ones.
+  // Friction of the body-body contacts from now on (every material's): the existing contacts' models
+  // and the new ones.
   void set_particle_friction(double friction);
   // The whole dynamic state (bodies, walls, contacts with their models' archives, time, counters)
   // as JSON; restore_state on a scene made with the same model, material and convention continues
@@ -153,6 +172,13 @@ class Scene {
   void update_contact(ContactRecord& c, double gap, const Eigen::Vector3d& normal, const Eigen::Vector3d& point,
                       const Eigen::Vector3d* surface_a, const Eigen::Vector3d& surface_b, double dt,
                       double pebble_radius_a = 0.0, double pebble_radius_b = 0.0, double mass_share = 1.0);
+  // A pair's detection margin: the relative one for the smaller shortest semi-axis, at least the
+  // model's activity distance (a contact must exist before its model becomes active).
+  double detection_margin(double shortest) const {
+    return std::max(settings.detection_margin * shortest, activity_distance_);
+  }
+  // Replaces c's axes by fresh ones for `normal`, handing the old model's state to a new model.
+  void replace_axes(ContactRecord& c, const Eigen::Vector3d& normal);
   void clump_pair(std::uint32_t a, std::uint32_t b, double dt);
   void clump_wall(std::uint32_t b, std::int32_t w, double dt);
   void remove_stale();
@@ -161,7 +187,12 @@ class Scene {
   void retire(ContactRecord& c);
 
   const plugin::ContactModelMechanical& prototype_;
-  io::Material material_;
+  std::vector<io::Material> materials_;  // [0]: the scene's own
+  double activity_distance_ = 0.0;       // m, the prototype's getActivityDistance(), at least 0
+  // The prototype's energies by name (1-based; 0: the model has no such energy).
+  struct EnergyIndices {
+    unsigned strain = 0, slip = 0, dashpot = 0;
+  } energy_index_;
   Convention convention_;
   PropertyIndices index_{};
   std::vector<ContactRecord> contacts_;
@@ -198,6 +229,7 @@ class Scene {
   double time_ = 0.0;
   std::uint64_t steps_ = 0;
   std::uint64_t passes_ = 0;      // force computations so far (initialise + steps)
+  std::uint64_t axes_replacements_ = 0;
   bool initialising_ = false;     // forces at t = 0: zero increments
   double reach_margin_ = -1.0;    // detection_margin that reach_ was computed with
   double retired_dashpot_energy_ = 0.0, retired_slip_energy_ = 0.0;

@@ -64,9 +64,9 @@ double Scene::unbalanced_force_ratio() const {
 
 void Scene::set_particle_friction(double friction) {
   require("friction", friction, friction_range());
-  material_.friction = friction;
+  for (io::Material& material : materials_) material.friction = friction;
   for (ContactRecord& c : contacts_)
-    if (c.wall < 0) c.model->setProperty(index_.friction, friction);
+    if (c.wall < 0 && c.model->setProperty(index_.friction, friction)) c.needs_validate = true;
 }
 
 Json Scene::save_state() const {
@@ -77,6 +77,7 @@ Json Scene::save_state() const {
   b["semi_axes"] = column(bodies.axes, [](const SemiAxes& a) { return Json::array({a.a, a.b, a.c}); });
   b["bounding_radius"] = bodies.bounding_radius;
   b["clump"] = bodies.clump;
+  b["material"] = bodies.material;
   b["position"] = column(bodies.position, [](const Eigen::Vector3d& v) { return vec(v); });
   b["orientation"] = column(bodies.orientation, [](const Eigen::Quaterniond& q) {
     return Json::array({q.w(), q.x(), q.y(), q.z()});
@@ -126,7 +127,10 @@ Json Scene::save_state() const {
                  {"seen", r.seen},
                  {"model", r.model->archive()}});
 
-  return {{"material", io::material_json(material_)},
+  Json materials = Json::array();
+  for (const io::Material& material : materials_) materials.push_back(io::material_json(material));
+  return {{"material", io::material_json(materials_.front())},
+          {"materials", materials},
           {"convention", std::string(convention_name(convention_))},
           {"settings",
            {{"gravity", vec(settings.gravity)},
@@ -154,8 +158,15 @@ void Scene::restore_state(const Json& state) {
                                     state.at("convention").get<std::string>(), convention_name(convention_)));
     if (state.at("clump_templates").get<std::size_t>() != clumps.size())
       throw EngineError("checkpoint: the number of clump templates differs from this scene's");
-    const Json& m = state.at("material");
-    const io::Material material = io::material_from_json(m);
+    // "materials" (all of them, [0] the scene's own) since per-body materials; older checkpoints
+    // have the one "material".
+    std::vector<io::Material> materials;
+    if (state.contains("materials")) {
+      for (const Json& m : state.at("materials")) materials.push_back(io::material_from_json(m));
+      if (materials.empty()) throw EngineError("checkpoint: 'materials' is empty");
+    } else {
+      materials.push_back(io::material_from_json(state.at("material")));
+    }
 
     const Json& s = state.at("settings");
     SceneSettings restored_settings;
@@ -181,6 +192,10 @@ void Scene::restore_state(const Json& state) {
                 [](const Json& j) { return SemiAxes{j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()}; });
     read_column(b, "bounding_radius", n, restored.bounding_radius, number);
     read_column(b, "clump", n, restored.clump, [](const Json& j) { return j.get<std::int32_t>(); });
+    if (b.contains("material"))
+      read_column(b, "material", n, restored.material, [](const Json& j) { return j.get<std::uint32_t>(); });
+    else
+      restored.material.assign(n, 0);
     read_column(b, "position", n, restored.position, vector3);
     read_column(b, "orientation", n, restored.orientation, [](const Json& j) {
       return Eigen::Quaterniond(j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>(), j.at(3).get<double>());
@@ -195,6 +210,10 @@ void Scene::restore_state(const Json& state) {
     read_column(b, "fixity", n, restored.fixity, [](const Json& j) { return j.get<std::uint8_t>(); });
     read_column(b, "prescribed_velocity", n, restored.prescribed_velocity, vector3);
     read_column(b, "prescribed_angular_velocity", n, restored.prescribed_angular_velocity, vector3);
+    for (std::size_t i = 0; i < n; ++i)
+      if (restored.material[i] >= materials.size())
+        throw EngineError(fmt::format("checkpoint: body {} refers to material {}; the checkpoint has {}", i,
+                                      restored.material[i], materials.size()));
     for (std::size_t i = 0; i < n; ++i)
       if (restored.clump[i] >= static_cast<std::int32_t>(clumps.size()))
         throw EngineError(fmt::format("checkpoint: body {} refers to clump template {}, which this scene lacks", i,
@@ -247,7 +266,7 @@ void Scene::restore_state(const Json& state) {
     }
 
     // Everything read: commit.
-    material_ = material;
+    materials_ = std::move(materials);
     settings = restored_settings;
     bodies = std::move(restored);
     walls = std::move(restored_walls);

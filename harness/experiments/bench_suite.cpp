@@ -176,7 +176,7 @@ Json triaxial_front(const plugin::ContactModelMechanical& prototype, const std::
   for (const Run& run : runs) {
     TriaxialConfig c;
     c.sample = "Shape3";
-    c.kinds = {{"P3", {0.5, 0.25, 0.0063}, 1.0}};
+    c.kinds = {{"P3", {0.5, 0.25, 0.0063}, 1.0, std::nullopt}};
     c.particles = run.particles;
     c.loading_value = run.inertial_number;
     c.final_axial_strain = 0.06;

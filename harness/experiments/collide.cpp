@@ -56,6 +56,11 @@ CollideResult run_collide(const plugin::ContactModelMechanical& prototype, const
   engine::Scene scene(prototype, config.material, config.convention);
   scene.settings.energy_tracking = config.energy_tracking;
   engine::Bodies& bodies = scene.bodies;
+  // Each body's material: its own (a scene material of its own) or the run's (the scene's, index 0).
+  const io::Material material_a = config.material_a.value_or(config.material);
+  const io::Material material_b = config.material_b.value_or(config.material);
+  const std::uint32_t index_a = config.material_a ? scene.add_material(material_a) : 0;
+  const std::uint32_t index_b = config.material_b ? scene.add_material(material_b) : 0;
 
   const SemiAxes axes_a = semi_axes_eq5(config.a);
   const double gap = config.initial_gap > 0.0 ? config.initial_gap : 1e-3 * axes_a.shortest();
@@ -64,7 +69,7 @@ CollideResult run_collide(const plugin::ContactModelMechanical& prototype, const
   std::size_t b = 0;
   const bool wall = !config.b.has_value();
   if (!wall) {
-    b = bodies.add(*config.b, config.material.density, Eigen::Vector3d::Zero(), config.rotation_b);
+    b = bodies.add(*config.b, material_b.density, Eigen::Vector3d::Zero(), config.rotation_b, index_b);
     top_of_b = half_width(bodies.axes[b], config.rotation_b.conjugate() * up);
   } else {
     engine::Wall floor;
@@ -72,9 +77,9 @@ CollideResult run_collide(const plugin::ContactModelMechanical& prototype, const
     scene.walls.back().friction = config.material.friction;
     scene.walls.back().young_modulus = config.wall_young_modulus;
   }
-  const std::size_t a = bodies.add(config.a, config.material.density,
+  const std::size_t a = bodies.add(config.a, material_a.density,
                                    Eigen::Vector3d(0.0, 0.0, top_of_b + half_width(axes_a, config.rotation_a.conjugate() * up) + gap),
-                                   config.rotation_a);
+                                   config.rotation_a, index_a);
   const double angle = config.angle * kPi / 180.0;
   bodies.velocity[a] = config.speed * Eigen::Vector3d(std::sin(angle), 0.0, -std::cos(angle));
   bodies.set_angular_velocity(a, config.spin_a);
@@ -92,9 +97,9 @@ CollideResult run_collide(const plugin::ContactModelMechanical& prototype, const
   // bodies'), and 200 steps in the Hertz contact time of two spheres of the shortest semi-axes
   // (an estimate: side contacts of elongated bodies are stiffer and shorter).
   double dt = config.timestep;
-  engine::TimestepEstimate estimate = engine::estimate_timestep(axes_a, config.material);
+  engine::TimestepEstimate estimate = engine::estimate_timestep(axes_a, material_a);
   if (!wall) {
-    const engine::TimestepEstimate other = engine::estimate_timestep(bodies.axes[b], config.material);
+    const engine::TimestepEstimate other = engine::estimate_timestep(bodies.axes[b], material_b);
     if (other.critical < estimate.critical) estimate = other;
   }
   result.timestep_recommended = estimate.recommended();
@@ -107,9 +112,10 @@ CollideResult run_collide(const plugin::ContactModelMechanical& prototype, const
     const double r_a = axes_a.shortest();
     const double r_b = wall ? INFINITY : bodies.axes[b].shortest();
     const double r_star = wall ? r_a : r_a * r_b / (r_a + r_b);
-    const ElasticMaterial m{config.material.young_modulus, config.material.poisson_ratio};
+    const ElasticMaterial ma{material_a.young_modulus, material_a.poisson_ratio};
+    const ElasticMaterial mb = wall ? ma : ElasticMaterial{material_b.young_modulus, material_b.poisson_ratio};
     const double t_hertz = engine::hertz_contact_time(effective_mass_eq18(result.mass_a, result.mass_b), r_star,
-                                                      effective_young_modulus_eq14(m, m), config.speed);
+                                                      effective_young_modulus_eq14(ma, mb), config.speed);
     dt = std::min(estimate.recommended(), t_hertz / 200.0);
     if (!(dt > 0.0 && dt < 1e-2))
       throw InputError(fmt::format("the automatic timestep is {:.4g} s, outside (0, 0.01) s: check young_modulus "
@@ -244,10 +250,9 @@ nlohmann::ordered_json collide_json(const CollideResult& r) {
   out["dt"] = r.timestep;
   out["dt_recommended"] = r.timestep_recommended;
   out["warnings"] = r.warnings;
-  out["material"] = {{"young_modulus", c.material.young_modulus},     {"poisson_ratio", c.material.poisson_ratio},
-                     {"density", c.material.density},                 {"friction", c.material.friction},
-                     {"normal_damping_ratio", c.material.normal_damping_ratio},
-                     {"shear_damping_ratio", c.material.shear_damping_ratio}};
+  out["material"] = io::material_json(c.material);
+  out["material_a"] = io::material_json(c.material_a.value_or(c.material));
+  out["material_b"] = io::material_json(c.material_b.value_or(c.material));
   out["hertzmorph_version"] = kVersion;
   return out;
 }

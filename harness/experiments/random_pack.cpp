@@ -108,7 +108,10 @@ std::vector<std::size_t> random_pack(engine::Bodies& bodies, const RandomPackCon
               }
             }
         if (!free) continue;
-        const std::size_t index = bodies.add(config.kinds[kind].shape, config.density, x, q);
+        const std::size_t index = bodies.add(config.kinds[kind].shape,
+                                              config.kinds[kind].material ? config.kinds[kind].material->density
+                                                                          : config.density,
+                                              x, q);
         grid[flat(c)].push_back(index);
         kind_of.push_back(kind);
         done = true;

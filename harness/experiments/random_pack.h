@@ -8,7 +8,10 @@
 #include <string>
 #include <vector>
 
+#include <optional>
+
 #include "engine/bodies.h"
+#include "io/inputs.h"
 
 namespace hertzmorph::experiments {
 
@@ -16,6 +19,9 @@ struct ParticleKind {
   std::string name;
   ShapeParameters shape{1.0, 1.0, 0.0063};
   double number_fraction = 1.0;  // of the bodies; the fractions of a mix sum to 1
+  // The kind's own material (elastic constants, density, damping; a mix file's "material"), else the
+  // run's. Friction is always the run's: the triaxial stages set it.
+  std::optional<io::Material> material;
 };
 
 struct RandomPackConfig {
@@ -23,7 +29,7 @@ struct RandomPackConfig {
   std::size_t count = 500;
   Eigen::Vector3d box_min = Eigen::Vector3d::Zero();  // m
   Eigen::Vector3d box_max = Eigen::Vector3d::Zero();  // m
-  double density = 2500.0;                             // kg/m^3
+  double density = 2500.0;                             // kg/m^3, for kinds without their own material
   std::uint64_t seed = 1;
   // Bodies keep this relative clearance: their shapes scaled by (1 + clearance) must not overlap.
   double clearance = 0.01;

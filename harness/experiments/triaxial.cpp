@@ -295,6 +295,12 @@ void TriaxialRun::generate() {
   pack.density = config_.material.density;
   pack.seed = config_.seed;
   kind_of_ = random_pack(scene_.bodies, pack);
+  // Kinds with a material of their own: one scene material each, which their bodies refer to (a
+  // contact takes its two ends' materials).
+  std::vector<std::uint32_t> kind_material(config_.kinds.size(), 0);
+  for (std::size_t k = 0; k < config_.kinds.size(); ++k)
+    if (config_.kinds[k].material) kind_material[k] = scene_.add_material(*config_.kinds[k].material);
+  for (std::size_t i = 0; i < scene_.bodies.size(); ++i) scene_.bodies.material[i] = kind_material[kind_of_[i]];
   if (config_.clump_spheres > 0)
     for (std::size_t i = 0; i < scene_.bodies.size(); ++i) scene_.make_clump(i, config_.clump_spheres);
   double solid_volume = 0.0;
@@ -316,7 +322,8 @@ void TriaxialRun::generate() {
   if (dt <= 0.0) {
     dt = std::numeric_limits<double>::infinity();
     for (const ParticleKind& k : config_.kinds)
-      dt = std::min(dt, engine::estimate_timestep(semi_axes_eq5(k.shape), config_.material, config_.timestep_safety)
+      dt = std::min(dt, engine::estimate_timestep(semi_axes_eq5(k.shape), k.material ? *k.material : config_.material,
+                                                  config_.timestep_safety)
                             .recommended());
   }
   driver_.timestep = dt;
@@ -340,6 +347,7 @@ void TriaxialRun::restore(const Json& checkpoint) {
 
 // Walls for each stage: servo on all six (preparation) or on the four lateral ones (shearing).
 void TriaxialRun::begin_stage(int stage) {
+  scene_.begin_cycles();  // PFC validates every contact at the start of a run of cycles
   driver_.stage = stage;
   driver_.stage_steps = 0;
   const double dt = driver_.timestep;
@@ -537,10 +545,7 @@ OrderedJson TriaxialRun::summary() const {
     if (s.name == "isotropic") shear_start_porosity = s.porosity;
   const double compaction_porosity = driver_.stages.empty() ? 0.0 : driver_.stages.front().porosity;
 
-  OrderedJson kinds = OrderedJson::array();
-  for (const ParticleKind& k : config_.kinds)
-    kinds.push_back({{"name", k.name}, {"aspect_ratio", k.shape.aspect_ratio}, {"sphericity", k.shape.sphericity_index},
-                     {"equivalent_diameter", k.shape.equivalent_diameter}, {"number_fraction", k.number_fraction}});
+  const OrderedJson kinds = triaxial_config_json(config_).at("kinds");
   OrderedJson fabric = OrderedJson::array();
   for (const auto& [strain, value] : driver_.fabric) fabric.push_back({{"axial_strain", strain}, {"value", value}});
   OrderedJson stages = OrderedJson::array();
@@ -650,9 +655,11 @@ void check_triaxial_config(const TriaxialConfig& c) {
 
 nlohmann::ordered_json triaxial_config_json(const TriaxialConfig& c) {
   OrderedJson kinds = OrderedJson::array();
-  for (const ParticleKind& k : c.kinds)
+  for (const ParticleKind& k : c.kinds) {
     kinds.push_back({{"name", k.name}, {"aspect_ratio", k.shape.aspect_ratio}, {"sphericity", k.shape.sphericity_index},
                      {"equivalent_diameter", k.shape.equivalent_diameter}, {"number_fraction", k.number_fraction}});
+    if (k.material) kinds.back()["material"] = io::material_json(*k.material);
+  }
   return {{"sample", c.sample},
           {"kinds", kinds},
           {"scale", scale_name(c.scale)},
@@ -702,9 +709,11 @@ TriaxialConfig triaxial_config_from_json(const nlohmann::json& j) {
     integer("max_stage_steps", 0.0, 1e12);
     integer("clump_spheres", 0.0, 4000.0);
     c.sample = j.at("sample");
-    for (const auto& k : j.at("kinds"))
+    for (const auto& k : j.at("kinds")) {
       c.kinds.push_back({k.at("name"), {k.at("aspect_ratio"), k.at("sphericity"), k.at("equivalent_diameter")},
-                         k.at("number_fraction")});
+                         k.at("number_fraction"), std::nullopt});
+      if (k.contains("material")) c.kinds.back().material = io::material_from_json(k.at("material"));
+    }
     c.scale = j.at("scale") == "paper" ? TriaxialScale::paper : TriaxialScale::quick;
     c.particles = j.at("particles");
     c.paper_box = j.at("paper_box");
@@ -777,6 +786,18 @@ std::vector<ParticleKind> load_mix(const std::string& path, const io::ShapeLibra
       k.shape = {number("aspect_ratio"), number("sphericity"), number("equivalent_diameter")};
     }
     k.number_fraction = require(where + ": number_fraction", number("number_fraction"), Range{0.0, 1.0, false, true, ""});
+    // A material of its own: a material file's path (relative to the mix file) or an object with a
+    // material file's keys (missing ones take Table 1).
+    if (p.contains("material")) {
+      const nlohmann::json& m = p["material"];
+      if (m.is_string()) {
+        std::filesystem::path file = m.get<std::string>();
+        if (file.is_relative()) file = std::filesystem::path(path).parent_path() / file;
+        k.material = io::load_material(file.string());
+      } else {
+        k.material = io::material_from_object(m, where + ": material");
+      }
+    }
     (void)semi_axes_eq5(k.shape);
     total += k.number_fraction;
     kinds.push_back(k);

@@ -38,20 +38,22 @@ double number_at(const nlohmann::json& object, const std::string& key, const std
 }  // namespace
 
 Material load_material(const std::string& path) {
-  const nlohmann::json in = read_json(path);
-  if (!in.is_object()) throw InputError("material file " + path + " must hold a JSON object");
+  return material_from_object(read_json(path), "material file " + path);
+}
+
+Material material_from_object(const nlohmann::json& in, const std::string& where) {
+  if (!in.is_object()) throw InputError(where + " must hold a JSON object");
   static const char* known[] = {"young_modulus", "poisson_ratio", "density", "friction", "normal_damping_ratio",
                                 "shear_damping_ratio", "generation_friction", "confining_pressure", "description"};
   for (auto it = in.begin(); it != in.end(); ++it) {
     bool ok = false;
     for (const char* k : known) ok = ok || it.key() == k;
     if (!ok)
-      throw InputError("material file " + path + ": unknown key '" + it.key() +
+      throw InputError(where + ": unknown key '" + it.key() +
                        "'; valid keys are young_modulus, poisson_ratio, density, friction, normal_damping_ratio, "
                        "shear_damping_ratio, generation_friction, confining_pressure, description");
   }
   Material m;
-  const std::string where = "material file " + path;
   if (in.contains("young_modulus")) m.young_modulus = number_at(in, "young_modulus", where, young_modulus_range());
   if (in.contains("poisson_ratio")) m.poisson_ratio = number_at(in, "poisson_ratio", where, poisson_ratio_range());
   if (in.contains("density")) m.density = number_at(in, "density", where, density_range());

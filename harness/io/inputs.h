@@ -23,6 +23,9 @@ struct Material {
 
 // Table 1 values; a material file may override any of them (missing keys keep Table 1).
 Material load_material(const std::string& path);
+// The same from a JSON object already read (a mix file's per-particle material); `where` names it
+// in error messages.
+Material material_from_object(const nlohmann::json& object, const std::string& where);
 // The six fields as a JSON object (for outputs, checkpoints and cache keys), and back: every key is
 // required and must be a number (throws nlohmann::json's exceptions otherwise).
 nlohmann::json material_json(const Material& material);
