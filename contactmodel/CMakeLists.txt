@@ -11,3 +11,6 @@ target_link_libraries(contactmodelmechanical3dhertzmorph PRIVATE hertzmorph_phys
 if(CMAKE_SYSTEM_NAME STREQUAL "Linux" AND NOT HERTZMORPH_SANITIZE)
   target_link_options(contactmodelmechanical3dhertzmorph PRIVATE "LINKER:--no-undefined")
 endif()
+
+# The same model as a PFC contact-model plugin (source adapter, stand-in SDK headers): docs/pfc.md.
+add_subdirectory(pfc)

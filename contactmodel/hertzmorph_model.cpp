@@ -106,6 +106,48 @@ void check_axes(const char* which, const LocalAxes& axes) {
                      " are not finite orthonormal unit vectors; valid axes are orthonormal to within 1e-9");
 }
 
+#if defined(__GNUC__)
+#define HERTZMORPH_COLD __attribute__((cold, noinline))
+#elif defined(_MSC_VER)
+#define HERTZMORPH_COLD __declspec(noinline)
+#else
+#define HERTZMORPH_COLD
+#endif
+
+// The named diagnosis of a step whose results' magnitudes do not sum to a finite number: throws
+// naming the first non-finite result; returns if every one is finite (only their sum overflowed).
+// Cold: off the law's hot path.
+HERTZMORPH_COLD void check_results_finite(const ContactResults& r, const ContactEnergies& e,
+                                          const ContactState& state, double reference_gap, double timestep) {
+  const Eigen::Vector3d& du = state.relative_translation_increment;
+  const std::pair<const char*, double> outputs[] = {
+      {"overlap (reference_gap - gap)", r.overlap},
+      {"effective_radius", r.effective_radius},
+      {"hertz_force", r.hertz_force},
+      {"normal_dashpot_force", r.normal_dashpot_force},
+      {"normal_force", r.hertz_force + r.normal_dashpot_force},
+      {"normal_stiffness", r.normal_stiffness},
+      {"shear_stiffness", r.shear_stiffness},
+      {"shear_force s", r.shear_force.x()},
+      {"shear_force t", r.shear_force.y()},
+      {"shear_dashpot_force s", r.shear_dashpot_force.x()},
+      {"shear_dashpot_force t", r.shear_dashpot_force.y()},
+      {"force s", r.shear_force.x() + r.shear_dashpot_force.x()},
+      {"force t", r.shear_force.y() + r.shear_dashpot_force.y()},
+      {"normal timestep stiffness", r.timestep_stiffness.normal},
+      {"shear timestep stiffness", r.timestep_stiffness.shear},
+      {"strain energy", e.strain},
+      {"slip energy", e.slip},
+      {"dashpot energy", e.dashpot}};
+  for (const auto& [name, value] : outputs)
+    if (!std::isfinite(value))
+      throw InputError(std::string("forceDisplacementLaw: ") + name + " = " + format_number(value) + " from gap = " +
+                       format_number(state.gap) + " m, reference_gap = " + format_number(reference_gap) +
+                       " m, relative_translation_increment = (" + format_number(du.x()) + ", " +
+                       format_number(du.y()) + ", " + format_number(du.z()) + ") m, timestep = " +
+                       format_number(timestep) + " s; valid range is a state and properties whose results are finite");
+}
+
 }  // namespace
 
 void HertzMorphModel::copy(const ContactModelMechanical& from) {
@@ -362,7 +404,11 @@ bool HertzMorphModel::forceDisplacementLaw(ContactState& state, double timestep)
       r.normal_dashpot_force = -r.hertz_force;
   }
   const Eigen::Vector2d previous_shear = r.shear_force;
-  if (p.friction > 0.0) {
+  if (!state.can_fail) {
+    // PFC's `model solve elastic`: the Mindlin spring without the Coulomb cap, nothing slips.
+    r.shear_force -= r.shear_stiffness * shear_increment;  // Eq 20
+    r.slipping = false;
+  } else if (p.friction > 0.0) {
     const ShearUpdate update =
         shear_force_eq23(r.shear_force, shear_increment, r.shear_stiffness, p.friction, r.hertz_force);
     r.shear_force = update.force;
@@ -398,41 +444,14 @@ bool HertzMorphModel::forceDisplacementLaw(ContactState& state, double timestep)
   // Finite inputs can still overflow the law (an overlap, a modulus, a curvature, an increment or a
   // timestep near double's limits): refuse the step rather than store an infinite or NaN result.
   // Any NaN or infinity makes this sum non-finite (so might an overflow of the sum alone: then the
-  // named check below finds nothing and the step goes on).
+  // named check finds nothing and the step goes on).
   const double magnitude_sum = std::abs(r.overlap) + std::abs(r.effective_radius) + std::abs(r.hertz_force) +
                                std::abs(r.normal_dashpot_force) + std::abs(r.normal_stiffness) +
                                std::abs(r.shear_stiffness) + r.shear_force.cwiseAbs().sum() +
                                r.shear_dashpot_force.cwiseAbs().sum() + std::abs(r.timestep_stiffness.normal) +
                                std::abs(r.timestep_stiffness.shear) + std::abs(e.strain) + std::abs(e.slip) +
                                std::abs(e.dashpot);
-  if (!std::isfinite(magnitude_sum)) {
-    const std::pair<const char*, double> outputs[] = {
-        {"overlap (reference_gap - gap)", r.overlap},
-        {"effective_radius", r.effective_radius},
-        {"hertz_force", r.hertz_force},
-        {"normal_dashpot_force", r.normal_dashpot_force},
-        {"normal_force", r.hertz_force + r.normal_dashpot_force},
-        {"normal_stiffness", r.normal_stiffness},
-        {"shear_stiffness", r.shear_stiffness},
-        {"shear_force s", r.shear_force.x()},
-        {"shear_force t", r.shear_force.y()},
-        {"shear_dashpot_force s", r.shear_dashpot_force.x()},
-        {"shear_dashpot_force t", r.shear_dashpot_force.y()},
-        {"force s", r.shear_force.x() + r.shear_dashpot_force.x()},
-        {"force t", r.shear_force.y() + r.shear_dashpot_force.y()},
-        {"normal timestep stiffness", r.timestep_stiffness.normal},
-        {"shear timestep stiffness", r.timestep_stiffness.shear},
-        {"strain energy", e.strain},
-        {"slip energy", e.slip},
-        {"dashpot energy", e.dashpot}};
-    for (const auto& [name, value] : outputs)
-      if (!std::isfinite(value))
-        throw InputError(std::string("forceDisplacementLaw: ") + name + " = " + format_number(value) + " from gap = " +
-                         format_number(state.gap) + " m, reference_gap = " + format_number(p.reference_gap) +
-                         " m, relative_translation_increment = (" + format_number(du.x()) + ", " +
-                         format_number(du.y()) + ", " + format_number(du.z()) + ") m, timestep = " +
-                         format_number(timestep) + " s; valid range is a state and properties whose results are finite");
-  }
+  if (!std::isfinite(magnitude_sum)) check_results_finite(r, e, state, p.reference_gap, timestep);
   if (state.energy_tracking) {
     if (!energies_) energies_ = std::make_unique<ContactEnergies>();
     *energies_ = e;

@@ -127,3 +127,29 @@ TEST_CASE("narrow phase: aspect ratio 0.2, random orientations, overlaps 0.1 % a
   }
   CHECK(checked == 200);
 }
+
+TEST_CASE("extreme size ratio: the relative lambda tolerance keeps the small body's surface point exact") {
+  // A 1 um sphere on a 1 m x 1 m x 5 cm plate-like ellipsoid, overlapping 1e-8 m at a point off the
+  // plate's pole: lambda* is ~1e-12, where an absolute tolerance of 1e-7 stopped one Newton step
+  // early (the fuzzer's seed tiny_sphere_on_plate_lambda_5e-13). Relative to lambda, 1e-7 (the
+  // front's knee) gives the same contact as 1e-15.
+  const SemiAxes plate{1.0, 1.0, 0.05}, tiny{1e-6, 1e-6, 1e-6};
+  EllipsoidPose a{{0, 0, 0}, Eigen::Matrix3d::Identity(), plate};
+  // The plate's surface point above (0.3, 0.2): z = 0.05 sqrt(1 - 0.09 - 0.04); its outward normal
+  // is along (x/a^2, y/b^2, z/c^2).
+  const double z = 0.05 * std::sqrt(1.0 - 0.09 - 0.04);
+  const Eigen::Vector3d surface(0.3, 0.2, z);
+  const Eigen::Vector3d outward = Eigen::Vector3d(0.3, 0.2, z / 0.0025).normalized();
+  EllipsoidPose b{surface + (1e-6 - 1e-8) * outward, Eigen::Matrix3d::Identity(), tiny};
+  const EllipsoidContact fine = ellipsoid_contact(a, b, 0.5, 1e-15);
+  const EllipsoidContact knee = ellipsoid_contact(a, b, 0.5, 1e-7);
+  REQUIRE(fine.status == ContactStatus::ok);
+  REQUIRE(knee.status == ContactStatus::ok);
+  CHECK(1.0 - fine.lambda < 1e-4);  // near the end of (0, 1): an absolute 1e-7 is 0.5 % of 1 - lambda here
+  CHECK(std::abs(implicit_surface(tiny, knee.surface_point_b_body)) <= 1e-6);
+  CHECK(std::abs(implicit_surface(plate, knee.surface_point_a_body)) <= 1e-9);
+  // Overlap 1e-8 m: the sphere's curvature dominates, so the measured overlap is 1e-8 to O(r/R).
+  CHECK(fine.gap == Approx(-1e-8).epsilon(1e-3));
+  CHECK(knee.gap == Approx(fine.gap).epsilon(1e-6));
+  CHECK((knee.normal - fine.normal).norm() < 1e-9);
+}

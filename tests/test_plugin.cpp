@@ -523,6 +523,24 @@ TEST_CASE("dashpot modes 0-3 as PFC's dp_mode, and the pfc shear combination for
   CHECK(normal_force[1] == normal_force[0]);
 }
 
+TEST_CASE("can_fail false (PFC's solve elastic): the shear spring without the Coulomb cap") {
+  // The sliding case above: friction 0.001 caps |F_s| at 0.001 x 2.621 N; without failure the
+  // spring gives k_s du = 642450 N/m x 2e-8 m = 0.012849 N and nothing slips.
+  const ModelPtr model = table1_model(*library().create_instance(), 0.0, 0.001);
+  ContactState state = sphere_state(-4e-6, 2e-3);
+  state.relative_translation_increment = {0.0, 2e-8, 0.0};
+  state.can_fail = false;
+  model->validate(state, 1e-8);
+  model->forceDisplacementLaw(state, 1e-8);
+  CHECK(!model->isSliding());
+  CHECK(model->getForce().y() == Approx(-0.012849).epsilon(1e-4));
+  state.can_fail = true;  // failure allowed again: the next step caps it
+  state.relative_translation_increment.setZero();
+  model->forceDisplacementLaw(state, 1e-8);
+  CHECK(model->isSliding());
+  CHECK(model->getForce().tail<2>().norm() == Approx(0.001 * 2.621032).epsilon(1e-5));
+}
+
 TEST_CASE("setForce sets the shear history and moves the reference gap to give the normal force") {
   ModelPtr model = table1_model(*library().create_instance());
   ContactState state = sphere_state(-4e-6, 2e-3);

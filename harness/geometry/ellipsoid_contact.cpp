@@ -7,6 +7,8 @@ namespace hertzmorph::geometry {
 namespace {
 
 constexpr int kMaxIterations = 60;
+// The bracket is narrow enough to stop bisecting (relative to lambda's distance from 0 or 1).
+constexpr double kBracketTolerance = 1e-13;
 
 Eigen::Matrix3d shape_matrix_inverse(const EllipsoidPose& pose) {  // M = R diag(a^2, b^2, c^2) R^T
   const Eigen::Vector3d squares(pose.axes.a * pose.axes.a, pose.axes.b * pose.axes.b, pose.axes.c * pose.axes.c);
@@ -66,8 +68,12 @@ EllipsoidContact ellipsoid_contact(const EllipsoidPose& a, const EllipsoidPose& 
     const double second =
         -2.0 * rz - 2.0 * (1.0 - 2.0 * lambda) * zdz + 2.0 * lambda * (1.0 - lambda) * dz.dot(inverse * dz);
     const double newton = second < 0.0 ? -first / second : 0.0;
-    // Converged: the Newton step is below tolerance (or S' is zero to round-off).
-    if ((second < 0.0 && std::abs(newton) < lambda_tolerance) || std::abs(first) <= 1e-15 * rz) {
+    // Converged: the Newton step is below the tolerance relative to the distance to the nearer end
+    // of (0, 1) (or S' is zero to round-off). Relative, because for extreme size ratios lambda* is
+    // itself ~1e-12: an absolute 1e-7 stopped there one step early, with the surface point off the
+    // small body (tests/fuzz/corpus/fuzz_narrow_phase/tiny_sphere_on_plate_lambda_5e-13).
+    const double scale = std::min(lambda, 1.0 - lambda);
+    if ((second < 0.0 && std::abs(newton) < lambda_tolerance * scale) || std::abs(first) <= 1e-15 * rz) {
       lambda = std::clamp(lambda + newton, low, high);
       converged = true;
       break;
@@ -76,7 +82,7 @@ EllipsoidContact ellipsoid_contact(const EllipsoidPose& a, const EllipsoidPose& 
     double next = second < 0.0 ? lambda + newton : 0.5 * (low + high);
     if (!(next > low && next < high)) next = 0.5 * (low + high);  // Newton left the bracket: bisect
     lambda = next;
-    if (high - low < kLambdaTolerance) {
+    if (high - low < kBracketTolerance * std::min(lambda, 1.0 - lambda)) {
       converged = true;
       break;
     }

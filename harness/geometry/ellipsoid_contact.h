@@ -39,15 +39,14 @@ struct EllipsoidContact {
   int iterations = 0;
 };
 
-// The engine's tolerance on the Newton step in lambda. The narrow-phase front in
-// docs/performance.md has its knee at 1e-7 for ordinary pairs (round-off depth one iteration
-// sooner), but the tolerance is absolute: for extreme size ratios lambda itself is ~1e-12, and the
-// fuzzer found a 1 um sphere against a 1 m plate where 1e-7 stopped one step early with the
-// surface point off the small body. So it stays at 1e-13 until the test is made relative to lambda.
+// The engine's tolerance on the Newton step in lambda, relative to min(lambda, 1 - lambda). The
+// narrow-phase front in docs/performance.md has its knee at 1e-7 (round-off depth one iteration
+// sooner than 1e-13). An absolute 1e-7 was unsafe for extreme size ratios, where lambda itself is
+// ~1e-12 (the fuzzer's 1 um sphere against a 1 m plate); relative to lambda it is not.
 inline constexpr double kLambdaTolerance = 1e-13;
 
 // lambda_guess: the previous step's maximiser (warm start), or 0.5. lambda_tolerance: converged when
-// the Newton step in lambda is below it (or S' is zero to round-off).
+// the Newton step in lambda is below it times min(lambda, 1 - lambda) (or S' is zero to round-off).
 EllipsoidContact ellipsoid_contact(const EllipsoidPose& a, const EllipsoidPose& b, double lambda_guess = 0.5,
                                    double lambda_tolerance = kLambdaTolerance);
 

@@ -99,6 +99,7 @@ struct ContactState {
   EndGeometry end2;
   double effective_mass = 0.0;  // kg, m1 m2 / (m1 + m2) (Eq 18), for the dashpots
   bool energy_tracking = false;  // accumulate energies this step
+  bool can_fail = true;          // false: no slip this step (PFC's canFail_, `model solve elastic`)
   bool activated = false;        // first step after the contact became active
 };
 

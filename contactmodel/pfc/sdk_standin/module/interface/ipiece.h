@@ -1,0 +1,28 @@
+// STAND-IN, not Itasca's code: written for hertzmorph (contactmodel/pfc/) from the published
+// signatures of Itasca's PFC 7 3D plug-in SDK header "module/interface/ipiece.h". It declares only what the
+// hertzmorph adapter and its contract test use, so that the adapter compiles and runs here
+// without a PFC licence. In Itasca's plug-in project the SDK's real header at this same include
+// path is used instead and this file is not compiled. See docs/pfc.md.
+#pragma once
+
+#include "dim.h"
+
+namespace itascaxd {
+class IBody;
+
+// A piece of a body (a ball, a clump's pebble, a wall facet). Surface properties set on it
+// (`ball property`, `clump property`, `wall property`) are read by name; an unknown name gives
+// an invalid QVariant. Contact models inherit their properties from these.
+class IPiece {
+ public:
+  virtual IBody* getIBody() = 0;
+  virtual const IBody* getIBody() const = 0;
+  virtual bool setProperty(const QString& name, const QVariant& v) = 0;
+  virtual QVariant getProperty(const QString& name) const = 0;
+  virtual QStringList getAllProperties() const = 0;
+  virtual bool isProperty(const QString& name) const = 0;
+
+ protected:
+  virtual ~IPiece() = default;
+};
+}  // namespace itascaxd
