@@ -94,6 +94,25 @@ if(HERTZMORPH_PLUGIN_ONLY)
 endif()
 add_subdirectory(harness)
 
+# The model inside LAMMPS (lammps/, build/bin/hertzmorph-lmp) when Debian's liblammps-dev and MPI
+# are there. Debian's LAMMPSConfig.cmake stops the configure with an error when /usr/bin/lmp
+# (package lammps) is missing, so it is only asked for when lmp is installed too.
+option(HERTZMORPH_LAMMPS "Build the LAMMPS front end when Debian's liblammps is found" ON)
+if(HERTZMORPH_LAMMPS)
+  find_package(MPI QUIET COMPONENTS CXX)
+  find_program(HERTZMORPH_LMP_PROGRAM lmp)
+  if(MPI_CXX_FOUND AND HERTZMORPH_LMP_PROGRAM)
+    find_package(LAMMPS QUIET)
+  endif()
+endif()
+if(NOT HERTZMORPH_LAMMPS)
+  message(STATUS "HERTZMORPH_LAMMPS is OFF: lammps/ (hertzmorph-lmp) is not built")
+elseif(LAMMPS_FOUND AND MPI_CXX_FOUND)
+  add_subdirectory(lammps)
+else()
+  message(STATUS "LAMMPS not found: lammps/ (hertzmorph-lmp) is not built (apt-get install liblammps-dev lammps openmpi-bin)")
+endif()
+
 if(HERTZMORPH_BUILD_TESTS)
   enable_testing()
   find_package(Catch2 2 REQUIRED)

@@ -15,7 +15,7 @@ jobs="${JOBS:-$(nproc)}"
 targets="${FUZZ_TARGETS:-fuzz_plugin_properties fuzz_archive_restore fuzz_json_inputs fuzz_narrow_phase}"
 
 cmake -S . -B "$build" -DCMAKE_CXX_COMPILER="${CXX_FUZZ:-clang++}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DHERTZMORPH_FUZZ=ON -DHERTZMORPH_BUILD_TESTS=OFF -DHERTZMORPH_BUILD_BENCH=OFF >/dev/null
+  -DHERTZMORPH_FUZZ=ON -DHERTZMORPH_BUILD_TESTS=OFF -DHERTZMORPH_BUILD_BENCH=OFF -DHERTZMORPH_LAMMPS=OFF >/dev/null
 # shellcheck disable=SC2086
 cmake --build "$build" -j"$jobs" --target $targets
 

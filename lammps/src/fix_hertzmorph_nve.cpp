@@ -1,0 +1,107 @@
+#include "fix_hertzmorph_nve.h"
+
+#include <string>
+
+#include "engine/integrator.h"
+#include "hertzmorph/ellipsoid.h"
+#include "hertzmorph/input_error.h"
+
+namespace hertzmorph::lmp {
+namespace {
+
+Eigen::Vector3d inertia_of(LAMMPS_NS::LAMMPS* lmp, const BodyArrays& arrays, int i) {
+  const ShapeParameters shape{arrays.shape[i][0], arrays.shape[i][1], 2.0 * lmp->atom->radius[i]};
+  try {
+    return principal_inertia(semi_axes_eq5(shape), lmp->atom->rmass[i]);
+  } catch (const InputError& e) {
+    lmp->error->one(FLERR, "fix hertzmorph/nve: atom " + std::to_string(lmp->atom->tag[i]) + ": " + e.what());
+  }
+}
+
+// Angular velocity in world axes from the world angular momentum (harness Bodies::angular_velocity).
+Eigen::Vector3d angular_velocity(const Eigen::Quaterniond& q, const Eigen::Vector3d& l, const Eigen::Vector3d& inertia) {
+  if (inertia.x() == inertia.y() && inertia.y() == inertia.z()) return l / inertia.x();
+  const Eigen::Vector3d body = q.conjugate() * l;
+  return q * body.cwiseQuotient(inertia);
+}
+
+}  // namespace
+
+FixHertzmorphNVE::FixHertzmorphNVE(LAMMPS_NS::LAMMPS* lmp, int narg, char** arg) : Fix(lmp, narg, arg) {
+  if (narg != 3) error->all(FLERR, std::string("fix hertzmorph/nve takes no arguments: fix ID group hertzmorph/nve"));
+  time_integrate = 1;
+  ensure_body_arrays(lmp);
+}
+
+int FixHertzmorphNVE::setmask() { return LAMMPS_NS::FixConst::INITIAL_INTEGRATE | LAMMPS_NS::FixConst::FINAL_INTEGRATE; }
+
+void FixHertzmorphNVE::init() {
+  if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
+    error->all(FLERR, std::string("fix hertzmorph/nve needs atom_style sphere (diameter = D_e, mass, omega, torque)"));
+  arrays_ = body_arrays(lmp, "fix hertzmorph/nve");
+}
+
+void FixHertzmorphNVE::update_omega(int i) {
+  const Eigen::Vector3d inertia = inertia_of(lmp, arrays_, i);
+  const Eigen::Quaterniond q = quaternion(arrays_.quat[i]);
+  const double* l = arrays_.angmom[i];
+  const Eigen::Vector3d w = angular_velocity(q, Eigen::Vector3d(l[0], l[1], l[2]), inertia);
+  for (int d = 0; d < 3; ++d) atom->omega[i][d] = w[d];
+}
+
+void FixHertzmorphNVE::setup(int) {
+  arrays_ = body_arrays(lmp, "fix hertzmorph/nve");
+  for (int i = 0; i < atom->nlocal; ++i)
+    if (atom->mask[i] & groupbit) update_omega(i);
+}
+
+// kick(dt/2) and drift(dt), as harness/engine/integrator.cpp.
+void FixHertzmorphNVE::initial_integrate(int) {
+  arrays_ = body_arrays(lmp, "fix hertzmorph/nve");  // they move when LAMMPS grows its arrays
+  const double half = 0.5 * update->dt, step = update->dt;
+  double** x = atom->x;
+  double** v = atom->v;
+  double** f = atom->f;
+  double** torque = atom->torque;
+  for (int i = 0; i < atom->nlocal; ++i) {
+    if (!(atom->mask[i] & groupbit)) continue;
+    const double inverse_mass = 1.0 / atom->rmass[i];
+    const Eigen::Vector3d force(f[i][0], f[i][1], f[i][2]);
+    const Eigen::Vector3d dv = force * (inverse_mass * half);
+    double* l = arrays_.angmom[i];
+    for (int d = 0; d < 3; ++d) {
+      v[i][d] = v[i][d] + dv[d];
+      l[d] += torque[i][d] * half;
+      x[i][d] += v[i][d] * step;
+    }
+    const Eigen::Vector3d inertia = inertia_of(lmp, arrays_, i);
+    const Eigen::Quaterniond q = engine::free_rotation(quaternion(arrays_.quat[i]), Eigen::Vector3d(l[0], l[1], l[2]),
+                                                       inertia, step);
+    store(arrays_.quat[i], q);
+    const Eigen::Vector3d w = angular_velocity(q, Eigen::Vector3d(l[0], l[1], l[2]), inertia);
+    for (int d = 0; d < 3; ++d) atom->omega[i][d] = w[d];
+  }
+}
+
+// kick(dt/2).
+void FixHertzmorphNVE::final_integrate() {
+  arrays_ = body_arrays(lmp, "fix hertzmorph/nve");
+  const double half = 0.5 * update->dt;
+  double** v = atom->v;
+  double** f = atom->f;
+  double** torque = atom->torque;
+  for (int i = 0; i < atom->nlocal; ++i) {
+    if (!(atom->mask[i] & groupbit)) continue;
+    const double inverse_mass = 1.0 / atom->rmass[i];
+    const Eigen::Vector3d force(f[i][0], f[i][1], f[i][2]);
+    const Eigen::Vector3d dv = force * (inverse_mass * half);
+    double* l = arrays_.angmom[i];
+    for (int d = 0; d < 3; ++d) {
+      v[i][d] = v[i][d] + dv[d];
+      l[d] += torque[i][d] * half;
+    }
+    update_omega(i);
+  }
+}
+
+}  // namespace hertzmorph::lmp

@@ -1,0 +1,30 @@
+// fix ID group hertzmorph/nve: velocity Verlet for translation and, for rotation, the harness's
+// symplectic splitting of the free rigid body (harness/engine/integrator.cpp, free_rotation: exact
+// turns about the principal axes X(h/2) Y(h/2) Z(h) Y(h/2) X(h/2) at constant world angular
+// momentum), from d2_hm_quat and d2_hm_angmom; sets omega (world) = R I^-1 R^T L for the pair style
+// and for dumps. The principal inertia is the solid ellipsoid's, m (b^2 + c^2) / 5, ...
+#pragma once
+
+#include "body_data.h"
+#include "lammps_headers.h"
+
+namespace hertzmorph::lmp {
+
+class FixHertzmorphNVE : public LAMMPS_NS::Fix {
+ public:
+  FixHertzmorphNVE(LAMMPS_NS::LAMMPS* lmp, int narg, char** arg);
+  static LAMMPS_NS::Fix* creator(LAMMPS_NS::LAMMPS* lmp, int narg, char** arg) {
+    return new FixHertzmorphNVE(lmp, narg, arg);
+  }
+  int setmask() override;
+  void init() override;
+  void setup(int) override;
+  void initial_integrate(int) override;
+  void final_integrate() override;
+
+ private:
+  void update_omega(int i);
+  BodyArrays arrays_;
+};
+
+}  // namespace hertzmorph::lmp

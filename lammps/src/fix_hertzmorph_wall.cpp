@@ -1,0 +1,155 @@
+#include "fix_hertzmorph_wall.h"
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "fix_hertzmorph_history.h"
+#include "hertzmorph/input_error.h"
+#include "hertzmorph/material.h"
+#include "pair_hertzmorph.h"
+
+namespace hertzmorph::lmp {
+
+FixHertzmorphWall::FixHertzmorphWall(LAMMPS_NS::LAMMPS* lmp, int narg, char** arg) : Fix(lmp, narg, arg) {
+  const std::string usage =
+      "fix ID group hertzmorph/wall px py pz nx ny nz [friction MU] [young_modulus E] [poisson_ratio NU] "
+      "[velocity vx vy vz]";
+  if (narg < 9) error->all(FLERR, "fix hertzmorph/wall: too few arguments; usage: " + usage);
+  auto num = [&](int k) { return LAMMPS_NS::utils::numeric(FLERR, arg[k], false, lmp); };
+  point_ = Eigen::Vector3d(num(3), num(4), num(5));
+  normal_ = Eigen::Vector3d(num(6), num(7), num(8));
+  const double length = normal_.norm();
+  if (!(length > 0.0) || !std::isfinite(length))
+    error->all(FLERR, "fix hertzmorph/wall: normal = (" + std::string(arg[6]) + ", " + arg[7] + ", " + arg[8] +
+                          ") has no direction; valid is any finite non-zero vector");
+  normal_ /= length;
+  for (int k = 9; k < narg; ++k) {
+    const std::string key = arg[k];
+    auto need = [&](int count) {
+      if (k + count >= narg) error->all(FLERR, "fix hertzmorph/wall: " + key + " needs " + std::to_string(count) + " value(s)");
+    };
+    try {
+      if (key == "friction") {
+        need(1);
+        friction_ = require("friction", num(++k), friction_range());
+      } else if (key == "young_modulus") {
+        need(1);
+        young_modulus_ = require("young_modulus", num(++k), young_modulus_range());
+      } else if (key == "poisson_ratio") {
+        need(1);
+        poisson_ratio_ = require("poisson_ratio", num(++k), poisson_ratio_range());
+      } else if (key == "velocity") {
+        need(3);
+        velocity_ = Eigen::Vector3d(num(k + 1), num(k + 2), num(k + 3));
+        k += 3;
+      } else {
+        error->all(FLERR, "fix hertzmorph/wall: unknown keyword '" + key + "'; usage: " + usage);
+      }
+    } catch (const InputError& e) {
+      error->all(FLERR, std::string("fix hertzmorph/wall: ") + e.what());
+    }
+  }
+  // A stable key for this wall's contacts in the history (FNV-1a of the fix ID): the same on every
+  // rank and after a restart that defines the wall again with the same ID.
+  std::uint64_t hash = 1469598103934665603ull;
+  for (const char* c = id; *c; ++c) hash = (hash ^ static_cast<unsigned char>(*c)) * 1099511628211ull;
+  key_ = -1.0 - static_cast<double>(hash % (1ull << 50));
+  vector_flag = 1;
+  size_vector = 3;
+  global_freq = 1;
+  extvector = 1;
+  ensure_body_arrays(lmp);
+}
+
+int FixHertzmorphWall::setmask() { return LAMMPS_NS::FixConst::POST_INTEGRATE | LAMMPS_NS::FixConst::POST_FORCE; }
+
+void FixHertzmorphWall::init() {
+  pair_ = dynamic_cast<PairHertzmorph*>(force->pair_match("hertzmorph", 1));
+  if (pair_ == nullptr) error->all(FLERR, std::string("fix hertzmorph/wall needs pair_style hertzmorph"));
+  arrays_ = body_arrays(lmp, "fix hertzmorph/wall");
+}
+
+void FixHertzmorphWall::setup(int) { contacts(true); }
+
+void FixHertzmorphWall::post_integrate() { point_ += velocity_ * update->dt; }
+
+void FixHertzmorphWall::post_force(int) { contacts(false); }
+
+void FixHertzmorphWall::contacts(bool setup) {
+  arrays_ = body_arrays(lmp, "fix hertzmorph/wall");  // they move when LAMMPS grows its arrays
+  FixHertzmorphHistory* history = pair_->history();
+  ++pass_;
+  const int nlocal = atom->nlocal;
+  double** x = atom->x;
+  double** v = atom->v;
+  double** f = atom->f;
+  double** torque = atom->torque;
+  double** omega = atom->omega;
+  const double dt = update->dt;
+  Eigen::Vector3d total = Eigen::Vector3d::Zero();
+  for (int i = 0; i < nlocal; ++i) {
+    if (!(atom->mask[i] & groupbit)) continue;
+    ShapeParameters shape;
+    const SemiAxes axes = pair_->semi_axes(i, shape);
+    const Eigen::Vector3d position(x[i][0], x[i][1], x[i][2]);
+    const double margin = pair_->detection_margin() * axes.shortest();
+    if ((position - point_).dot(normal_) > axes.longest() + margin) continue;
+    const Eigen::Matrix3d rotation = quaternion(arrays_.quat[i]).toRotationMatrix();
+    // The harness's ellipsoid_wall_contact: the body's deepest point along -n.
+    const Eigen::Vector3d surface = support_point(axes, -(rotation.transpose() * normal_));
+    const Eigen::Vector3d deepest = position + rotation * surface;
+    const double gap = (deepest - point_).dot(normal_);
+    const Eigen::Vector3d point = deepest - 0.5 * gap * normal_;
+    if (gap >= margin) continue;
+    ContactEntry* stored = history->find(i, key_);
+    const bool fresh = stored == nullptr;
+    ContactEntry entry = fresh ? ContactEntry{} : *stored;
+    EndState wall, body;
+    wall.velocity = velocity_;
+    wall.mass = std::numeric_limits<double>::infinity();
+    body.axes = &axes;
+    body.shape = &shape;
+    body.rotation = &rotation;
+    body.point_body = surface;
+    body.arm = point - position;
+    body.velocity = Eigen::Vector3d(v[i][0], v[i][1], v[i][2]);
+    body.omega = Eigen::Vector3d(omega[i][0], omega[i][1], omega[i][2]);
+    body.mass = atom->rmass[i];
+    const Material& own = pair_->material(atom->type[i]);
+    Material side = own;  // the wall's end: its own elastic constants where given, its own friction
+    if (young_modulus_ > 0.0) side.young_modulus = young_modulus_;
+    if (poisson_ratio_ >= 0.0) side.poisson_ratio = poisson_ratio_;
+    side.friction = friction_;
+    ContactOutput out;
+    try {
+      out = update_contact(entry, fresh, gap, normal_, wall, body,
+                           pair_->models().model(side, own, nullptr, &shape, true), dt, setup);
+    } catch (const std::exception& e) {
+      error->one(FLERR, "fix hertzmorph/wall " + std::string(id) + ": atom " + std::to_string(atom->tag[i]) + ": " +
+                            e.what());
+    }
+    if (out.active && -gap > pair_->overlap_limit() * axes.shortest())
+      error->one(FLERR, "fix hertzmorph/wall " + std::string(id) + ": step " + std::to_string(update->ntimestep) +
+                            ": atom " + std::to_string(atom->tag[i]) + ": overlap " + format_number(-gap) +
+                            " m exceeds " + format_number(pair_->overlap_limit()) +
+                            " x the shortest semi-axis; the timestep is too large or the bodies move too fast");
+    if (!(setup && !fresh)) {
+      ContactEntry& dst = stored ? *stored : history->add(i, key_);
+      entry.key = key_;
+      dst = entry;
+    }
+    history->find(i, key_)->seen = pass_;
+    if (!out.active) continue;
+    const Eigen::Vector3d t = body.arm.cross(out.force);
+    for (int d = 0; d < 3; ++d) {
+      f[i][d] += out.force[d];
+      torque[i][d] += t[d];
+    }
+    total -= out.force;
+  }
+  history->prune_wall(nlocal, key_, pass_);
+  MPI_Allreduce(total.data(), wall_force_, 3, MPI_DOUBLE, MPI_SUM, world);
+}
+
+}  // namespace hertzmorph::lmp

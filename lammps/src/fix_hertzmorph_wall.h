@@ -1,0 +1,40 @@
+// fix ID group hertzmorph/wall px py pz nx ny nz [friction MU] [young_modulus E] [poisson_ratio NU]
+//                                                [velocity vx vy vz]
+// A plane through (px, py, pz) with unit normal n pointing into the domain, moving at a prescribed
+// velocity; frictionless by default; the bodies' own elastic constants unless given (a very large
+// E makes it rigid). The ellipsoid-plane contact in closed form (the harness's
+// ellipsoid_wall_contact), the law as for pairs, the history in fix hertzmorph/history. Its global
+// vector (f_ID[1..3]) is the force ON the wall, N, summed over all ranks.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "body_data.h"
+#include "lammps_headers.h"
+
+namespace hertzmorph::lmp {
+
+class PairHertzmorph;
+
+class FixHertzmorphWall : public LAMMPS_NS::Fix {
+ public:
+  FixHertzmorphWall(LAMMPS_NS::LAMMPS* lmp, int narg, char** arg);
+  int setmask() override;
+  void init() override;
+  void setup(int) override;
+  void post_integrate() override;
+  void post_force(int) override;
+  double compute_vector(int n) override { return wall_force_[n]; }
+
+ private:
+  void contacts(bool setup);
+  Eigen::Vector3d point_, normal_, velocity_ = Eigen::Vector3d::Zero();
+  double friction_ = 0.0, young_modulus_ = 0.0, poisson_ratio_ = -1.0;
+  double key_ = -1.0;
+  std::uint64_t pass_ = 0;
+  double wall_force_[3] = {0.0, 0.0, 0.0};
+  PairHertzmorph* pair_ = nullptr;
+  BodyArrays arrays_;
+};
+
+}  // namespace hertzmorph::lmp

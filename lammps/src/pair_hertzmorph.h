@@ -1,0 +1,88 @@
+// pair_style hertzmorph: exact ellipsoid-ellipsoid contact (the harness's Perram-Wertheim narrow
+// phase) with the hertzmorph contact law (the model the harness loads), each contact's history in
+// fix hertzmorph/history. docs/lammps.md.
+//
+//   pair_style hertzmorph [convention paper|hertz|elliptic] [dashpot_mode 0-3]
+//                         [shear_combination mean|pfc] [margin M] [overlap_limit L]
+//   pair_coeff T T young_modulus E poisson_ratio NU [friction MU] [normal_damping B] [shear_damping B]
+//
+// Needs atom_style sphere (diameter = D_e, rmass, omega, torque), `newton off` and an orthogonal box.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "body_data.h"
+#include "contact_kernel.h"
+#include "lammps_headers.h"
+
+namespace hertzmorph::lmp {
+
+class FixHertzmorphHistory;
+
+// One active contact of the last force computation, for compute hertzmorph/contacts.
+struct ContactReport {
+  double tag1, tag2;  // tag2 > 0 always; tag1 < 0: a wall (its id)
+  Eigen::Vector3d point, normal, force, shear_elastic, shear_dashpot;
+  double hertz_force, normal_dashpot_force, overlap, effective_radius;
+};
+
+class PairHertzmorph : public LAMMPS_NS::Pair {
+ public:
+  explicit PairHertzmorph(LAMMPS_NS::LAMMPS* lmp);
+  ~PairHertzmorph() override;
+  static LAMMPS_NS::Pair* creator(LAMMPS_NS::LAMMPS* lmp) { return new PairHertzmorph(lmp); }
+
+  void compute(int eflag, int vflag) override;
+  void settings(int narg, char** arg) override;
+  void coeff(int narg, char** arg) override;
+  void init_style() override;
+  double init_one(int i, int j) override;
+  int pack_forward_comm(int n, int* list, double* buf, int pbc_flag, int* pbc) override;
+  void unpack_forward_comm(int n, int first, double* buf) override;
+  double memory_usage() override;
+
+  // Used by fix hertzmorph/wall and the computes.
+  const Material& material(int type) const { return materials_[type]; }
+  ModelCache& models() { return *models_; }
+  FixHertzmorphHistory* history() { return history_; }
+  const std::vector<ContactReport>& reports() const { return reports_; }
+  double detection_margin() const { return margin_; }
+  double overlap_limit() const { return overlap_limit_; }
+  // The body's semi-axes from its shape (error naming the atom for a bad shape).
+  SemiAxes semi_axes(int i, ShapeParameters& shape);
+  SemiAxes checked_axes(int i, const ShapeParameters& shape);
+
+ private:
+  void allocate();
+  void refresh_bodies();
+
+  std::unique_ptr<ModelCache> models_;
+  Convention convention_ = Convention::paper;
+  long long dashpot_mode_ = 2;
+  bool pfc_combination_ = false;
+  double margin_ = 0.05;
+  double overlap_limit_ = 0.1;
+  double cutoff_ = 0.0;
+  std::vector<Material> materials_;  // per type, 1-based
+  std::vector<bool> material_set_;
+  FixHertzmorphHistory* history_ = nullptr;
+  BodyArrays arrays_;
+  std::uint64_t pass_ = 0;
+  std::vector<ContactReport> reports_;
+
+  // Per atom (owned and ghost), refreshed each force computation.
+  struct Body {
+    Eigen::Vector3d x, v, omega;  // unshifted: the owner's own values
+    Eigen::Vector3d shift;        // periodic image (integers) of this copy
+    Eigen::Quaterniond q;
+    Eigen::Matrix3d rotation;
+    SemiAxes axes{0.0, 0.0, 0.0};
+    ShapeParameters shape{1.0, 1.0, 0.0};
+    double bounding = 0.0;
+    double mass = 0.0;
+  };
+  std::vector<Body> bodies_;
+};
+
+}  // namespace hertzmorph::lmp
