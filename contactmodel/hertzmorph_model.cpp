@@ -12,70 +12,17 @@
 namespace hertzmorph::plugin {
 namespace {
 
-// Property indices (1-based, PFC style). The order is the order of getProperties().
-enum Property : unsigned {
-  kConvention = 1,
-  kYoungModulus1,
-  kPoissonRatio1,
-  kYoungModulus2,
-  kPoissonRatio2,
-  kFriction,
-  kNormalDampingRatio,
-  kShearDampingRatio,
-  kDashpotMode,
-  kReferenceGap,
-  kAspectRatio1,
-  kSphericity1,
-  kEquivalentDiameter1,
-  kAspectRatio2,
-  kSphericity2,
-  kEquivalentDiameter2,
-  kShearCombination,
-  kFirstReadOnly,
-  kForce = kFirstReadOnly,
-  kNormalForce,
-  kHertzForce,
-  kNormalDashpotForce,
-  kShearForce,
-  kShearDashpotForce,
-  kEffectiveRadius,
-  kNormalStiffness,
-  kShearStiffness,
-  kOverlap,
-  kSlip,
-  kPropertyCount = kSlip
-};
-
-constexpr std::array<const char*, kPropertyCount> kPropertyNames = {
-    "convention",           "young_modulus_1",       "poisson_ratio_1",    "young_modulus_2",
-    "poisson_ratio_2",      "friction",              "normal_damping_ratio", "shear_damping_ratio",
-    "dashpot_mode",         "reference_gap",         "aspect_ratio_1",     "sphericity_1",
-    "equivalent_diameter_1", "aspect_ratio_2",       "sphericity_2",       "equivalent_diameter_2",
-    "shear_combination",
-    "force",                "normal_force",          "hertz_force",        "normal_dashpot_force",
-    "shear_force",          "shear_dashpot_force",   "effective_radius",   "normal_stiffness",
-    "shear_stiffness",      "overlap",               "slip"};
-
-const char* property_name(unsigned index) { return kPropertyNames[index - 1]; }
-
-void check_index(unsigned index) {
-  if (index < 1 || index > kPropertyCount)
-    throw InputError("property index " + std::to_string(index) + " is unknown; valid range is [1, " +
-                     std::to_string(kPropertyCount) + "]");
-}
-
 // A number from a property value: double or integer; anything else is a type error.
-double as_number(unsigned index, const PropertyValue& value, const Range& range) {
+double as_number(const char* name, const PropertyValue& value, const Range& range) {
   double number = 0.0;
   if (const auto* d = std::get_if<double>(&value)) {
     number = *d;
   } else if (const auto* i = std::get_if<long long>(&value)) {
     number = static_cast<double>(*i);
   } else {
-    throw InputError(std::string(property_name(index)) + " expects a number in " + range.to_string() + ", got a " +
-                     type_name(value));
+    throw InputError(std::string(name) + " expects a number in " + range.to_string() + ", got a " + type_name(value));
   }
-  return require(property_name(index), number, range);
+  return require(name, number, range);
 }
 
 const Range kReferenceGapRange = any_finite("m");
@@ -83,13 +30,129 @@ const Range kDiameterOrUnset = closed_closed(0.0, 1e3, "m (0 = no shape: use the
 
 // An equivalent diameter: 0 (no shape) or a diameter Eq 5 accepts, so that validate cannot refuse
 // a value setProperty took.
-double as_diameter(unsigned index, const PropertyValue& value) {
-  const double diameter = as_number(index, value, kDiameterOrUnset);
+double as_diameter(const char* name, const PropertyValue& value) {
+  const double diameter = as_number(name, value, kDiameterOrUnset);
   if (diameter != 0.0 && !equivalent_diameter_range().contains(diameter))
-    throw InputError(std::string(property_name(index)) + " = " + format_number(diameter) +
+    throw InputError(std::string(name) + " = " + format_number(diameter) +
                      " is out of range; valid values are 0 (no shape: use the host's curvatures) or " +
                      equivalent_diameter_range().to_string());
   return diameter;
+}
+
+// The model's properties, one row each, in getProperties() order (1-based index = row + 1): the
+// one place that says what a property is. `get` reads it from the properties and the last step's
+// results; `set` (nullptr: read-only) checks a value and writes it into the properties; `timestep`
+// is what setProperty returns (the host must recompute its timestep: the value changes a
+// stiffness or a dashpot). getProperties, getPropertyIndex, get/setProperty, archive and restore
+// are made from it.
+struct PropertySpec {
+  const char* name;
+  PropertyValue (*get)(const ModelProperties&, const ContactResults&);
+  void (*set)(ModelProperties&, const char* name, const PropertyValue&);
+  bool timestep;
+};
+
+Eigen::Vector3d total_force(const ContactResults& r) {
+  return {r.hertz_force + r.normal_dashpot_force, r.shear_force.x() + r.shear_dashpot_force.x(),
+          r.shear_force.y() + r.shear_dashpot_force.y()};
+}
+
+using P = const ModelProperties&;
+using R = const ContactResults&;
+using W = ModelProperties&;
+using V = const PropertyValue&;
+using N = const char*;
+
+const PropertySpec kProperties[] = {
+    {"convention", [](P p, R) -> PropertyValue { return std::string(convention_name(p.convention)); },
+     [](W p, N, V v) {
+       const auto* text = std::get_if<std::string>(&v);
+       if (text == nullptr)
+         throw InputError(std::string("convention expects a string (one of ") + kConventionChoices + "), got a " +
+                          type_name(v));
+       const auto parsed = parse_convention(*text);
+       if (!parsed) throw InputError("convention = '" + *text + "' is unknown; valid values are " + kConventionChoices);
+       p.convention = *parsed;
+     },
+     true},
+    {"young_modulus_1", [](P p, R) -> PropertyValue { return p.material[0].young_modulus; },
+     [](W p, N n, V v) { p.material[0].young_modulus = as_number(n, v, young_modulus_range()); }, true},
+    {"poisson_ratio_1", [](P p, R) -> PropertyValue { return p.material[0].poisson_ratio; },
+     [](W p, N n, V v) { p.material[0].poisson_ratio = as_number(n, v, poisson_ratio_range()); }, true},
+    {"young_modulus_2", [](P p, R) -> PropertyValue { return p.material[1].young_modulus; },
+     [](W p, N n, V v) { p.material[1].young_modulus = as_number(n, v, young_modulus_range()); }, true},
+    {"poisson_ratio_2", [](P p, R) -> PropertyValue { return p.material[1].poisson_ratio; },
+     [](W p, N n, V v) { p.material[1].poisson_ratio = as_number(n, v, poisson_ratio_range()); }, true},
+    {"friction", [](P p, R) -> PropertyValue { return p.friction; },
+     [](W p, N n, V v) { p.friction = as_number(n, v, friction_range()); }, false},
+    {"normal_damping_ratio", [](P p, R) -> PropertyValue { return p.normal_damping_ratio; },
+     [](W p, N n, V v) { p.normal_damping_ratio = as_number(n, v, damping_ratio_range()); }, true},
+    {"shear_damping_ratio", [](P p, R) -> PropertyValue { return p.shear_damping_ratio; },
+     [](W p, N n, V v) { p.shear_damping_ratio = as_number(n, v, damping_ratio_range()); }, true},
+    {"dashpot_mode", [](P p, R) -> PropertyValue { return p.dashpot_mode; },
+     [](W p, N, V v) {
+       const auto* mode = std::get_if<long long>(&v);
+       if (mode == nullptr || *mode < 0 || *mode > 3)
+         throw InputError("dashpot_mode expects an integer in [0, 3] (PFC's dp_mode: 0 full dashpots, 1 no tension "
+                          "from the normal dashpot, 2 no shear dashpot while slipping, 3 both), got " +
+                          (mode ? std::to_string(*mode) : std::string("a ") + type_name(v)));
+       p.dashpot_mode = *mode;
+     },
+     true},
+    {"reference_gap", [](P p, R) -> PropertyValue { return p.reference_gap; },
+     [](W p, N n, V v) { p.reference_gap = as_number(n, v, kReferenceGapRange); }, false},
+    {"aspect_ratio_1", [](P p, R) -> PropertyValue { return p.shape[0].aspect_ratio; },
+     [](W p, N n, V v) { p.shape[0].aspect_ratio = as_number(n, v, aspect_ratio_range()); }, true},
+    {"sphericity_1", [](P p, R) -> PropertyValue { return p.shape[0].sphericity_index; },
+     [](W p, N n, V v) { p.shape[0].sphericity_index = as_number(n, v, sphericity_index_range()); }, true},
+    {"equivalent_diameter_1", [](P p, R) -> PropertyValue { return p.shape[0].equivalent_diameter; },
+     [](W p, N n, V v) { p.shape[0].equivalent_diameter = as_diameter(n, v); }, true},
+    {"aspect_ratio_2", [](P p, R) -> PropertyValue { return p.shape[1].aspect_ratio; },
+     [](W p, N n, V v) { p.shape[1].aspect_ratio = as_number(n, v, aspect_ratio_range()); }, true},
+    {"sphericity_2", [](P p, R) -> PropertyValue { return p.shape[1].sphericity_index; },
+     [](W p, N n, V v) { p.shape[1].sphericity_index = as_number(n, v, sphericity_index_range()); }, true},
+    {"equivalent_diameter_2", [](P p, R) -> PropertyValue { return p.shape[1].equivalent_diameter; },
+     [](W p, N n, V v) { p.shape[1].equivalent_diameter = as_diameter(n, v); }, true},
+    {"shear_combination",
+     [](P p, R) -> PropertyValue { return std::string(p.shear_combination == ShearCombination::mean ? "mean" : "pfc"); },
+     [](W p, N, V v) {
+       const auto* text = std::get_if<std::string>(&v);
+       if (text == nullptr || (*text != "mean" && *text != "pfc"))
+         throw InputError("shear_combination expects 'mean' (the article's Eq 22) or 'pfc' (PFC Hertz's rule), got " +
+                          (text ? "'" + *text + "'" : std::string("a ") + type_name(v)));
+       p.shear_combination = *text == "mean" ? ShearCombination::mean : ShearCombination::pfc;
+     },
+     true},
+    // Read-only: the last step's results (local axes: normal, s, t; force on end 2, normal > 0 compressive).
+    {"force", [](P, R r) -> PropertyValue { return total_force(r); }, nullptr, false},
+    {"normal_force", [](P, R r) -> PropertyValue { return r.hertz_force + r.normal_dashpot_force; }, nullptr, false},
+    {"hertz_force", [](P, R r) -> PropertyValue { return r.hertz_force; }, nullptr, false},
+    {"normal_dashpot_force", [](P, R r) -> PropertyValue { return r.normal_dashpot_force; }, nullptr, false},
+    {"shear_force", [](P, R r) -> PropertyValue { return Eigen::Vector3d(0.0, r.shear_force.x(), r.shear_force.y()); },
+     nullptr, false},
+    {"shear_dashpot_force",
+     [](P, R r) -> PropertyValue { return Eigen::Vector3d(0.0, r.shear_dashpot_force.x(), r.shear_dashpot_force.y()); },
+     nullptr, false},
+    {"effective_radius", [](P, R r) -> PropertyValue { return r.effective_radius; }, nullptr, false},
+    {"normal_stiffness", [](P, R r) -> PropertyValue { return r.normal_stiffness; }, nullptr, false},
+    {"shear_stiffness", [](P, R r) -> PropertyValue { return r.shear_stiffness; }, nullptr, false},
+    {"overlap", [](P, R r) -> PropertyValue { return r.overlap; }, nullptr, false},
+    {"slip", [](P, R r) -> PropertyValue { return r.slipping; }, nullptr, false},
+};
+constexpr unsigned kPropertyCount = sizeof(kProperties) / sizeof(kProperties[0]);
+
+const PropertySpec& spec(unsigned index) {
+  if (index < 1 || index > kPropertyCount)
+    throw InputError("property index " + std::to_string(index) + " is unknown; valid range is [1, " +
+                     std::to_string(kPropertyCount) + "]");
+  return kProperties[index - 1];
+}
+
+// 1-based index of a property by name (0 if none): for the few rows the archive's migration names.
+unsigned index_of(std::string_view name) {
+  for (unsigned i = 0; i < kPropertyCount; ++i)
+    if (name == kProperties[i].name) return i + 1;
+  return 0;
 }
 
 // Local axes handed to the model must be finite and orthonormal.
@@ -160,116 +223,27 @@ void HertzMorphModel::copy(const ContactModelMechanical& from) {
 
 std::string HertzMorphModel::getProperties() const {
   std::string list;
-  for (unsigned i = 1; i <= kPropertyCount; ++i) {
-    if (i > 1) list += ',';
-    list += property_name(i);
+  for (const PropertySpec& property : kProperties) {
+    if (!list.empty()) list += ',';
+    list += property.name;
   }
   return list;
 }
 
-unsigned HertzMorphModel::getPropertyIndex(std::string_view name) const {
-  for (unsigned i = 1; i <= kPropertyCount; ++i)
-    if (name == property_name(i)) return i;
-  return 0;
-}
+unsigned HertzMorphModel::getPropertyIndex(std::string_view name) const { return index_of(name); }
 
-bool HertzMorphModel::getPropertyReadOnly(unsigned index) const {
-  check_index(index);
-  return index >= kFirstReadOnly;
-}
+bool HertzMorphModel::getPropertyReadOnly(unsigned index) const { return spec(index).set == nullptr; }
 
-PropertyValue HertzMorphModel::getProperty(unsigned index) const {
-  check_index(index);
-  const ModelProperties& p = properties_;
-  const ContactResults& r = results_;
-  switch (index) {
-    case kConvention: return std::string(convention_name(p.convention));
-    case kYoungModulus1: return p.material[0].young_modulus;
-    case kPoissonRatio1: return p.material[0].poisson_ratio;
-    case kYoungModulus2: return p.material[1].young_modulus;
-    case kPoissonRatio2: return p.material[1].poisson_ratio;
-    case kFriction: return p.friction;
-    case kNormalDampingRatio: return p.normal_damping_ratio;
-    case kShearDampingRatio: return p.shear_damping_ratio;
-    case kDashpotMode: return p.dashpot_mode;
-    case kReferenceGap: return p.reference_gap;
-    case kAspectRatio1: return p.shape[0].aspect_ratio;
-    case kSphericity1: return p.shape[0].sphericity_index;
-    case kEquivalentDiameter1: return p.shape[0].equivalent_diameter;
-    case kAspectRatio2: return p.shape[1].aspect_ratio;
-    case kSphericity2: return p.shape[1].sphericity_index;
-    case kEquivalentDiameter2: return p.shape[1].equivalent_diameter;
-    case kShearCombination: return std::string(p.shear_combination == ShearCombination::mean ? "mean" : "pfc");
-    case kForce: return getForce();
-    case kNormalForce: return r.hertz_force + r.normal_dashpot_force;
-    case kHertzForce: return r.hertz_force;
-    case kNormalDashpotForce: return r.normal_dashpot_force;
-    case kShearForce: return Eigen::Vector3d(0.0, r.shear_force.x(), r.shear_force.y());
-    case kShearDashpotForce: return Eigen::Vector3d(0.0, r.shear_dashpot_force.x(), r.shear_dashpot_force.y());
-    case kEffectiveRadius: return r.effective_radius;
-    case kNormalStiffness: return r.normal_stiffness;
-    case kShearStiffness: return r.shear_stiffness;
-    case kOverlap: return r.overlap;
-    case kSlip: return r.slipping;
-    default: break;
-  }
-  return 0.0;  // unreachable: check_index bounds the switch
-}
+PropertyValue HertzMorphModel::getProperty(unsigned index) const { return spec(index).get(properties_, results_); }
 
 bool HertzMorphModel::setProperty(unsigned index, const PropertyValue& value) {
-  check_index(index);
-  if (index >= kFirstReadOnly)
-    throw InputError(std::string(property_name(index)) + " is read-only; it cannot be set");
+  const PropertySpec& property = spec(index);
+  if (property.set == nullptr) throw InputError(std::string(property.name) + " is read-only; it cannot be set");
   ModelProperties next = properties_;  // all checks happen on a copy: a throw leaves *this unchanged
-  switch (index) {
-    case kConvention: {
-      const auto* text = std::get_if<std::string>(&value);
-      if (text == nullptr)
-        throw InputError(std::string("convention expects a string (one of ") + kConventionChoices + "), got a " +
-                         type_name(value));
-      const auto parsed = parse_convention(*text);
-      if (!parsed)
-        throw InputError("convention = '" + *text + "' is unknown; valid values are " + kConventionChoices);
-      next.convention = *parsed;
-      break;
-    }
-    case kYoungModulus1: next.material[0].young_modulus = as_number(index, value, young_modulus_range()); break;
-    case kPoissonRatio1: next.material[0].poisson_ratio = as_number(index, value, poisson_ratio_range()); break;
-    case kYoungModulus2: next.material[1].young_modulus = as_number(index, value, young_modulus_range()); break;
-    case kPoissonRatio2: next.material[1].poisson_ratio = as_number(index, value, poisson_ratio_range()); break;
-    case kFriction: next.friction = as_number(index, value, friction_range()); break;
-    case kNormalDampingRatio: next.normal_damping_ratio = as_number(index, value, damping_ratio_range()); break;
-    case kShearDampingRatio: next.shear_damping_ratio = as_number(index, value, damping_ratio_range()); break;
-    case kDashpotMode: {
-      const auto* mode = std::get_if<long long>(&value);
-      if (mode == nullptr || *mode < 0 || *mode > 3)
-        throw InputError("dashpot_mode expects an integer in [0, 3] (PFC's dp_mode: 0 full dashpots, 1 no tension "
-                         "from the normal dashpot, 2 no shear dashpot while slipping, 3 both), got " +
-                         (mode ? std::to_string(*mode) : std::string("a ") + type_name(value)));
-      next.dashpot_mode = *mode;
-      break;
-    }
-    case kShearCombination: {
-      const auto* text = std::get_if<std::string>(&value);
-      if (text == nullptr || (*text != "mean" && *text != "pfc"))
-        throw InputError("shear_combination expects 'mean' (the article's Eq 22) or 'pfc' (PFC Hertz's rule), got " +
-                         (text ? "'" + *text + "'" : std::string("a ") + type_name(value)));
-      next.shear_combination = *text == "mean" ? ShearCombination::mean : ShearCombination::pfc;
-      break;
-    }
-    case kReferenceGap: next.reference_gap = as_number(index, value, kReferenceGapRange); break;
-    case kAspectRatio1: next.shape[0].aspect_ratio = as_number(index, value, aspect_ratio_range()); break;
-    case kSphericity1: next.shape[0].sphericity_index = as_number(index, value, sphericity_index_range()); break;
-    case kEquivalentDiameter1: next.shape[0].equivalent_diameter = as_diameter(index, value); break;
-    case kAspectRatio2: next.shape[1].aspect_ratio = as_number(index, value, aspect_ratio_range()); break;
-    case kSphericity2: next.shape[1].sphericity_index = as_number(index, value, sphericity_index_range()); break;
-    case kEquivalentDiameter2: next.shape[1].equivalent_diameter = as_diameter(index, value); break;
-    default: break;
-  }
+  property.set(next, property.name, value);
   properties_ = next;
   derived_.current = false;
-  // Everything but friction and the reference gap changes a stiffness or a dashpot.
-  return index != kFriction && index != kReferenceGap;
+  return property.timestep;
 }
 
 void HertzMorphModel::update_derived() {
@@ -471,11 +445,7 @@ void HertzMorphModel::resetForcesAndMoments() {
   if (energies_) energies_->strain = 0.0;
 }
 
-Eigen::Vector3d HertzMorphModel::getForce() const {
-  const ContactResults& r = results_;
-  return {r.hertz_force + r.normal_dashpot_force, r.shear_force.x() + r.shear_dashpot_force.x(),
-          r.shear_force.y() + r.shear_dashpot_force.y()};
-}
+Eigen::Vector3d HertzMorphModel::getForce() const { return total_force(results_); }
 
 EffectiveStiffness HertzMorphModel::getEffectiveTranslationalStiffness() const {
   return results_.timestep_stiffness;
@@ -562,15 +532,16 @@ void HertzMorphModel::setEnergy(unsigned index, double value) {
 
 std::string HertzMorphModel::archive() const {
   nlohmann::json properties = nlohmann::json::object();
-  for (unsigned i = 1; i < kFirstReadOnly; ++i) {
+  for (unsigned i = 1; i <= kPropertyCount; ++i) {
+    if (getPropertyReadOnly(i)) continue;
     const PropertyValue value = getProperty(i);
     std::visit(
         [&](const auto& v) {
           using T = std::decay_t<decltype(v)>;
           if constexpr (std::is_same_v<T, Eigen::Vector3d>)
-            properties[property_name(i)] = {v.x(), v.y(), v.z()};
+            properties[spec(i).name] = {v.x(), v.y(), v.z()};
           else
-            properties[property_name(i)] = v;
+            properties[spec(i).name] = v;
         },
         value);
   }
@@ -612,24 +583,27 @@ void HertzMorphModel::restore(const std::string& archived) {
     } guard{scratch};
     const nlohmann::json& properties = in.at("properties");
     if (!properties.is_object()) throw InputError("restore: 'properties' must be an object");
-    for (unsigned i = 1; i < kFirstReadOnly; ++i)
-      if (!properties.contains(property_name(i)) && !(version_1 && i == kShearCombination))
-        throw InputError(std::string("restore: the archive lacks property '") + property_name(i) + "'");
+    for (const PropertySpec& property : kProperties)
+      if (property.set != nullptr && !properties.contains(property.name) &&
+          !(version_1 && std::string_view(property.name) == "shear_combination"))
+        throw InputError(std::string("restore: the archive lacks property '") + property.name + "'");
     for (auto it = properties.begin(); it != properties.end(); ++it) {
       const unsigned index = getPropertyIndex(it.key());
-      if (index == 0 || index >= kFirstReadOnly)
+      if (index == 0 || getPropertyReadOnly(index))
         throw InputError("restore: property '" + it.key() + "' is not a settable property");
       const nlohmann::json& v = it.value();
       // Young's modulus 0 is the unset default (a model archived before the host set it), which
       // setProperty refuses: it restores as unset.
-      if ((index == kYoungModulus1 || index == kYoungModulus2) && v.is_number() && v.get<double>() == 0.0) continue;
+      if ((index == index_of("young_modulus_1") || index == index_of("young_modulus_2")) && v.is_number() &&
+          v.get<double>() == 0.0)
+        continue;
       PropertyValue value;
       if (v.is_string()) value = v.get<std::string>();
       else if (v.is_boolean()) value = v.get<bool>();
       else if (v.is_number_integer()) value = v.get<long long>();
       else if (v.is_number()) value = v.get<double>();
       else throw InputError("restore: property '" + it.key() + "' has an unsupported JSON type");
-      if (version_1 && index == kDashpotMode) {
+      if (version_1 && index == index_of("dashpot_mode")) {
         const auto* mode = std::get_if<long long>(&value);
         if (mode == nullptr || (*mode != 0 && *mode != 1))
           throw InputError("restore: a version 1 archive's dashpot_mode must be 0 or 1");
