@@ -1,5 +1,6 @@
 #include "experiments/bed.h"
 
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -14,6 +15,7 @@
 #include "hertzmorph/input_error.h"
 #include "io/atomic_file.h"
 #include "io/checkpoint.h"
+#include "io/progress.h"
 #include "version.h"
 
 namespace hertzmorph::experiments {
@@ -28,15 +30,27 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 }
 
 // Steps in chunks until the unbalanced-force ratio is below `ratio`. After `cap` steps it fails
-// (`required`) or returns.
+// (`required`) or returns. The progress of such a stage is not known in advance: it is shown as the
+// larger of the step budget used and the way the ratio has come down (in decades, from its first
+// value to the target), never going back.
 std::uint64_t settle(engine::Scene& scene, double dt, double ratio, std::uint64_t cap, const char* stage,
-                     bool required) {
+                     bool required, io::Progress& progress) {
   constexpr std::uint64_t kChunk = 1000;
   std::uint64_t steps = 0;
+  double first = 0.0, shown = 0.0;
+  const std::string name = fmt::format("bed {}", stage);
+  progress.update(name, 0.0, "stepping");
   while (true) {
     for (std::uint64_t k = 0; k < kChunk; ++k) scene.step(dt);
     steps += kChunk;
     const double unbalanced = scene.unbalanced_force_ratio();
+    if (first == 0.0 && unbalanced > 0.0) first = unbalanced;
+    double fraction = static_cast<double>(steps) / static_cast<double>(cap);
+    if (first > ratio && unbalanced > 0.0)
+      fraction = std::max(fraction, std::log(first / unbalanced) / std::log(first / ratio));
+    shown = std::max(shown, std::min(fraction, 0.99));
+    progress.update(name, shown, fmt::format("{} steps, unbalanced-force ratio {:.2g} (target {:.2g})", steps,
+                                             unbalanced, ratio));
     if (scene.active_contacts() > 0 && unbalanced < ratio) return steps;
     if (steps >= cap && !required) return steps;
     if (steps >= cap)
@@ -69,6 +83,8 @@ BedBuildReport build_bed(engine::Scene& scene, const BedConfig& c) {
   require("timestep", c.timestep, positive("s"));
   if (scene.bodies.size() != 0 || !scene.walls.empty()) throw engine::EngineError("bed: the scene must be empty");
   const auto start = std::chrono::steady_clock::now();
+  io::Progress progress(c.progress);
+  progress.update("bed set-up", 0.0, fmt::format("{} bodies; the settled bed is cached for later runs", c.particles));
   const SemiAxes axes = semi_axes_eq5(c.shape);
   const double spacing = 1.05 * 2.0 * axes.longest();
   const int per_row = static_cast<int>(std::floor(c.box_width / spacing));
@@ -114,11 +130,13 @@ BedBuildReport build_bed(engine::Scene& scene, const BedConfig& c) {
   scene.settings.gravity = Eigen::Vector3d(0.0, 0.0, -10.0 * kGravity);
   scene.settings.local_damping = 0.5;
   scene.initialise(c.timestep);
-  report.fall_steps = settle(scene, c.timestep, 0.02, c.max_settle_steps, "fall", true);
+  report.fall_steps = settle(scene, c.timestep, 0.02, c.max_settle_steps, "fall", true, progress);
   scene.settings.gravity = Eigen::Vector3d(0.0, 0.0, -kGravity);
   scene.settings.local_damping = 0.7;
   // Spheres without rolling resistance keep rolling slowly in the hollows, so this stage is capped.
-  report.settle_steps = settle(scene, c.timestep, 1e-3, kSettleSteps, "settle", false);
+  report.settle_steps = settle(scene, c.timestep, 1e-3, kSettleSteps, "settle", false, progress);
+  progress.update("bed settle", 1.0, "done");
+  progress.finish();
   for (std::size_t i = 0; i < scene.bodies.size(); ++i) {
     scene.bodies.velocity[i].setZero();
     scene.bodies.angular_momentum[i].setZero();

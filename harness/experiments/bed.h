@@ -30,6 +30,7 @@ struct BedConfig {
   std::uint64_t seed = 1;
   Convention convention = Convention::paper;
   std::uint64_t max_settle_steps = 400000;  // of the fall; then the build fails with a diagnosis
+  bool progress = true;  // while the bed is built: a progress line with an ETA on stderr
 };
 
 // Everything the built bed depends on (the cache key's contents).
