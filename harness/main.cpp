@@ -20,6 +20,8 @@
 #include "io/atomic_file.h"
 #include "io/inputs.h"
 #include "io/plot_script.h"
+#include "io/run_directory.h"
+#include "io/stop.h"
 #include "version.h"
 
 #ifndef HERTZMORPH_SOURCE_DIR
@@ -57,7 +59,7 @@ std::unique_ptr<hm::host::PluginLibrary> load_plugin(const CommonOptions& common
 
 int run_plugin_info(const CommonOptions& common, bool json) {
   const auto library = load_plugin(common);
-  const hm::host::ModelPtr prototype = library->create_instance();
+  const hm::host::ModelPtr prototype = library->create_checked_instance();
   const auto names = hm::plugin::split_names(prototype->getProperties());
   if (json) {
     nlohmann::json properties = nlohmann::json::array();
@@ -65,6 +67,7 @@ int run_plugin_info(const CommonOptions& common, bool json) {
       properties.push_back({{"index", i}, {"name", names[i - 1]}, {"read_only", prototype->getPropertyReadOnly(i)}});
     const nlohmann::json out = {{"path", library->path()},
                                 {"name", library->name()},
+                                {"hash", library->identity().hash},
                                 {"model", prototype->getName()},
                                 {"major_version", library->major_version()},
                                 {"minor_version", library->minor_version()},
@@ -183,6 +186,7 @@ int run_twoparticle_command(const CommonOptions& common, const std::string& shap
                             const std::vector<std::string>& rotate_lower, const std::vector<std::string>& rotate_upper,
                             const std::string& geometry, int spheres, const std::string& curvature,
                             const std::string& out_dir, bool json) {
+  if (!out_dir.empty()) hm::io::check_writable_directory(out_dir, "--out");  // before any work
   hm::experiments::TwoParticleConfig config;
   config.geometry = geometry == "clump" ? hm::experiments::TwoParticleGeometry::clump : hm::experiments::TwoParticleGeometry::exact;
   config.spheres = static_cast<int>(hm::require("--spheres", spheres, hm::closed_closed(1.0, 1000.0)));
@@ -207,11 +211,10 @@ int run_twoparticle_command(const CommonOptions& common, const std::string& shap
   config.material = load_material(common);
   config.timestep = common.timestep;  // checked by the experiment
   const auto library = load_plugin(common);
-  const hm::host::ModelPtr prototype = library->create_instance();
+  const hm::host::ModelPtr prototype = library->create_checked_instance();
   const auto result = hm::experiments::run_twoparticle(*prototype, config);
   nlohmann::ordered_json summary = hm::experiments::summary_json(result);
-  summary["run"]["plugin"] = {{"path", library->path()}, {"name", library->name()},
-                              {"version", fmt::format("{}.{}", library->major_version(), library->minor_version())}};
+  summary["run"]["plugin"] = library->identity().to_json();
   if (!out_dir.empty()) {
     const std::string csv = hm::experiments::history_csv(result);
     write_outputs(out_dir, "twoparticle_" + file_safe(config.shape_name) + "_" + convention, summary, &csv);
@@ -224,16 +227,16 @@ int run_twoparticle_command(const CommonOptions& common, const std::string& shap
 }
 
 int run_validate_command(const CommonOptions& common, const std::string& out_dir, bool json, bool plots) {
+  hm::io::check_writable_directory(out_dir, "--out");  // before any work
   hm::experiments::TwoParticleConfig base;
   base.material = load_material(common);
   base.timestep = common.timestep;  // checked by the experiment
   const auto shapes = load_library(common);
   const auto library = load_plugin(common);
-  const hm::host::ModelPtr prototype = library->create_instance();
+  const hm::host::ModelPtr prototype = library->create_checked_instance();
   const auto report = hm::experiments::run_validation(*prototype, shapes, base);
   nlohmann::ordered_json out = hm::experiments::validation_json(report, base);
-  out["plugin"] = {{"path", library->path()}, {"name", library->name()},
-                   {"version", fmt::format("{}.{}", library->major_version(), library->minor_version())}};
+  out["plugin"] = library->identity().to_json();
   if (json) std::cout << out.dump(2) << "\n";
   else std::cout << hm::experiments::validation_table(report);
   if (!out_dir.empty()) {
@@ -284,14 +287,16 @@ int run_collide_command(const CommonOptions& common, const CollideOptions& o) {
     config.material_b = hm::io::load_material(o.material_b);
   }
   config.timestep = hm::require("--dt", o.timestep, hm::closed_open(0.0, 1e-2, "s (0 = automatic)"));
+  if (!o.vtu_directory.empty()) hm::io::check_writable_directory(o.vtu_directory, "--vtu");  // before any work
   const auto library = load_plugin(common);
-  const hm::host::ModelPtr prototype = library->create_instance();
+  const hm::host::ModelPtr prototype = library->create_checked_instance();
   config.vtu_directory = o.vtu_directory;
   config.clump_spheres = o.geometry == "clump" ? static_cast<int>(hm::require("--spheres", o.spheres, hm::closed_closed(1.0, 1000.0))) : 0;
   config.pebble_curvature = o.curvature == "pebble";
   const auto result = hm::experiments::run_collide(*prototype, config);
   for (const std::string& warning : result.warnings) std::cerr << "warning: " << warning << "\n";
-  const auto out = hm::experiments::collide_json(result);
+  auto out = hm::experiments::collide_json(result);
+  out["plugin"] = library->identity().to_json();
   if (o.json) {
     std::cout << out.dump(2) << "\n";
     return 0;
@@ -312,7 +317,26 @@ int run_collide_command(const CommonOptions& common, const CollideOptions& o) {
 
 }  // namespace
 
+namespace {
+int run_main(int argc, char** argv);
+}  // namespace
+
+// Every command ends here: a write to standard output that failed (a full disk, a closed pipe)
+// turns a success into exit 1 with the message, so that lost output is never silent.
 int main(int argc, char** argv) {
+  hm::io::install_stop_handlers();
+  const int code = run_main(argc, argv);
+  const std::string output_error = hm::io::standard_output_error();
+  if (!output_error.empty()) {
+    std::cerr << "error: " << output_error << "\n";
+    return code == 0 ? kExitFailed : code;
+  }
+  return code;
+}
+
+namespace {
+
+int run_main(int argc, char** argv) {
   CLI::App app{"hertzmorph reference host: loads a PFC-style contact-model plugin and runs the article's tests"};
   app.set_version_flag("--version", std::string("hertzmorph ") + hm::kVersion);
   app.require_subcommand(1);
@@ -438,9 +462,17 @@ int main(int argc, char** argv) {
   } catch (const hm::engine::EngineError& e) {
     std::cerr << "error: the run stopped: " << e.what() << "\n";
     return kExitFailed;
+  } catch (const hm::host::PluginCallError& e) {
+    std::cerr << "error: the run stopped: " << e.what() << "\n";
+    return kExitFailed;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
+    return kExitFailed;
+  } catch (...) {
+    std::cerr << "error: the run stopped on an exception that is not a std::exception\n";
     return kExitFailed;
   }
   return kExitBadInput;
 }
+
+}  // namespace

@@ -96,6 +96,10 @@ add_test(NAME cli.bench_suite_unknown_section_exits_2
 add_test(NAME cli.bench_bed_tiny_json
   COMMAND sh -c "d=\"$1\"; shift; rm -rf \"$d\" && \"$0\" bench bed --shape P1 --particles 40 --box 0.03 --steps 20 --threads 2 --json --cache \"$d\" > \"$d.json\" && grep -q '\"particle_steps_per_second\"' \"$d.json\" && grep -q '\"contacts_per_particle\"' \"$d.json\" && grep -q '\"built_now\": true' \"$d.json\""
           ${HARNESS} ${CMAKE_CURRENT_BINARY_DIR}/bench_bed_cache)
+# Building a bed shows progress with an ETA from the start (set-up, fall, settle), on stderr.
+add_test(NAME cli.bench_bed_build_shows_progress
+  COMMAND sh -c "d=\"$1\"; rm -rf \"$d\" && \"$0\" bench bed --shape P1 --particles 40 --box 0.03 --steps 5 --cache \"$d\" 2>&1 >/dev/null | grep 'bed set-up' -A100 | grep -q 'bed fall .*ETA'"
+          ${HARNESS} ${CMAKE_CURRENT_BINARY_DIR}/bench_bed_progress_cache)
 add_test(NAME cli.plugin_info_lists_name
   COMMAND sh -c "\"$0\" plugin-info | grep -q 'contactmodelmechanical3dhertzmorph'" ${HARNESS})
 if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
@@ -116,3 +120,60 @@ if(TARGET contactmodelmechanical3dhertzmorph_pfc)
   add_dependencies(test_pfc_adapter contactmodelmechanical3dhertzmorph contactmodelmechanical3dhertzmorph_pfc)
   catch_discover_tests(test_pfc_adapter TEST_PREFIX "test_pfc_adapter.")
 endif()
+
+# Issue 15 (docs/reliability.md, "Failure classes"): test_reliability (Catch2) and the command-line
+# classes below. The hostile plugin misbehaves on command (HERTZMORPH_HOSTILE, tests/hostile_plugin.cpp).
+add_library(hostile_plugin MODULE hostile_plugin.cpp ${PROJECT_SOURCE_DIR}/contactmodel/hertzmorph_model.cpp)
+set_target_properties(hostile_plugin PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+target_compile_definitions(hostile_plugin PRIVATE HERTZMORPH_BUILDING_PLUGIN)
+target_include_directories(hostile_plugin PRIVATE ${PROJECT_SOURCE_DIR}/contactmodel)
+target_link_libraries(hostile_plugin PRIVATE hertzmorph_physics nlohmann_json::nlohmann_json)
+hertzmorph_test(test_reliability)
+target_compile_definitions(test_reliability PRIVATE HERTZMORPH_TEST_HOSTILE_PLUGIN_PATH="$<TARGET_FILE:hostile_plugin>")
+add_dependencies(test_reliability hostile_plugin)
+set(HOSTILE $<TARGET_FILE:hostile_plugin>)
+set(PLUGIN $<TARGET_FILE:contactmodelmechanical3dhertzmorph>)
+set(REL ${CMAKE_CURRENT_BINARY_DIR}/reliability)
+# 1: a device as a checkpoint is refused at once (was: read without limit).
+add_test(NAME cli.reliability_device_checkpoint_refused
+  COMMAND sh -c "rm -rf \"$1\" && mkdir -p \"$1\" && ln -s /dev/zero \"$1/checkpoint.hmc\" && timeout 20 sh \"$2\" 2 \"checkpoint .* is a character device\" \"$0\" triaxial --resume \"$1\""
+          ${HARNESS} ${REL}/device ${EXPECT})
+# 2: INT, TERM and HUP stop a run with its checkpoint, early (generation, compaction) or later.
+foreach(sig INT TERM HUP)
+  add_test(NAME cli.reliability_sig${sig}_checkpoints COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/reliability_signal.sh ${HARNESS} ${REL}/sig${sig} ${sig} 1)
+endforeach()
+add_test(NAME cli.reliability_sigHUP_at_start_checkpoints COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/reliability_signal.sh ${HARNESS} ${REL}/sig_start HUP 0.2)
+# 2: a command without a checkpoint stops on a signal with a message and an exit status, not by the signal.
+add_test(NAME cli.reliability_sigterm_twoparticle_exits_143
+  COMMAND sh -c "mkdir -p \"$1\"; \"$0\" twoparticle --dt 1e-13 >\"$1/log\" 2>&1 & p=$!; sleep 1; kill -TERM $p; wait $p; rc=$?; cat \"$1/log\"; test $rc -eq 143 && grep -q 'interrupted by SIGTERM' \"$1/log\""
+          ${HARNESS} ${REL}/twoparticle_term)
+# 2: a closed pipe never loses a run: the run finishes and writes its summary.
+add_test(NAME cli.reliability_closed_pipe_keeps_run
+  COMMAND sh -c "rm -rf \"$1\"; \"$0\" triaxial --particles 30 --strain 0.004 --max-stage-steps 2000 --no-plots --checkpoint-interval 0 --out \"$1\" 2>&1 | head -c 20 >/dev/null; test -s \"$1/summary.json\""
+          ${HARNESS} ${REL}/pipe)
+# 3: a directory belongs to one run.
+add_test(NAME cli.reliability_new_run_over_interrupted_one_refused
+  COMMAND sh -c "d=\"$1\"; e=\"$2\"; shift 2; rm -rf \"$d\"; \"$0\" \"$@\" --out \"$d\" --stop-at-step 300; test $? -eq 130 || exit 1; sh \"$e\" 2 \"already holds a run .*--resume\" \"$0\" \"$@\" --out \"$d\" || exit 1; \"$0\" \"$@\" --out \"$d\" --overwrite && test -s \"$d/summary.json\" && test ! -e \"$d/checkpoint.hmc\""
+          ${HARNESS} ${REL}/owned ${EXPECT} ${TINY})
+add_test(NAME cli.reliability_empty_resume_refused
+  COMMAND sh ${EXPECT} 2 "--resume: the directory name is empty" ${HARNESS} triaxial --resume "")
+add_test(NAME cli.reliability_unwritable_out_refused_before_work
+  COMMAND sh ${EXPECT} 2 "--out /proc/hertzmorph/x: cannot create" ${HARNESS} twoparticle --out /proc/hertzmorph/x)
+# 4: the plugin boundary from the command line.
+add_test(NAME cli.reliability_huge_plugin_force_exits_1
+  COMMAND env HERTZMORPH_HOSTILE=huge_force sh ${EXPECT} 1 "contactmodelmechanical3dhostile .*getForce[(][)] returned .*1e[+]300" ${HARNESS} --model ${HOSTILE} collide --a P3 --b wall)
+add_test(NAME cli.reliability_nonstd_plugin_exception_exits_1
+  COMMAND env HERTZMORPH_HOSTILE=throw_int sh ${EXPECT} 1 "forceDisplacementLaw[(][)] threw an exception that is not a std::exception" ${HARNESS} --model ${HOSTILE} twoparticle)
+add_test(NAME cli.reliability_truncated_plugin_refused
+  COMMAND sh -c "mkdir -p \"$1\" && head -c 200000 \"$2\" > \"$1/cut.so\" && sh \"$3\" 2 \"truncated\" \"$0\" --model \"$1/cut.so\" plugin-info"
+          ${HARNESS} ${REL} ${PLUGIN} ${EXPECT})
+add_test(NAME cli.reliability_relative_plugin_path
+  COMMAND sh -c "cd \"$(dirname \"$1\")\" && \"$0\" --model \"$(basename \"$1\")\" plugin-info --json | grep -q '\"hash\"'" ${HARNESS} ${PLUGIN})
+# 5: budgets.
+add_test(NAME cli.reliability_twoparticle_budget_refused
+  COMMAND sh ${EXPECT} 2 "--dt = 1e-16 s: .*7e[+]10 steps" ${HARNESS} twoparticle --dt 1e-16)
+add_test(NAME cli.reliability_triaxial_budget_refused
+  COMMAND sh ${EXPECT} 2 "--wall-speed = 1e-308: .*budget" ${HARNESS} triaxial --wall-speed 1e-308)
+# 6: a failed write to standard output exits 1 with the message (was: 0).
+add_test(NAME cli.reliability_stdout_full_exits_1
+  COMMAND sh -c "out=$(\"$0\" twoparticle --json 2>&1 >/dev/full); rc=$?; echo \"$out\"; test $rc -eq 1 && echo \"$out\" | grep -q 'writing standard output failed'" ${HARNESS})

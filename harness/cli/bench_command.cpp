@@ -15,6 +15,7 @@
 #include "io/inputs.h"
 #include "io/lammps_data.h"
 #include "io/plot_script.h"
+#include "io/run_directory.h"
 #include "version.h"
 
 namespace hertzmorph::cli {
@@ -48,7 +49,7 @@ int run_bed(const Paths& paths, const BedOptions& o) {
   require("--repeat", o.repeat, closed_closed(1.0, 100.0));
 
   const host::PluginLibrary plugin(paths.model.empty() ? host::default_plugin_path() : paths.model);
-  const host::ModelPtr prototype = plugin.create_instance();
+  const host::ModelPtr prototype = plugin.create_checked_instance();
   const std::string cache = o.cache_dir.empty() ? default_cache_directory() : o.cache_dir;
   bool built = false;
   experiments::BedBuildReport report;
@@ -61,12 +62,44 @@ int run_bed(const Paths& paths, const BedOptions& o) {
     for (std::size_t i = 0; i < scene.bodies.size(); ++i)
       top = std::max(top, scene.bodies.position[i].z() + scene.bodies.bounding_radius[i]);
     // The box: the walls' planes at the sides and floor, twice the bed's height above (open top).
+    // Spheres: stock LAMMPS's format (bench/peers/); ellipsoids: hertzmorph-lmp's (lammps/).
+    const Eigen::Vector3d box(config.box_width, config.box_width, 2.0 * top);
+    const io::LammpsFlavour flavour =
+        semi_axes_eq5(config.shape).is_sphere() ? io::LammpsFlavour::granular : io::LammpsFlavour::hertzmorph;
+    const std::string what = fmt::format("{} {} particles, seed {}, box {} m", scene.bodies.size(), o.shape,
+                                         config.seed, config.box_width);
+    io::write_file_atomically(o.export_lammps,
+                              io::lammps_data(scene.bodies, Eigen::Vector3d::Zero(), box,
+                                              fmt::format("hertzmorph {} settled bed, {}", kVersion, what), flavour));
+    // The reference for a peer's run of the same steps (lammps/tests/bed.py): the exported state
+    // (bodies and walls, no contact history: a data file carries none) stepped --steps steps at
+    // 1 g without local damping; its kinetic energy (translation + rotation) and active contacts
+    // in the title. The bed has one material, so every body's density is the material's.
+    engine::Scene after(*prototype, material, config.convention);
+    for (std::size_t i = 0; i < scene.bodies.size(); ++i) {
+      const std::size_t k = after.bodies.add(scene.bodies.shape[i], material.density, scene.bodies.position[i],
+                                             scene.bodies.orientation[i], scene.bodies.material[i]);
+      after.bodies.velocity[k] = scene.bodies.velocity[i];
+      after.bodies.angular_momentum[k] = scene.bodies.angular_momentum[i];
+    }
+    after.walls = scene.walls;
+    after.settings.threads = o.threads;
+    after.settings.specialise = !o.no_skips;
+    after.settings.gravity = scene.settings.gravity;
+    after.initialise(config.timestep);
+    for (std::uint64_t k = 0; k < o.steps; ++k) after.step(config.timestep);
+    std::size_t body_contacts = 0, wall_contacts = 0;
+    for (const engine::ContactRecord& c : after.contacts())
+      if (c.active) ++(c.wall >= 0 ? wall_contacts : body_contacts);
     io::write_file_atomically(
-        o.export_lammps,
-        io::lammps_data(scene.bodies, Eigen::Vector3d::Zero(), Eigen::Vector3d(config.box_width, config.box_width, 2.0 * top),
-                        fmt::format("hertzmorph {} settled bed, {} {} particles, seed {}, box {} m", kVersion,
-                                    scene.bodies.size(), o.shape, config.seed, config.box_width)));
-    if (!o.json) fmt::print(stderr, "bench bed: wrote {}\n", o.export_lammps);
+        o.export_lammps + ".after",
+        io::lammps_data(after.bodies, Eigen::Vector3d::Zero(), box,
+                        fmt::format("hertzmorph {} settled bed after {} steps of {:.17g} s, {}: kinetic_energy {:.17g} J "
+                                    "body_contacts {} wall_contacts {}",
+                                    kVersion, o.steps, config.timestep, what, after.kinetic_energy(), body_contacts,
+                                    wall_contacts),
+                        flavour));
+    if (!o.json) fmt::print(stderr, "bench bed: wrote {} and {}.after\n", o.export_lammps, o.export_lammps);
   }
   engine::SceneSettings settings;
   settings.threads = o.threads;
@@ -79,6 +112,7 @@ int run_bed(const Paths& paths, const BedOptions& o) {
     const nlohmann::json out = {
         {"benchmark", "bed"},
         {"version", kVersion},
+        {"plugin", plugin.identity().to_json()},
         {"shape", o.shape},
         {"aspect_ratio", config.shape.aspect_ratio},
         {"sphericity", config.shape.sphericity_index},
@@ -148,14 +182,15 @@ int run_suite(const Paths& paths, const SuiteOptions& o) {
   config.scratch_directory = std::filesystem::temp_directory_path().string();
   experiments::check_bench_sections(o.sections);  // before anything is written
   const host::PluginLibrary plugin(paths.model.empty() ? host::default_plugin_path() : paths.model);
-  const host::ModelPtr prototype = plugin.create_instance();
-  io::ensure_directory(o.out_dir);
+  const host::ModelPtr prototype = plugin.create_checked_instance();
+  io::check_writable_directory(o.out_dir, "--out");  // before any work
   fmt::print(stderr, "bench suite: sections");
   for (const auto& s : o.sections) fmt::print(stderr, " {}", s);
   fmt::print(stderr, ", {} repetitions each ...\n", config.repeat);
   nlohmann::ordered_json out;
   out["benchmark"] = "suite";
   out["version"] = kVersion;
+  out["plugin"] = plugin.identity().to_json();
   out["machine"] = machine_description();
   out["build"] = "Release, one thread";
   out["repeat"] = config.repeat;
@@ -199,7 +234,9 @@ CLI::App* add_bench_command(CLI::App& app, BenchOptions& options, Paths& paths) 
   bed->add_option("--cache", o.cache_dir, "directory for settled beds (default $XDG_CACHE_HOME/hertzmorph or ~/.cache/hertzmorph)");
   bed->add_flag("--no-skips", o.no_skips, "run the general kernels even where the scene allows specialised ones");
   bed->add_flag("--json", o.json, "print the result as JSON");
-  bed->add_option("--export-lammps", o.export_lammps, "also write the settled bed as a LAMMPS data file (spheres only)");
+  bed->add_option("--export-lammps", o.export_lammps,
+                  "also write the settled bed as a LAMMPS data file (spheres: stock LAMMPS; ellipsoids: hertzmorph-lmp), "
+                  "and FILE.after, the bed after --steps steps (stepped once more for it)");
   bed->add_option("--shapes", paths.shapes, "shape library (default: data/shapes.json)");
   bed->add_option("--material", paths.material, "material JSON (missing keys take Table 1)");
   auto* suite = bench->add_subcommand("suite", "error against run time (Pareto fronts): impacts, narrow phase, geometry, triaxial");

@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <csignal>
+#include <filesystem>
 #include <fmt/format.h>
 #include <iostream>
 
@@ -11,12 +12,11 @@
 #include "host/plugin_library.h"
 #include "io/inputs.h"
 #include "io/plot_script.h"
+#include "io/run_directory.h"
+#include "io/stop.h"
 
 namespace hertzmorph::cli {
 namespace {
-
-std::atomic<bool> g_interrupted{false};
-extern "C" void on_interrupt(int) { g_interrupted.store(true); }
 
 constexpr int kExitInterrupted = 130;
 
@@ -63,6 +63,17 @@ void print_summary(const nlohmann::ordered_json& s, const std::string& out_dir) 
   fmt::print("wrote {}/summary.json, history.csv, contacts_start.csv, contacts_end.csv\n", out_dir);
 }
 
+// What a triaxial run writes into its directory (experiments/triaxial.cpp, scripts/plot_triaxial.py).
+io::RunFiles triaxial_run_files() {
+  io::RunFiles run;
+  run.markers = {"run.json", "checkpoint.hmc", "summary.json"};
+  run.files = {"run.json", "checkpoint.hmc", "checkpoint.hmc.tmp", "summary.json", "history.csv", "contacts_start.csv",
+               "contacts_end.csv", "fig8_stress_strain.png", "fig9_force_chains.png", "fig10_force_cdf.png",
+               "fig11_contact_forces.png", "fig12_fabric.png", "stress_check.png"};
+  run.subdirectories = {"vtu"};
+  return run;
+}
+
 }  // namespace
 
 CLI::App* add_triaxial_command(CLI::App& app, TriaxialOptions& o, Paths& paths) {
@@ -79,7 +90,8 @@ CLI::App* add_triaxial_command(CLI::App& app, TriaxialOptions& o, Paths& paths) 
       ->capture_default_str();
   t->add_option("--particles", o.particles, "number of particles (0: from the scale)")->capture_default_str();
   t->add_option("--seed", o.seed, "random seed of the sample")->capture_default_str();
-  t->add_option("--out", o.out_dir, "output directory (default: triaxial_<sample>)");
+  o.out_option = t->add_option("--out", o.out_dir, "output directory (default: triaxial_<sample>); it must not hold another run");
+  t->add_flag("--overwrite", o.overwrite, "replace the run already in --out (its files are removed first)");
   t->add_option("--convention", o.convention, "effective-radius convention")
       ->check(CLI::IsMember({"paper", "hertz", "elliptic"}))
       ->capture_default_str();
@@ -109,7 +121,8 @@ CLI::App* add_triaxial_command(CLI::App& app, TriaxialOptions& o, Paths& paths) 
   t->add_option("--checkpoint-interval", o.checkpoint_interval, "s of wall time between checkpoints")->capture_default_str();
   t->add_option("--stop-at-step", o.stop_at_step, "write a checkpoint at this step and stop (exit 130), to split a run")
       ->capture_default_str();
-  t->add_option("--resume", o.resume, "continue the run in this directory from its checkpoint (other options ignored)");
+  o.resume_option =
+      t->add_option("--resume", o.resume, "continue the run in this directory from its checkpoint (other options ignored)");
   t->add_flag("--no-vtu", o.no_vtu, "skip the VTU snapshots");
   t->add_flag("--no-plots", o.no_plots, "skip the PNG figures");
   t->add_flag("--no-progress", o.no_progress, "no progress line on stderr");
@@ -119,17 +132,22 @@ CLI::App* add_triaxial_command(CLI::App& app, TriaxialOptions& o, Paths& paths) 
 }
 
 int run_triaxial_command(const Paths& paths, const TriaxialOptions& o) {
+  io::enable_cooperative_stop();  // from here a signal is honoured with a checkpoint (io/stop.h)
   const auto library = std::make_unique<host::PluginLibrary>(paths.model.empty() ? host::default_plugin_path() : paths.model);
-  const host::ModelPtr prototype = library->create_instance();
-  std::signal(SIGINT, on_interrupt);
-  std::signal(SIGTERM, on_interrupt);
+  const host::ModelPtr prototype = library->create_checked_instance();
 
   const int threads = static_cast<int>(require("--threads", o.threads, closed_closed(1.0, 256.0)));
   experiments::TriaxialOutcome outcome;
   experiments::TriaxialConfig config;
-  if (!o.resume.empty()) {
-    outcome = experiments::resume_triaxial(*prototype, o.resume, &g_interrupted, o.stop_at_step, !o.no_progress,
-                                           threads);
+  const bool resuming = o.resume_option != nullptr && o.resume_option->count() > 0;
+  if (resuming && o.resume.empty()) throw InputError("--resume: the directory name is empty; give the run's output directory");
+  if (o.out_option != nullptr && o.out_option->count() > 0 && o.out_dir.empty())
+    throw InputError("--out: the directory name is empty; give a directory");
+  if (resuming) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(o.resume, ec)) io::check_writable_directory(o.resume, "--resume");
+    outcome = experiments::resume_triaxial(*prototype, o.resume, io::stop_flag(), o.stop_at_step, !o.no_progress,
+                                           threads, library->identity().to_json());
     config.out_dir = o.resume;
   } else {
     const bool custom = o.omega || o.sphericity || o.diameter;
@@ -185,15 +203,18 @@ int run_triaxial_command(const Paths& paths, const TriaxialOptions& o) {
     config.checkpoint_interval = o.checkpoint_interval;
     config.stop_at_step = o.stop_at_step;
     config.threads = threads;
+    config.plugin = library->identity().to_json();
     config.out_dir = o.out_dir.empty() ? "triaxial_" + config.sample : o.out_dir;
     config.vtu = !o.no_vtu;
     config.plots = !o.no_plots;
     config.progress = !o.no_progress;
     experiments::check_triaxial_config(config);
+    io::claim_run_directory(config.out_dir, o.out_dir.empty() ? "the output directory (default of --out)" : "--out",
+                            o.overwrite, triaxial_run_files());
     fmt::print("triaxial {}: scale {}, seed {}, convention {}, geometry {}; output in {}\n", config.sample, o.scale,
                config.seed, o.convention, o.geometry, config.out_dir);
     std::fflush(stdout);
-    outcome = experiments::run_triaxial(*prototype, config, &g_interrupted);
+    outcome = experiments::run_triaxial(*prototype, config, io::stop_flag());
   }
   if (!outcome.completed) {
     std::cerr << "interrupted: checkpoint written to " << outcome.out_dir << "/checkpoint.hmc; continue with 'harness "
@@ -241,6 +262,7 @@ CLI::App* add_campaign_command(CLI::App& app, CampaignOptions& o, Paths& paths) 
 }
 
 int run_campaign_command(const Paths& paths, const CampaignOptions& o, const char* self) {
+  io::enable_cooperative_stop();  // a signal stops the campaign after its runs checkpointed
   experiments::CampaignConfig config;
   config.scale = o.scale;
   config.replicates = static_cast<int>(require("--replicates", o.replicates, closed_closed(1.0, 100.0)));
@@ -273,6 +295,11 @@ int run_campaign_command(const Paths& paths, const CampaignOptions& o, const cha
   }
   const experiments::CampaignReport report =
       o.report_only ? experiments::campaign_report(config) : experiments::run_campaign(config);
+  if (report.interrupted) {
+    std::cerr << "campaign interrupted by " << io::stop_signal_name() << ": the running runs wrote their checkpoints; "
+              << "run the same command again to continue\n";
+    return kExitInterrupted;
+  }
   std::cout << report.markdown;
   fmt::print("wrote {}/campaign.md and campaign.json ({} of {} runs completed)\n", config.out_dir, report.completed,
              report.runs);

@@ -22,8 +22,10 @@ struct TriaxialOptions {
   double confining_pressure = 4.0e5, target_porosity = 0.25, final_strain = 0.25, output_interval = 0.0025;
   double equilibrium_ratio = 1.0e-5, timestep = 0.0, checkpoint_interval = 300.0, shearing_local_damping = 0.0;
   std::uint64_t max_stage_steps = 0, stop_at_step = 0;
-  bool no_vtu = false, no_plots = false, no_progress = false;
+  bool no_vtu = false, no_plots = false, no_progress = false, overwrite = false;
   CLI::Option* sample_option = nullptr;
+  CLI::Option* resume_option = nullptr;
+  CLI::Option* out_option = nullptr;
   CLI::Option* target_porosity_option = nullptr;
 };
 

@@ -7,6 +7,7 @@
 
 #include "engine/integrator.h"
 #include "engine/parallel.h"
+#include "geometry/closed_forms.h"
 #include "geometry/ellipsoid_contact.h"
 #include "host/contact_axes.h"
 
@@ -34,20 +35,6 @@ std::uint64_t wall_key(std::int32_t wall, std::uint32_t b, std::int32_t pebble =
 }
 std::uint64_t key_of(const ContactRecord& c) {
   return c.wall >= 0 ? wall_key(c.wall, c.b, c.pebble_b) : pair_key(c.a, c.b, c.pebble_a, c.pebble_b);
-}
-
-// Two spheres in closed form (the narrow phase's answer for spheres, without its iteration). The
-// body-frame surface points are left to the caller (only needed when a model uses them).
-geometry::EllipsoidContact sphere_contact(const Eigen::Vector3d& xa, double ra, const Eigen::Vector3d& xb, double rb) {
-  geometry::EllipsoidContact c;
-  const Eigen::Vector3d r = xb - xa;
-  const double distance = r.norm();
-  if (!(distance > 0.0)) return c;  // coincident centres: no defined normal (not_converged)
-  c.status = geometry::ContactStatus::ok;
-  c.normal = r / distance;
-  c.gap = distance - ra - rb;
-  c.contact_point = xa + (ra + 0.5 * c.gap) * c.normal;
-  return c;
 }
 
 // One end's geometry for the model. point_body: the contact point on the end's surface in its body
@@ -499,7 +486,7 @@ void Scene::body_pairs(double dt) {
     }
     const std::int32_t existing = pair_contact_[p];  // this pair's contact, or -1
     const geometry::EllipsoidContact g =
-        spheres ? sphere_contact(bodies.position[a], bodies.axes[a].a, bodies.position[b], bodies.axes[b].a)
+        spheres ? geometry::sphere_contact(bodies.position[a], bodies.axes[a].a, bodies.position[b], bodies.axes[b].a)
                 : geometry::ellipsoid_contact({bodies.position[a], rotation_[a], bodies.axes[a]},
                                               {bodies.position[b], rotation_[b], bodies.axes[b]},
                                               existing >= 0 ? contacts_[existing].lambda : 0.5);
@@ -558,14 +545,13 @@ void Scene::wall_contacts(double dt) {
       const double margin = detection_margin(bodies.axes[b].shortest());
       const double height = (bodies.position[b] - wall.point).dot(wall.normal);
       if (height > bodies.bounding_radius[b] + margin) continue;
-      WallContact g;
+      geometry::PlaneContact g;
       if (bodies.axes[b].is_sphere()) {
         const double radius = bodies.axes[b].a;
-        g.gap = height - radius;
-        g.contact_point = bodies.position[b] - (radius + 0.5 * g.gap) * wall.normal;
+        g = geometry::sphere_plane_contact(bodies.position[b], radius, wall.plane());
         if (!spheres_only_) g.surface_point_body = rotation_[b].transpose() * (-radius * wall.normal);
       } else {
-        g = ellipsoid_wall_contact({bodies.position[b], rotation_[b], bodies.axes[b]}, wall);
+        g = geometry::ellipsoid_plane_contact({bodies.position[b], rotation_[b], bodies.axes[b]}, wall.plane());
       }
       if (g.gap >= margin) continue;
       const auto found = lookup_.find(wall_key(w, b));

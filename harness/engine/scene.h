@@ -220,7 +220,7 @@ class Scene {
   struct FreshWall {
     std::uint32_t body;
     std::int32_t wall;
-    WallContact geometry;
+    geometry::PlaneContact geometry;
   };
   std::vector<std::vector<FreshPair>> fresh_pairs_;
   std::vector<std::vector<FreshWall>> fresh_walls_;

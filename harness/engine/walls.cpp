@@ -5,15 +5,6 @@
 
 namespace hertzmorph::engine {
 
-WallContact ellipsoid_wall_contact(const geometry::EllipsoidPose& body, const Wall& wall) {
-  WallContact contact;
-  contact.surface_point_body = support_point(body.axes, -(body.rotation.transpose() * wall.normal));
-  const Eigen::Vector3d deepest = body.position + body.rotation * contact.surface_point_body;
-  contact.gap = (deepest - wall.point).dot(wall.normal);
-  contact.contact_point = deepest - 0.5 * contact.gap * wall.normal;
-  return contact;
-}
-
 double wall_stress(const Wall& wall) { return wall.servo.area > 0.0 ? -wall.force.dot(wall.normal) / wall.servo.area : 0.0; }
 double wall_elastic_stress(const Wall& wall) {
   return wall.servo.area > 0.0 ? -wall.elastic_force.dot(wall.normal) / wall.servo.area : 0.0;

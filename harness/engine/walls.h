@@ -1,11 +1,11 @@
-// Flat walls (infinite planes) with a prescribed velocity, and the closed-form
-// ellipsoid-plane contact.
+// Flat walls (infinite planes) with a prescribed velocity and a servo. Their contact geometry is
+// geometry/closed_forms.h's (a wall's plane() is a point and a normal).
 #pragma once
 
 #include <Eigen/Core>
 #include <vector>
 
-#include "geometry/ellipsoid_contact.h"
+#include "geometry/closed_forms.h"
 
 namespace hertzmorph::engine {
 
@@ -37,18 +37,9 @@ struct Wall {
   Eigen::Vector3d force = Eigen::Vector3d::Zero();       // N, force ON the wall
   Eigen::Vector3d elastic_force = Eigen::Vector3d::Zero();  // N, the same without the normal dashpots
   double normal_stiffness = 0.0;                         // N/m, sum of k_n
-};
 
-// Closed form: the ellipsoid's point deepest along -normal is x - M n / sqrt(n^T M n),
-// M = R diag(a^2, b^2, c^2) R^T; the gap is its height above the plane. The contact normal points
-// from the wall (end 1) to the body (end 2), i.e. along the wall normal.
-struct WallContact {
-  double gap = 0.0;                                        // m, < 0 overlap
-  Eigen::Vector3d contact_point = Eigen::Vector3d::Zero();  // midway between plane and body point
-  Eigen::Vector3d surface_point_body = Eigen::Vector3d::Zero();  // on the body, body frame
+  geometry::Plane plane() const { return {point, normal}; }
 };
-
-WallContact ellipsoid_wall_contact(const geometry::EllipsoidPose& body, const Wall& wall);
 
 // The wall's normal stress from the particles (Pa, compressive > 0): -force . normal / area;
 // wall_elastic_stress without the normal dashpots (what the servo controls).

@@ -1,18 +1,24 @@
 #include "experiments/campaign.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <csignal>
 #include <fcntl.h>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <stdexcept>
 #include <sys/wait.h>
 #include <thread>
 #include <unistd.h>
 
+#include "hertzmorph/input_error.h"
 #include "io/atomic_file.h"
+#include "io/input_file.h"
+#include "io/stop.h"
 #include "version.h"
 
 namespace hertzmorph::experiments {
@@ -41,7 +47,7 @@ std::vector<std::string> run_arguments(const CampaignConfig& c, std::size_t s, i
   std::vector<std::string> a = {c.harness, "triaxial", "--sample", sample, "--scale", c.scale,
                                 "--seed", std::to_string(campaign_seed(c.seed, s, r)), "--out", run_dir(c, sample, r),
                                 "--convention", c.convention, "--strain", fmt::format("{}", c.final_axial_strain),
-                                "--no-vtu", "--no-plots", "--no-progress"};
+                                "--no-vtu", "--no-plots", "--no-progress", "--overwrite"};  // no checkpoint: a fresh run
   if (c.clump_spheres > 0) a.insert(a.end(), {"--geometry", "clump", "--spheres", std::to_string(c.clump_spheres)});
   if (c.max_stage_steps > 0) a.insert(a.end(), {"--max-stage-steps", std::to_string(c.max_stage_steps)});
   if (c.particles > 0) a.insert(a.end(), {"--particles", std::to_string(c.particles)});
@@ -123,7 +129,17 @@ CampaignReport run_campaign(const CampaignConfig& config) {
   std::map<pid_t, Job> running;
   std::size_t next = 0, finished = 0;
   const std::size_t total = todo.size();
+  bool stopping = false;
   while (next < total || !running.empty()) {
+    if (io::stop_requested() && !stopping) {
+      // SIGINT, SIGTERM or SIGHUP (io/stop.h): launch nothing more; each running run gets SIGTERM
+      // (a Ctrl-C reached them already), writes its checkpoint and exits; wait for all of them.
+      stopping = true;
+      next = total;
+      for (const auto& [pid, job] : running) ::kill(pid, SIGTERM);
+      std::cerr << fmt::format("campaign: {} received; waiting for {} running run(s) to write their checkpoints\n",
+                               io::stop_signal_name(), running.size());
+    }
     while (next < total && static_cast<int>(running.size()) < jobs) {
       const Job job = todo[next++];
       const std::string dir = run_dir(config, campaign_samples()[job.sample], job.replicate);
@@ -132,17 +148,20 @@ CampaignReport run_campaign(const CampaignConfig& config) {
     }
     int status = 0;
     const pid_t done = ::waitpid(-1, &status, 0);
+    if (done < 0 && errno == EINTR) continue;  // a signal: the loop's head honours it
     if (done < 0) break;
     const auto it = running.find(done);
     if (it == running.end()) continue;
     ++finished;
     const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-    fmt::print(stderr, "campaign: [{}/{}] {} replicate {} {}\n", finished, total, campaign_samples()[it->second.sample],
+    std::cerr << fmt::format("campaign: [{}/{}] {} replicate {} {}\n", finished, total, campaign_samples()[it->second.sample],
                it->second.replicate + 1,
                ok ? "done" : fmt::format("FAILED (exit {}; see its log.txt)", WIFEXITED(status) ? WEXITSTATUS(status) : -1));
     running.erase(it);
   }
-  return campaign_report(config);
+  CampaignReport report = campaign_report(config);
+  report.interrupted = stopping;
+  return report;
 }
 
 CampaignReport campaign_report(const CampaignConfig& config) {
@@ -162,12 +181,15 @@ CampaignReport campaign_report(const CampaignConfig& config) {
     for (int r = 0; r < config.replicates; ++r) {
       if (own) ++report.runs;
       const std::string path = run_dir(config, name, r) + "/summary.json";
-      std::ifstream in(path);
-      if (!in) continue;
+      std::error_code missing;
+      if (!std::filesystem::exists(path, missing)) continue;
       nlohmann::json j;
       try {
-        j = nlohmann::json::parse(in);
+        j = nlohmann::json::parse(io::read_input_file(path, "run summary", io::kMaxJsonInputBytes));
       } catch (const nlohmann::json::exception&) {
+        continue;
+      } catch (const InputError& e) {  // a directory, a FIFO or a huge file where summary.json should be
+        std::cerr << "warning: " << e.what() << "; the run is left out of the report\n";
         continue;
       }
       if (own) ++report.completed;

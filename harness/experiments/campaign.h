@@ -44,6 +44,7 @@ struct CampaignReport {
   int runs = 0, completed = 0;
   nlohmann::ordered_json json;
   std::string markdown;
+  bool interrupted = false;  // a stop signal ended it early (its runs checkpointed; rerun to continue)
 };
 
 // Runs what is missing, then aggregates everything found under out_dir.

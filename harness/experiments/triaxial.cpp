@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
+#include <limits>
 #include <numeric>
 
 #include "analysis/micromechanics.h"
@@ -14,6 +15,7 @@
 #include "hertzmorph/input_error.h"
 #include "io/atomic_file.h"
 #include "io/checkpoint.h"
+#include "io/input_file.h"
 #include "io/progress.h"
 #include "io/vtu.h"
 #include "version.h"
@@ -28,6 +30,8 @@ using OrderedJson = nlohmann::ordered_json;
 enum WallIndex { kXMin = 0, kXMax, kYMin, kYMax, kZMin, kZMax };
 enum Stage { kCompaction = 0, kIsotropic = 1, kShearing = 2, kDone = 3 };
 const char* const kStageNames[] = {"compaction", "isotropic", "shearing", "done"};
+// The whole run's step budget: at most this many steps (preparation caps plus shearing).
+constexpr double kMaxTriaxialSteps = 1e9;
 constexpr int kSnapshots = 6;                 // 0, 5, ..., 25 % axial strain (of the final strain, in sixths)
 constexpr std::uint64_t kCheckEvery = 100;    // steps between equilibrium checks
 constexpr std::uint64_t kMinStageSteps = 2000;
@@ -92,32 +96,88 @@ Json to_json(const DriverState& d) {
           {"fabric", d.fabric}, {"frames", frames}};
 }
 
+// A restored driver state is checked as strictly as a new run's (a hand-made checkpoint with a
+// recomputed checksum must not carry a stage index out of range, a negative step count or a
+// non-finite value): every field has its type and range, and each refusal is an InputError naming
+// the field, the value and the range.
 DriverState driver_from_json(const Json& j) {
-  DriverState d;
-  d.stage = j.at("stage");
-  d.stage_steps = j.at("stage_steps");
-  d.timestep = j.at("timestep");
-  d.solid_volume = j.at("solid_volume");
-  d.mean_diameter = j.at("mean_diameter");
-  d.porosity_initial = j.at("porosity_initial");
-  d.box_initial = j.at("box_initial");
-  d.height0 = j.at("height0");
-  d.volume0 = j.at("volume0");
-  d.closing_speed = j.at("closing_speed");
-  d.next_output = j.at("next_output");
-  d.next_snapshot = j.at("next_snapshot");
-  d.wall_time = j.at("wall_time");
-  d.lateral_error_max = j.at("lateral_error_max");
-  d.lateral_wall_error_max = j.at("lateral_wall_error_max");
-  d.inertial_number_max = j.at("inertial_number_max");
-  d.stress_agreement_max = j.at("stress_agreement_max");
-  for (const Json& s : j.at("stages"))
-    d.stages.push_back({s.at("name"), s.at("ended_by"), s.at("steps"), s.at("unbalanced_force_ratio"),
-                        s.at("porosity"), s.at("mean_stress")});
-  d.rows = j.at("rows").get<std::vector<std::vector<double>>>();
-  d.fabric = j.at("fabric").get<std::vector<std::pair<double, double>>>();
-  for (const Json& f : j.at("frames")) d.frames.push_back({f.at("time"), f.at("file"), f.at("part")});
-  return d;
+  const std::string where = "checkpoint driver state: ";
+  auto number = [&](const Json& v, const std::string& key, const Range& range) {
+    if (!v.is_number())
+      throw InputError(where + key + " must be a number in " + range.to_string() + ", got " +
+                       (v.is_structured() ? std::string("a JSON ") + v.type_name() : v.dump()));
+    return require(where + key, v.get<double>(), range);
+  };
+  auto count = [&](const Json& v, const std::string& key, double high) -> std::uint64_t {
+    if (!v.is_number_integer() || (v.is_number_integer() && !v.is_number_unsigned() && v.get<std::int64_t>() < 0))
+      throw InputError(where + key + " must be an integer in [0, " + format_number(high) + "], got " +
+                       (v.is_structured() ? std::string("a JSON ") + v.type_name() : v.dump()));
+    const std::uint64_t value = v.get<std::uint64_t>();
+    if (static_cast<double>(value) > high)
+      throw InputError(where + key + " = " + std::to_string(value) + " is out of range; valid range is [0, " +
+                       format_number(high) + "]");
+    return value;
+  };
+  try {
+    DriverState d;
+    d.stage = static_cast<int>(count(j.at("stage"), "stage", kShearing));  // a finished run has no checkpoint
+    d.stage_steps = count(j.at("stage_steps"), "stage_steps", kMaxTriaxialSteps);
+    d.timestep = number(j.at("timestep"), "timestep", open_closed(0.0, 1.0, "s"));
+    d.solid_volume = number(j.at("solid_volume"), "solid_volume", positive("m^3"));
+    d.mean_diameter = number(j.at("mean_diameter"), "mean_diameter", positive("m"));
+    d.porosity_initial = number(j.at("porosity_initial"), "porosity_initial", open_open(0.0, 1.0));
+    d.box_initial = number(j.at("box_initial"), "box_initial", positive("m"));
+    d.height0 = number(j.at("height0"), "height0", non_negative("m"));
+    d.volume0 = number(j.at("volume0"), "volume0", non_negative("m^3"));
+    d.closing_speed = number(j.at("closing_speed"), "closing_speed", non_negative("m/s"));
+    if (d.stage == kShearing && !(d.height0 > 0.0 && d.volume0 > 0.0 && d.closing_speed > 0.0))
+      throw InputError(where + "shearing needs height0, volume0 and closing_speed > 0");
+    d.next_output = number(j.at("next_output"), "next_output", non_negative());
+    d.next_snapshot = static_cast<int>(count(j.at("next_snapshot"), "next_snapshot", kSnapshots));
+    d.wall_time = number(j.at("wall_time"), "wall_time", non_negative("s"));
+    d.lateral_error_max = number(j.at("lateral_error_max"), "lateral_error_max", non_negative());
+    d.lateral_wall_error_max = number(j.at("lateral_wall_error_max"), "lateral_wall_error_max", non_negative());
+    d.inertial_number_max = number(j.at("inertial_number_max"), "inertial_number_max", non_negative());
+    d.stress_agreement_max = number(j.at("stress_agreement_max"), "stress_agreement_max", non_negative());
+    const Json& stages = j.at("stages");
+    if (!stages.is_array() || stages.size() > static_cast<std::size_t>(d.stage))
+      throw InputError(where + "stages must be an array of the stages finished before stage " + std::to_string(d.stage));
+    for (const Json& st : stages) {
+      StageRecord record{st.at("name"), st.at("ended_by"), count(st.at("steps"), "stages[].steps", kMaxTriaxialSteps),
+                         number(st.at("unbalanced_force_ratio"), "stages[].unbalanced_force_ratio", non_negative()),
+                         number(st.at("porosity"), "stages[].porosity", closed_closed(0.0, 1.0)),
+                         number(st.at("mean_stress"), "stages[].mean_stress", any_finite("Pa"))};
+      d.stages.push_back(record);
+    }
+    const Json& rows = j.at("rows");
+    if (!rows.is_array()) throw InputError(where + "rows must be an array");
+    for (std::size_t r = 0; r < rows.size(); ++r) {
+      const Json& row = rows[r];
+      if (!row.is_array() || row.size() != kColumns.size())
+        throw InputError(where + "rows[" + std::to_string(r) + "] must hold " + std::to_string(kColumns.size()) + " numbers");
+      std::vector<double> values;
+      for (std::size_t k = 0; k < row.size(); ++k)
+        values.push_back(number(row[k], "rows[" + std::to_string(r) + "][" + kColumns[k] + "]",
+                                kColumns[k] == "stage" ? closed_closed(0.0, kDone) : any_finite()));
+      if (values[column("stage")] != std::floor(values[column("stage")]))
+        throw InputError(where + "rows[" + std::to_string(r) + "][stage] must be a stage index 0-3");
+      d.rows.push_back(std::move(values));
+    }
+    for (const Json& f : j.at("fabric")) {
+      if (!f.is_array() || f.size() != 2) throw InputError(where + "fabric entries must be [axial strain, value]");
+      d.fabric.emplace_back(number(f[0], "fabric[][0]", any_finite()), number(f[1], "fabric[][1]", any_finite()));
+    }
+    for (const Json& f : j.at("frames")) {
+      const std::string file = f.at("file");
+      if (file.empty() || file.find('/') != std::string::npos || file.find("..") != std::string::npos)
+        throw InputError(where + "frames[].file '" + file + "' must be a file name in vtu/");
+      d.frames.push_back({number(f.at("time"), "frames[].time", non_negative("s")), file,
+                          static_cast<int>(count(f.at("part"), "frames[].part", 1))});
+    }
+    return d;
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(where + e.what());
+  }
 }
 
 const char* scale_name(TriaxialScale s) { return s == TriaxialScale::quick ? "quick" : "paper"; }
@@ -254,6 +314,11 @@ class TriaxialRun {
   // Replaces the generated state with a checkpoint's.
   void restore(const Json& checkpoint);
   TriaxialOutcome run(const std::atomic<bool>* interrupt);
+  // Who this run is (io/run_directory.h): what decides its results, without where it is written
+  // or how often it checkpoints; the plugin without its path; the number of bodies.
+  Json identity() const;
+  // Writes run.json (a new run's identity) into the run directory.
+  void write_identity() const;
 
  private:
   void begin_stage(int stage);
@@ -343,6 +408,21 @@ void TriaxialRun::restore(const Json& checkpoint) {
   driver_ = driver_from_json(checkpoint.at("driver"));
   scene_.restore_state(checkpoint.at("scene"));
   scene_.settings.threads = config_.threads;
+  // The restored bodies, as strictly as generated ones: positive finite semi-axes and mass, finite
+  // poses and velocities; and the driver's stage must fit the scene's step count.
+  const engine::Bodies& b = scene_.bodies;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    const SemiAxes& a = b.axes[i];
+    const bool axes_ok = std::isfinite(a.a) && std::isfinite(a.b) && std::isfinite(a.c) && a.a > 0.0 && a.b > 0.0 && a.c > 0.0;
+    if (!axes_ok || !(std::isfinite(b.mass[i]) && b.mass[i] > 0.0) || !b.position[i].allFinite() ||
+        !b.velocity[i].allFinite() || !b.angular_momentum[i].allFinite())
+      throw InputError(fmt::format("checkpoint scene state: body {} has semi-axes ({}, {}, {}) m, mass {} kg or a "
+                                   "non-finite position or velocity; semi-axes and mass must be finite and > 0",
+                                   i, a.a, a.b, a.c, b.mass[i]));
+  }
+  if (driver_.stage_steps > scene_.steps())
+    throw InputError(fmt::format("checkpoint: the stage has {} steps but the scene only {}", driver_.stage_steps,
+                                 scene_.steps()));
 }
 
 // Walls for each stage: servo on all six (preparation) or on the four lateral ones (shearing).
@@ -434,9 +514,23 @@ void TriaxialRun::snapshot(int index) {
   io::write_pvd(path("vtu/triaxial.pvd"), driver_.frames);
 }
 
+Json TriaxialRun::identity() const {
+  Json id = triaxial_config_json(config_);
+  for (const char* volatile_key : {"out_dir", "checkpoint_interval", "vtu", "plots"}) id.erase(volatile_key);
+  if (id.at("plugin").is_object()) id["plugin"].erase("path");
+  id["bodies"] = scene_.bodies.size();
+  return id;
+}
+
+void TriaxialRun::write_identity() const {
+  const Json id = identity();
+  io::write_file_atomically(path("run.json"),
+                            Json{{"run_id", fmt::format("{:016x}", io::fnv1a64(id.dump()))}, {"identity", id}}.dump(2) + "\n");
+}
+
 void TriaxialRun::write_checkpoint() {
   Json payload = {{"kind", "triaxial"}, {"config", triaxial_config_json(config_)}, {"driver", to_json(driver_)},
-                  {"scene", scene_.save_state()}};
+                  {"scene", scene_.save_state()}, {"identity", identity()}};
   io::write_checkpoint(path("checkpoint.hmc"), payload);
   io::write_file_atomically(path("history.csv"), history_csv(driver_, config_));
 }
@@ -615,12 +709,40 @@ OrderedJson TriaxialRun::summary() const {
   s["state_checksum"] = fmt::format("{:016x}", io::fnv1a64(scene_.save_state().dump()));
   s["inputs"] = triaxial_config_json(config_);
   s["hertzmorph_version"] = kVersion;
+  s["plugin"] = config_.plugin;
   return s;
 }
 
 void TriaxialRun::write_outputs() {
   io::write_file_atomically(path("history.csv"), history_csv(driver_, config_));
   io::write_file_atomically(path("summary.json"), summary().dump(2) + "\n");
+}
+
+// An estimate of the shearing stage's steps made before the run: the box height at the target
+// porosity and the automatic (or given) timestep; a compacted sample is within a few per cent.
+double shearing_steps_estimate(const TriaxialConfig& c, double& dt, double& height) {
+  double mean_volume = 0.0, mean_diameter = 0.0, total = 0.0;
+  dt = c.timestep > 0.0 ? c.timestep : std::numeric_limits<double>::infinity();
+  for (const ParticleKind& k : c.kinds) {
+    const SemiAxes axes = semi_axes_eq5(k.shape);
+    mean_volume += k.number_fraction * volume(axes);
+    mean_diameter += k.number_fraction * k.shape.equivalent_diameter;
+    total += k.number_fraction;
+    if (c.timestep <= 0.0)
+      dt = std::min(dt, engine::estimate_timestep(axes, k.material ? *k.material : c.material, c.timestep_safety).recommended());
+  }
+  mean_volume /= total;
+  mean_diameter /= total;
+  const double count = c.particles > 0 ? static_cast<double>(c.particles)
+                       : c.scale == TriaxialScale::quick
+                           ? 500.0
+                           : (1.0 - c.target_porosity) * std::pow(c.paper_box, 3) / mean_volume;
+  height = std::cbrt(count * mean_volume / (1.0 - c.target_porosity));
+  const double rate = c.loading == LoadingControl::inertial_number
+                          ? c.loading_value / (mean_diameter * std::sqrt(c.material.density / c.confining_pressure))
+                      : c.loading == LoadingControl::strain_rate ? c.loading_value
+                                                                 : c.loading_value / height;
+  return c.final_axial_strain / (rate * dt);
 }
 
 }  // namespace
@@ -651,6 +773,22 @@ void check_triaxial_config(const TriaxialConfig& c) {
   require("servo_gain", c.servo_gain, Range{0.0, 1.0, false, false, ""});
   require("--spheres (clump_spheres)", static_cast<double>(c.clump_spheres), Range{0.0, 4000.0, true, true, ""});
   if (!std::isfinite(c.checkpoint_interval)) throw_out_of_range("--checkpoint-interval (checkpoint_interval)", c.checkpoint_interval, positive("s"));
+  require("--max-stage-steps (max_stage_steps)", static_cast<double>(c.max_stage_steps),
+          closed_closed(0.0, kMaxTriaxialSteps / 4.0));
+  // The budget, before anything runs: what cannot finish is refused with the estimate.
+  double dt = 0.0, height = 0.0;
+  const double shearing = shearing_steps_estimate(c, dt, height);
+  const double preparation = 2.0 * static_cast<double>(stage_cap(c));
+  if (!(shearing + preparation <= kMaxTriaxialSteps)) {
+    const char* option = c.loading == LoadingControl::inertial_number ? "--inertial-number"
+                         : c.loading == LoadingControl::strain_rate   ? "--strain-rate"
+                                                                      : "--wall-speed";
+    throw InputError(fmt::format(
+        "{} = {}: shearing to an axial strain of {} would take about {:.3g} steps of {:.3g} s (a sample about {:.3g} m "
+        "high), beyond the run's budget of {:.0e} steps; raise {} (or --dt, or lower --strain)",
+        option, format_number(c.loading_value), format_number(c.final_axial_strain), shearing, dt, height,
+        kMaxTriaxialSteps, option));
+  }
 }
 
 nlohmann::ordered_json triaxial_config_json(const TriaxialConfig& c) {
@@ -688,7 +826,8 @@ nlohmann::ordered_json triaxial_config_json(const TriaxialConfig& c) {
           {"out_dir", c.out_dir},
           {"vtu", c.vtu},
           {"plots", c.plots},
-          {"checkpoint_interval", c.checkpoint_interval}};
+          {"checkpoint_interval", c.checkpoint_interval},
+          {"plugin", c.plugin}};
 }
 
 TriaxialConfig triaxial_config_from_json(const nlohmann::json& j) {
@@ -745,6 +884,14 @@ TriaxialConfig triaxial_config_from_json(const nlohmann::json& j) {
     c.vtu = j.at("vtu");
     c.plots = j.at("plots");
     c.checkpoint_interval = j.at("checkpoint_interval");
+    if (j.contains("plugin")) {
+      const nlohmann::json& plugin = j.at("plugin");
+      if (!plugin.is_null() && !(plugin.is_object() && plugin.contains("name") && plugin.at("name").is_string() &&
+                                 plugin.contains("version") && plugin.at("version").is_string() &&
+                                 plugin.contains("hash") && plugin.at("hash").is_string()))
+        throw InputError("triaxial configuration: plugin must be null or an object with name, version and hash strings");
+      c.plugin = plugin;
+    }
   } catch (const nlohmann::json::exception& e) {
     throw InputError(fmt::format("triaxial configuration: {}", e.what()));
   }
@@ -753,11 +900,10 @@ TriaxialConfig triaxial_config_from_json(const nlohmann::json& j) {
 }
 
 std::vector<ParticleKind> load_mix(const std::string& path, const io::ShapeLibrary& shapes, std::string& name) {
-  std::ifstream in(path);
-  if (!in) throw InputError("cannot open mix file " + path);
+  const std::string text = io::read_input_file(path, "mix file", io::kMaxJsonInputBytes);
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(in);
+    j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& e) {
     throw InputError("mix file " + path + " is not valid JSON: " + e.what());
   }
@@ -813,16 +959,29 @@ TriaxialOutcome run_triaxial(const plugin::ContactModelMechanical& prototype, co
   io::ensure_directory(config.out_dir);
   TriaxialRun run(prototype, config);
   run.generate();
+  run.write_identity();
   return run.run(interrupt);
 }
 
 TriaxialOutcome resume_triaxial(const plugin::ContactModelMechanical& prototype, const std::string& out_dir,
                                 const std::atomic<bool>* interrupt, std::uint64_t stop_at_step, bool progress,
-                                int threads) {
+                                int threads, const nlohmann::json& plugin) {
   const Json checkpoint = io::read_checkpoint(out_dir + "/checkpoint.hmc");
   if (checkpoint.value("kind", "") != "triaxial")
     throw InputError("checkpoint " + out_dir + "/checkpoint.hmc is not a triaxial run's");
   TriaxialConfig config = triaxial_config_from_json(checkpoint.at("config"));
+  if (!plugin.is_null() && !config.plugin.is_null()) {
+    for (const char* key : {"name", "version", "hash"})
+      if (plugin.value(key, "") != config.plugin.value(key, ""))
+        throw InputError(fmt::format("checkpoint {}/checkpoint.hmc: the run began with the plugin {} (version {}, hash "
+                                     "{}); this is {} (version {}, hash {}): resume with the plugin that began it "
+                                     "(--model {})",
+                                     out_dir, config.plugin.value("name", "?"), config.plugin.value("version", "?"),
+                                     config.plugin.value("hash", "?"), plugin.value("name", "?"),
+                                     plugin.value("version", "?"), plugin.value("hash", "?"),
+                                     config.plugin.value("path", "?")));
+  }
+  if (!plugin.is_null()) config.plugin = plugin;  // the path it is loaded from now
   config.out_dir = out_dir;
   config.stop_at_step = stop_at_step;
   config.progress = progress;
@@ -830,6 +989,42 @@ TriaxialOutcome resume_triaxial(const plugin::ContactModelMechanical& prototype,
   TriaxialRun run(prototype, config);
   run.generate();  // the same bodies and clump templates, then the saved state over them
   run.restore(checkpoint);
+  // The checkpoint must be this directory's run's (io/run_directory.h): not one copied from
+  // another run (another seed, sample, convention, particle count or plugin).
+  const Json identity = run.identity();
+  auto differences = [&](const Json& other) {
+    std::string keys;
+    for (auto it = identity.begin(); it != identity.end(); ++it)
+      if (!other.is_object() || !other.contains(it.key()) || other.at(it.key()) != it.value())
+        keys += (keys.empty() ? "" : ", ") + it.key();
+    if (other.is_object())
+      for (auto it = other.begin(); it != other.end(); ++it)
+        if (!identity.contains(it.key())) keys += (keys.empty() ? "" : ", ") + it.key();
+    return keys;
+  };
+  if (checkpoint.contains("identity")) {
+    const std::string keys = differences(checkpoint.at("identity"));
+    if (!keys.empty())
+      throw InputError(fmt::format("checkpoint {}/checkpoint.hmc: its state does not match its own run identity ({}); "
+                                   "the file was edited", out_dir, keys));
+  }
+  const std::string run_file = out_dir + "/run.json";
+  std::error_code missing;
+  if (std::filesystem::exists(run_file, missing)) {
+    Json recorded;
+    try {
+      recorded = Json::parse(io::read_input_file(run_file, "run identity", io::kMaxJsonInputBytes)).at("identity");
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError(fmt::format("run identity {}: not a run.json of hertzmorph ({})", run_file, e.what()));
+    }
+    const std::string keys = differences(recorded);
+    if (!keys.empty())
+      throw InputError(fmt::format("checkpoint {}/checkpoint.hmc belongs to another run than the directory's {} (they "
+                                   "differ in: {}); a checkpoint resumes only in its own run's directory",
+                                   out_dir, run_file, keys));
+  } else {
+    run.write_identity();  // a directory from before run.json, or a run moved on its own
+  }
   return run.run(interrupt);
 }
 

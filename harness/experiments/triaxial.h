@@ -66,6 +66,9 @@ struct TriaxialConfig {
   std::uint64_t stop_at_step = 0;
   // Engine threads (results do not depend on it). Not saved: a resumed run takes its own.
   int threads = 1;
+  // The loaded plugin's identity (host::PluginIdentity::to_json: path, name, version, hash), or
+  // null. Recorded in the checkpoint and the summary; a resume with another plugin is refused.
+  nlohmann::json plugin;
 };
 
 // The sample definitions the article uses (shapes.json names) and a mix file's contents become
@@ -91,6 +94,6 @@ TriaxialOutcome run_triaxial(const plugin::ContactModelMechanical& prototype, co
                              const std::atomic<bool>* interrupt = nullptr);
 TriaxialOutcome resume_triaxial(const plugin::ContactModelMechanical& prototype, const std::string& out_dir,
                                 const std::atomic<bool>* interrupt = nullptr, std::uint64_t stop_at_step = 0,
-                                bool progress = true, int threads = 1);
+                                bool progress = true, int threads = 1, const nlohmann::json& plugin = nullptr);
 
 }  // namespace hertzmorph::experiments

@@ -22,6 +22,8 @@
 namespace hertzmorph::experiments {
 namespace {
 
+constexpr double kMaxTwoParticleSteps = 1e8;  // both stages together; far below INT_MAX
+
 void set_property(plugin::ContactModelMechanical& model, const char* name, const plugin::PropertyValue& value) {
   const unsigned index = model.getPropertyIndex(name);
   if (index == 0)
@@ -68,6 +70,17 @@ void check_config(const TwoParticleConfig& c) {
   require("shear_velocity", c.shear_velocity, positive("m/s"));
   require("initial_gap", c.initial_gap, non_negative("m"));
   require("--dt", c.timestep, open_closed(0.0, 1e-3, "s"));
+  // The step budget, before anything runs (the counts below are then safe to convert to int).
+  const double approach = c.initial_gap + c.overlap_target;
+  const double normal_steps = approach / (c.normal_velocity * c.timestep);
+  const double shear_steps = c.shear_displacement > 0.0 ? c.shear_displacement / (c.shear_velocity * c.timestep) : 0.0;
+  if (!(normal_steps + shear_steps <= kMaxTwoParticleSteps))
+    throw InputError(fmt::format("--dt = {} s: the two-particle test would take about {:.3g} steps (an approach of {:.4g} m "
+                                 "at {:.4g} m/s and a shear of {:.4g} m at {:.4g} m/s), more than its budget of {:.0e} "
+                                 "steps; raise --dt to at least {:.3g} s",
+                                 format_number(c.timestep), normal_steps + shear_steps, approach, c.normal_velocity,
+                                 c.shear_displacement, c.shear_velocity, kMaxTwoParticleSteps,
+                                 c.timestep * (normal_steps + shear_steps) / kMaxTwoParticleSteps));
   require("young_modulus", c.material.young_modulus, young_modulus_range());
   require("poisson_ratio", c.material.poisson_ratio, poisson_ratio_range());
   require("density", c.material.density, density_range());

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "hertzmorph/contact_model_mechanical.h"
+#include "host/checked_model.h"
 
 namespace hertzmorph::host {
 
@@ -27,7 +28,11 @@ using ModelPtr = std::unique_ptr<plugin::ContactModelMechanical, ModelDeleter>;
 
 class PluginLibrary {
  public:
-  // Throws PluginError with the path and the reason when the library cannot be used.
+  // Throws PluginError with the path and the reason when the library cannot be used. A relative
+  // path is taken relative to the current directory (never searched on the system's library
+  // path). Before dlopen the file must be a regular file holding a complete shared object (for
+  // ELF: the header, the program and section header tables and every loaded segment lie within
+  // the file): a truncated library would otherwise be mapped and fault (SIGBUS) when touched.
   explicit PluginLibrary(const std::string& path);
   ~PluginLibrary();
   PluginLibrary(const PluginLibrary&) = delete;
@@ -38,8 +43,13 @@ class PluginLibrary {
   int major_version() const { return major_; }
   int minor_version() const { return minor_; }
 
-  // A new model from createInstance() (the prototype of a contact type).
+  // Path (absolute), name, version and the file's hash, for summaries and the resume check.
+  const PluginIdentity& identity() const { return identity_; }
+
+  // A new model from createInstance() (the prototype of a contact type), as the plugin made it.
   ModelPtr create_instance() const;
+  // The same behind the checked boundary (host/checked_model.h): what the harness runs with.
+  ModelPtr create_checked_instance() const;
 
  private:
   std::string path_;
@@ -48,7 +58,13 @@ class PluginLibrary {
   int major_ = 0;
   int minor_ = 0;
   plugin::CreateInstanceFunction create_ = nullptr;
+  PluginIdentity identity_;
+  std::shared_ptr<const std::string> label_;
 };
+
+// Refuses (PluginError naming the path and what is wrong) a file that cannot be a complete shared
+// object: missing, not a regular file, too small, not ELF (on Linux), or truncated.
+void check_shared_object(const std::string& path);
 
 // Where the harness looks for the plugin when no --model is given: $HERTZMORPH_MODEL, then
 // ../lib/contactmodelmechanical3dhertzmorph.so next to the running executable.

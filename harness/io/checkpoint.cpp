@@ -1,11 +1,12 @@
 #include "io/checkpoint.h"
 
 #include <fmt/format.h>
-#include <fstream>
-#include <sstream>
+#include <filesystem>
+#include <system_error>
 
 #include "hertzmorph/input_error.h"
 #include "io/atomic_file.h"
+#include "io/input_file.h"
 #include "version.h"
 
 namespace hertzmorph::io {
@@ -27,13 +28,15 @@ void write_checkpoint(const std::string& path, const nlohmann::json& payload) {
 }
 
 nlohmann::json read_checkpoint(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(fmt::format("checkpoint {}: cannot open it (is --resume the run's output directory?)", path));
-  std::string header;
-  std::getline(in, header);
-  std::ostringstream rest;
-  rest << in.rdbuf();
-  const std::string body = rest.str();
+  std::error_code ec;
+  if (!std::filesystem::exists(std::filesystem::symlink_status(path, ec)))
+    throw InputError(fmt::format("checkpoint {}: cannot open it (is --resume the run's output directory?)", path));
+  const std::string text = read_input_file(path, "checkpoint", kMaxCheckpointBytes);
+  const std::size_t newline = text.find('\n');
+  if (newline == std::string::npos || newline > 512)
+    throw InputError(fmt::format("checkpoint {}: not a hertzmorph checkpoint (bad header)", path));
+  const std::string header = text.substr(0, newline);
+  const std::string body = text.substr(newline + 1);
   int format = 0;
   char version[64] = {0};
   unsigned long long bytes = 0, checksum = 0;

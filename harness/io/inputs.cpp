@@ -1,11 +1,23 @@
 #include "io/inputs.h"
 
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "hertzmorph/input_error.h"
 #include "hertzmorph/material.h"
+#include "io/input_file.h"
+
+#if !defined(_WIN32)
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#else
+#include <filesystem>
+#endif
 
 #ifndef HERTZMORPH_SOURCE_DATA_DIR
 #define HERTZMORPH_SOURCE_DATA_DIR "data"
@@ -14,13 +26,12 @@
 namespace hertzmorph::io {
 namespace {
 
-nlohmann::json read_json(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError("cannot open input file " + path);
+nlohmann::json read_json(const std::string& path, const std::string& what) {
+  const std::string text = read_input_file(path, what, kMaxJsonInputBytes);
   try {
-    return nlohmann::json::parse(in);
+    return nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& error) {
-    throw InputError("input file " + path + " is not valid JSON: " + error.what());
+    throw InputError(what + " " + path + " is not valid JSON: " + error.what());
   }
 }
 
@@ -35,10 +46,121 @@ double number_at(const nlohmann::json& object, const std::string& key, const std
   return require(where + ": " + key, value.get<double>(), range);
 }
 
+std::string human_bytes(std::uint64_t bytes) {
+  const char* units[] = {"bytes", "KiB", "MiB", "GiB", "TiB"};
+  double value = static_cast<double>(bytes);
+  int unit = 0;
+  while (value >= 1024.0 && unit < 4) {
+    value /= 1024.0;
+    ++unit;
+  }
+  std::ostringstream out;
+  out.precision(unit == 0 ? 20 : 3);
+  out << value << " " << units[unit];
+  return out.str();
+}
+
+[[noreturn]] void refuse_size(const std::string& path, const std::string& what, std::uint64_t size, std::uint64_t max) {
+  throw InputError(what + " " + path + " is " + human_bytes(size) + ", above the limit of " + human_bytes(max) +
+                   " for a " + what + "; is it the right file?");
+}
+
+#if !defined(_WIN32)
+const char* kind_of(mode_t mode) {
+  if (S_ISDIR(mode)) return "a directory";
+  if (S_ISFIFO(mode)) return "a FIFO (named pipe)";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "not a regular file";
+}
+
+// Opens without blocking (a FIFO with no writer would block a plain open) and checks the type and
+// the size. Returns the descriptor; the caller closes it.
+int open_checked(const std::string& path, const std::string& what, std::uint64_t max_bytes, std::uint64_t& size) {
+  if (path.empty()) throw InputError(what + ": the path is empty; give a file");
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
+  if (fd < 0) throw InputError("cannot open input file " + path + " (" + what + "): " + std::strerror(errno));
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) {
+    const int error = errno;
+    ::close(fd);
+    throw InputError("cannot read input file " + path + " (" + what + "): " + std::strerror(error));
+  }
+  if (!S_ISREG(st.st_mode)) {
+    ::close(fd);
+    throw InputError(what + " " + path + " is " + kind_of(st.st_mode) + ", not a regular file; give a file");
+  }
+  size = static_cast<std::uint64_t>(st.st_size);
+  if (size > max_bytes) {
+    ::close(fd);
+    refuse_size(path, what, size, max_bytes);
+  }
+  return fd;
+}
+#endif
+
 }  // namespace
 
+std::uint64_t check_input_file(const std::string& path, const std::string& what, std::uint64_t max_bytes) {
+#if !defined(_WIN32)
+  std::uint64_t size = 0;
+  ::close(open_checked(path, what, max_bytes, size));
+  return size;
+#else
+  if (path.empty()) throw InputError(what + ": the path is empty; give a file");
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) throw InputError("cannot open input file " + path + " (" + what + ")");
+  if (!std::filesystem::is_regular_file(status))
+    throw InputError(what + " " + path + " is not a regular file; give a file");
+  const std::uint64_t size = std::filesystem::file_size(path, ec);
+  if (ec) throw InputError("cannot read input file " + path + " (" + what + "): " + ec.message());
+  if (size > max_bytes) refuse_size(path, what, size, max_bytes);
+  return size;
+#endif
+}
+
+std::string read_input_file(const std::string& path, const std::string& what, std::uint64_t max_bytes) {
+#if !defined(_WIN32)
+  std::uint64_t size = 0;
+  const int fd = open_checked(path, what, max_bytes, size);
+  std::string contents;
+  contents.reserve(static_cast<std::size_t>(size));
+  char buffer[1 << 16];
+  for (;;) {
+    const ssize_t got = ::read(fd, buffer, sizeof buffer);
+    if (got < 0) {
+      if (errno == EINTR) continue;
+      const int error = errno;
+      ::close(fd);
+      throw InputError("cannot read input file " + path + " (" + what + "): " + std::strerror(error));
+    }
+    if (got == 0) break;
+    contents.append(buffer, static_cast<std::size_t>(got));
+    if (contents.size() > max_bytes) {  // it grew while being read
+      ::close(fd);
+      refuse_size(path, what, contents.size(), max_bytes);
+    }
+  }
+  ::close(fd);
+  return contents;
+#else
+  check_input_file(path, what, max_bytes);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError("cannot open input file " + path + " (" + what + ")");
+  std::string contents;
+  char buffer[1 << 16];
+  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
+    contents.append(buffer, static_cast<std::size_t>(in.gcount()));
+    if (contents.size() > max_bytes) refuse_size(path, what, contents.size(), max_bytes);
+  }
+  return contents;
+#endif
+}
+
 Material load_material(const std::string& path) {
-  return material_from_object(read_json(path), "material file " + path);
+  return material_from_object(read_json(path, "material file"), "material file " + path);
 }
 
 Material material_from_object(const nlohmann::json& in, const std::string& where) {
@@ -98,7 +220,7 @@ const ShapeParameters& ShapeLibrary::find(const std::string& name) const {
 }
 
 ShapeLibrary load_shapes(const std::string& path) {
-  const nlohmann::json in = read_json(path);
+  const nlohmann::json in = read_json(path, "shape file");
   ShapeLibrary library;
   if (!in.is_object() || !in.contains("particles") || !in.at("particles").is_object())
     throw InputError("shape file " + path + " must hold an object with a 'particles' object");

@@ -40,8 +40,12 @@ void Progress::update(const std::string& stage, double fraction, const std::stri
   const double eta = done > 1e-6 ? elapsed * (1.0 - fraction) / done : -1.0;
   const int width = 24, filled = static_cast<int>(fraction * width);
   const std::string bar = std::string(filled, '#') + std::string(width - filled, '.');
-  fmt::print(stderr, "{}{:<11} [{}] {:5.1f}%  {}  elapsed {}  ETA {}{}", terminal_ ? "\r" : "", stage, bar,
-             100.0 * fraction, detail, duration(elapsed), duration(eta), terminal_ ? "\x1b[K" : "\n");
+  // fputs, not fmt::print: a progress line that cannot be written (a closed pipe, a full log disk)
+  // must not stop the run (fmt::print throws on a failed write).
+  const std::string line = fmt::format("{}{:<11} [{}] {:5.1f}%  {}  elapsed {}  ETA {}{}", terminal_ ? "\r" : "", stage,
+                                       bar, 100.0 * fraction, detail, duration(elapsed), duration(eta),
+                                       terminal_ ? "\x1b[K" : "\n");
+  std::fputs(line.c_str(), stderr);
   std::fflush(stderr);
   drawn_ = true;
 }

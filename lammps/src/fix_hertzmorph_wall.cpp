@@ -56,7 +56,7 @@ FixHertzmorphWall::FixHertzmorphWall(LAMMPS_NS::LAMMPS* lmp, int narg, char** ar
   for (const char* c = id; *c; ++c) hash = (hash ^ static_cast<unsigned char>(*c)) * 1099511628211ull;
   key_ = -1.0 - static_cast<double>(hash % (1ull << 50));
   vector_flag = 1;
-  size_vector = 3;
+  size_vector = 4;
   global_freq = 1;
   extvector = 1;
   ensure_body_arrays(lmp);
@@ -87,7 +87,7 @@ void FixHertzmorphWall::contacts(bool setup) {
   double** torque = atom->torque;
   double** omega = atom->omega;
   const double dt = update->dt;
-  Eigen::Vector3d total = Eigen::Vector3d::Zero();
+  double total[4] = {0.0, 0.0, 0.0, 0.0};  // force on the wall, active contacts
   for (int i = 0; i < nlocal; ++i) {
     if (!(atom->mask[i] & groupbit)) continue;
     ShapeParameters shape;
@@ -146,10 +146,11 @@ void FixHertzmorphWall::contacts(bool setup) {
       f[i][d] += out.force[d];
       torque[i][d] += t[d];
     }
-    total -= out.force;
+    for (int d = 0; d < 3; ++d) total[d] -= out.force[d];
+    total[3] += 1.0;
   }
   history->prune_wall(nlocal, key_, pass_);
-  MPI_Allreduce(total.data(), wall_force_, 3, MPI_DOUBLE, MPI_SUM, world);
+  MPI_Allreduce(total, wall_force_, 4, MPI_DOUBLE, MPI_SUM, world);
 }
 
 }  // namespace hertzmorph::lmp

@@ -4,7 +4,8 @@
 // velocity; frictionless by default; the bodies' own elastic constants unless given (a very large
 // E makes it rigid). The ellipsoid-plane contact in closed form (the harness's
 // ellipsoid_wall_contact), the law as for pairs, the history in fix hertzmorph/history. Its global
-// vector (f_ID[1..3]) is the force ON the wall, N, summed over all ranks.
+// vector: f_ID[1..3] the force ON the wall, N, and f_ID[4] the number of active contacts, summed
+// over all ranks.
 #pragma once
 
 #include <Eigen/Core>
@@ -32,7 +33,7 @@ class FixHertzmorphWall : public LAMMPS_NS::Fix {
   double friction_ = 0.0, young_modulus_ = 0.0, poisson_ratio_ = -1.0;
   double key_ = -1.0;
   std::uint64_t pass_ = 0;
-  double wall_force_[3] = {0.0, 0.0, 0.0};
+  double wall_force_[4] = {0.0, 0.0, 0.0, 0.0};  // force on the wall (3), active contacts
   PairHertzmorph* pair_ = nullptr;
   BodyArrays arrays_;
 };

@@ -129,8 +129,14 @@ write("fuzz_archive_restore", "wrong_types",
       text.replace('"dashpot_mode":0', '"dashpot_mode":"0"').replace('"slip":false', '"slip":1'))
 write("fuzz_archive_restore", "garbage", b"\x00\xff{\"model\":\"hertzmorph\",[]]\xc3\x28")
 
-# --- fuzz_json_inputs: first byte picks the loader ('A' % 5 = 0 ... 'E' % 5 = 4) ---------------
-LOADER = {"material": "A", "shapes": "B", "mix": "C", "triaxial": "D", "checkpoint": "E"}
+# --- fuzz_json_inputs: first byte picks the loader ((byte + 5) % 7: 'A' = 0 ... 'G' = 6) ---------
+LOADER = {"material": "A", "shapes": "B", "mix": "C", "triaxial": "D", "checkpoint": "E", "reader": "F", "boundary": "G"}
+# The bounded reader: a kind byte (0 regular, 1 FIFO, 4 oversize sparse file), a 16-bit limit, contents.
+write("fuzz_json_inputs", "reader_regular", LOADER["reader"].encode() + bytes([0, 0x10, 0x00]) + b'{"young_modulus": 1e10}')
+write("fuzz_json_inputs", "reader_fifo", LOADER["reader"].encode() + bytes([1, 0x10, 0x00]) + b"{}")
+write("fuzz_json_inputs", "reader_oversize", LOADER["reader"].encode() + bytes([4, 0x08, 0x00]) + b'{"density": 2500}')
+# The plugin boundary: calls and the hostile model's returns and throws.
+write("fuzz_json_inputs", "boundary_clean", LOADER["boundary"].encode() + bytes([0, 4, 0, 0, 0, 6, 4, 0, 4, 3, 4, 0, 5]) * 8)
 write("fuzz_json_inputs", "material_table1", LOADER["material"] + (ROOT / "data/material_table1.json").read_text())
 write("fuzz_json_inputs", "material_partial", LOADER["material"] + '{"young_modulus": 2e9, "friction": 0.5}')
 shapes = {"particles": {"P3": {"aspect_ratio": 0.5, "sphericity": 0.25, "equivalent_diameter": 0.0063},

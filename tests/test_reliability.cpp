@@ -1,0 +1,341 @@
+// Issue 15's classes of failure, one test case (or more) per class, each against the root fix:
+//   1 bounded, regular-file-only input reading (io/input_file.h)
+//   3 run directories: ownership, identity of a checkpoint against its directory
+//   4 the plugin boundary: complete shared objects only, everything caught, returned values
+//     checked, relative paths, the plugin's identity (host/checked_model.h)
+//   5 step budgets computed before a run (twoparticle, triaxial)
+// The command-line classes (2 signals, 6 standard output, and 3's options) are cli.reliability_*
+// tests in tests/CMakeLists.txt. docs/reliability.md lists them all.
+#include <catch2/catch.hpp>
+
+#include <cstdlib>
+#include <functional>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <sstream>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "experiments/collide.h"
+#include "experiments/triaxial.h"
+#include "experiments/twoparticle.h"
+#include "hertzmorph/input_error.h"
+#include "host/checked_model.h"
+#include "host/plugin_library.h"
+#include "io/checkpoint.h"
+#include "io/input_file.h"
+#include "io/inputs.h"
+#include "io/run_directory.h"
+
+using namespace hertzmorph;
+
+namespace {
+
+std::string temp_dir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("hertzmorph_rel_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+std::string read(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+template <typename Call>
+std::string refusal(Call&& call) {
+  try {
+    call();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  FAIL("the input was accepted");
+  return {};
+}
+
+// The hostile plugin's mode (tests/hostile_plugin.cpp) for the scope of one check.
+struct HostileMode {
+  explicit HostileMode(const char* mode) { ::setenv("HERTZMORPH_HOSTILE", mode, 1); }
+  ~HostileMode() { ::unsetenv("HERTZMORPH_HOSTILE"); }
+};
+
+experiments::TriaxialConfig tiny_config(const std::string& out) {
+  experiments::TriaxialConfig c;
+  c.sample = "Shape3";
+  c.kinds = {{"P3", {0.5, 0.25, 0.0063}, 1.0, std::nullopt}};
+  c.particles = 30;
+  c.final_axial_strain = 0.004;
+  c.max_stage_steps = 2000;
+  c.out_dir = out;
+  c.vtu = false;
+  c.plots = false;
+  c.progress = false;
+  c.checkpoint_interval = 0.0;
+  return c;
+}
+
+}  // namespace
+
+// ---- class 1 ----
+
+TEST_CASE("class 1: a device, a FIFO or a directory as an input file is refused at once, naming the file") {
+  const std::string dir = temp_dir("inputs");
+  const std::string fifo = dir + "/fifo.json";
+  REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);  // no writer: a plain open() would block for ever
+  for (const std::string& path : {std::string("/dev/zero"), fifo, dir}) {
+    const std::string kind = path == fifo ? "FIFO" : path == dir ? "a directory" : "character device";
+    CHECK_THAT(refusal([&] { io::load_material(path); }), Catch::Contains("material file " + path) && Catch::Contains(kind));
+    CHECK_THAT(refusal([&] { io::load_shapes(path); }), Catch::Contains("shape file " + path) && Catch::Contains(kind));
+    std::string name;
+    CHECK_THAT(refusal([&] { experiments::load_mix(path, io::ShapeLibrary{}, name); }),
+               Catch::Contains("mix file " + path) && Catch::Contains(kind));
+    CHECK_THAT(refusal([&] { io::read_checkpoint(path); }), Catch::Contains("checkpoint " + path) && Catch::Contains(kind));
+  }
+  // /dev/zero as a run's checkpoint (a symbolic link named checkpoint.hmc): refused, not read.
+  std::filesystem::create_directories(dir + "/run");
+  std::filesystem::create_symlink("/dev/zero", dir + "/run/checkpoint.hmc");
+  CHECK_THAT(refusal([&] { io::read_checkpoint(dir + "/run/checkpoint.hmc"); }), Catch::Contains("character device"));
+}
+
+TEST_CASE("class 1: an input file above its size limit is refused before it is read") {
+  const std::string dir = temp_dir("sizes");
+  const std::string big = dir + "/big.json";
+  { std::ofstream(big) << "{}"; }
+  std::filesystem::resize_file(big, io::kMaxJsonInputBytes + 1);  // sparse: costs no disk
+  CHECK_THAT(refusal([&] { io::load_material(big); }), Catch::Contains("material file " + big) && Catch::Contains("above the limit"));
+  CHECK_THAT(refusal([&] { io::read_input_file(big, "input", 1000); }), Catch::Contains("above the limit of 1000 bytes"));
+  CHECK(io::read_input_file(big, "input", io::kMaxJsonInputBytes + 1).size() == io::kMaxJsonInputBytes + 1);
+  CHECK_THAT(refusal([&] { io::read_input_file("", "material file", 10); }), Catch::Contains("empty"));
+  CHECK_THAT(refusal([&] { io::load_material(dir + "/missing.json"); }), Catch::Contains("cannot open input file"));
+}
+
+// ---- class 4 ----
+
+TEST_CASE("class 4: a truncated plugin, or a file that is not a shared object, is refused before dlopen") {
+  const std::string dir = temp_dir("plugins");
+  const std::string whole = read(HERTZMORPH_TEST_PLUGIN_PATH);
+  for (const std::size_t keep : {whole.size() / 2, whole.size() - 1, std::size_t{64}, std::size_t{10}}) {
+    const std::string cut = dir + "/cut_" + std::to_string(keep) + ".so";
+    std::ofstream(cut, std::ios::binary) << whole.substr(0, keep);
+    try {
+      host::PluginLibrary library(cut);
+      FAIL("a plugin cut to " << keep << " bytes was loaded");
+    } catch (const host::PluginError& e) {
+      CHECK_THAT(e.what(), Catch::Contains(cut) && (Catch::Contains("truncated") || Catch::Contains("no ELF header")));
+    }
+  }
+  { std::ofstream(dir + "/text.so") << "not a library\n"; }
+  CHECK_THROWS_WITH(host::PluginLibrary(dir + "/text.so"), Catch::Contains("not a shared library"));
+  CHECK_THROWS_WITH(host::PluginLibrary("/dev/zero"), Catch::Contains("character device"));
+  CHECK_THROWS_WITH(host::PluginLibrary(dir), Catch::Contains("a directory"));
+}
+
+TEST_CASE("class 4: a relative --model path is the current directory's, and the identity names the file") {
+  const std::filesystem::path plugin(HERTZMORPH_TEST_PLUGIN_PATH);
+  const std::filesystem::path before = std::filesystem::current_path();
+  std::filesystem::current_path(plugin.parent_path());
+  struct Back {
+    std::filesystem::path to;
+    ~Back() { std::filesystem::current_path(to); }
+  } back{before};
+  // A bare file name: dlopen would search the system's library path and not find it.
+  const host::PluginLibrary library(plugin.filename().string());
+  CHECK(std::filesystem::path(library.path()).is_absolute());
+  CHECK(std::filesystem::equivalent(library.path(), plugin));
+  const host::PluginIdentity& id = library.identity();
+  CHECK(id.name == "contactmodelmechanical3dhertzmorph");
+  CHECK(id.hash.size() == 16);
+  CHECK(id.hash == fmt::format("{:016x}", io::fnv1a64(read(plugin.string()))));
+  CHECK(id.to_json().at("version") == fmt::format("{}.{}", library.major_version(), library.minor_version()));
+}
+
+TEST_CASE("class 4: whatever a plugin throws or returns is caught and checked at the boundary, naming plugin and call") {
+  const host::PluginLibrary library(HERTZMORPH_TEST_HOSTILE_PLUGIN_PATH);
+  const host::ModelPtr prototype = library.create_checked_instance();
+  experiments::CollideConfig config;  // an impact through the engine, which reads what the model returns
+  config.a = {0.5, 0.25, 0.0063};
+  config.b = std::nullopt;
+  CHECK_NOTHROW(experiments::run_collide(*prototype, config));  // well-behaved when not told otherwise
+  const struct {
+    const char* mode;
+    const char* call;
+    const char* what;
+  } cases[] = {{"throw_int", "forceDisplacementLaw()", "not a std::exception"},
+               {"throw_std", "forceDisplacementLaw()", "failed on purpose"},
+               {"huge_force", "getForce()", "1e+300"},
+               {"nan_force", "getForce()", "not a finite number"},
+               {"negative_stiffness", "getEffectiveTranslationalStiffness()", "negative"},
+               {"null_clone", "clone()", "null"}};
+  for (const auto& c : cases) {
+    const HostileMode mode(c.mode);
+    try {
+      experiments::run_collide(*prototype, config);
+      FAIL("mode " << c.mode << ": the run went on");
+    } catch (const host::PluginCallError& e) {
+      INFO(c.mode << ": " << e.what());
+      CHECK_THAT(e.what(), Catch::Contains("contactmodelmechanical3dhostile") && Catch::Contains(library.path()) &&
+                               Catch::Contains(c.call) && Catch::Contains(c.what));
+    }
+  }
+  // Energies and moments, read directly.
+  const host::ModelPtr model = host::make_contact_model(*prototype);
+  {
+    const HostileMode mode("nan_energy");
+    CHECK_THROWS_AS(model->getEnergy(1), host::PluginCallError);
+  }
+  {
+    const HostileMode mode("huge_moment");
+    CHECK_THROWS_WITH(model->getMomentOn2(), Catch::Contains("getMomentOn2()") && Catch::Contains("above 1e+24"));
+  }
+  {
+    const HostileMode mode("throw_create");
+    CHECK_THROWS_WITH(library.create_checked_instance(), Catch::Contains("createInstance()") &&
+                                                             Catch::Contains("not a std::exception"));
+  }
+  // A refusal of the interface's own kind (InputError) passes through as bad input.
+  CHECK_THROWS_AS(model->setProperty(model->getPropertyIndex("friction"), plugin::PropertyValue{-1.0}), InputError);
+}
+
+// ---- class 5 ----
+
+TEST_CASE("class 5: a run that cannot finish is refused before it starts, with the estimate") {
+  experiments::TwoParticleConfig two;
+  two.shape = {0.5, 0.25, 0.0063};
+  two.timestep = 1e-16;  // was: an int overflow, one step, PASSED
+  const host::PluginLibrary library(HERTZMORPH_TEST_PLUGIN_PATH);
+  const host::ModelPtr prototype = library.create_checked_instance();
+  CHECK_THAT(refusal([&] { experiments::run_twoparticle(*prototype, two); }),
+             Catch::Contains("--dt = 1e-16") && Catch::Contains("7e+10 steps") && Catch::Contains("budget"));
+  experiments::TriaxialConfig tri = tiny_config(temp_dir("budget"));
+  tri.loading = experiments::LoadingControl::wall_speed;
+  tri.loading_value = 1e-308;  // was: 0 % for ever
+  CHECK_THAT(refusal([&] { experiments::check_triaxial_config(tri); }),
+             Catch::Contains("--wall-speed = 1e-308") && Catch::Contains("budget"));
+  tri.loading = experiments::LoadingControl::strain_rate;
+  tri.loading_value = 1e-6;
+  CHECK_THAT(refusal([&] { experiments::check_triaxial_config(tri); }), Catch::Contains("--strain-rate") && Catch::Contains("steps"));
+  tri.loading_value = 1.0;
+  CHECK_NOTHROW(experiments::check_triaxial_config(tri));
+  tri.max_stage_steps = 1000000000000ULL;
+  CHECK_THAT(refusal([&] { experiments::check_triaxial_config(tri); }), Catch::Contains("--max-stage-steps"));
+}
+
+// ---- class 3 ----
+
+TEST_CASE("class 3: a directory belongs to one run") {
+  const std::string dir = temp_dir("owner");
+  io::RunFiles files;
+  files.markers = {"run.json", "checkpoint.hmc", "summary.json"};
+  files.files = {"run.json", "checkpoint.hmc", "summary.json", "history.csv"};
+  files.subdirectories = {"vtu"};
+  CHECK_NOTHROW(io::claim_run_directory(dir + "/fresh", "--out", false, files));
+  { std::ofstream(dir + "/fresh/checkpoint.hmc") << "x"; }
+  { std::ofstream(dir + "/fresh/history.csv") << "x"; }
+  { std::ofstream(dir + "/fresh/notes.txt") << "mine"; }
+  CHECK_THAT(refusal([&] { io::claim_run_directory(dir + "/fresh", "--out", false, files); }),
+             Catch::Contains("already holds a run") && Catch::Contains("--resume") && Catch::Contains("--overwrite"));
+  CHECK_NOTHROW(io::claim_run_directory(dir + "/fresh", "--out", true, files));
+  CHECK_FALSE(std::filesystem::exists(dir + "/fresh/checkpoint.hmc"));
+  CHECK_FALSE(std::filesystem::exists(dir + "/fresh/history.csv"));
+  CHECK(std::filesystem::exists(dir + "/fresh/notes.txt"));  // not the run's: left alone
+  CHECK_THAT(refusal([&] { io::check_writable_directory("", "--out"); }), Catch::Contains("--out") && Catch::Contains("empty"));
+  CHECK_THAT(refusal([&] { io::check_writable_directory(dir + "/fresh/notes.txt", "--out"); }),
+             Catch::Contains("not a directory"));
+  if (::geteuid() != 0) {  // root writes anywhere
+    std::filesystem::create_directories(dir + "/locked");
+    std::filesystem::permissions(dir + "/locked", std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec);
+    CHECK_THAT(refusal([&] { io::check_writable_directory(dir + "/locked", "--out"); }), Catch::Contains("not writable"));
+  }
+  CHECK_THAT(refusal([&] { io::check_writable_directory("/proc/hertzmorph_cannot_be_here", "--out"); }),
+             Catch::Contains("cannot create"));
+}
+
+TEST_CASE("class 3: a checkpoint copied from another run is refused in this run's directory") {
+  const host::PluginLibrary library(HERTZMORPH_TEST_PLUGIN_PATH);
+  const host::ModelPtr prototype = library.create_checked_instance();
+  const std::string root = temp_dir("identity");
+  auto interrupted = [&](const std::string& name, std::uint64_t seed, Convention convention) {
+    experiments::TriaxialConfig c = tiny_config(root + "/" + name);
+    c.seed = seed;
+    c.convention = convention;
+    c.stop_at_step = 200;
+    c.plugin = library.identity().to_json();
+    REQUIRE_FALSE(experiments::run_triaxial(*prototype, c).completed);
+    return c.out_dir;
+  };
+  const std::string a = interrupted("a", 1, Convention::paper), b = interrupted("b", 2, Convention::paper),
+                    c = interrupted("c", 1, Convention::hertz);
+  const std::string own = read(a + "/checkpoint.hmc");
+  for (const std::string& other : {b, c}) {
+    std::filesystem::copy_file(other + "/checkpoint.hmc", a + "/checkpoint.hmc",
+                               std::filesystem::copy_options::overwrite_existing);
+    CHECK_THAT(refusal([&] { experiments::resume_triaxial(*prototype, a, nullptr, 0, false, 1, library.identity().to_json()); }),
+               Catch::Contains("belongs to another run") && Catch::Contains(other == b ? "seed" : "convention"));
+  }
+  // Another plugin (here: the same file under another hash) is refused.
+  std::ofstream(a + "/checkpoint.hmc", std::ios::binary) << own;
+  nlohmann::json other_plugin = library.identity().to_json();
+  other_plugin["hash"] = "0123456789abcdef";
+  CHECK_THAT(refusal([&] { experiments::resume_triaxial(*prototype, a, nullptr, 0, false, 1, other_plugin); }),
+             Catch::Contains("began with the plugin") && Catch::Contains("0123456789abcdef"));
+  // Its own checkpoint resumes.
+  CHECK(experiments::resume_triaxial(*prototype, a, nullptr, 0, false, 1, library.identity().to_json()).completed);
+}
+
+// ---- class 9 ----
+
+TEST_CASE("class 9: a hand-made checkpoint with a recomputed checksum is validated as strictly as a new state") {
+  const host::PluginLibrary library(HERTZMORPH_TEST_PLUGIN_PATH);
+  const host::ModelPtr prototype = library.create_checked_instance();
+  experiments::TriaxialConfig c = tiny_config(temp_dir("restore"));
+  c.stop_at_step = 200;
+  REQUIRE_FALSE(experiments::run_triaxial(*prototype, c).completed);
+  const nlohmann::json good = io::read_checkpoint(c.out_dir + "/checkpoint.hmc");
+  auto refused = [&](const std::function<void(nlohmann::json&)>& edit, const std::string& what) {
+    nlohmann::json bad = good;
+    edit(bad);
+    io::write_checkpoint(c.out_dir + "/checkpoint.hmc", bad);  // a valid header and checksum
+    INFO(what);
+    CHECK_THAT(refusal([&] { experiments::resume_triaxial(*prototype, c.out_dir, nullptr, 0, false); }),
+               Catch::Contains(what));
+  };
+  refused([](nlohmann::json& j) { j["driver"]["stage"] = 7; }, "stage = 7 is out of range");
+  refused([](nlohmann::json& j) { j["driver"]["stage"] = -1; }, "stage must be an integer");
+  refused([](nlohmann::json& j) { j["driver"]["stage_steps"] = -5; }, "stage_steps must be an integer");
+  refused([](nlohmann::json& j) { j["driver"]["timestep"] = 0.0; }, "timestep = 0 is out of range");
+  refused([](nlohmann::json& j) { j["driver"]["rows"][0][2] = 9.0; }, "rows[0][stage] = 9 is out of range");  // history_csv indexed the stage names with it
+  refused([](nlohmann::json& j) { j["driver"]["rows"][0] = {1.0, 2.0}; }, "rows[0] must hold");
+  refused([](nlohmann::json& j) { j["driver"]["frames"] = {{{"time", 0.0}, {"file", "../../x"}, {"part", 0}}}; },
+          "must be a file name");
+  refused([](nlohmann::json& j) { j["config"]["kinds"][0]["equivalent_diameter"] = 0.0; }, "equivalent");
+  // The restored state: zero semi-axes in a body (the scene's own JSON), whatever its layout.
+  std::function<bool(nlohmann::json&)> zero_axes = [&](nlohmann::json& v) -> bool {
+    if (v.is_object()) {
+      for (const char* key : {"axes", "semi_axes"})
+        if (v.contains(key) && v[key].is_array() && !v[key].empty()) {
+          nlohmann::json& first = v[key][0];
+          if (first.is_array()) first[0] = 0.0;
+          else if (first.is_number()) first = 0.0;
+          else continue;
+          return true;
+        }
+      for (auto& item : v.items())
+        if (zero_axes(item.value())) return true;
+    } else if (v.is_array()) {
+      for (auto& item : v)
+        if (zero_axes(item)) return true;
+    }
+    return false;
+  };
+  nlohmann::json bad = good;
+  REQUIRE(zero_axes(bad["scene"]));
+  io::write_checkpoint(c.out_dir + "/checkpoint.hmc", bad);
+  CHECK_THROWS_AS(experiments::resume_triaxial(*prototype, c.out_dir, nullptr, 0, false), InputError);
+  // The untouched checkpoint still resumes.
+  io::write_checkpoint(c.out_dir + "/checkpoint.hmc", good);
+  CHECK(experiments::resume_triaxial(*prototype, c.out_dir, nullptr, 0, false).completed);
+}
