@@ -100,6 +100,10 @@ add_test(NAME cli.bench_bed_tiny_json
 add_test(NAME cli.bench_bed_build_shows_progress
   COMMAND sh -c "d=\"$1\"; rm -rf \"$d\" && \"$0\" bench bed --shape P1 --particles 40 --box 0.03 --steps 5 --cache \"$d\" 2>&1 >/dev/null | grep 'bed set-up' -A100 | grep -q 'bed fall .*ETA'"
           ${HARNESS} ${CMAKE_CURRENT_BINARY_DIR}/bench_bed_progress_cache)
+# Class 8: a slow impact ends when the contact force is zero and the bodies separate (it ran out of
+# time waiting for the bodies to leave the detection margin).
+add_test(NAME cli.reliability_collide_slow_impact_parts
+  COMMAND sh -c "\"$0\" collide --a P1 --b wall --velocity 0.001 --dt 1e-8 --json | grep -q '\"restitution_normal\"'" ${HARNESS})
 add_test(NAME cli.plugin_info_lists_name
   COMMAND sh -c "\"$0\" plugin-info | grep -q 'contactmodelmechanical3dhertzmorph'" ${HARNESS})
 if(CMAKE_SYSTEM_NAME STREQUAL "Linux")

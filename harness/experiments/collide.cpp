@@ -179,9 +179,10 @@ CollideResult run_collide(const plugin::ContactModelMechanical& prototype, const
     }
     result.max_normal_force = std::max(result.max_normal_force, normal_force);
     if (touching) last_contact = scene.time();
-    // Parted: nothing within the contact margin and the centres separating along the first normal
-    // (a turning body can otherwise come back for a second impact).
-    if (first_contact >= 0.0 && !touching && scene.contacts().empty()) {
+    // Parted: no contact force (no active contact) and the centres separating along the first
+    // normal. Waiting for the bodies to leave the detection margin instead made slow or grazing
+    // impacts run out of time ("still in contact") long after the contact had ended.
+    if (first_contact >= 0.0 && !touching) {
       const Eigen::Vector3d relative = bodies.velocity[a] - (wall ? Eigen::Vector3d::Zero() : bodies.velocity[b]);
       if (relative.dot(result.contact_normal) > 0.0) {
         parted = true;
