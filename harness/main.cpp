@@ -323,6 +323,30 @@ int run_main(int argc, char** argv);
 
 // Every command ends here: a write to standard output that failed (a full disk, a closed pipe)
 // turns a success into exit 1 with the message, so that lost output is never silent.
+// Reliability class 7, for every option at once: an unsigned option refuses a negative value (CLI11
+// would wrap -1 to 2^64 - 1, so `--seed -1` ran with seed 18446744073709551615) and a text option an
+// empty string (`--material ''` ran with Table 1); CLI11 names the option in the error (exit 2).
+void guard_options(CLI::App& app) {
+  for (CLI::Option* option : app.get_options()) {
+    const std::string type = option->get_type_name();
+    if (type == "UINT") {
+      option->check(CLI::Validator(
+          [](std::string& value) {
+            const auto first = value.find_first_not_of(" \t");
+            return first != std::string::npos && value[first] == '-'
+                       ? "'" + value + "' is negative; valid values are integers >= 0"
+                       : std::string();
+          },
+          "", "non-negative"));
+    } else if (type == "TEXT") {
+      option->check(CLI::Validator(
+          [](std::string& value) { return value.empty() ? std::string("an empty string is not a valid value") : std::string(); },
+          "", "non-empty"));
+    }
+  }
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) guard_options(*sub);
+}
+
 int main(int argc, char** argv) {
   hm::io::install_stop_handlers();
   const int code = run_main(argc, argv);
@@ -424,6 +448,7 @@ int run_main(int argc, char** argv) {
     sub->add_option("--dt", common.timestep, "largest timestep in s")->capture_default_str();
   collide->add_option("--dt", collide_options.timestep, "timestep in s (0: automatic)")->capture_default_str();
 
+  guard_options(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

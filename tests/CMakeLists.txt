@@ -104,6 +104,12 @@ add_test(NAME cli.bench_bed_build_shows_progress
 # time waiting for the bodies to leave the detection margin).
 add_test(NAME cli.reliability_collide_slow_impact_parts
   COMMAND sh -c "\"$0\" collide --a P1 --b wall --velocity 0.001 --dt 1e-8 --json | grep -q '\"restitution_normal\"'" ${HARNESS})
+# Class 7: a negative value for an unsigned option (it wrapped to 2^64 - 1) and an empty string are
+# refused, naming the option.
+add_test(NAME cli.reliability_negative_unsigned_refused
+  COMMAND sh ${EXPECT} 2 "--seed: '-1' is negative" ${HARNESS} triaxial --seed -1 --particles 30)
+add_test(NAME cli.reliability_empty_material_refused
+  COMMAND sh ${EXPECT} 2 "--material: an empty string is not a valid value" ${HARNESS} twoparticle --material "")
 add_test(NAME cli.plugin_info_lists_name
   COMMAND sh -c "\"$0\" plugin-info | grep -q 'contactmodelmechanical3dhertzmorph'" ${HARNESS})
 if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
@@ -160,7 +166,7 @@ add_test(NAME cli.reliability_new_run_over_interrupted_one_refused
   COMMAND sh -c "d=\"$1\"; e=\"$2\"; shift 2; rm -rf \"$d\"; \"$0\" \"$@\" --out \"$d\" --stop-at-step 300; test $? -eq 130 || exit 1; sh \"$e\" 2 \"already holds a run .*--resume\" \"$0\" \"$@\" --out \"$d\" || exit 1; \"$0\" \"$@\" --out \"$d\" --overwrite && test -s \"$d/summary.json\" && test ! -e \"$d/checkpoint.hmc\""
           ${HARNESS} ${REL}/owned ${EXPECT} ${TINY})
 add_test(NAME cli.reliability_empty_resume_refused
-  COMMAND sh ${EXPECT} 2 "--resume: the directory name is empty" ${HARNESS} triaxial --resume "")
+  COMMAND sh ${EXPECT} 2 "--resume: an empty string is not a valid value" ${HARNESS} triaxial --resume "")
 add_test(NAME cli.reliability_unwritable_out_refused_before_work
   COMMAND sh ${EXPECT} 2 "--out /proc/hertzmorph/x: cannot create" ${HARNESS} twoparticle --out /proc/hertzmorph/x)
 # 4: the plugin boundary from the command line.
