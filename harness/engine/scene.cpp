@@ -9,6 +9,7 @@
 #include "engine/parallel.h"
 #include "geometry/closed_forms.h"
 #include "geometry/ellipsoid_contact.h"
+#include "hertzmorph/rotation.h"
 #include "host/contact_axes.h"
 
 namespace hertzmorph::engine {
@@ -56,19 +57,6 @@ void describe_end(plugin::EndGeometry& end, const SemiAxes& axes, const Eigen::V
     end.shear_t_body = rotation->transpose() * local.shear_t;
     end.has_shear_axes = true;
   }
-}
-
-// cos and sin of a small angle: Taylor series below 1e-3 rad (truncation under 1e-21, below double
-// precision), libm above.
-void small_angle_cos_sin(double angle, double& co, double& si) {
-  if (std::abs(angle) < 1e-3) {
-    const double a2 = angle * angle;
-    co = 1.0 - 0.5 * a2 * (1.0 - a2 / 12.0);
-    si = angle * (1.0 - a2 / 6.0 * (1.0 - a2 / 20.0));
-    return;
-  }
-  co = std::cos(angle);
-  si = std::sin(angle);
 }
 
 // The 1-based index of an energy by name in a model's getEnergies(), 0 if it has none of that name.

@@ -2,6 +2,8 @@
 // and the host (carrying local contact axes from step to step).
 #pragma once
 
+#include <cmath>
+
 #include <Eigen/Geometry>
 
 namespace hertzmorph {
@@ -21,6 +23,19 @@ inline Eigen::Vector3d rotate_between(const Eigen::Vector3d& from, const Eigen::
   }
   const Eigen::Vector3d k = axis / sine;
   return v * cosine + k.cross(v) * sine + k * k.dot(v) * (1.0 - cosine);
+}
+
+// cos and sin of a small angle: Taylor series below 1e-3 rad (truncation under 1e-21, below double
+// precision), libm above. The hosts' frame twist uses it, so that they agree to the bit.
+inline void small_angle_cos_sin(double angle, double& co, double& si) {
+  if (std::abs(angle) < 1e-3) {
+    const double a2 = angle * angle;
+    co = 1.0 - 0.5 * a2 * (1.0 - a2 / 12.0);
+    si = angle * (1.0 - a2 / 6.0 * (1.0 - a2 / 20.0));
+    return;
+  }
+  co = std::cos(angle);
+  si = std::sin(angle);
 }
 
 }  // namespace hertzmorph
