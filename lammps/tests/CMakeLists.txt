@@ -21,3 +21,34 @@ add_test(NAME lammps_ranks_np1_np2
                  --out ${CMAKE_CURRENT_BINARY_DIR}/ranks
                  --mpirun "${MPIEXEC_EXECUTABLE};--allow-run-as-root;--oversubscribe")
 set_tests_properties(lammps_ranks_np1_np2 PROPERTIES TIMEOUT 600)
+
+# The harness's collide impacts (P3 on P3 and P3 on the wall at 30 degrees) in LAMMPS: the maximum
+# normal force, both restitution coefficients and the rebound spin to relative 1e-10.
+add_test(NAME lammps_collide
+         COMMAND Python3::Interpreter ${HM_DIR}/collide.py --lmp ${HM_LMP} --harness ${HM_HARNESS}
+                 --deck ${HM_DIR}/collide.lmp --out ${CMAKE_CURRENT_BINARY_DIR}/collide)
+set_tests_properties(lammps_collide PROPERTIES TIMEOUT 120)
+
+# A harness settled bed of P3 (seed 2) exported with --export-lammps and run N steps in both codes on
+# 2 ranks: kinetic energy, contact counts, every body's state. CI uses 150 bodies in a 40 mm box (the
+# build takes about a minute); the 1,000-body bed of the issue (0.1 m box) was compared by hand, 10,000
+# steps: docs/lammps.md. The bed is built once by the harness and cached in bed_cache/ by its inputs;
+# the fixture test builds it so that the comparison itself stays short.
+set(HM_BED_CACHE ${CMAKE_CURRENT_BINARY_DIR}/bed_cache)
+add_test(NAME lammps_bed_prepare
+         COMMAND ${HM_HARNESS} bench bed --shape P3 --particles 150 --box 0.04 --seed 2 --steps 1 --json --cache ${HM_BED_CACHE})
+set_tests_properties(lammps_bed_prepare PROPERTIES TIMEOUT 1800 FIXTURES_SETUP lammps_bed)
+add_test(NAME lammps_bed_harness_np2
+         COMMAND Python3::Interpreter ${HM_DIR}/bed.py --lmp ${HM_LMP} --harness ${HM_HARNESS}
+                 --deck ${HM_DIR}/bed_harness.lmp --out ${CMAKE_CURRENT_BINARY_DIR}/bed --cache ${HM_BED_CACHE}
+                 --particles 150 --box 0.04 --seed 2 --steps 2000
+                 --mpirun "${MPIEXEC_EXECUTABLE};--allow-run-as-root;--oversubscribe;-np;2")
+set_tests_properties(lammps_bed_harness_np2 PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED lammps_bed)
+
+# lammps/examples/bed10k.lmp (10,000 ellipsoids) on two ranks for 1,000 steps: its dumps are the
+# text formats OVITO and ParaView read (columns, atom count, unit quaternions, semi-axes).
+add_test(NAME lammps_bed10k_dump_np2
+         COMMAND Python3::Interpreter ${HM_DIR}/dump_check.py --lmp ${HM_LMP}
+                 --deck ${PROJECT_SOURCE_DIR}/lammps/examples/bed10k.lmp --out ${CMAKE_CURRENT_BINARY_DIR}/bed10k
+                 --steps 1000 --mpirun "${MPIEXEC_EXECUTABLE};--allow-run-as-root;--oversubscribe;-np;2")
+set_tests_properties(lammps_bed10k_dump_np2 PROPERTIES TIMEOUT 300)
