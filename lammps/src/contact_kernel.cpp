@@ -11,18 +11,6 @@
 namespace hertzmorph::lmp {
 namespace {
 
-// The harness's small-angle cosine and sine (scene.cpp), so the twist is the same to the bit.
-void small_angle_cos_sin(double angle, double& co, double& si) {
-  if (std::abs(angle) < 1e-3) {
-    const double a2 = angle * angle;
-    co = 1.0 - 0.5 * a2 * (1.0 - a2 / 12.0);
-    si = angle * (1.0 - a2 / 6.0 * (1.0 - a2 / 20.0));
-    return;
-  }
-  co = std::cos(angle);
-  si = std::sin(angle);
-}
-
 void set(plugin::HertzMorphModel& m, const char* name, const plugin::PropertyValue& value) {
   const unsigned index = m.getPropertyIndex(name);
   if (index == 0) throw InputError(std::string("the hertzmorph model has no property '") + name + "'");
