@@ -55,25 +55,26 @@ void FixHertzmorphNVE::setup(int) {
     if (atom->mask[i] & groupbit) update_omega(i);
 }
 
+namespace {
+// One half kick of body i: v += F/m dt/2, L += T dt/2 (world axes).
+void half_kick(LAMMPS_NS::Atom* atom, double* angular_momentum, int i, double half) {
+  const double inverse_mass = 1.0 / atom->rmass[i];
+  for (int d = 0; d < 3; ++d) {
+    atom->v[i][d] = atom->v[i][d] + atom->f[i][d] * (inverse_mass * half);
+    angular_momentum[d] += atom->torque[i][d] * half;
+  }
+}
+}  // namespace
+
 // kick(dt/2) and drift(dt), as harness/engine/integrator.cpp.
 void FixHertzmorphNVE::initial_integrate(int) {
   arrays_ = body_arrays(lmp, "fix hertzmorph/nve");  // they move when LAMMPS grows its arrays
   const double half = 0.5 * update->dt, step = update->dt;
-  double** x = atom->x;
-  double** v = atom->v;
-  double** f = atom->f;
-  double** torque = atom->torque;
   for (int i = 0; i < atom->nlocal; ++i) {
     if (!(atom->mask[i] & groupbit)) continue;
-    const double inverse_mass = 1.0 / atom->rmass[i];
-    const Eigen::Vector3d force(f[i][0], f[i][1], f[i][2]);
-    const Eigen::Vector3d dv = force * (inverse_mass * half);
     double* l = arrays_.angmom[i];
-    for (int d = 0; d < 3; ++d) {
-      v[i][d] = v[i][d] + dv[d];
-      l[d] += torque[i][d] * half;
-      x[i][d] += v[i][d] * step;
-    }
+    half_kick(atom, l, i, half);
+    for (int d = 0; d < 3; ++d) atom->x[i][d] += atom->v[i][d] * step;
     const Eigen::Vector3d inertia = inertia_of(lmp, arrays_, i);
     const Eigen::Quaterniond q = engine::free_rotation(quaternion(arrays_.quat[i]), Eigen::Vector3d(l[0], l[1], l[2]),
                                                        inertia, step);
@@ -87,19 +88,9 @@ void FixHertzmorphNVE::initial_integrate(int) {
 void FixHertzmorphNVE::final_integrate() {
   arrays_ = body_arrays(lmp, "fix hertzmorph/nve");
   const double half = 0.5 * update->dt;
-  double** v = atom->v;
-  double** f = atom->f;
-  double** torque = atom->torque;
   for (int i = 0; i < atom->nlocal; ++i) {
     if (!(atom->mask[i] & groupbit)) continue;
-    const double inverse_mass = 1.0 / atom->rmass[i];
-    const Eigen::Vector3d force(f[i][0], f[i][1], f[i][2]);
-    const Eigen::Vector3d dv = force * (inverse_mass * half);
-    double* l = arrays_.angmom[i];
-    for (int d = 0; d < 3; ++d) {
-      v[i][d] = v[i][d] + dv[d];
-      l[d] += torque[i][d] * half;
-    }
+    half_kick(atom, arrays_.angmom[i], i, half);
     update_omega(i);
   }
 }
