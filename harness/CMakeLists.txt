@@ -39,7 +39,8 @@ if(OpenMP_CXX_FOUND)
   target_link_libraries(harness_core PUBLIC OpenMP::OpenMP_CXX)
 endif()
 
-add_executable(harness main.cpp cli/triaxial_command.cpp cli/bench_command.cpp)
+add_executable(harness main.cpp cli/common.cpp cli/plugin_info_command.cpp cli/twoparticle_command.cpp cli/collide_command.cpp
+  cli/triaxial_command.cpp cli/bench_command.cpp)
 target_compile_definitions(harness PRIVATE HERTZMORPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(harness PRIVATE harness_core CLI11::CLI11)
 # The harness loads the plugin at run time; build it whenever the harness is built.

@@ -49,13 +49,13 @@ set(EXPECT ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.sh)
 add_test(NAME cli.unknown_shape_exits_2
   COMMAND sh ${EXPECT} 2 "valid shapes are P1" ${HARNESS} twoparticle --shape P9)
 add_test(NAME cli.nan_omega_exits_2
-  COMMAND sh ${EXPECT} 2 "--omega = nan is not a finite number" ${HARNESS} twoparticle --omega nan --sphericity 0.25 --de 0.0063)
+  COMMAND sh ${EXPECT} 2 "--omega: 'nan' is not a finite number" ${HARNESS} twoparticle --omega nan --sphericity 0.25 --de 0.0063)
 add_test(NAME cli.missing_material_exits_2
   COMMAND sh ${EXPECT} 2 "cannot open input file" ${HARNESS} twoparticle --material /nonexistent/material.json)
 add_test(NAME cli.bad_plugin_path_exits_2
   COMMAND sh ${EXPECT} 2 "contact-model plugin not found" ${HARNESS} plugin-info --model /nonexistent/plugin.so)
 add_test(NAME cli.out_of_range_de_exits_2
-  COMMAND sh ${EXPECT} 2 "--de = 1e[+]300 is out of range" ${HARNESS} twoparticle --omega 0.5 --sphericity 0.25 --de 1e300)
+  COMMAND sh ${EXPECT} 2 "--de: '1e300' is out of range" ${HARNESS} twoparticle --omega 0.5 --sphericity 0.25 --de 1e300)
 add_test(NAME cli.shape_and_custom_exits_2
   COMMAND sh ${EXPECT} 2 "give one" ${HARNESS} twoparticle --shape P2 --omega 0.5 --sphericity 0.25 --de 0.0063)
 add_test(NAME cli.validate_twenty_cases_pass
@@ -63,9 +63,9 @@ add_test(NAME cli.validate_twenty_cases_pass
 add_test(NAME cli.triaxial_unknown_sample_exits_2
   COMMAND sh ${EXPECT} 2 "valid samples are Shape1" ${HARNESS} triaxial --sample Shape9)
 add_test(NAME cli.triaxial_strain_out_of_range_exits_2
-  COMMAND sh ${EXPECT} 2 "--strain [(]final_axial_strain[)] = 0.9 is out of range" ${HARNESS} triaxial --strain 0.9)
+  COMMAND sh ${EXPECT} 2 "--strain: '0.9' is out of range" ${HARNESS} triaxial --strain 0.9)
 add_test(NAME cli.triaxial_nan_inertial_number_exits_2
-  COMMAND sh ${EXPECT} 2 "--inertial-number [(]loading_value[)] = nan" ${HARNESS} triaxial --inertial-number nan)
+  COMMAND sh ${EXPECT} 2 "--inertial-number: 'nan' is not a finite number" ${HARNESS} triaxial --inertial-number nan)
 add_test(NAME cli.triaxial_resume_without_checkpoint_exits_2
   COMMAND sh ${EXPECT} 2 "checkpoint /nonexistent/checkpoint.hmc: cannot open it" ${HARNESS} triaxial --resume /nonexistent)
 add_test(NAME cli.triaxial_custom_particle_needs_all_three_exits_2
@@ -87,9 +87,9 @@ add_test(NAME cli.collide_mixed_pair
   COMMAND sh -c "\"$0\" collide --a P5 --b P1 --material-a \"$1\" --json | tr -d ' \\n' | grep -q '\"material_a\":{\"density\":2500.0,\"friction\":0.5'"
           ${HARNESS} ${PROJECT_SOURCE_DIR}/data/material_glass.json)
 add_test(NAME cli.bench_bed_zero_particles_exits_2
-  COMMAND sh ${EXPECT} 2 "--particles = 0 is out of range" ${HARNESS} bench bed --particles 0)
+  COMMAND sh ${EXPECT} 2 "--particles: '0' is out of range" ${HARNESS} bench bed --particles 0)
 add_test(NAME cli.bench_bed_nan_dt_exits_2
-  COMMAND sh ${EXPECT} 2 "--dt = nan" ${HARNESS} bench bed --dt nan)
+  COMMAND sh ${EXPECT} 2 "--dt: 'nan' is not a finite number" ${HARNESS} bench bed --dt nan)
 add_test(NAME cli.bench_suite_unknown_section_exits_2
   COMMAND sh ${EXPECT} 2 "section 'fast' is unknown" ${HARNESS} bench suite --sections fast --out ${CMAKE_CURRENT_BINARY_DIR}/bench_unknown)
 # A tiny bed end to end: built into a fresh cache, timed on two threads, JSON fields present.
@@ -110,6 +110,16 @@ add_test(NAME cli.reliability_negative_unsigned_refused
   COMMAND sh ${EXPECT} 2 "--seed: '-1' is negative" ${HARNESS} triaxial --seed -1 --particles 30)
 add_test(NAME cli.reliability_empty_material_refused
   COMMAND sh ${EXPECT} 2 "--material: an empty string is not a valid value" ${HARNESS} twoparticle --material "")
+# Class 7: a campaign checks what its runs will be given before it starts one (it used to launch
+# ten runs that each failed): a missing material file and a missing plugin are refused, exit 2,
+# and no campaign directory is made.
+add_test(NAME cli.reliability_campaign_checks_before_launch
+  COMMAND sh -c "rm -rf \"$1\"; sh \"$2\" 2 'no-such-material.json' \"$0\" campaign --material no-such-material.json --out \"$1\" && \
+                 sh \"$2\" 2 'no-such-plugin.so' \"$0\" --model no-such-plugin.so campaign --out \"$1\" && test ! -e \"$1\""
+          ${HARNESS} ${CMAKE_CURRENT_BINARY_DIR}/reliability/campaign_checks ${EXPECT})
+# Class 7: every range --help shows is the range enforced, at both ends, for every command.
+add_test(NAME cli.reliability_help_ranges_enforced
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/help_ranges.py ${HARNESS})
 add_test(NAME cli.plugin_info_lists_name
   COMMAND sh -c "\"$0\" plugin-info | grep -q 'contactmodelmechanical3dhertzmorph'" ${HARNESS})
 if(CMAKE_SYSTEM_NAME STREQUAL "Linux")

@@ -209,19 +209,19 @@ TEST_CASE("class 5: a run that cannot finish is refused before it starts, with t
   const host::PluginLibrary library(HERTZMORPH_TEST_PLUGIN_PATH);
   const host::ModelPtr prototype = library.create_checked_instance();
   CHECK_THAT(refusal([&] { experiments::run_twoparticle(*prototype, two); }),
-             Catch::Contains("--dt = 1e-16") && Catch::Contains("7e+10 steps") && Catch::Contains("budget"));
+             Catch::Contains("timestep = 1e-16") && Catch::Contains("7e+10 steps") && Catch::Contains("budget"));
   experiments::TriaxialConfig tri = tiny_config(temp_dir("budget"));
   tri.loading = experiments::LoadingControl::wall_speed;
   tri.loading_value = 1e-308;  // was: 0 % for ever
   CHECK_THAT(refusal([&] { experiments::check_triaxial_config(tri); }),
-             Catch::Contains("--wall-speed = 1e-308") && Catch::Contains("budget"));
+             Catch::Contains("wall_speed = 1e-308") && Catch::Contains("budget"));
   tri.loading = experiments::LoadingControl::strain_rate;
   tri.loading_value = 1e-6;
-  CHECK_THAT(refusal([&] { experiments::check_triaxial_config(tri); }), Catch::Contains("--strain-rate") && Catch::Contains("steps"));
+  CHECK_THAT(refusal([&] { experiments::check_triaxial_config(tri); }), Catch::Contains("strain_rate = 1e-06") && Catch::Contains("steps"));
   tri.loading_value = 1.0;
   CHECK_NOTHROW(experiments::check_triaxial_config(tri));
   tri.max_stage_steps = 1000000000000ULL;
-  CHECK_THAT(refusal([&] { experiments::check_triaxial_config(tri); }), Catch::Contains("--max-stage-steps"));
+  CHECK_THAT(refusal([&] { experiments::check_triaxial_config(tri); }), Catch::Contains("max_stage_steps = 1000000000000"));
 }
 
 // ---- class 3 ----

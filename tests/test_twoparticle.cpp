@@ -61,7 +61,7 @@ TEST_CASE("two-particle test rejects bad configuration, naming the value") {
   const host::ModelPtr prototype = library.create_instance();
   experiments::TwoParticleConfig config;
   config.timestep = -1.0;
-  CHECK_THROWS_WITH(experiments::run_twoparticle(*prototype, config), Catch::Contains("--dt = -1"));
+  CHECK_THROWS_WITH(experiments::run_twoparticle(*prototype, config), Catch::Contains("timestep = -1"));  // the field; the CLI says --dt
   config = {};
   config.overlap_target = 2e-3;  // more than half the shortest semi-axis
   CHECK_THROWS_WITH(experiments::run_twoparticle(*prototype, config), Catch::Contains("overlap = 0.002"));

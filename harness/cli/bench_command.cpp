@@ -30,25 +30,30 @@ std::string default_cache_directory() {
   return "/tmp/hertzmorph-cache";
 }
 
+const FlagTable& bed_flags() {
+  static const FlagTable flags = {{"particles", "--particles"}, {"box_width", "--box"}, {"timestep", "--dt"},
+                                  {"steps", "--steps"},         {"repeat", "--repeat"},  {"threads", "--threads"}};
+  return flags;
+}
+
 int run_bed(const Paths& paths, const BedOptions& o) {
-  const io::ShapeLibrary library =
-      io::load_shapes(paths.shapes.empty() ? io::default_data_directory() + "/shapes.json" : paths.shapes);
-  const io::Material material = paths.material.empty() ? io::Material{} : io::load_material(paths.material);
+  const io::ShapeLibrary library = load_library(paths);
+  const io::Material material = load_material(paths);
   experiments::BedConfig config;
   config.shape_name = o.shape;
   config.shape = library.find(o.shape);
-  config.particles = static_cast<std::size_t>(require("--particles", static_cast<double>(o.particles), closed_closed(1.0, 1e6)));
-  config.box_width = require("--box", o.box, positive("m"));
-  config.timestep = require("--dt", o.timestep, open_closed(0.0, 1e-3, "s"));
+  const experiments::ConfigFields& fields = experiments::bed_config_fields();
+  config.particles = o.particles;  // each checked when parsed, and again by the experiment
+  config.box_width = o.box;
+  config.timestep = o.timestep;
   config.seed = o.seed;
-  const auto convention = parse_convention(o.convention);
-  if (!convention) throw InputError("--convention = '" + o.convention + "'; valid values are paper, hertz, elliptic");
-  config.convention = *convention;
-  require("--steps", static_cast<double>(o.steps), closed_closed(1.0, 1e9));
-  require("--threads", o.threads, closed_closed(1.0, 256.0));
-  require("--repeat", o.repeat, closed_closed(1.0, 100.0));
+  config.convention = *parse_convention(o.convention);  // one of the choices: checked when parsed
+  experiments::require_field(fields, "steps", static_cast<double>(o.steps));
+  experiments::require_field(fields, "threads", o.threads);
+  experiments::require_field(fields, "repeat", o.repeat);
 
-  const host::PluginLibrary plugin(paths.model.empty() ? host::default_plugin_path() : paths.model);
+  const auto plugin_library = load_plugin(paths);
+  const host::PluginLibrary& plugin = *plugin_library;
   const host::ModelPtr prototype = plugin.create_checked_instance();
   const std::string cache = o.cache_dir.empty() ? default_cache_directory() : o.cache_dir;
   bool built = false;
@@ -178,10 +183,11 @@ std::string machine_description() {
 int run_suite(const Paths& paths, const SuiteOptions& o) {
   experiments::BenchSuiteConfig config;
   config.sections = o.sections;
-  config.repeat = static_cast<int>(require("--repeat", o.repeat, closed_closed(1.0, 100.0)));
+  config.repeat = o.repeat;  // checked when parsed and by the suite
   config.scratch_directory = std::filesystem::temp_directory_path().string();
   experiments::check_bench_sections(o.sections);  // before anything is written
-  const host::PluginLibrary plugin(paths.model.empty() ? host::default_plugin_path() : paths.model);
+  const auto plugin_library = load_plugin(paths);
+  const host::PluginLibrary& plugin = *plugin_library;
   const host::ModelPtr prototype = plugin.create_checked_instance();
   io::check_writable_directory(o.out_dir, "--out");  // before any work
   fmt::print(stderr, "bench suite: sections");
@@ -218,41 +224,44 @@ CLI::App* add_bench_command(CLI::App& app, BenchOptions& options, Paths& paths) 
   auto* bed = bench->add_subcommand("bed", "particle-steps per second of a settled bed under gravity in a box with five walls");
   options.bed_command = bed;
   BedOptions& o = options.bed;
+  const FlagTable& flags = bed_flags();
+  const experiments::ConfigFields& fields = experiments::bed_config_fields();
   bed->add_option("--shape", o.shape, "particle name from data/shapes.json (P1-P5, S1-S5)")->capture_default_str();
-  bed->add_option("--particles", o.particles, "number of bodies")->capture_default_str();
-  bed->add_option("--steps", o.steps, "timed steps")->capture_default_str();
-  bed->add_option("--threads", o.threads, "threads for detection and forces")->capture_default_str();
+  add_field_option(bed, flags, fields, "particles", o.particles, "number of bodies")->capture_default_str();
+  add_field_option(bed, flags, fields, "steps", o.steps, "timed steps")->capture_default_str();
+  add_field_option(bed, flags, fields, "threads", o.threads, "threads for detection and forces")->capture_default_str();
   bed->add_flag("--deterministic", o.deterministic,
                 "results independent of the thread count (always so: forces are summed in contact order)");
-  bed->add_option("--repeat", o.repeat, "timed repetitions from the same bed; the median is reported")->capture_default_str();
-  bed->add_option("--box", o.box, "side of the square floor, m")->capture_default_str();
-  bed->add_option("--dt", o.timestep, "timestep, s")->capture_default_str();
-  bed->add_option("--seed", o.seed, "seed of the bed's lattice jitter and orientations")->capture_default_str();
-  bed->add_option("--convention", o.convention, "effective-radius convention")
-      ->check(CLI::IsMember({"paper", "hertz", "elliptic"}))
+  add_field_option(bed, flags, fields, "repeat", o.repeat, "timed repetitions from the same bed; the median is reported")
       ->capture_default_str();
+  add_field_option(bed, flags, fields, "box_width", o.box, "side of the square floor")->capture_default_str();
+  add_field_option(bed, flags, fields, "timestep", o.timestep, "timestep")->capture_default_str();
+  bed->add_option("--seed", o.seed, "seed of the bed's lattice jitter and orientations")->capture_default_str();
+  add_convention_option(bed, o.convention);
   bed->add_option("--cache", o.cache_dir, "directory for settled beds (default $XDG_CACHE_HOME/hertzmorph or ~/.cache/hertzmorph)");
   bed->add_flag("--no-skips", o.no_skips, "run the general kernels even where the scene allows specialised ones");
   bed->add_flag("--json", o.json, "print the result as JSON");
   bed->add_option("--export-lammps", o.export_lammps,
                   "also write the settled bed as a LAMMPS data file (spheres: stock LAMMPS; ellipsoids: hertzmorph-lmp), "
                   "and FILE.after, the bed after --steps steps (stepped once more for it)");
-  bed->add_option("--shapes", paths.shapes, "shape library (default: data/shapes.json)");
-  bed->add_option("--material", paths.material, "material JSON (missing keys take Table 1)");
+  add_input_options(bed, paths);
   auto* suite = bench->add_subcommand("suite", "error against run time (Pareto fronts): impacts, narrow phase, geometry, triaxial");
   options.suite_command = suite;
   SuiteOptions& so = options.suite;
   suite->add_option("--out", so.out_dir, "directory for bench.json and the PNG fronts")->capture_default_str();
   suite->add_option("--sections", so.sections, "which sections (impacts narrow geometry triaxial)")->delimiter(',');
-  suite->add_option("--repeat", so.repeat, "timed repetitions per point; medians are reported")->capture_default_str();
+  add_field_option(suite, flags, fields, "repeat", so.repeat, "timed repetitions per point; medians are reported")
+      ->capture_default_str();
   suite->add_flag("--no-plots", so.no_plots, "skip the PNG figures");
   return bench;
 }
 
 int run_bench_command(const Paths& paths, const BenchOptions& options) {
-  if (*options.bed_command) return run_bed(paths, options.bed);
-  if (*options.suite_command) return run_suite(paths, options.suite);
-  return 2;
+  return with_flag_names(bed_flags(), [&] {
+    if (*options.bed_command) return run_bed(paths, options.bed);
+    if (*options.suite_command) return run_suite(paths, options.suite);
+    return kExitBadInput;
+  });
 }
 
 }  // namespace hertzmorph::cli

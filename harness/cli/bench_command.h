@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "cli/triaxial_command.h"
+#include "cli/common.h"
 
 namespace hertzmorph::cli {
 

@@ -18,15 +18,27 @@
 namespace hertzmorph::cli {
 namespace {
 
-constexpr int kExitInterrupted = 130;
-
-io::ShapeLibrary load_library(const Paths& paths) {
-  return io::load_shapes(paths.shapes.empty() ? io::default_data_directory() + "/shapes.json" : paths.shapes);
-}
-
-void add_common(CLI::App* sub, Paths& paths) {
-  sub->add_option("--shapes", paths.shapes, "shape library (default: data/shapes.json)");
-  sub->add_option("--material", paths.material, "material JSON (missing keys take Table 1)");
+// The options that set a field of the triaxial configuration (experiments/triaxial.h): --help
+// shows each field's range, and errors about a field name the option.
+const FlagTable& triaxial_flags() {
+  static const FlagTable flags = {
+      {"particles", "--particles"},
+      {"confining_pressure", "--confining-pressure"},
+      {"target_porosity", "--target-porosity"},
+      {"inertial_number", "--inertial-number"},
+      {"strain_rate", "--strain-rate"},
+      {"wall_speed", "--wall-speed"},
+      {"final_axial_strain", "--strain"},
+      {"output_interval", "--output-interval"},
+      {"equilibrium_ratio", "--equilibrium-ratio"},
+      {"shearing_local_damping", "--shearing-local-damping"},
+      {"timestep", "--dt"},
+      {"clump_spheres", "--spheres"},
+      {"checkpoint_interval", "--checkpoint-interval"},
+      {"max_stage_steps", "--max-stage-steps"},
+      {"threads", "--threads"},
+  };
+  return flags;
 }
 
 void print_summary(const nlohmann::ordered_json& s, const std::string& out_dir) {
@@ -80,45 +92,52 @@ CLI::App* add_triaxial_command(CLI::App& app, TriaxialOptions& o, Paths& paths) 
   auto* t = app.add_subcommand("triaxial", "drained triaxial compression of an ellipsoid assembly (Section 4)");
   o.sample_option = t->add_option("--sample", o.sample, "sample from data/shapes.json (Shape1-5, Size1-5, P1-P5, ...)")
                         ->capture_default_str();
-  t->add_option("--omega", o.omega, "custom particle: aspect ratio in (0, 1]");
-  t->add_option("--sphericity", o.sphericity, "custom particle: sphericity index S = ab/c^2 in (0, 1]");
-  t->add_option("--de", o.diameter, "custom particle: equivalent diameter in m");
+  add_ranged_option(t, "--omega", o.omega, aspect_ratio_range(), "custom particle: aspect ratio");
+  add_ranged_option(t, "--sphericity", o.sphericity, sphericity_index_range(), "custom particle: sphericity index S = ab/c^2");
+  add_ranged_option(t, "--de", o.diameter, equivalent_diameter_range(), "custom particle: equivalent diameter");
   t->add_option("--mix", o.mix, "a mix of particles: JSON file {name, particles: [{shape | aspect_ratio, sphericity, "
                                  "equivalent_diameter; number_fraction}]}");
   t->add_option("--scale", o.scale, "quick: about 500 particles; paper: the article's 70 mm box")
       ->check(CLI::IsMember({"quick", "paper"}))
       ->capture_default_str();
-  t->add_option("--particles", o.particles, "number of particles (0: from the scale)")->capture_default_str();
+  const FlagTable& flags = triaxial_flags();
+  const experiments::ConfigFields& fields = experiments::triaxial_config_fields();
+  add_field_option(t, flags, fields, "particles", o.particles, "number of particles (0: from the scale)")->capture_default_str();
   t->add_option("--seed", o.seed, "random seed of the sample")->capture_default_str();
   o.out_option = t->add_option("--out", o.out_dir, "output directory (default: triaxial_<sample>); it must not hold another run");
   t->add_flag("--overwrite", o.overwrite, "replace the run already in --out (its files are removed first)");
-  t->add_option("--convention", o.convention, "effective-radius convention")
-      ->check(CLI::IsMember({"paper", "hertz", "elliptic"}))
-      ->capture_default_str();
+  add_convention_option(t, o.convention);
   t->add_option("--geometry", o.geometry, "exact ellipsoids or bubble-packed clumps (the article's PFC way)")
       ->check(CLI::IsMember({"exact", "clump"}))
       ->capture_default_str();
-  t->add_option("--spheres", o.spheres, "pebbles per clump (--geometry clump)")->capture_default_str();
-  t->add_option("--confining-pressure", o.confining_pressure, "Pa")->capture_default_str();
+  add_field_option(t, flags, fields, "clump_spheres", o.spheres, "pebbles per clump (--geometry clump)")->capture_default_str();
+  add_field_option(t, flags, fields, "confining_pressure", o.confining_pressure, "confining stress")->capture_default_str();
   o.target_porosity_option =
-      t->add_option("--target-porosity", o.target_porosity, "compaction target (default: the sample's; reported if not reached)")
+      add_field_option(t, flags, fields, "target_porosity", o.target_porosity,
+                       "compaction target (default: the sample's; reported if not reached)")
           ->capture_default_str();
-  t->add_option("--strain", o.final_strain, "final axial strain")->capture_default_str();
-  auto* inertial = t->add_option("--inertial-number", o.inertial_number,
-                                 "loading: inertial number I = rate D_e sqrt(rho/p) (default 5e-4)");
-  auto* rate = t->add_option("--strain-rate", o.strain_rate, "loading: initial axial strain rate, 1/s");
-  auto* speed = t->add_option("--wall-speed", o.wall_speed, "loading: closing speed of the platens, m/s (the article: 0.002)");
+  add_field_option(t, flags, fields, "final_axial_strain", o.final_strain, "final axial strain")->capture_default_str();
+  auto* inertial = add_field_option(t, flags, fields, "inertial_number", o.inertial_number,
+                                    "loading: inertial number I = rate D_e sqrt(rho/p) (default 5e-4)");
+  auto* rate = add_field_option(t, flags, fields, "strain_rate", o.strain_rate, "loading: initial axial strain rate");
+  auto* speed = add_field_option(t, flags, fields, "wall_speed", o.wall_speed,
+                                 "loading: closing speed of the platens (the article: 0.002 m/s)");
   inertial->excludes(rate)->excludes(speed);
   rate->excludes(speed);
-  t->add_option("--output-interval", o.output_interval, "axial strain between history rows")->capture_default_str();
-  t->add_option("--equilibrium-ratio", o.equilibrium_ratio, "unbalanced-force ratio that ends a preparation stage")
+  add_field_option(t, flags, fields, "output_interval", o.output_interval, "axial strain between history rows")
       ->capture_default_str();
-  t->add_option("--max-stage-steps", o.max_stage_steps, "step cap per preparation stage (0: 40,000 quick, 150,000 paper)")
+  add_field_option(t, flags, fields, "equilibrium_ratio", o.equilibrium_ratio,
+                   "unbalanced-force ratio that ends a preparation stage")
       ->capture_default_str();
-  t->add_option("--shearing-local-damping", o.shearing_local_damping, "Cundall local damping while shearing")
+  add_field_option(t, flags, fields, "max_stage_steps", o.max_stage_steps,
+                   "step cap per preparation stage (0: 40,000 quick, 150,000 paper)")
       ->capture_default_str();
-  t->add_option("--dt", o.timestep, "timestep in s (0: 0.3 x the Rayleigh estimate)")->capture_default_str();
-  t->add_option("--checkpoint-interval", o.checkpoint_interval, "s of wall time between checkpoints")->capture_default_str();
+  add_field_option(t, flags, fields, "shearing_local_damping", o.shearing_local_damping,
+                   "Cundall local damping while shearing")
+      ->capture_default_str();
+  add_field_option(t, flags, fields, "timestep", o.timestep, "timestep (0: 0.3 x the Rayleigh estimate)")->capture_default_str();
+  add_field_option(t, flags, fields, "checkpoint_interval", o.checkpoint_interval, "wall time between checkpoints")
+      ->capture_default_str();
   t->add_option("--stop-at-step", o.stop_at_step, "write a checkpoint at this step and stop (exit 130), to split a run")
       ->capture_default_str();
   o.resume_option =
@@ -126,17 +145,49 @@ CLI::App* add_triaxial_command(CLI::App& app, TriaxialOptions& o, Paths& paths) 
   t->add_flag("--no-vtu", o.no_vtu, "skip the VTU snapshots");
   t->add_flag("--no-plots", o.no_plots, "skip the PNG figures");
   t->add_flag("--no-progress", o.no_progress, "no progress line on stderr");
-  t->add_option("--threads", o.threads, "engine threads (results do not depend on it)")->capture_default_str();
-  add_common(t, paths);
+  add_field_option(t, flags, fields, "threads", o.threads, "engine threads (results do not depend on it)")->capture_default_str();
+  add_input_options(t, paths);
   return t;
 }
 
-int run_triaxial_command(const Paths& paths, const TriaxialOptions& o) {
-  io::enable_cooperative_stop();  // from here a signal is honoured with a checkpoint (io/stop.h)
-  const auto library = std::make_unique<host::PluginLibrary>(paths.model.empty() ? host::default_plugin_path() : paths.model);
-  const host::ModelPtr prototype = library->create_checked_instance();
+namespace {
 
-  const int threads = static_cast<int>(require("--threads", o.threads, closed_closed(1.0, 256.0)));
+// A sample of the shape library (a sample definition, or one particle by name) as a configuration
+// with every other field at its default.
+experiments::TriaxialConfig library_sample_config(const io::ShapeLibrary& shapes, const std::string& name,
+                                                  const char* option) {
+  experiments::TriaxialConfig config;
+  config.sample = name;
+  if (const io::SampleDefinition* sample = shapes.find_sample(name)) {
+    config.kinds = {{sample->particle, shapes.find(sample->particle), 1.0, std::nullopt}};
+    config.paper_box = sample->box;
+    config.target_porosity = sample->porosity_target;
+  } else if (shapes.particles.count(name) > 0) {
+    config.kinds = {{name, shapes.find(name), 1.0, std::nullopt}};
+  } else {
+    std::string list;
+    for (const auto& n : shapes.sample_names) list += (list.empty() ? "" : ", ") + n;
+    for (const auto& n : shapes.names) list += ", " + n;
+    throw InputError(std::string(option) + " '" + name + "' is unknown; valid samples are " + list);
+  }
+  return config;
+}
+
+int run_triaxial(const Paths& paths, const TriaxialOptions& o);
+
+}  // namespace
+
+int run_triaxial_command(const Paths& paths, const TriaxialOptions& o) {
+  return with_flag_names(triaxial_flags(), [&] { return run_triaxial(paths, o); });
+}
+
+namespace {
+
+int run_triaxial(const Paths& paths, const TriaxialOptions& o) {
+  io::enable_cooperative_stop();  // from here a signal is honoured with a checkpoint (io/stop.h)
+  const auto library = load_plugin(paths);
+  const host::ModelPtr prototype = library->create_checked_instance();
+  const int threads = o.threads;  // checked when parsed
   experiments::TriaxialOutcome outcome;
   experiments::TriaxialConfig config;
   const bool resuming = o.resume_option != nullptr && o.resume_option->count() > 0;
@@ -162,27 +213,15 @@ int run_triaxial_command(const Paths& paths, const TriaxialOptions& o) {
     } else if (custom) {
       config.sample = "custom";
       config.kinds = {{"custom", {*o.omega, *o.sphericity, *o.diameter}, 1.0, std::nullopt}};
-    } else if (const io::SampleDefinition* sample = shapes.find_sample(o.sample)) {
-      config.sample = o.sample;
-      config.kinds = {{sample->particle, shapes.find(sample->particle), 1.0, std::nullopt}};
-      config.paper_box = sample->box;
-      config.target_porosity = sample->porosity_target;
-    } else if (shapes.particles.count(o.sample) > 0) {
-      config.sample = o.sample;
-      config.kinds = {{o.sample, shapes.find(o.sample), 1.0, std::nullopt}};
     } else {
-      std::string list;
-      for (const auto& n : shapes.sample_names) list += (list.empty() ? "" : ", ") + n;
-      for (const auto& n : shapes.names) list += ", " + n;
-      throw InputError("--sample '" + o.sample + "' is unknown; valid samples are " + list);
+      config = library_sample_config(shapes, o.sample, "--sample");
     }
     config.scale = o.scale == "paper" ? experiments::TriaxialScale::paper : experiments::TriaxialScale::quick;
     config.particles = o.particles;
     config.seed = o.seed;
-    config.material = paths.material.empty() ? io::Material{} : io::load_material(paths.material);
+    config.material = load_material(paths);
     config.convention = *parse_convention(o.convention);
     config.clump_spheres = o.geometry == "clump" ? o.spheres : 0;
-    if (o.geometry == "clump") require("--spheres", o.spheres, closed_closed(1.0, 4000.0));
     config.confining_pressure = o.confining_pressure;
     if (o.target_porosity_option->count() > 0) config.target_porosity = o.target_porosity;
     config.final_axial_strain = o.final_strain;
@@ -239,48 +278,76 @@ int run_triaxial_command(const Paths& paths, const TriaxialOptions& o) {
   return 0;
 }
 
+}  // namespace
+
+// The campaign's options: its own fields and those it passes to every run.
+const FlagTable& campaign_flags() {
+  static const FlagTable flags = {{"replicates", "--replicates"},     {"jobs", "--jobs"},
+                                  {"particles", "--particles"},       {"final_axial_strain", "--strain"},
+                                  {"clump_spheres", "--spheres"},     {"max_stage_steps", "--max-stage-steps"}};
+  return flags;
+}
+
 CLI::App* add_campaign_command(CLI::App& app, CampaignOptions& o, Paths& paths) {
   auto* c = app.add_subcommand("campaign", "Shape1-5 and Size1-5 triaxial tests with replicates, against the article");
+  const FlagTable& flags = campaign_flags();
+  const experiments::ConfigFields& own = experiments::campaign_config_fields();
+  const experiments::ConfigFields& run = experiments::triaxial_config_fields();
   c->add_option("--scale", o.scale, "quick or paper")->check(CLI::IsMember({"quick", "paper"}))->capture_default_str();
-  c->add_option("--replicates", o.replicates, "independent samples per sample name")->capture_default_str();
-  c->add_option("--jobs", o.jobs, "runs at once (0: one per core)")->capture_default_str();
+  add_field_option(c, flags, own, "replicates", o.replicates, "independent samples per sample name")->capture_default_str();
+  add_field_option(c, flags, own, "jobs", o.jobs, "runs at once (0: one per core)")->capture_default_str();
   c->add_option("--seed", o.seed, "base seed; each run's seed is derived from it, the sample and the replicate")
       ->capture_default_str();
   c->add_option("--out", o.out_dir, "output directory")->capture_default_str();
-  c->add_option("--convention", o.convention, "effective-radius convention")
-      ->check(CLI::IsMember({"paper", "hertz", "elliptic"}))
-      ->capture_default_str();
+  add_convention_option(c, o.convention);
   c->add_option("--geometry", o.geometry, "exact or clump")->check(CLI::IsMember({"exact", "clump"}))->capture_default_str();
-  c->add_option("--spheres", o.spheres, "pebbles per clump")->capture_default_str();
-  c->add_option("--strain", o.final_strain, "final axial strain")->capture_default_str();
-  c->add_option("--particles", o.particles, "particles per sample (0: from the scale)")->capture_default_str();
-  c->add_option("--max-stage-steps", o.max_stage_steps, "step cap per preparation stage (0: the scale's)")->capture_default_str();
+  add_field_option(c, flags, run, "clump_spheres", o.spheres, "pebbles per clump")->capture_default_str();
+  add_field_option(c, flags, run, "final_axial_strain", o.final_strain, "final axial strain")->capture_default_str();
+  add_field_option(c, flags, run, "particles", o.particles, "particles per sample (0: from the scale)")->capture_default_str();
+  add_field_option(c, flags, run, "max_stage_steps", o.max_stage_steps, "step cap per preparation stage (0: the scale's)")
+      ->capture_default_str();
   c->add_flag("--no-plots", o.no_plots, "skip the PNG figures");
   c->add_flag("--report-only", o.report_only, "run nothing: the table and figures from the runs already in --out");
-  add_common(c, paths);
+  add_input_options(c, paths);
   return c;
 }
 
-int run_campaign_command(const Paths& paths, const CampaignOptions& o, const char* self) {
+namespace {
+
+int run_campaign(const Paths& paths, const CampaignOptions& o, const char* self) {
   io::enable_cooperative_stop();  // a signal stops the campaign after its runs checkpointed
   experiments::CampaignConfig config;
   config.scale = o.scale;
-  config.replicates = static_cast<int>(require("--replicates", o.replicates, closed_closed(1.0, 100.0)));
-  config.jobs = static_cast<int>(require("--jobs", o.jobs, closed_closed(0.0, 256.0)));
+  config.replicates = static_cast<int>(experiments::require_field(experiments::campaign_config_fields(), "replicates", o.replicates));
+  config.jobs = static_cast<int>(experiments::require_field(experiments::campaign_config_fields(), "jobs", o.jobs));
   config.seed = o.seed;
   config.out_dir = o.out_dir;
   config.convention = o.convention;
-  config.clump_spheres = o.geometry == "clump" ? static_cast<int>(require("--spheres", o.spheres, closed_closed(1.0, 4000.0))) : 0;
-  config.final_axial_strain = require("--strain", o.final_strain, open_closed(0.0, 0.5));
+  config.clump_spheres = o.geometry == "clump" ? o.spheres : 0;
+  config.final_axial_strain = o.final_strain;
   config.max_stage_steps = o.max_stage_steps;
   config.particles = o.particles;
   config.harness = self;
   config.paths = {paths.model, paths.shapes, paths.material};
-  const io::ShapeLibrary shapes = load_library(paths);  // checks the sample names before anything runs
+  // Everything a run will be given is checked before the first one starts: the library, the
+  // material, the plugin and each sample's configuration (ranges and step budget).
+  const io::ShapeLibrary shapes = load_library(paths);
+  const io::Material material = load_material(paths);
+  if (!o.report_only) (void)load_plugin(paths)->create_checked_instance();
   for (std::size_t k = 0; k < experiments::campaign_samples().size(); ++k) {
     const std::string& name = experiments::campaign_samples()[k];
     const io::SampleDefinition* sample = shapes.find_sample(name);
     if (sample == nullptr) throw InputError("the shape library has no sample '" + name + "'");
+    experiments::TriaxialConfig run = library_sample_config(shapes, name, "campaign sample");
+    run.scale = o.scale == "paper" ? experiments::TriaxialScale::paper : experiments::TriaxialScale::quick;
+    run.particles = config.particles;
+    run.seed = experiments::campaign_seed(config.seed, k, 0);
+    run.material = material;
+    run.convention = *parse_convention(config.convention);
+    run.clump_spheres = config.clump_spheres;
+    run.final_axial_strain = config.final_axial_strain;
+    run.max_stage_steps = config.max_stage_steps;
+    experiments::check_triaxial_config(run);
     // A sample defined exactly as an earlier one (Size3 = Shape3) shares its runs.
     for (std::size_t j = 0; j < k; ++j) {
       const io::SampleDefinition* earlier = shapes.find_sample(experiments::campaign_samples()[j]);
@@ -306,6 +373,12 @@ int run_campaign_command(const Paths& paths, const CampaignOptions& o, const cha
   if (!o.no_plots && !io::run_plot_script("plot_campaign.py", {config.out_dir}, false))
     std::cerr << "warning: figures not made (needs python3 with matplotlib and scripts/plot_campaign.py)\n";
   return report.completed == report.runs ? 0 : 1;
+}
+
+}  // namespace
+
+int run_campaign_command(const Paths& paths, const CampaignOptions& o, const char* self) {
+  return with_flag_names(campaign_flags(), [&] { return run_campaign(paths, o, self); });
 }
 
 }  // namespace hertzmorph::cli

@@ -6,11 +6,9 @@
 #include <optional>
 #include <string>
 
-namespace hertzmorph::cli {
+#include "cli/common.h"
 
-struct Paths {
-  std::string model, shapes, material;  // empty: the defaults
-};
+namespace hertzmorph::cli {
 
 struct TriaxialOptions {
   std::string sample = "Shape3", mix, scale = "quick", out_dir, convention = "paper", geometry = "exact", resume;

@@ -19,6 +19,14 @@
 #include "version.h"
 
 namespace hertzmorph::experiments {
+
+const ConfigFields& bed_config_fields() {
+  static const ConfigFields fields = {{"particles", closed_closed(1.0, 1e6)}, {"box_width", positive("m")},
+                                      {"timestep", open_closed(0.0, 1e-3, "s")},  {"steps", closed_closed(1.0, 1e9)},
+                                      {"repeat", closed_closed(1.0, 100.0)},      {"threads", closed_closed(1.0, 256.0)}};
+  return fields;
+}
+
 namespace {
 
 constexpr int kBedAlgorithm = 2;  // bump when build_bed changes what it builds
@@ -78,9 +86,10 @@ nlohmann::json bed_key(const BedConfig& c, const io::Material& material, const s
 }
 
 BedBuildReport build_bed(engine::Scene& scene, const BedConfig& c) {
-  require("particles", static_cast<double>(c.particles), closed_closed(1.0, 1e6));
-  require("box_width", c.box_width, positive("m"));
-  require("timestep", c.timestep, positive("s"));
+  const ConfigFields& fields = bed_config_fields();
+  require_field(fields, "particles", static_cast<double>(c.particles));
+  require_field(fields, "box_width", c.box_width);
+  require_field(fields, "timestep", c.timestep);
   if (scene.bodies.size() != 0 || !scene.walls.empty()) throw engine::EngineError("bed: the scene must be empty");
   const auto start = std::chrono::steady_clock::now();
   io::Progress progress(c.progress);
@@ -187,8 +196,8 @@ nlohmann::json cached_bed_state(const plugin::ContactModelMechanical& prototype,
 BedTiming time_bed(const plugin::ContactModelMechanical& prototype, const io::Material& material,
                    const BedConfig& config, const nlohmann::json& state, std::uint64_t steps, int repeat,
                    const engine::SceneSettings& settings) {
-  require("steps", static_cast<double>(steps), closed_closed(1.0, 1e9));
-  require("repeat", repeat, closed_closed(1.0, 100.0));
+  require_field(bed_config_fields(), "steps", static_cast<double>(steps));
+  require_field(bed_config_fields(), "repeat", repeat);
   BedTiming t;
   for (int r = 0; r < repeat; ++r) {
     engine::Scene scene(prototype, material, config.convention);

@@ -17,9 +17,13 @@
 #include <string>
 #include <vector>
 
+#include "experiments/config_fields.h"
 #include "engine/scene.h"
 
 namespace hertzmorph::experiments {
+
+// The checked numbers of a bed and its timing by field name (experiments/config_fields.h).
+const ConfigFields& bed_config_fields();
 
 struct BedConfig {
   std::string shape_name = "P3";  // for the output only

@@ -100,6 +100,11 @@ std::string pm(const Stats& s, const char* format) {
 
 }  // namespace
 
+const ConfigFields& campaign_config_fields() {
+  static const ConfigFields fields = {{"replicates", closed_closed(1.0, 100.0)}, {"jobs", closed_closed(0.0, 256.0)}};
+  return fields;
+}
+
 const std::vector<std::string>& campaign_samples() {
   static const std::vector<std::string> names = {"Shape1", "Shape2", "Shape3", "Shape4", "Shape5",
                                                  "Size1",  "Size2",  "Size3",  "Size4",  "Size5"};

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "experiments/config_fields.h"
+
 namespace hertzmorph::experiments {
 
 struct CampaignConfig {
@@ -32,6 +34,9 @@ struct CampaignConfig {
     std::string model, shapes, material;
   } paths;
 };
+
+// The campaign's own numbers (replicates, jobs); each run's are triaxial_config_fields().
+const ConfigFields& campaign_config_fields();
 
 // Shape1..Shape5, Size1..Size5.
 const std::vector<std::string>& campaign_samples();

@@ -13,6 +13,15 @@
 #include "version.h"
 
 namespace hertzmorph::experiments {
+
+const ConfigFields& collide_config_fields() {
+  static const ConfigFields fields = {{"speed", positive("m/s")},
+                                      {"angle", closed_open(0.0, 90.0, "degrees")},
+                                      {"timestep", closed_open(0.0, 1e-2, "s (0: automatic)")},
+                                      {"clump_spheres", closed_closed(1.0, 1000.0)}};
+  return fields;
+}
+
 namespace {
 
 Eigen::Vector3d total_angular_momentum(const engine::Bodies& bodies) {
@@ -33,9 +42,11 @@ Eigen::Vector3d total_momentum(const engine::Bodies& bodies) {
 CollideResult run_collide(const plugin::ContactModelMechanical& prototype, const CollideConfig& config) {
   check_shape(config.a);
   if (config.b) check_shape(*config.b);
-  require("--velocity", config.speed, positive("m/s"));
-  require("--angle", config.angle, closed_open(0.0, 90.0, "degrees"));
-  require("--dt", config.timestep, closed_open(0.0, 1e-2, "s (0 = automatic)"));
+  const ConfigFields& fields = collide_config_fields();
+  require_field(fields, "speed", config.speed);
+  require_field(fields, "angle", config.angle);
+  require_field(fields, "timestep", config.timestep);
+  if (config.clump_spheres > 0) require_field(fields, "clump_spheres", config.clump_spheres);
   require("initial_gap", config.initial_gap, non_negative("m"));
   for (double s : {config.spin_a.x(), config.spin_a.y(), config.spin_a.z(), config.spin_b.x(), config.spin_b.y(),
                    config.spin_b.z()})
@@ -85,7 +96,6 @@ CollideResult run_collide(const plugin::ContactModelMechanical& prototype, const
   bodies.set_angular_velocity(a, config.spin_a);
   if (!wall) bodies.set_angular_velocity(b, config.spin_b);
   if (config.clump_spheres > 0) {
-    require("--spheres", config.clump_spheres, closed_closed(1.0, 1000.0));
     scene.settings.pebble_curvature = config.pebble_curvature;
     scene.make_clump(a, config.clump_spheres);
     if (!wall) scene.make_clump(b, config.clump_spheres);
@@ -129,14 +139,17 @@ CollideResult run_collide(const plugin::ContactModelMechanical& prototype, const
   const double reach_per_step = (config.speed + config.spin_a.norm() * axes_a.longest() +
                                  (wall ? 0.0 : config.spin_b.norm() * bodies.axes[b].longest())) * dt;
   if (reach_per_step > margin)
-    throw InputError(fmt::format("--velocity {:.4g} m/s (with the spins) moves a body {:.4g} m per step of {:.4g} s, more "
-                                 "than its contact margin {:.4g} m: lower --dt or --velocity",
-                                 config.speed, reach_per_step, dt, margin));
+    throw ConfigFieldError("speed", config.speed,
+                           fmt::format(" m/s (with the spins) moves a body {:.4g} m per step of {:.4g} s, more than its "
+                                       "contact margin {:.4g} m: lower it or the timestep",
+                                       reach_per_step, dt, margin));
   const double expected_steps = (gap / (config.speed * std::cos(angle)) + 400.0 * dt) / dt;
   if (!(expected_steps < 1e8))
-    throw InputError(fmt::format("the run would take about {:.3g} steps (more than 1e8): the approach {:.4g} m at "
-                                 "{:.4g} m/s normal speed with dt {:.4g} s; raise --velocity, lower --angle or raise --dt",
-                                 expected_steps, gap, config.speed * std::cos(angle), dt));
+    throw ConfigFieldError("speed", config.speed,
+                           fmt::format(" m/s: the run would take about {:.3g} steps (more than 1e8): the approach {:.4g} m at "
+                                       "{:.4g} m/s normal speed with a timestep of {:.4g} s; raise it, lower the angle or "
+                                       "raise the timestep",
+                                       expected_steps, gap, config.speed * std::cos(angle), dt));
 
   result.energy_initial = scene.kinetic_energy();
   result.momentum_initial = total_momentum(bodies);

@@ -13,12 +13,16 @@
 #include <string>
 #include <vector>
 
+#include "experiments/config_fields.h"
 #include "hertzmorph/contact_model_mechanical.h"
 #include "hertzmorph/ellipsoid.h"
 #include "hertzmorph/force_law.h"
 #include "io/inputs.h"
 
 namespace hertzmorph::experiments {
+
+// The configuration's checked numbers by field name (experiments/config_fields.h).
+const ConfigFields& collide_config_fields();
 
 struct CollideConfig {
   std::string name_a = "custom", name_b = "custom";

@@ -747,48 +747,75 @@ double shearing_steps_estimate(const TriaxialConfig& c, double& dt, double& heig
 
 }  // namespace
 
+const ConfigFields& triaxial_config_fields() {
+  static const ConfigFields fields = {
+      {"particles", closed_closed(0.0, 1.0e5)},  // 0: from the scale
+      {"paper_box", open_closed(0.0, 10.0, "m")},
+      {"generation_friction", friction_range()},
+      {"confining_pressure", open_closed(0.0, 1.0e9, "Pa")},
+      {"target_porosity", open_open(0.0, 1.0)},
+      {"initial_solid_fraction", closed_closed(0.01, 0.3)},
+      {"inertial_number", open_closed(0.0, 1.0e3)},
+      {"strain_rate", open_closed(0.0, 1.0e3, "1/s")},
+      {"wall_speed", open_closed(0.0, 1.0e3, "m/s")},
+      {"final_axial_strain", open_closed(0.0, 0.5)},
+      {"output_interval", open_closed(0.0, 0.1)},
+      {"equilibrium_ratio", open_closed(0.0, 1.0)},
+      {"preparation_local_damping", closed_open(0.0, 1.0)},
+      {"shearing_local_damping", closed_open(0.0, 1.0)},
+      {"timestep_safety", open_closed(0.0, 1.0)},
+      {"timestep", closed_closed(0.0, 1.0, "s (0: automatic)")},
+      {"servo_gain", open_open(0.0, 1.0)},
+      {"clump_spheres", closed_closed(1.0, 4000.0)},  // when the bodies are clumps (0: exact ellipsoids)
+      {"checkpoint_interval", any_finite("s (<= 0: only on interrupt)")},
+      {"max_stage_steps", closed_closed(0.0, kMaxTriaxialSteps / 4.0)},  // 0: the scale's cap
+      {"threads", closed_closed(1.0, 256.0)},
+  };
+  return fields;
+}
+
+const char* loading_field(LoadingControl loading) {
+  return loading == LoadingControl::inertial_number ? "inertial_number"
+         : loading == LoadingControl::strain_rate   ? "strain_rate"
+                                                    : "wall_speed";
+}
+
 void check_triaxial_config(const TriaxialConfig& c) {
   if (c.kinds.empty()) throw InputError("triaxial: the sample has no particle kinds");
   for (const ParticleKind& k : c.kinds) {
     (void)semi_axes_eq5(k.shape);  // checks aspect ratio, sphericity and diameter
     require("number_fraction", k.number_fraction, Range{0.0, 1.0, false, true, ""});
   }
-  require("--particles (particles)", static_cast<double>(c.particles), Range{0.0, 1.0e5, true, true, ""});
-  require("paper_box", c.paper_box, Range{0.0, 10.0, false, true, "m"});
-  require("generation_friction", c.generation_friction, friction_range());
-  require("--confining-pressure (confining_pressure)", c.confining_pressure, Range{0.0, 1.0e9, false, true, "Pa"});
-  require("--target-porosity (target_porosity)", c.target_porosity, Range{0.0, 1.0, false, false, ""});
-  require("initial_solid_fraction", c.initial_solid_fraction, Range{0.01, 0.3, true, true, ""});
-  require(c.loading == LoadingControl::inertial_number ? "--inertial-number (loading_value)"
-          : c.loading == LoadingControl::strain_rate   ? "--strain-rate (loading_value)"
-                                                       : "--wall-speed (loading_value)",
-          c.loading_value, Range{0.0, 1.0e3, false, true, ""});
-  require("--strain (final_axial_strain)", c.final_axial_strain, Range{0.0, 0.5, false, true, ""});
-  require("--output-interval (output_interval)", c.output_interval, Range{0.0, 0.1, false, true, ""});
-  require("--equilibrium-ratio (equilibrium_ratio)", c.equilibrium_ratio, Range{0.0, 1.0, false, true, ""});
-  require("preparation_local_damping", c.preparation_local_damping, Range{0.0, 1.0, true, false, ""});
-  require("--shearing-local-damping (shearing_local_damping)", c.shearing_local_damping, Range{0.0, 1.0, true, false, ""});
-  require("timestep_safety", c.timestep_safety, Range{0.0, 1.0, false, true, ""});
-  require("--dt (timestep)", c.timestep, Range{0.0, 1.0, true, true, "s"});
-  require("servo_gain", c.servo_gain, Range{0.0, 1.0, false, false, ""});
-  require("--spheres (clump_spheres)", static_cast<double>(c.clump_spheres), Range{0.0, 4000.0, true, true, ""});
-  if (!std::isfinite(c.checkpoint_interval)) throw_out_of_range("--checkpoint-interval (checkpoint_interval)", c.checkpoint_interval, positive("s"));
-  require("--max-stage-steps (max_stage_steps)", static_cast<double>(c.max_stage_steps),
-          closed_closed(0.0, kMaxTriaxialSteps / 4.0));
+  const ConfigFields& f = triaxial_config_fields();
+  require_field(f, "particles", static_cast<double>(c.particles));
+  require_field(f, "paper_box", c.paper_box);
+  require_field(f, "generation_friction", c.generation_friction);
+  require_field(f, "confining_pressure", c.confining_pressure);
+  require_field(f, "target_porosity", c.target_porosity);
+  require_field(f, "initial_solid_fraction", c.initial_solid_fraction);
+  require_field(f, loading_field(c.loading), c.loading_value);
+  require_field(f, "final_axial_strain", c.final_axial_strain);
+  require_field(f, "output_interval", c.output_interval);
+  require_field(f, "equilibrium_ratio", c.equilibrium_ratio);
+  require_field(f, "preparation_local_damping", c.preparation_local_damping);
+  require_field(f, "shearing_local_damping", c.shearing_local_damping);
+  require_field(f, "timestep_safety", c.timestep_safety);
+  require_field(f, "timestep", c.timestep);
+  require_field(f, "servo_gain", c.servo_gain);
+  if (c.clump_spheres != 0) require_field(f, "clump_spheres", static_cast<double>(c.clump_spheres));
+  require_field(f, "checkpoint_interval", c.checkpoint_interval);
+  require_field(f, "max_stage_steps", static_cast<double>(c.max_stage_steps));
+  require_field(f, "threads", c.threads);
   // The budget, before anything runs: what cannot finish is refused with the estimate.
   double dt = 0.0, height = 0.0;
   const double shearing = shearing_steps_estimate(c, dt, height);
   const double preparation = 2.0 * static_cast<double>(stage_cap(c));
-  if (!(shearing + preparation <= kMaxTriaxialSteps)) {
-    const char* option = c.loading == LoadingControl::inertial_number ? "--inertial-number"
-                         : c.loading == LoadingControl::strain_rate   ? "--strain-rate"
-                                                                      : "--wall-speed";
-    throw InputError(fmt::format(
-        "{} = {}: shearing to an axial strain of {} would take about {:.3g} steps of {:.3g} s (a sample about {:.3g} m "
-        "high), beyond the run's budget of {:.0e} steps; raise {} (or --dt, or lower --strain)",
-        option, format_number(c.loading_value), format_number(c.final_axial_strain), shearing, dt, height,
-        kMaxTriaxialSteps, option));
-  }
+  if (!(shearing + preparation <= kMaxTriaxialSteps))
+    throw ConfigFieldError(
+        loading_field(c.loading), c.loading_value,
+        fmt::format(": shearing to an axial strain of {} would take about {:.3g} steps of {:.3g} s (a sample about {:.3g} m "
+                    "high), beyond the run's budget of {:.0e} steps; raise it (or the timestep, or lower the final strain)",
+                    format_number(c.final_axial_strain), shearing, dt, height, kMaxTriaxialSteps));
 }
 
 nlohmann::ordered_json triaxial_config_json(const TriaxialConfig& c) {

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "experiments/config_fields.h"
 #include "experiments/random_pack.h"
 #include "hertzmorph/contact_model_mechanical.h"
 #include "hertzmorph/force_law.h"
@@ -72,7 +73,10 @@ struct TriaxialConfig {
 };
 
 // The sample definitions the article uses (shapes.json names) and a mix file's contents become
-// kinds; these check the numbers and name the parameter on error (hertzmorph::InputError).
+// kinds; these check the numbers and name the parameter on error (hertzmorph::InputError; a number
+// of the configuration out of its range or beyond the step budget: ConfigFieldError, by the field
+// names of triaxial_config_fields(), which are the keys of triaxial_config_json).
+const ConfigFields& triaxial_config_fields();
 void check_triaxial_config(const TriaxialConfig& config);
 nlohmann::ordered_json triaxial_config_json(const TriaxialConfig& config);
 TriaxialConfig triaxial_config_from_json(const nlohmann::json& j);

@@ -20,6 +20,12 @@
 #include "version.h"
 
 namespace hertzmorph::experiments {
+
+const ConfigFields& twoparticle_config_fields() {
+  static const ConfigFields fields = {{"timestep", open_closed(0.0, 1e-3, "s")}, {"spheres", closed_closed(1.0, 1000.0)}};
+  return fields;
+}
+
 namespace {
 
 constexpr double kMaxTwoParticleSteps = 1e8;  // both stages together; far below INT_MAX
@@ -64,21 +70,23 @@ Eigen::Matrix3d long_axis_up(const SemiAxes& axes) {
 
 void check_config(const TwoParticleConfig& c) {
   check_shape(c.shape);
+  if (c.geometry == TwoParticleGeometry::clump) require_field(twoparticle_config_fields(), "spheres", c.spheres);
   require("overlap", c.overlap_target, positive("m"));
   require("normal_velocity", c.normal_velocity, positive("m/s"));
   require("shear_displacement", c.shear_displacement, non_negative("m"));
   require("shear_velocity", c.shear_velocity, positive("m/s"));
   require("initial_gap", c.initial_gap, non_negative("m"));
-  require("--dt", c.timestep, open_closed(0.0, 1e-3, "s"));
+  require_field(twoparticle_config_fields(), "timestep", c.timestep);
   // The step budget, before anything runs (the counts below are then safe to convert to int).
   const double approach = c.initial_gap + c.overlap_target;
   const double normal_steps = approach / (c.normal_velocity * c.timestep);
   const double shear_steps = c.shear_displacement > 0.0 ? c.shear_displacement / (c.shear_velocity * c.timestep) : 0.0;
   if (!(normal_steps + shear_steps <= kMaxTwoParticleSteps))
-    throw InputError(fmt::format("--dt = {} s: the two-particle test would take about {:.3g} steps (an approach of {:.4g} m "
+    throw ConfigFieldError("timestep", c.timestep,
+                           fmt::format(" s: the two-particle test would take about {:.3g} steps (an approach of {:.4g} m "
                                  "at {:.4g} m/s and a shear of {:.4g} m at {:.4g} m/s), more than its budget of {:.0e} "
-                                 "steps; raise --dt to at least {:.3g} s",
-                                 format_number(c.timestep), normal_steps + shear_steps, approach, c.normal_velocity,
+                                 "steps; raise it to at least {:.3g} s",
+                                 normal_steps + shear_steps, approach, c.normal_velocity,
                                  c.shear_displacement, c.shear_velocity, kMaxTwoParticleSteps,
                                  c.timestep * (normal_steps + shear_steps) / kMaxTwoParticleSteps));
   require("young_modulus", c.material.young_modulus, young_modulus_range());

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "experiments/config_fields.h"
 #include "hertzmorph/contact_model_mechanical.h"
 #include "hertzmorph/ellipsoid.h"
 #include "hertzmorph/force_law.h"
@@ -20,6 +21,9 @@
 namespace hertzmorph::experiments {
 
 enum class TwoParticleGeometry { exact, clump };
+
+// The configuration's checked numbers by field name (experiments/config_fields.h).
+const ConfigFields& twoparticle_config_fields();
 
 struct TwoParticleConfig {
   std::string shape_name = "custom";

@@ -1,0 +1,87 @@
+#include "cli/common.h"
+
+#include <cctype>
+#include <cstdlib>
+
+#include "hertzmorph/ellipsoid.h"
+#include "hertzmorph/force_law.h"
+
+namespace hertzmorph::cli {
+
+io::ShapeLibrary load_library(const Paths& paths) {
+  return io::load_shapes(paths.shapes.empty() ? io::default_data_directory() + "/shapes.json" : paths.shapes);
+}
+
+io::Material load_material(const Paths& paths) {
+  return paths.material.empty() ? io::Material{} : io::load_material(paths.material);
+}
+
+std::unique_ptr<host::PluginLibrary> load_plugin(const Paths& paths) {
+  return std::make_unique<host::PluginLibrary>(paths.model.empty() ? host::default_plugin_path() : paths.model);
+}
+
+void add_input_options(CLI::App* command, Paths& paths) {
+  command->add_option("--shapes", paths.shapes, "shape library (default: data/shapes.json)");
+  command->add_option("--material", paths.material, "material JSON (missing keys take Table 1)");
+}
+
+CLI::Option* add_convention_option(CLI::App* command, std::string& convention) {
+  std::vector<std::string> choices;
+  const std::string list = kConventionChoices;  // "paper, hertz, elliptic"
+  for (std::size_t start = 0; start < list.size();) {
+    const std::size_t end = list.find(',', start);
+    choices.push_back(list.substr(start, end == std::string::npos ? std::string::npos : end - start));
+    start = end == std::string::npos ? list.size() : list.find_first_not_of(' ', end + 1);
+  }
+  return command->add_option("--convention", convention, "effective-radius convention (docs/model.md)")
+      ->check(CLI::IsMember(choices))
+      ->capture_default_str();
+}
+
+Eigen::Quaterniond parse_rotations(const std::string& option, const std::vector<std::string>& specs) {
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+  for (const std::string& spec : specs) {
+    const std::size_t colon = spec.find(':');
+    const std::string axis = spec.substr(0, colon);
+    if (colon == std::string::npos || (axis != "x" && axis != "y" && axis != "z"))
+      throw InputError(option + " = '" + spec + "' must be AXIS:DEG with AXIS one of x, y, z (e.g. y:90)");
+    double degrees = 0.0;
+    try {
+      std::size_t used = 0;
+      degrees = std::stod(spec.substr(colon + 1), &used);
+      if (used != spec.size() - colon - 1) throw std::invalid_argument(spec);
+    } catch (const std::logic_error&) {
+      throw InputError(option + " = '" + spec + "': the angle is not a number");
+    }
+    require(option + " angle", degrees, any_finite("degrees"));
+    const Eigen::Vector3d unit = axis == "x" ? Eigen::Vector3d::UnitX() : axis == "y" ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ();
+    q = Eigen::Quaterniond(Eigen::AngleAxisd(degrees * kPi / 180.0, unit)) * q;
+  }
+  return q;
+}
+
+std::string file_safe(std::string name) {
+  for (char& ch : name)
+    if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '_' || ch == '.')) ch = '_';
+  return name;
+}
+
+const char* flag_of(const FlagTable& flags, std::string_view field) {
+  for (const FlagOfField& entry : flags)
+    if (field == entry.field) return entry.flag;
+  return nullptr;
+}
+
+CLI::Validator range_validator(const Range& range) {
+  return CLI::Validator(
+      [range](std::string& text) {
+        char* end = nullptr;
+        const double value = std::strtod(text.c_str(), &end);  // subnormals are numbers
+        if (end == text.c_str() || *end != '\0') return "'" + text + "' is not a number";
+        if (range.contains(value)) return std::string();
+        return "'" + text + "'" + experiments::out_of_range_detail(value, range);
+      },
+      "", "range");
+}
+
+}  // namespace hertzmorph::cli
