@@ -77,8 +77,11 @@ void pair_step(benchmark::State& state) {
 }
 BENCHMARK(pair_step)->Arg(0)->Arg(5)->Arg(11)->Arg(21)->Arg(41);
 
-void pack_steps(benchmark::State& state, ShapeParameters shape) {
-  const host::ModelPtr prototype = library().create_instance();
+// A settled lattice pack of range(0) bodies. `checked`: each contact's model behind the plugin
+// boundary's checks (host::CheckedModel, what the harness runs) instead of the plugin's own
+// object, to measure what the checks cost.
+void pack_steps(benchmark::State& state, ShapeParameters shape, bool checked) {
+  const host::ModelPtr prototype = checked ? library().create_checked_instance() : library().create_instance();
   engine::Scene scene(*prototype, io::Material{}, Convention::paper);
   experiments::LatticePackConfig config;
   config.shape = shape;
@@ -94,10 +97,14 @@ void pack_steps(benchmark::State& state, ShapeParameters shape) {
       static_cast<double>(state.iterations() * scene.bodies.size()),
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
-BENCHMARK_CAPTURE(pack_steps, spheres, ShapeParameters{1.0, 1.0, 0.0063})
+BENCHMARK_CAPTURE(pack_steps, spheres, ShapeParameters{1.0, 1.0, 0.0063}, false)
     ->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(pack_steps, ellipsoids_p3, ShapeParameters{0.5, 0.25, 0.0063})
+BENCHMARK_CAPTURE(pack_steps, ellipsoids_p3, ShapeParameters{0.5, 0.25, 0.0063}, false)
     ->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(pack_steps, spheres_checked, ShapeParameters{1.0, 1.0, 0.0063}, true)
+    ->Arg(1000)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(pack_steps, ellipsoids_p3_checked, ShapeParameters{0.5, 0.25, 0.0063}, true)
+    ->Arg(1000)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
