@@ -17,6 +17,7 @@ add_library(harness_core STATIC
   geometry/clump.cpp
   engine/integrator.cpp
   engine/walls.cpp
+  engine/contact_table.cpp
   engine/scene.cpp
   engine/timestep.cpp
   engine/scene_state.cpp

@@ -15,77 +15,16 @@
 namespace hertzmorph::engine {
 namespace {
 
-unsigned resolve(const plugin::ContactModelMechanical& model, const char* name) {
-  const unsigned index = model.getPropertyIndex(name);
-  if (index == 0)
-    throw EngineError(fmt::format("the loaded contact model '{}' has no property '{}'", model.getName(), name));
-  return index;
-}
-
-// Contact keys: end 1 (20 bits; walls count down from the top), end 2 (20 bits), and the two
-// pebbles + 1 (12 bits each; 0 = the whole body). Limits checked in compute_forces.
-constexpr std::uint64_t kBodyBits = 20, kPebbleBits = 12;
-constexpr std::uint64_t kWallBase = (std::uint64_t(1) << kBodyBits) - 1;
-constexpr std::size_t kMaxWalls = 64, kMaxPebbles = (std::size_t(1) << kPebbleBits) - 2;
-std::uint64_t pair_key(std::uint32_t a, std::uint32_t b, std::int32_t pa = -1, std::int32_t pb = -1) {
-  return (std::uint64_t(a) << (kBodyBits + 2 * kPebbleBits)) | (std::uint64_t(b) << (2 * kPebbleBits)) |
-         (std::uint64_t(pa + 1) << kPebbleBits) | std::uint64_t(pb + 1);
-}
-std::uint64_t wall_key(std::int32_t wall, std::uint32_t b, std::int32_t pebble = -1) {
-  return pair_key(static_cast<std::uint32_t>(kWallBase - wall), b, -1, pebble);
-}
-std::uint64_t key_of(const ContactRecord& c) {
-  return c.wall >= 0 ? wall_key(c.wall, c.b, c.pebble_b) : pair_key(c.a, c.b, c.pebble_a, c.pebble_b);
-}
-
-// One end's geometry for the model. point_body: the contact point on the end's surface in its body
-// frame (nullptr for a sphere in a spheres-only scene, where no model needs it); rotation: the body's
-// rotation when the model needs the shear axes in the body frame (the `elliptic` convention), else nullptr.
-void describe_end(plugin::EndGeometry& end, const SemiAxes& axes, const Eigen::Vector3d* point_body,
-                  const Eigen::Matrix3d* rotation, const plugin::LocalAxes& local, double pebble_radius) {
-  const PrincipalCurvatures k = pebble_radius > 0.0 ? PrincipalCurvatures{1.0 / pebble_radius, 1.0 / pebble_radius}
-                                : axes.is_sphere()  ? PrincipalCurvatures{1.0 / axes.a, 1.0 / axes.a}
-                                                    : principal_curvatures(axes, *point_body);
-  end.principal_curvature[0] = k.major;
-  end.principal_curvature[1] = k.minor;
-  if (point_body != nullptr) {
-    end.surface_point_body = *point_body;
-    end.has_surface_point = true;
-  }
-  if (rotation != nullptr) {
-    end.shear_s_body = rotation->transpose() * local.shear_s;
-    end.shear_t_body = rotation->transpose() * local.shear_t;
-    end.has_shear_axes = true;
-  }
-}
-
-// The 1-based index of an energy by name in a model's getEnergies(), 0 if it has none of that name.
-unsigned energy_index(const plugin::ContactModelMechanical& model, std::string_view name) {
-  const std::vector<std::string> names = plugin::split_names(model.getEnergies());
-  for (std::size_t i = 0; i < names.size(); ++i)
-    if (names[i] == name) return static_cast<unsigned>(i + 1);
-  return 0;
-}
+// A body's index must fit a contact key.
+static_assert(kMaxWalls < kKeyWallBase, "walls count down from the top of end 1's key bits");
 
 }  // namespace
 
 Scene::Scene(const plugin::ContactModelMechanical& prototype, const io::Material& material, Convention convention)
-    : prototype_(prototype), materials_{material}, convention_(convention) {
-  activity_distance_ = std::max(0.0, prototype.getActivityDistance());
-  energy_index_ = {energy_index(prototype, "strain"), energy_index(prototype, "slip"), energy_index(prototype, "dashpot")};
-  index_ = {resolve(prototype, "convention"),          resolve(prototype, "young_modulus_1"),
-            resolve(prototype, "young_modulus_2"),     resolve(prototype, "poisson_ratio_1"),
-            resolve(prototype, "poisson_ratio_2"),     resolve(prototype, "friction"),
-            resolve(prototype, "normal_damping_ratio"), resolve(prototype, "shear_damping_ratio"),
-            resolve(prototype, "aspect_ratio_1"),      resolve(prototype, "sphericity_1"),
-            resolve(prototype, "equivalent_diameter_1"), resolve(prototype, "aspect_ratio_2"),
-            resolve(prototype, "sphericity_2"),        resolve(prototype, "equivalent_diameter_2"),
-            resolve(prototype, "normal_force"), prototype.getPropertyIndex("normal_dashpot_force"),
-            prototype.getPropertyIndex("effective_radius")};
-}
+    : materials_{material}, convention_(convention), table_(prototype, convention) {}
 
 std::size_t Scene::active_contacts() const {
-  return static_cast<std::size_t>(std::count_if(contacts_.begin(), contacts_.end(), [](const ContactRecord& c) { return c.active; }));
+  return static_cast<std::size_t>(std::count_if(table_.records().begin(), table_.records().end(), [](const ContactRecord& c) { return c.active; }));
 }
 
 double Scene::kinetic_energy() const {
@@ -94,35 +33,16 @@ double Scene::kinetic_energy() const {
   return sum;
 }
 
-double Scene::dashpot_energy() const {
-  double sum = retired_dashpot_energy_;
-  if (energy_index_.dashpot != 0)
-    for (const ContactRecord& c : contacts_) sum += c.model->getEnergy(energy_index_.dashpot);
-  return sum;
-}
-
-double Scene::slip_energy() const {
-  double sum = retired_slip_energy_;
-  if (energy_index_.slip != 0)
-    for (const ContactRecord& c : contacts_) sum += c.model->getEnergy(energy_index_.slip);
-  return sum;
-}
-
-double Scene::strain_energy() const {
-  double sum = 0.0;
-  if (energy_index_.strain != 0)
-    for (const ContactRecord& c : contacts_) sum += c.model->getEnergy(energy_index_.strain);
-  return sum;
-}
+double Scene::dashpot_energy() const { return table_.dashpot_energy(); }
+double Scene::slip_energy() const { return table_.slip_energy(); }
+double Scene::strain_energy() const { return table_.strain_energy(); }
 
 std::uint32_t Scene::add_material(const io::Material& material) {
   materials_.push_back(material);
   return static_cast<std::uint32_t>(materials_.size() - 1);
 }
 
-void Scene::begin_cycles() {
-  for (ContactRecord& c : contacts_) c.needs_validate = true;
-}
+void Scene::begin_cycles() { table_.begin_cycles(); }
 
 double Scene::critical_timestep() const {
   const std::size_t n = bodies.size();
@@ -139,7 +59,7 @@ double Scene::critical_timestep() const {
     normal_factor[i] = std::max(normal_factor[i], factor(i, arm, c.axes.normal));
     shear_factor[i] = std::max({shear_factor[i], factor(i, arm, c.axes.shear_s), factor(i, arm, c.axes.shear_t)});
   };
-  for (const ContactRecord& c : contacts_) {
+  for (const ContactRecord& c : table_.records()) {
     if (!c.active) continue;
     const plugin::EffectiveStiffness k = c.model->getEffectiveTranslationalStiffness();
     add(c.b, c, k);
@@ -155,17 +75,7 @@ double Scene::critical_timestep() const {
 
 ContactRecord& Scene::find_or_create(std::uint64_t key, std::uint32_t a, std::uint32_t b, std::int32_t wall,
                                      const Eigen::Vector3d& normal, std::int32_t pebble_a, std::int32_t pebble_b) {
-  const auto found = lookup_.find(key);
-  if (found != lookup_.end()) return contacts_[found->second];
-  ContactRecord c;
-  c.a = a;
-  c.b = b;
-  c.wall = wall;
-  c.pebble_a = pebble_a;
-  c.pebble_b = pebble_b;
-  c.model = host::make_contact_model(prototype_);
-  plugin::ContactModelMechanical& m = *c.model;
-  m.setProperty(index_.convention, std::string(convention_name(convention_)));
+  if (ContactRecord* found = table_.find(key)) return *found;
   // Each end's material (PFC's inheritance from the pieces): a wall's own elastic constants where it
   // has them, else the body's; friction the smaller of the ends' (a wall's own friction for a wall
   // contact); damping ratios the mean of the ends'.
@@ -176,59 +86,35 @@ ContactRecord& Scene::find_or_create(std::uint64_t key, std::uint32_t a, std::ui
   const io::Material& material_2 = materials_[bodies.material[b]];
   const io::Material& material_1 = wall >= 0 ? material_2 : materials_[bodies.material[a]];
   const bool own_wall_material = wall >= 0 && walls[wall].young_modulus > 0.0;
-  m.setProperty(index_.young_1, own_wall_material ? walls[wall].young_modulus : material_1.young_modulus);
-  m.setProperty(index_.young_2, material_2.young_modulus);
-  m.setProperty(index_.poisson_1,
-                wall >= 0 && walls[wall].poisson_ratio >= 0.0 ? walls[wall].poisson_ratio : material_1.poisson_ratio);
-  m.setProperty(index_.poisson_2, material_2.poisson_ratio);
-  m.setProperty(index_.friction, wall >= 0 ? walls[wall].friction : std::min(material_1.friction, material_2.friction));
-  m.setProperty(index_.normal_damping, 0.5 * (material_1.normal_damping_ratio + material_2.normal_damping_ratio));
-  m.setProperty(index_.shear_damping, 0.5 * (material_1.shear_damping_ratio + material_2.shear_damping_ratio));
+  ContactProperties p;
+  p.young_modulus_1 = own_wall_material ? walls[wall].young_modulus : material_1.young_modulus;
+  p.young_modulus_2 = material_2.young_modulus;
+  p.poisson_ratio_1 = wall >= 0 && walls[wall].poisson_ratio >= 0.0 ? walls[wall].poisson_ratio : material_1.poisson_ratio;
+  p.poisson_ratio_2 = material_2.poisson_ratio;
+  p.friction = wall >= 0 ? walls[wall].friction : std::min(material_1.friction, material_2.friction);
+  p.normal_damping_ratio = 0.5 * (material_1.normal_damping_ratio + material_2.normal_damping_ratio);
+  p.shear_damping_ratio = 0.5 * (material_1.shear_damping_ratio + material_2.shear_damping_ratio);
   // Shapes go to the model (it computes the curvature at the body-frame point), except for the
   // pebbles of clumps in pebble_curvature mode, whose curvature the host hands over.
   const bool pebbles = settings.pebble_curvature && (pebble_a >= 0 || pebble_b >= 0);
-  if (wall < 0 && !pebbles) {
-    m.setProperty(index_.aspect_1, bodies.shape[a].aspect_ratio);
-    m.setProperty(index_.sphericity_1, bodies.shape[a].sphericity_index);
-    m.setProperty(index_.diameter_1, bodies.shape[a].equivalent_diameter);
-  }
-  if (!pebbles) {
-    m.setProperty(index_.aspect_2, bodies.shape[b].aspect_ratio);
-    m.setProperty(index_.sphericity_2, bodies.shape[b].sphericity_index);
-    m.setProperty(index_.diameter_2, bodies.shape[b].equivalent_diameter);
-  }
-  c.axes = host::initial_axes(normal);
+  if (wall < 0 && !pebbles) p.shape_1 = &bodies.shape[a];
+  if (!pebbles) p.shape_2 = &bodies.shape[b];
+  ContactRecord& c = table_.create(key, a, b, wall, pebble_a, pebble_b, p, normal);
   c.seen = passes_;
-  c.needs_validate = true;  // validated with its first state (update_contact), as PFC at creation
-  contacts_.push_back(std::move(c));
-  lookup_[key] = contacts_.size() - 1;
-  return contacts_.back();
+  return c;
 }
 
 void Scene::update_contact(ContactRecord& c, double gap, const Eigen::Vector3d& normal, const Eigen::Vector3d& point,
                            const Eigen::Vector3d* surface_a, const Eigen::Vector3d& surface_b, double dt,
                            double pebble_radius_a, double pebble_radius_b, double mass_share) {
   c.seen = passes_ + 1;
-  c.gap = gap;
-  c.contact_point = point;
-  if (c.axes.normal.dot(normal) < kAxesReplacementCosine && c.active)
-    replace_axes(c, normal);
-  else
-    c.axes = host::transport_axes(c.axes, normal);
   const std::size_t b = c.b;
-  // PFC's second turn of the contact frame: the pair's mean spin about the normal twists the shear
-  // axes (and so the stored shear force) with the bodies.
-  {
-    const Eigen::Vector3d spin = c.wall >= 0 ? omega_[b] : Eigen::Vector3d(0.5 * (omega_[b] + omega_[c.a]));
-    const double twist = spin.dot(c.axes.normal) * dt;
-    if (twist != 0.0 && !initialising_) {
-      double co = 1.0, si = 0.0;
-      small_angle_cos_sin(twist, co, si);
-      const Eigen::Vector3d s_axis = co * c.axes.shear_s + si * c.axes.shear_t;
-      c.axes.shear_t = c.axes.normal.cross(s_axis);
-      c.axes.shear_s = s_axis;
-    }
-  }
+  ContactMotion motion;
+  motion.gap = gap;
+  motion.normal = normal;
+  motion.point = point;
+  // The pair's mean spin about the normal twists the shear axes (PFC's second turn of the frame).
+  const Eigen::Vector3d spin = c.wall >= 0 ? omega_[b] : Eigen::Vector3d(0.5 * (omega_[b] + omega_[c.a]));
   // Relative velocity of end 2's material point at the contact against end 1's.
   Eigen::Vector3d relative = bodies.velocity[b] + omega_[b].cross(point - bodies.position[b]);
   // A body held in all six degrees of freedom counts as infinitely heavy, like a wall.
@@ -244,34 +130,18 @@ void Scene::update_contact(ContactRecord& c, double gap, const Eigen::Vector3d& 
     effective_mass = effective_mass_eq18(inertial_mass(a), inertial_mass(b));
   }
   if (std::isinf(effective_mass)) effective_mass = bodies.mass[b];  // two held bodies: any finite value
-  effective_mass *= mass_share;  // clumps: the pair's m* shared among its pebble contacts
-  if (initialising_) relative.setZero();  // forces at t = 0: nothing has moved yet
-  plugin::ContactState state;
-  state.gap = gap;
-  state.relative_translation_increment = c.axes.to_local(relative * dt);
-  state.effective_mass = effective_mass;
-  state.energy_tracking = settings.energy_tracking;
+  motion.effective_mass = effective_mass * mass_share;  // clumps: the pair's m* shared among its pebble contacts
+  if (!initialising_) {  // forces at t = 0: nothing has moved yet
+    motion.relative_velocity = relative;
+    motion.spin = spin;
+  }
   // Shear axes in the body frames only for a model that uses the curvature's orientation.
   const bool shear_axes = convention_ == Convention::elliptic || !settings.specialise;
-  if (c.wall < 0)
-    describe_end(state.end1, bodies.axes[c.a], surface_a, shear_axes ? &rotation_[c.a] : nullptr, c.axes,
-                 pebble_radius_a);
-  describe_end(state.end2, bodies.axes[b], spheres_only_ ? nullptr : &surface_b, shear_axes ? &rotation_[b] : nullptr,
-               c.axes, pebble_radius_b);
-  if (c.needs_validate) {
-    c.model->validate(state, dt);
-    c.needs_validate = false;
-  }
-  const bool active = c.model->checkActivity(gap);
-  state.activated = active && !c.active;
-  if (active) {
-    c.model->forceDisplacementLaw(state, dt);
-  } else if (c.active) {
-    c.model->resetForcesAndMoments();
-  }
-  c.active = active;
-  if (!active) return;
-
+  EndInput end_1, end_2;
+  if (c.wall < 0) end_1 = {&bodies.axes[c.a], surface_a, shear_axes ? &rotation_[c.a] : nullptr, pebble_radius_a};
+  end_2 = {&bodies.axes[b], spheres_only_ ? nullptr : &surface_b, shear_axes ? &rotation_[b] : nullptr, pebble_radius_b};
+  if (!table_.update(c, motion, c.wall < 0 ? &end_1 : nullptr, end_2, dt, settings.energy_tracking, c.wall >= 0, steps_ + 1))
+    return;
   const double shortest =
       c.wall >= 0 ? bodies.axes[b].shortest() : std::min(bodies.axes[b].shortest(), bodies.axes[c.a].shortest());
   if (-gap > settings.overlap_limit * shortest)
@@ -280,25 +150,11 @@ void Scene::update_contact(ContactRecord& c, double gap, const Eigen::Vector3d& 
         "({:.4g} m); the timestep {:.3g} s is too large or the bodies move too fast",
         steps_ + 1, time_ + dt, c.wall >= 0 ? fmt::format("wall {}", c.wall) : fmt::format("body {}", c.a), b, -gap,
         settings.overlap_limit, settings.overlap_limit * shortest, dt));
-  c.force = c.axes.to_global(c.model->getForce());  // on end 2
-  if (!c.force.allFinite())
-    throw EngineError(fmt::format("step {}: contact force on body {} is not finite", steps_ + 1, b));
-  c.moment_2 = c.axes.to_global(c.model->getMomentOn2());
-  if (c.wall >= 0) {
-    c.dashpot = 0.0;
-    if (index_.normal_dashpot_force != 0) {
-      const plugin::PropertyValue value = c.model->getProperty(index_.normal_dashpot_force);
-      if (const auto* d = std::get_if<double>(&value)) c.dashpot = *d;
-    }
-    c.normal_stiffness = c.model->getEffectiveTranslationalStiffness().normal;
-  } else {
-    c.moment_1 = c.axes.to_global(c.model->getMomentOn1());
-  }
 }
 
 void Scene::accumulate() {
   const std::uint64_t pass = passes_ + 1;
-  for (const ContactRecord& c : contacts_) {
+  for (const ContactRecord& c : table_.records()) {
     if (c.seen != pass || !c.active) continue;
     contact_force_sum_ += c.force.norm();
     ++forced_contacts_;
@@ -318,53 +174,10 @@ void Scene::accumulate() {
   }
 }
 
-void Scene::retire(ContactRecord& c) {
-  if (energy_index_.dashpot != 0) retired_dashpot_energy_ += c.model->getEnergy(energy_index_.dashpot);
-  if (energy_index_.slip != 0) retired_slip_energy_ += c.model->getEnergy(energy_index_.slip);
-  c.model->resetForcesAndMoments();
-}
-
-// PFC's hand-over (a ball moving from one wall facet to the next): a new model, cloned from the old
-// one with its properties copied, takes the old one's shear force turned into the new axes and its
-// energies (propagateStateInformation adds them to the new model and zeroes the old one's); the old
-// model is then freed. The new model is validated before its first law call.
-void Scene::replace_axes(ContactRecord& c, const Eigen::Vector3d& normal) {
-  host::ModelPtr fresh = host::make_contact_model(*c.model);
-  const plugin::LocalAxes fresh_axes = host::initial_axes(normal);
-  fresh->propagateStateInformation(*c.model, c.axes, fresh_axes);
-  retire(c);  // its energies were handed over (zero now); frees nothing the new model needs
-  c.model = std::move(fresh);
-  c.axes = fresh_axes;
-  c.needs_validate = true;
-  ++axes_replacements_;
-}
-
-void Scene::remove_stale() {
-  for (std::size_t i = 0; i < contacts_.size();) {
-    ContactRecord& c = contacts_[i];
-    if (c.seen > passes_ || !c.model->isOKToDelete()) {
-      ++i;
-      continue;
-    }
-    retire(c);
-    lookup_.erase(key_of(c));
-    if (c.pair_slot >= 0) pair_contact_[c.pair_slot] = -1;
-    if (i + 1 != contacts_.size()) {
-      contacts_[i] = std::move(contacts_.back());
-      const ContactRecord& moved = contacts_[i];
-      lookup_[key_of(moved)] = i;
-      if (moved.pair_slot >= 0) pair_contact_[moved.pair_slot] = static_cast<std::int32_t>(i);
-    }
-    contacts_.pop_back();
-  }
-}
+void Scene::remove_stale() { table_.remove_stale(passes_, pair_contact_); }
 
 void Scene::rebuild_lookup() {
-  lookup_.clear();
-  for (std::size_t i = 0; i < contacts_.size(); ++i) {
-    contacts_[i].pair_slot = -1;
-    lookup_[key_of(contacts_[i])] = i;
-  }
+  table_.rebuild_lookup();
   pair_contact_.clear();
   pair_contact_list_ = ~std::uint64_t(0);
   reach_margin_ = -1.0;
@@ -402,9 +215,9 @@ void Scene::compute_forces(double dt) {
     for (std::size_t i = 0; i < n; ++i)
       reach_[i] = bodies.bounding_radius[i] + 0.5 * detection_margin(bodies.axes[i].shortest());
   }
-  if (n >= kWallBase - kMaxWalls || walls.size() > kMaxWalls)
+  if (n >= kKeyWallBase - kMaxWalls || walls.size() > kMaxWalls)
     throw EngineError(fmt::format("the scene has {} bodies and {} walls; at most {} and {}", n, walls.size(),
-                                  kWallBase - kMaxWalls - 1, kMaxWalls));
+                                  kKeyWallBase - kMaxWalls - 1, kMaxWalls));
   fresh_pairs_.resize(threads);
   fresh_walls_.resize(threads);
   body_pairs(dt);
@@ -444,12 +257,12 @@ void Scene::body_pairs(double dt) {
   if (pair_contact_list_ != broad_phase_.rebuilds()) {  // a new list: map its pairs to contacts once
     pair_contact_list_ = broad_phase_.rebuilds();
     pair_contact_.assign(pairs.size(), -1);
-    for (ContactRecord& c : contacts_) c.pair_slot = -1;
+    for (ContactRecord& c : table_.records()) c.pair_slot = -1;
     for (std::size_t p = 0; p < pairs.size(); ++p) {
-      const auto found = lookup_.find(pair_key(pairs[p].a, pairs[p].b));
-      if (found == lookup_.end()) continue;
-      pair_contact_[p] = static_cast<std::int32_t>(found->second);
-      contacts_[found->second].pair_slot = static_cast<std::int32_t>(p);
+      const std::int64_t found = table_.index_of(pair_key(pairs[p].a, pairs[p].b));
+      if (found < 0) continue;
+      pair_contact_[p] = static_cast<std::int32_t>(found);
+      table_.records()[found].pair_slot = static_cast<std::int32_t>(p);
     }
   }
   for (auto& list : fresh_pairs_) list.clear();
@@ -477,7 +290,7 @@ void Scene::body_pairs(double dt) {
         spheres ? geometry::sphere_contact(bodies.position[a], bodies.axes[a].a, bodies.position[b], bodies.axes[b].a)
                 : geometry::ellipsoid_contact({bodies.position[a], rotation_[a], bodies.axes[a]},
                                               {bodies.position[b], rotation_[b], bodies.axes[b]},
-                                              existing >= 0 ? contacts_[existing].lambda : 0.5);
+                                              existing >= 0 ? table_.records()[existing].lambda : 0.5);
     if (g.status == geometry::ContactStatus::not_converged)
       throw EngineError(fmt::format("step {}: narrow phase did not converge for bodies {} and {}", steps_ + 1, a, b));
     if (g.status != geometry::ContactStatus::ok || g.gap >= margin) return;
@@ -485,7 +298,7 @@ void Scene::body_pairs(double dt) {
       fresh_pairs_[thread_index()].push_back({p, g});
       return;
     }
-    pair_update(contacts_[existing], g, dt);
+    pair_update(table_.records()[existing], g, dt);
   });
   // New contacts in pair order, whichever thread found them.
   std::vector<FreshPair>& fresh_pairs = fresh_pairs_.front();
@@ -495,7 +308,7 @@ void Scene::body_pairs(double dt) {
   for (const FreshPair& fresh : fresh_pairs) {
       const std::uint32_t a = pairs[fresh.pair].a, b = pairs[fresh.pair].b;
       ContactRecord& created = find_or_create(pair_key(a, b), a, b, -1, fresh.geometry.normal);
-      pair_contact_[fresh.pair] = static_cast<std::int32_t>(&created - contacts_.data());
+      pair_contact_[fresh.pair] = static_cast<std::int32_t>(&created - table_.records().data());
       created.pair_slot = static_cast<std::int32_t>(fresh.pair);
       pair_update(created, fresh.geometry, dt);
     }
@@ -542,12 +355,12 @@ void Scene::wall_contacts(double dt) {
         g = geometry::ellipsoid_plane_contact({bodies.position[b], rotation_[b], bodies.axes[b]}, wall.plane());
       }
       if (g.gap >= margin) continue;
-      const auto found = lookup_.find(wall_key(w, b));
-      if (found == lookup_.end()) {
+      const std::int64_t found = table_.index_of(wall_key(w, b));
+      if (found < 0) {
         fresh_walls_[thread_index()].push_back({b, w, g});
         continue;
       }
-      update_contact(contacts_[found->second], g.gap, wall.normal, g.contact_point, nullptr, g.surface_point_body, dt);
+      update_contact(table_.records()[found], g.gap, wall.normal, g.contact_point, nullptr, g.surface_point_body, dt);
     }
   });
   // New wall contacts in (body, wall) order, whichever thread found them.
@@ -612,9 +425,9 @@ void Scene::clump_pair(std::uint32_t a, std::uint32_t b, double dt) {
       if (distance2 > reach * reach) continue;
       const double distance = std::sqrt(distance2);
       if (!(distance > 0.0)) throw EngineError(fmt::format("step {}: pebbles of bodies {} and {} coincide", steps_ + 1, a, b));
-      const auto existing = lookup_.find(pair_key(a, b, i, j));
-      const double k = existing != lookup_.end() && contacts_[existing->second].active
-                           ? contacts_[existing->second].model->getEffectiveTranslationalStiffness().normal
+      const std::int64_t existing = table_.index_of(pair_key(a, b, i, j));
+      const double k = existing >= 0 && table_.records()[existing].active
+                           ? table_.records()[existing].model->getEffectiveTranslationalStiffness().normal
                            : 0.0;
       stiffness_sum += k;
       candidates_.push_back({i, j, distance - pi.radius - pj.radius, k, d / distance, ci});

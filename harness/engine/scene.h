@@ -14,6 +14,7 @@
 
 #include "engine/bodies.h"
 #include "engine/broad_phase.h"
+#include "engine/contact_table.h"
 #include "engine/walls.h"
 #include "geometry/clump.h"
 #include "hertzmorph/contact_model_mechanical.h"
@@ -22,12 +23,6 @@
 #include "io/inputs.h"
 
 namespace hertzmorph::engine {
-
-// A run that cannot go on: the message says which contact or body, which step, what exceeded what.
-class EngineError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 struct SceneSettings {
   Eigen::Vector3d gravity = Eigen::Vector3d::Zero();  // m/s^2
@@ -44,32 +39,6 @@ struct SceneSettings {
   // Specialised kernels where the scene allows them (spheres, no friction, no damping, ...); false
   // runs the general ones everywhere (for benchmarks; results are bitwise identical).
   bool specialise = true;
-};
-
-// Cache-line aligned: threads update different contacts at once, and two records sharing a line
-// would make every update a cache miss for the other thread (false sharing).
-struct alignas(64) ContactRecord {
-  std::uint32_t a = 0;  // body index (end 1); unused for a wall contact
-  std::uint32_t b = 0;  // body index (end 2)
-  std::int32_t wall = -1;  // wall index (end 1) for a body-wall contact, else -1
-  std::int32_t pebble_a = -1, pebble_b = -1;  // clumps: the touching pebbles of end 1 and end 2
-  std::int32_t pair_slot = -1;  // exact body pairs: its index in the broad phase's pair list, else -1
-  host::ModelPtr model;
-  plugin::LocalAxes axes;
-  double lambda = 0.5;  // Perram-Wertheim warm start
-  double gap = 0.0;
-  Eigen::Vector3d contact_point = Eigen::Vector3d::Zero();
-  bool active = false;
-  // PFC's lifecycle: the model is validated (with this step's state) before its next law call when
-  // the contact is new, after a property change that asked for it, and at each begin_cycles().
-  bool needs_validate = true;
-  std::uint64_t seen = 0;  // last step this contact's pair was near
-  // The last update's results in global axes, summed into bodies and walls in contact order.
-  Eigen::Vector3d force = Eigen::Vector3d::Zero();     // N, on end 2
-  Eigen::Vector3d moment_1 = Eigen::Vector3d::Zero();  // N m, the model's moments beyond the force's lever arm
-  Eigen::Vector3d moment_2 = Eigen::Vector3d::Zero();
-  double dashpot = 0.0;           // N, the normal dashpot force (wall contacts: the servo leaves it out)
-  double normal_stiffness = 0.0;  // N/m, the timestep stiffness (wall contacts: the servo's gain)
 };
 
 // One active contact as the analysis sees it (Scene::contact_samples), global axes.
@@ -111,14 +80,11 @@ class Scene {
   // inheritance) and the mean of their damping ratios.
   std::uint32_t add_material(const io::Material& material);
   const std::vector<io::Material>& materials() const { return materials_; }
-  // Normal jumps larger than this angle in one step (cosine below it) replace a contact's axes: a new
-  // model takes the old one's state by propagateStateInformation (PFC's hand-over), instead of the
-  // frame transport, which is meant for small turns.
-  static constexpr double kAxesReplacementCosine = 0.5;  // 60 degrees
+  static constexpr double kAxesReplacementCosine = ContactTable::kAxesReplacementCosine;
 
   double time() const { return time_; }
   std::uint64_t steps() const { return steps_; }
-  const std::vector<ContactRecord>& contacts() const { return contacts_; }
+  const std::vector<ContactRecord>& contacts() const { return table_.records(); }
   std::size_t active_contacts() const;
   double kinetic_energy() const;
   // Accumulated over every contact, including deleted ones (needs energy_tracking).
@@ -127,7 +93,7 @@ class Scene {
   double strain_energy() const;  // stored in the current contacts
   std::uint64_t neighbour_list_rebuilds() const { return broad_phase_.rebuilds(); }
   // Contacts whose axes were replaced (normal jumps past kAxesReplacementCosine) so far.
-  std::uint64_t axes_replacements() const { return axes_replacements_; }
+  std::uint64_t axes_replacements() const { return table_.axes_replacements(); }
   // The critical timestep of the current contacts, from the plugin's effective (timestep)
   // stiffness: min over bodies and over the normal and tangential modes of sqrt(2 m_i / (f sum k_i)),
   // with f = 1 + m (r x d)^T I^-1 (r x d) the worst off-centre factor of its contacts for direction
@@ -148,54 +114,42 @@ class Scene {
   // The whole dynamic state (bodies, walls, contacts with their models' archives, time, counters)
   // as JSON; restore_state on a scene made with the same model, material and convention continues
   // the run bit for bit. Doubles are written shortest-round-trip, so they read back exactly.
+  // restore_state checks a state as strictly as a new scene is built (every value's type and
+  // range, each body's shape, indices within the scene, no repeated contact) and refuses one with
+  // hertzmorph::InputError naming the field; a refused state leaves the scene unchanged.
   nlohmann::json save_state() const;
   void restore_state(const nlohmann::json& state);
   Convention convention() const { return convention_; }
 
  private:
-  struct PropertyIndices {
-    unsigned convention, young_1, young_2, poisson_1, poisson_2, friction, normal_damping, shear_damping;
-    unsigned aspect_1, sphericity_1, diameter_1, aspect_2, sphericity_2, diameter_2, normal_force;
-    unsigned normal_dashpot_force;  // 0 if the loaded model has no such property
-    unsigned effective_radius;      // 0 if the loaded model has no such property
-  };
-
   void compute_forces(double dt);
   void body_pairs(double dt);  // exact (non-clump) body pairs of the neighbour list
   void wall_contacts(double dt);
   void pair_update(ContactRecord& c, const geometry::EllipsoidContact& g, double dt);
   // Sums the contacts updated in this pass into bodies and walls, in contact order.
   void accumulate();
+  // The contact of that key, or a new one with the properties its ends give it (PFC's inheritance).
   ContactRecord& find_or_create(std::uint64_t key, std::uint32_t a, std::uint32_t b, std::int32_t wall,
                                 const Eigen::Vector3d& normal, std::int32_t pebble_a = -1, std::int32_t pebble_b = -1);
-  // pebble_radius_a/b > 0: the host hands that pebble's curvature 1/r (pebble_curvature mode).
+  // The contact's motion from the bodies, then the table's update; stops on an overlap beyond the
+  // limit. pebble_radius_a/b > 0: the host hands that pebble's curvature 1/r (pebble_curvature mode).
   void update_contact(ContactRecord& c, double gap, const Eigen::Vector3d& normal, const Eigen::Vector3d& point,
                       const Eigen::Vector3d* surface_a, const Eigen::Vector3d& surface_b, double dt,
                       double pebble_radius_a = 0.0, double pebble_radius_b = 0.0, double mass_share = 1.0);
   // A pair's detection margin: the relative one for the smaller shortest semi-axis, at least the
   // model's activity distance (a contact must exist before its model becomes active).
   double detection_margin(double shortest) const {
-    return std::max(settings.detection_margin * shortest, activity_distance_);
+    return std::max(settings.detection_margin * shortest, table_.activity_distance());
   }
-  // Replaces c's axes by fresh ones for `normal`, handing the old model's state to a new model.
-  void replace_axes(ContactRecord& c, const Eigen::Vector3d& normal);
   void clump_pair(std::uint32_t a, std::uint32_t b, double dt);
   void clump_wall(std::uint32_t b, std::int32_t w, double dt);
   void remove_stale();
   // After a restore: the key -> contact map from contacts_, and every cache marked stale.
   void rebuild_lookup();
-  void retire(ContactRecord& c);
 
-  const plugin::ContactModelMechanical& prototype_;
   std::vector<io::Material> materials_;  // [0]: the scene's own
-  double activity_distance_ = 0.0;       // m, the prototype's getActivityDistance(), at least 0
-  // The prototype's energies by name (1-based; 0: the model has no such energy).
-  struct EnergyIndices {
-    unsigned strain = 0, slip = 0, dashpot = 0;
-  } energy_index_;
   Convention convention_;
-  PropertyIndices index_{};
-  std::vector<ContactRecord> contacts_;
+  ContactTable table_;  // the contacts and their models: the only code that calls the plugin
   BroadPhase broad_phase_;
   // For each pair of the broad phase's list, the index of its (exact-pair) contact in contacts_, or
   // -1: the hot loop finds a pair's contact without hashing. Rebuilt with the list; kept in step with
@@ -225,14 +179,11 @@ class Scene {
   std::vector<std::vector<FreshPair>> fresh_pairs_;
   std::vector<std::vector<FreshWall>> fresh_walls_;
   bool spheres_only_ = false;  // every body is an exact sphere (set each pass)
-  std::unordered_map<std::uint64_t, std::size_t> lookup_;
   double time_ = 0.0;
   std::uint64_t steps_ = 0;
   std::uint64_t passes_ = 0;      // force computations so far (initialise + steps)
-  std::uint64_t axes_replacements_ = 0;
   bool initialising_ = false;     // forces at t = 0: zero increments
   double reach_margin_ = -1.0;    // detection_margin that reach_ was computed with
-  double retired_dashpot_energy_ = 0.0, retired_slip_energy_ = 0.0;
   // Unbalanced-force bookkeeping of the last force computation.
   double body_force_sum_ = 0.0, contact_force_sum_ = 0.0;
   std::size_t free_bodies_ = 0, forced_contacts_ = 0;

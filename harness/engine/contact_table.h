@@ -1,0 +1,192 @@
+// The contacts of a scene, and the only code that talks to the contact-model plugin: creation
+// (clone + properties, resolved once by name), the local axes (transport, PFC's twist, replacement
+// by propagateStateInformation), validate and forceDisplacementLaw with PFC's lifecycle,
+// retirement with its energies, and the models' archives. Pure bookkeeping of the plugin: the
+// geometry (what touches, where) and the bodies (velocities, masses) come from the caller.
+//
+// Invariants: lookup_ maps every record's key to its index; a record's model is never null; a
+// record is active exactly when its model's checkActivity(gap) held at its last update; the
+// results (force, moments, dashpot, stiffness) are those of that update, in global axes.
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <unordered_map>
+#include <vector>
+
+#include "hertzmorph/contact_model_mechanical.h"
+#include "hertzmorph/ellipsoid.h"
+#include "hertzmorph/force_law.h"
+#include "host/plugin_library.h"
+
+namespace hertzmorph::engine {
+
+// A run that cannot go on: the message says which contact or body, which step, what exceeded what.
+class EngineError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Cache-line aligned: threads update different contacts at once, and two records sharing a line
+// would make every update a cache miss for the other thread (false sharing).
+struct alignas(64) ContactRecord {
+  std::uint32_t a = 0;  // body index (end 1); unused for a wall contact
+  std::uint32_t b = 0;  // body index (end 2)
+  std::int32_t wall = -1;  // wall index (end 1) for a body-wall contact, else -1
+  std::int32_t pebble_a = -1, pebble_b = -1;  // clumps: the touching pebbles of end 1 and end 2
+  std::int32_t pair_slot = -1;  // exact body pairs: its index in the broad phase's pair list, else -1
+  host::ModelPtr model;
+  plugin::LocalAxes axes;
+  double lambda = 0.5;  // Perram-Wertheim warm start
+  double gap = 0.0;
+  Eigen::Vector3d contact_point = Eigen::Vector3d::Zero();
+  bool active = false;
+  // PFC's lifecycle: the model is validated (with this step's state) before its next law call when
+  // the contact is new, after a property change that asked for it, and at each begin_cycles().
+  bool needs_validate = true;
+  std::uint64_t seen = 0;  // last pass this contact's pair was near
+  // The last update's results in global axes, summed into bodies and walls in contact order.
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();     // N, on end 2
+  Eigen::Vector3d moment_1 = Eigen::Vector3d::Zero();  // N m, the model's moments beyond the force's lever arm
+  Eigen::Vector3d moment_2 = Eigen::Vector3d::Zero();
+  double dashpot = 0.0;           // N, the normal dashpot force (wall contacts: the servo leaves it out)
+  double normal_stiffness = 0.0;  // N/m, the timestep stiffness (wall contacts: the servo's gain)
+};
+
+// Contact keys: end 1 (20 bits; walls count down from the top), end 2 (20 bits), and the two
+// pebbles + 1 (12 bits each; 0 = the whole body).
+inline constexpr std::uint64_t kKeyBodyBits = 20, kKeyPebbleBits = 12;
+inline constexpr std::uint64_t kKeyWallBase = (std::uint64_t(1) << kKeyBodyBits) - 1;
+inline constexpr std::size_t kMaxWalls = 64, kMaxPebbles = (std::size_t(1) << kKeyPebbleBits) - 2;
+inline constexpr std::size_t kMaxKeyBodies = kKeyWallBase - kMaxWalls - 1;  // bodies a scene holds
+inline std::uint64_t pair_key(std::uint32_t a, std::uint32_t b, std::int32_t pa = -1, std::int32_t pb = -1) {
+  return (std::uint64_t(a) << (kKeyBodyBits + 2 * kKeyPebbleBits)) | (std::uint64_t(b) << (2 * kKeyPebbleBits)) |
+         (std::uint64_t(pa + 1) << kKeyPebbleBits) | std::uint64_t(pb + 1);
+}
+inline std::uint64_t wall_key(std::int32_t wall, std::uint32_t b, std::int32_t pebble = -1) {
+  return pair_key(static_cast<std::uint32_t>(kKeyWallBase - wall), b, -1, pebble);
+}
+inline std::uint64_t key_of(const ContactRecord& c) {
+  return c.wall >= 0 ? wall_key(c.wall, c.b, c.pebble_b) : pair_key(c.a, c.b, c.pebble_a, c.pebble_b);
+}
+
+// What a new contact's model is given (PFC's inheritance from its two pieces).
+struct ContactProperties {
+  double young_modulus_1 = 0.0, young_modulus_2 = 0.0;  // Pa
+  double poisson_ratio_1 = 0.0, poisson_ratio_2 = 0.0;
+  double friction = 0.0;
+  double normal_damping_ratio = 0.0, shear_damping_ratio = 0.0;
+  // Each end's shape, from which the model computes its curvature; nullptr: none (a wall, or a
+  // pebble whose curvature the host hands over).
+  const ShapeParameters* shape_1 = nullptr;
+  const ShapeParameters* shape_2 = nullptr;
+};
+
+// One end as the law sees it this step.
+struct EndInput {
+  const SemiAxes* axes = nullptr;               // the body's semi-axes
+  const Eigen::Vector3d* point_body = nullptr;  // the contact point on its surface, body frame; nullptr:
+                                                // a sphere in a spheres-only scene (no model needs it)
+  const Eigen::Matrix3d* rotation = nullptr;    // the body's rotation when the model needs the shear
+                                                // axes in the body frame (`elliptic`), else nullptr
+  double pebble_radius = 0.0;                   // > 0: the host hands this pebble's curvature 1/r
+};
+
+// One contact's geometry and motion this step, in global axes.
+struct ContactMotion {
+  double gap = 0.0;                                          // m, < 0: overlap
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();         // unit, from end 1 to end 2
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();           // m
+  Eigen::Vector3d relative_velocity = Eigen::Vector3d::Zero();  // end 2's material point against end 1's, m/s
+  double effective_mass = 0.0;                               // kg (Eq 18)
+  // rad/s: the pair's mean spin, whose part about the normal twists the shear axes (PFC's second
+  // turn of the contact frame); zero: no twist.
+  Eigen::Vector3d spin = Eigen::Vector3d::Zero();
+};
+
+class ContactTable {
+ public:
+  ContactTable(const plugin::ContactModelMechanical& prototype, Convention convention);
+
+  std::vector<ContactRecord>& records() { return records_; }
+  const std::vector<ContactRecord>& records() const { return records_; }
+  ContactRecord* find(std::uint64_t key);
+  // The index in records() of the contact with that key, -1 if none. Safe from many threads at once
+  // while nothing is created or removed.
+  std::int64_t index_of(std::uint64_t key) const {
+    const auto found = lookup_.find(key);
+    return found == lookup_.end() ? -1 : static_cast<std::int64_t>(found->second);
+  }
+  // A new contact at the end of records(), its model configured and its axes set for `normal`;
+  // validated with its first state at its first update (PFC validates at creation).
+  ContactRecord& create(std::uint64_t key, std::uint32_t a, std::uint32_t b, std::int32_t wall, std::int32_t pebble_a,
+                        std::int32_t pebble_b, const ContactProperties& properties, const Eigen::Vector3d& normal);
+
+  // One update of c: its axes carried to the new normal and twisted (or replaced past
+  // kAxesReplacementCosine), validate when due, checkActivity, the law (or the reset of a contact
+  // that stopped being active); an active contact's results read back into c (global axes).
+  // `wall_results`: also the dashpot force and the normal stiffness (a wall servo's). Returns
+  // whether c is active. Throws EngineError (naming `step`) for a non-finite force.
+  bool update(ContactRecord& c, const ContactMotion& motion, const EndInput* end_1, const EndInput& end_2, double dt,
+              bool energy_tracking, bool wall_results, std::uint64_t step);
+
+  // Deletes the contacts not seen since `pass` whose models agree (isOKToDelete), keeping their
+  // energies; pair_contact (the broad phase's pair -> contact index) follows the moves.
+  void remove_stale(std::uint64_t pass, std::vector<std::int32_t>& pair_contact);
+  // Every model is validated before its next law call (PFC's start of a run of cycles).
+  void begin_cycles();
+  // Friction of every body-body contact's model (validated again where the model asks).
+  void set_body_friction(double friction);
+  // After records() were replaced (a restore): the key lookup from them.
+  void rebuild_lookup();
+  void clear();
+
+  // Energies (J) over the current contacts, the retired ones' dashpot and slip included.
+  double dashpot_energy() const;
+  double slip_energy() const;
+  double strain_energy() const;
+  void set_retired_energies(double dashpot, double slip) {
+    retired_dashpot_energy_ = dashpot;
+    retired_slip_energy_ = slip;
+  }
+  double retired_dashpot_energy() const { return retired_dashpot_energy_; }
+  double retired_slip_energy() const { return retired_slip_energy_; }
+
+  double activity_distance() const { return activity_distance_; }  // m, the model's, at least 0
+  std::uint64_t axes_replacements() const { return axes_replacements_; }
+  void set_axes_replacements(std::uint64_t count) { axes_replacements_ = count; }
+  // A numeric property of c's model by the index resolved at construction (0 if the model has none).
+  double effective_radius(const ContactRecord& c) const;
+  const plugin::ContactModelMechanical& prototype() const { return prototype_; }
+  Convention convention() const { return convention_; }
+
+  // Normal jumps larger than this angle in one step (cosine below it) replace a contact's axes: a new
+  // model takes the old one's state by propagateStateInformation (PFC's hand-over), instead of the
+  // frame transport, which is meant for small turns.
+  static constexpr double kAxesReplacementCosine = 0.5;  // 60 degrees
+
+ private:
+  struct PropertyIndices {
+    unsigned convention, young_1, young_2, poisson_1, poisson_2, friction, normal_damping, shear_damping;
+    unsigned aspect_1, sphericity_1, diameter_1, aspect_2, sphericity_2, diameter_2;
+    unsigned normal_dashpot_force;  // 0 if the loaded model has no such property
+    unsigned effective_radius;      // 0 if the loaded model has no such property
+  };
+  struct EnergyIndices {  // 1-based by name; 0: the model has no such energy
+    unsigned strain = 0, slip = 0, dashpot = 0;
+  };
+  void retire(ContactRecord& c);
+  void replace_axes(ContactRecord& c, const Eigen::Vector3d& normal);
+
+  const plugin::ContactModelMechanical& prototype_;
+  Convention convention_;
+  PropertyIndices index_{};
+  EnergyIndices energy_index_;
+  double activity_distance_ = 0.0;
+  std::vector<ContactRecord> records_;
+  std::unordered_map<std::uint64_t, std::size_t> lookup_;
+  double retired_dashpot_energy_ = 0.0, retired_slip_energy_ = 0.0;
+  std::uint64_t axes_replacements_ = 0;
+};
+
+}  // namespace hertzmorph::engine
