@@ -4,12 +4,12 @@
 #include <array>
 #include <cmath>
 #include <limits>
-#include <map>
 #include <sstream>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
+#include "engine/contact_table.h"
 #include "geometry/clump.h"
 #include "geometry/ellipsoid_contact.h"
 #include "hertzmorph/elliptic_hertz.h"
@@ -29,13 +29,6 @@ const ConfigFields& twoparticle_config_fields() {
 namespace {
 
 constexpr double kMaxTwoParticleSteps = 1e8;  // both stages together; far below INT_MAX
-
-void set_property(plugin::ContactModelMechanical& model, const char* name, const plugin::PropertyValue& value) {
-  const unsigned index = model.getPropertyIndex(name);
-  if (index == 0)
-    throw std::runtime_error(fmt::format("the loaded contact model '{}' has no property '{}'", model.getName(), name));
-  model.setProperty(index, value);
-}
 
 double get_number(const plugin::ContactModelMechanical& model, const char* name) {
   const unsigned index = model.getPropertyIndex(name);
@@ -193,14 +186,13 @@ TwoParticleResult run_twoparticle(const plugin::ContactModelMechanical& prototyp
     result.clump_surface_error_mean = pack.surface_error_mean;
   }
 
-  // One contact per slot: the exact pair, or one pebble pair (lower pebble, upper pebble).
-  struct Slot {
-    host::ModelPtr model;
-    plugin::LocalAxes axes;
-    bool active = false;
-    bool seen = false;
-  };
-  std::map<std::pair<int, int>, Slot> slots;
+  // The contacts: the exact pair, or one per pebble pair (lower pebble, upper pebble), keyed as the
+  // scene keys them (end 1 the lower body 0, end 2 the upper body 1). The table runs PFC's lifecycle:
+  // created (clone + properties) when the gap drops below the margin and validated with its first
+  // state, forceDisplacementLaw while active, deleted when the pair parts.
+  engine::ContactTable table(prototype, config.convention);
+  std::vector<std::int32_t> no_pair_slots;  // the table's broad-phase map, unused here
+  std::uint64_t pass = 0;
   double lambda = 0.5;
   double time = 0.0;
   double friction = 0.0;  // frictionless approach, as in the article
@@ -214,69 +206,42 @@ TwoParticleResult run_twoparticle(const plugin::ContactModelMechanical& prototyp
   };
   const bool shapes_in_model = !(clump && config.pebble_curvature);
 
-  // PFC's lifecycle for one contact: created (clone + copy + properties + validate) when the gap
-  // drops below the margin, forceDisplacementLaw while active, deleted when the pair parts.
-  auto advance = [&](const std::pair<int, int>& key, const PairGeometry& g, const Eigen::Vector3d& relative_velocity,
+  auto advance = [&](int pebble_lower, int pebble_upper, const PairGeometry& g, const Eigen::Vector3d& relative_velocity,
                      double dt) {
-    auto found = slots.find(key);
-    if (found == slots.end()) {
+    const std::uint64_t key = engine::pair_key(0, 1, pebble_lower, pebble_upper);
+    engine::ContactRecord* c = table.find(key);
+    if (c == nullptr) {
       if (g.gap >= detection_margin) return;
-      Slot slot;
-      slot.model = host::make_contact_model(prototype);
-      plugin::ContactModelMechanical& m = *slot.model;
-      set_property(m, "convention", std::string(convention_name(config.convention)));
-      set_property(m, "young_modulus_1", config.material.young_modulus);
-      set_property(m, "young_modulus_2", config.material.young_modulus);
-      set_property(m, "poisson_ratio_1", config.material.poisson_ratio);
-      set_property(m, "poisson_ratio_2", config.material.poisson_ratio);
-      set_property(m, "normal_damping_ratio", config.material.normal_damping_ratio);
-      set_property(m, "shear_damping_ratio", config.material.shear_damping_ratio);
-      set_property(m, "friction", friction);
-      if (shapes_in_model) {
-        for (const char* suffix : {"_1", "_2"}) {
-          set_property(m, (std::string("aspect_ratio") + suffix).c_str(), config.shape.aspect_ratio);
-          set_property(m, (std::string("sphericity") + suffix).c_str(), config.shape.sphericity_index);
-          set_property(m, (std::string("equivalent_diameter") + suffix).c_str(), config.shape.equivalent_diameter);
-        }
-      }
-      slot.axes = host::initial_axes(g.normal);
-      plugin::ContactState first;
-      first.gap = g.gap;
-      m.validate(first, dt);
+      engine::ContactProperties p;
+      p.young_modulus_1 = p.young_modulus_2 = config.material.young_modulus;
+      p.poisson_ratio_1 = p.poisson_ratio_2 = config.material.poisson_ratio;
+      p.friction = friction;
+      p.normal_damping_ratio = config.material.normal_damping_ratio;
+      p.shear_damping_ratio = config.material.shear_damping_ratio;
+      if (shapes_in_model) p.shape_1 = p.shape_2 = &config.shape;
+      c = &table.create(key, 0, 1, -1, pebble_lower, pebble_upper, p, g.normal);
       ++result.contacts_created;
-      found = slots.emplace(key, std::move(slot)).first;
-    } else {
-      found->second.axes = host::transport_axes(found->second.axes, g.normal);
     }
-    Slot& slot = found->second;
-    slot.seen = true;
-    plugin::ContactState state;
-    state.gap = g.gap;
-    state.relative_translation_increment = slot.axes.to_local(relative_velocity * dt);
-    state.effective_mass = effective_mass;
-    auto describe = [&](plugin::EndGeometry& end, const Eigen::Matrix3d& rotation, const Eigen::Vector3d& point,
-                        double pebble) {
-      end.surface_point_body = point;
-      end.has_surface_point = true;
-      end.shear_s_body = rotation.transpose() * slot.axes.shear_s;
-      end.shear_t_body = rotation.transpose() * slot.axes.shear_t;
-      end.has_shear_axes = true;
-      const PrincipalCurvatures k = clump && config.pebble_curvature ? PrincipalCurvatures{1.0 / pebble, 1.0 / pebble}
-                                                                     : principal_curvatures(axes, point);
-      end.principal_curvature[0] = k.major;
-      end.principal_curvature[1] = k.minor;
-    };
-    describe(state.end1, lower.rotation, g.point_lower, g.pebble_lower);
-    describe(state.end2, upper.rotation, g.point_upper, g.pebble_upper);
-    const bool active = slot.model->checkActivity(state.gap);
-    state.activated = active && !slot.active;
-    if (active) slot.model->forceDisplacementLaw(state, dt);
-    else if (slot.active) slot.model->resetForcesAndMoments();
-    slot.active = active;
-    if (g.gap >= detection_margin && slot.model->isOKToDelete()) {
-      slots.erase(found);
-      ++result.contacts_deleted;
-    }
+    if (g.gap < detection_margin) c->seen = pass;  // else it is deleted at the end of the step
+    engine::ContactMotion motion;
+    motion.gap = g.gap;
+    motion.normal = g.normal;
+    motion.relative_velocity = relative_velocity;
+    motion.effective_mass = effective_mass;
+    const bool pebble_curvature = clump && config.pebble_curvature;
+    const engine::EndInput lower_end{&axes, &g.point_lower, &lower.rotation, pebble_curvature ? g.pebble_lower : 0.0};
+    const engine::EndInput upper_end{&axes, &g.point_upper, &upper.rotation, pebble_curvature ? g.pebble_upper : 0.0};
+    table.update(*c, motion, &lower_end, upper_end, dt, false, false, pass);
+  };
+
+  // The contacts in key order (the order of the pebble pairs), whatever order they were made in.
+  auto by_key = [&]() {
+    std::vector<const engine::ContactRecord*> sorted;
+    for (const engine::ContactRecord& c : table.records()) sorted.push_back(&c);
+    std::sort(sorted.begin(), sorted.end(), [](const engine::ContactRecord* x, const engine::ContactRecord* y) {
+      return engine::key_of(*x) < engine::key_of(*y);
+    });
+    return sorted;
   };
 
   // Totals over the contacts: scalar sums of the normal parts, the vector sum of the shear parts.
@@ -288,15 +253,16 @@ TwoParticleResult run_twoparticle(const plugin::ContactModelMechanical& prototyp
   auto totals = [&]() {
     Totals t;
     double strongest = -1.0;
-    for (const auto& [key, slot] : slots) {
-      if (!slot.active) continue;
-      const plugin::ContactModelMechanical& m = *slot.model;
+    for (const engine::ContactRecord* c : by_key()) {
+      if (!c->active) continue;
+      const plugin::ContactModelMechanical& m = *c->model;
+      const plugin::LocalAxes& local = c->axes;
       const double hertz = get_number(m, "hertz_force");
       t.hertz += hertz;
       t.normal_dashpot += get_number(m, "normal_dashpot_force");
       const Eigen::Vector2d s = get_shear(m, "shear_force"), d = get_shear(m, "shear_dashpot_force");
-      t.shear += s.x() * slot.axes.shear_s + s.y() * slot.axes.shear_t;
-      t.shear_dashpot += d.x() * slot.axes.shear_s + d.y() * slot.axes.shear_t;
+      t.shear += s.x() * local.shear_s + s.y() * local.shear_t;
+      t.shear_dashpot += d.x() * local.shear_s + d.y() * local.shear_t;
       t.normal_stiffness += get_number(m, "normal_stiffness");
       t.shear_stiffness += get_number(m, "shear_stiffness");
       if (hertz > strongest) {
@@ -310,7 +276,7 @@ TwoParticleResult run_twoparticle(const plugin::ContactModelMechanical& prototyp
 
   double smallest_gap = 0.0;  // this step's: the exact pair's, or the closest pebble pair's
   auto step = [&](int stage, const Eigen::Vector3d& relative_velocity, double dt) {
-    for (auto& [key, slot] : slots) slot.seen = false;
+    ++pass;
     smallest_gap = std::numeric_limits<double>::infinity();
     if (!clump) {
       const geometry::EllipsoidContact contact = geometry::ellipsoid_contact(lower, upper, lambda);
@@ -321,7 +287,7 @@ TwoParticleResult run_twoparticle(const plugin::ContactModelMechanical& prototyp
                                                  : "the Perram-Wertheim iteration did not converge"));
       lambda = contact.lambda;
       smallest_gap = contact.gap;
-      advance({0, 0}, {contact.gap, contact.normal, contact.surface_point_a_body, contact.surface_point_b_body},
+      advance(-1, -1, {contact.gap, contact.normal, contact.surface_point_a_body, contact.surface_point_b_body},
               relative_velocity, dt);
     } else {
       for (int i = 0; i < static_cast<int>(pack.pebbles.size()); ++i) {
@@ -333,7 +299,7 @@ TwoParticleResult run_twoparticle(const plugin::ContactModelMechanical& prototyp
           const double distance = d.norm();
           const double gap = distance - pi.radius - pj.radius;
           smallest_gap = std::min(smallest_gap, gap);
-          if (gap >= detection_margin && slots.find({i, j}) == slots.end()) continue;
+          if (gap >= detection_margin && table.index_of(engine::pair_key(0, 1, i, j)) < 0) continue;
           const Eigen::Vector3d n = d / distance;
           const Eigen::Vector3d n_lower = lower.rotation.transpose() * n, n_upper = -(upper.rotation.transpose() * n);
           PairGeometry g{gap, n, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), pi.radius, pj.radius};
@@ -341,22 +307,18 @@ TwoParticleResult run_twoparticle(const plugin::ContactModelMechanical& prototyp
                                                   : geometry::surface_point_along(axes, pi.centre, n_lower);
           g.point_upper = config.pebble_curvature ? Eigen::Vector3d(pj.centre + pj.radius * n_upper)
                                                   : geometry::surface_point_along(axes, pj.centre, n_upper);
-          advance({i, j}, g, relative_velocity, dt);
+          advance(i, j, g, relative_velocity, dt);
         }
       }
     }
-    for (auto it = slots.begin(); it != slots.end();) {  // pairs no longer near: deleted
-      if (!it->second.seen && it->second.model->isOKToDelete()) {
-        it = slots.erase(it);
-        ++result.contacts_deleted;
-      } else {
-        ++it;
-      }
-    }
-    if (config.record_history && !slots.empty()) {
+    const std::size_t before = table.records().size();
+    table.remove_stale(pass - 1, no_pair_slots);  // pairs no longer near (or parted this step): deleted
+    result.contacts_deleted += static_cast<int>(before - table.records().size());
+    if (config.record_history && !table.records().empty()) {
       const Totals t = totals();
-      const Eigen::Vector3d& s_axis = slots.begin()->second.axes.shear_s;
-      const Eigen::Vector3d& t_axis = slots.begin()->second.axes.shear_t;
+      const engine::ContactRecord& first = *by_key().front();
+      const Eigen::Vector3d& s_axis = first.axes.shear_s;
+      const Eigen::Vector3d& t_axis = first.axes.shear_t;
       result.history.push_back({time, stage, upper.position.x(), upper.position.z(),
                                 smallest_gap, t.effective_radius,
                                 t.hertz, t.normal_dashpot, t.shear.dot(s_axis), t.shear.dot(t_axis),
@@ -386,12 +348,7 @@ TwoParticleResult run_twoparticle(const plugin::ContactModelMechanical& prototyp
 
   // Stage 1: friction on, normal displacement held, tangential motion at shear_velocity.
   friction = config.material.friction;
-  for (auto& [key, slot] : slots) {
-    set_property(*slot.model, "friction", friction);
-    plugin::ContactState revalidate;
-    revalidate.gap = -config.overlap_target;
-    slot.model->validate(revalidate, dt_shear);
-  }
+  table.set_body_friction(friction);  // each model validated again before its next law call
   const Eigen::Vector3d shear_velocity(config.shear_velocity, 0.0, 0.0);
   const double stage_start = time;
   for (int k = 1; k <= result.shear_steps; ++k) {
