@@ -58,7 +58,7 @@ BENCHMARK_CAPTURE(narrow_phase, cold, false);
 // narrow phase, contact models and integration included.
 void pair_step(benchmark::State& state) {
   const host::ModelPtr prototype = library().create_instance();
-  engine::Scene scene(*prototype, io::Material{}, Convention::paper);
+  engine::Scene scene(*prototype, Material{}, Convention::paper);
   const ShapeParameters p3{0.5, 0.25, 0.0063};
   const Eigen::Quaterniond side(Eigen::AngleAxisd(1.5707963267948966, Eigen::Vector3d::UnitY()));
   const SemiAxes axes = semi_axes_eq5(p3);
@@ -82,12 +82,12 @@ BENCHMARK(pair_step)->Arg(0)->Arg(5)->Arg(11)->Arg(21)->Arg(41);
 // object, to measure what the checks cost.
 void pack_steps(benchmark::State& state, ShapeParameters shape, bool checked) {
   const host::ModelPtr prototype = checked ? library().create_checked_instance() : library().create_instance();
-  engine::Scene scene(*prototype, io::Material{}, Convention::paper);
+  engine::Scene scene(*prototype, Material{}, Convention::paper);
   experiments::LatticePackConfig config;
   config.shape = shape;
   config.count = static_cast<int>(state.range(0));
   experiments::build_lattice_pack(scene, config);
-  const double dt = engine::estimate_timestep(semi_axes_eq5(shape), io::Material{}).recommended();
+  const double dt = engine::estimate_timestep(semi_axes_eq5(shape), Material{}).recommended();
   scene.initialise(dt);
   for (int k = 0; k < 20; ++k) scene.step(dt);  // warm: contacts created, lists built
   for (auto _ : state) scene.step(dt);

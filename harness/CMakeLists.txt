@@ -6,8 +6,9 @@ add_library(harness_core STATIC
   host/plugin_library.cpp
   geometry/ellipsoid_contact.cpp
   io/atomic_file.cpp
-  io/vtu.cpp
+  export/vtu.cpp
   io/inputs.cpp
+  material/material_json.cpp
   experiments/twoparticle.cpp
   experiments/validate.cpp
   experiments/collide.cpp
@@ -29,7 +30,7 @@ add_library(harness_core STATIC
   io/progress.cpp
   io/plot_script.cpp
   experiments/bed.cpp
-  io/lammps_data.cpp
+  export/lammps_data.cpp
   experiments/bench_suite.cpp
   geometry/pair_samples.cpp)
 target_include_directories(harness_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)

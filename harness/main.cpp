@@ -11,8 +11,8 @@
 #include "cli/plugin_info_command.h"
 #include "cli/triaxial_command.h"
 #include "cli/twoparticle_command.h"
-#include "engine/scene.h"
 #include "hertzmorph/input_error.h"
+#include "hertzmorph/run_error.h"
 #include "host/plugin_library.h"
 #include "io/atomic_file.h"
 #include "io/stop.h"
@@ -57,10 +57,7 @@ int run_guarded(Command&& command) {
   } catch (const hm::host::PluginError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return hm::cli::kExitBadInput;
-  } catch (const hm::engine::EngineError& e) {
-    std::cerr << "error: the run stopped: " << e.what() << "\n";
-    return hm::cli::kExitFailed;
-  } catch (const hm::host::PluginCallError& e) {
+  } catch (const hm::RunError& e) {  // the engine's or a plugin call's
     std::cerr << "error: the run stopped: " << e.what() << "\n";
     return hm::cli::kExitFailed;
   } catch (const std::exception& e) {

@@ -95,7 +95,7 @@ TEST_CASE("two-particle test with clumps: tips exact; side by side with the pebb
 TEST_CASE("clumps in the engine: head-on tip impact as the exact ellipsoids; momentum conserved") {
   const host::PluginLibrary library(HERTZMORPH_TEST_PLUGIN_PATH);
   const host::ModelPtr prototype = library.create_instance();
-  io::Material elastic;
+  Material elastic;
   elastic.normal_damping_ratio = elastic.shear_damping_ratio = 0.0;
   elastic.friction = 0.0;
   experiments::CollideConfig config;

@@ -20,8 +20,8 @@ const host::PluginLibrary& library() {
   return loaded;
 }
 
-io::Material elastic(double young, double poisson, double density, double friction = 0.0) {
-  io::Material m;
+Material elastic(double young, double poisson, double density, double friction = 0.0) {
+  Material m;
   m.young_modulus = young;
   m.poisson_ratio = poisson;
   m.density = density;
@@ -49,7 +49,7 @@ TEST_CASE("head-on elastic impact of two spheres matches Hertz within 1 % (glass
   const host::ModelPtr prototype = library().create_instance();
   struct Case {
     const char* name;
-    io::Material material;
+    Material material;
   };
   // Chung & Ooi test 1: R = 10 mm, 10 m/s each (20 m/s relative).
   for (const Case& c : {Case{"glass", elastic(48e9, 0.20, 2800)}, Case{"limestone", elastic(20e9, 0.25, 2500)}}) {
@@ -78,7 +78,7 @@ TEST_CASE("head-on elastic impact of two spheres matches Hertz within 1 % (glass
 TEST_CASE("sphere on a rigid wall matches Hertz within 1 % (aluminium and magnesium alloys)") {
   const host::ModelPtr prototype = library().create_instance();
   // Chung & Ooi test 2: R = 0.1 m at 0.2 m/s; the wall is rigid: E* = E / (1 - nu^2), R* = R, m* = m.
-  for (const io::Material& material : {elastic(70e9, 0.30, 2699), elastic(40e9, 0.35, 1800)}) {
+  for (const Material& material : {elastic(70e9, 0.30, 2699), elastic(40e9, 0.35, 1800)}) {
     experiments::CollideConfig config;
     config.a = ShapeParameters{1.0, 1.0, 0.2};
     config.b.reset();  // a wall
@@ -131,7 +131,7 @@ TEST_CASE("restitution against the damping ratio matches the equation of motion 
   const double radius = 2.5e-3, speed = 3.9;
   double previous = 1.0;
   for (double beta : {0.05, 0.2, 0.5}) {
-    io::Material material = elastic(1e10, 0.3, 2500);
+    Material material = elastic(1e10, 0.3, 2500);
     material.normal_damping_ratio = beta;
     experiments::CollideConfig config;
     config.a = ShapeParameters{1.0, 1.0, 2.0 * radius};
@@ -297,7 +297,7 @@ TEST_CASE("elastic frictionless ellipsoid impact conserves momentum to round-off
 
 TEST_CASE("an ellipsoid dropped on a wall comes to rest lying flat, the wall carrying its weight") {
   const host::ModelPtr prototype = library().create_instance();
-  io::Material material = elastic(1e8, 0.3, 2500, 0.3);  // soft, for a quick test
+  Material material = elastic(1e8, 0.3, 2500, 0.3);  // soft, for a quick test
   material.normal_damping_ratio = 0.5;
   material.shear_damping_ratio = 0.5;
   engine::Scene scene(*prototype, material, Convention::paper);
@@ -331,7 +331,7 @@ TEST_CASE("critical timestep: Rayleigh estimate and the off-centre reduction of 
   // Rayleigh: pi R sqrt(rho/G) / (0.1631 nu + 0.8766); R = 2.5 mm, Table 1:
   // G = 3.846154e9 Pa, sqrt(2500 / 3.846154e9) = 8.062258e-4 s/m, denominator 0.92553:
   // 3.1415927 * 2.5e-3 * 8.062258e-4 / 0.92553 = 6.8416e-6 s.
-  CHECK(engine::rayleigh_timestep(2.5e-3, io::Material{}) == Approx(6.8416e-6).epsilon(1e-4));
+  CHECK(engine::rayleigh_timestep(2.5e-3, Material{}) == Approx(6.8416e-6).epsilon(1e-4));
   // Sphere: no reduction (r x n = 0 everywhere).
   CHECK(engine::off_centre_mass_factor({1.0, 1.0, 1.0}) == Approx(1.0).margin(1e-12));
   // Solid prolate spheroids: sqrt of the factor is 1.41, 1.73, 2.02 at aspect 2, 3, 5 (methods.md).
@@ -346,7 +346,7 @@ TEST_CASE("stability sweep: the contact-based critical timestep against the larg
   const host::ModelPtr prototype = library().create_instance();
   // Friction on (walls too) and a small sideways velocity per sphere: the tangential modes, which
   // rotational inertia makes faster than the normal one, are excited as well.
-  const io::Material material = elastic(1e8, 0.3, 2500, 0.3);
+  const Material material = elastic(1e8, 0.3, 2500, 0.3);
   auto make_scene = [&]() {
     auto scene = std::make_unique<engine::Scene>(*prototype, material, Convention::hertz);
     scene->settings.gravity = Eigen::Vector3d(0, 0, -9.81);
@@ -398,7 +398,7 @@ TEST_CASE("a servo wall brings its stress to the target") {
   // A 10 mm sphere between a fixed floor and a servo-controlled lid, no gravity, damped: the lid
   // presses until the force on it is the target stress times its area (here 2 N over 1e-4 m^2).
   const host::ModelPtr prototype = library().create_instance();
-  io::Material material = elastic(1e9, 0.3, 2500);
+  Material material = elastic(1e9, 0.3, 2500);
   material.normal_damping_ratio = 0.5;
   engine::Scene scene(*prototype, material, Convention::hertz);
   scene.walls.push_back(engine::Wall{});  // floor z = 0

@@ -23,8 +23,8 @@ const host::PluginLibrary& library() {
   return loaded;
 }
 
-io::Material undamped(double friction = 0.0) {
-  io::Material m;
+Material undamped(double friction = 0.0) {
+  Material m;
   m.friction = friction;
   m.normal_damping_ratio = 0.0;
   m.shear_damping_ratio = 0.0;
@@ -60,7 +60,7 @@ TEST_CASE("extreme shapes: aspect ratio 0.1 and sphericity index 0.01 give finit
   config.b = std::nullopt;
   config.rotation_a = Eigen::Quaterniond(Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitY()));
   config.angle = 30.0;
-  config.material = io::Material{};
+  config.material = Material{};
   const auto r = experiments::run_collide(*prototype, config);
   CHECK(std::isfinite(r.restitution_normal));
   CHECK(r.max_overlap > 0.0);
@@ -163,7 +163,7 @@ TEST_CASE("a wall faster than the skin: contacts stay those of brute force") {
   // every step and body pairs through the neighbour list, which must rebuild in time as the
   // pushed bodies move as fast as the wall.
   const host::ModelPtr prototype = library().create_instance();
-  io::Material soft = undamped(0.0);
+  Material soft = undamped(0.0);
   soft.young_modulus = 1e8;  // Rayleigh timestep ~3e-5 s: dt = 1e-5 s is stable
   engine::Scene scene(*prototype, soft, Convention::hertz);
   scene.settings.overlap_limit = 0.5;  // a fast piston makes deep overlaps; this test is about bookkeeping

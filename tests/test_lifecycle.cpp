@@ -20,8 +20,8 @@ const host::PluginLibrary& library() {
   return loaded;
 }
 
-io::Material material(double young, double poisson, double density, double friction, double damping = 0.0) {
-  io::Material m;
+Material material(double young, double poisson, double density, double friction, double damping = 0.0) {
+  Material m;
   m.young_modulus = young;
   m.poisson_ratio = poisson;
   m.density = density;
@@ -101,8 +101,8 @@ TEST_CASE("a mixed pair: each end's material and shape, the force against a hand
   // A P5 ellipsoid (material B) standing on its tip at the origin, long axis along z, under a
   // P1 sphere (material A); both held; overlap 5 um, frictionless approach, no damping.
   const host::ModelPtr prototype = library().create_instance();
-  const io::Material rock = material(1e10, 0.3, 2500, 0.3, 0.02);   // material A (the scene's own)
-  const io::Material glass = material(7e10, 0.22, 2650, 0.5, 0.06);  // material B
+  const Material rock = material(1e10, 0.3, 2500, 0.3, 0.02);   // material A (the scene's own)
+  const Material glass = material(7e10, 0.22, 2650, 0.5, 0.06);  // material B
   engine::Scene scene(*prototype, rock, Convention::paper);
   const std::uint32_t b_index = scene.add_material(glass);
   // P5: Omega 0.33, S 0.11, D_e 6.3 mm; Eq 5: c = (D_e^3 / (8 S))^(1/3) = 6.3e-3 / 0.88^(1/3)

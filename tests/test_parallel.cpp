@@ -26,7 +26,7 @@ const host::PluginLibrary& library() {
 // the walls frictional, stepped 400 times at 2e-7 s from a start with random velocities and spins.
 std::string run(const ShapeParameters& shape, int threads, bool specialise, Convention convention = Convention::paper) {
   const host::ModelPtr prototype = library().create_instance();
-  engine::Scene scene(*prototype, io::Material{}, convention);
+  engine::Scene scene(*prototype, Material{}, convention);
   experiments::LatticePackConfig config;
   config.shape = shape;
   config.count = 64;
@@ -86,14 +86,14 @@ TEST_CASE("bench bed: a small bed settles in the box, is cached, and is timed") 
   std::filesystem::remove_all(cache);
   bool built = false;
   experiments::BedBuildReport report;
-  const nlohmann::json state = experiments::cached_bed_state(*prototype, io::Material{}, config, cache.string(), built, report);
+  const nlohmann::json state = experiments::cached_bed_state(*prototype, Material{}, config, cache.string(), built, report);
   CHECK(built);
   // 40 spheres of 6.3 mm on a 30 mm floor: 4 x 4 = 16 per full layer (spacing 1.05 x 6.3 = 6.615
   // mm), 9 in the offset layers: 16 + 9 + 15 = 40 in three layers. Settled, the bed is lower than
   // the three layers' lattice (0.5 + 2 x 0.75 + 0.5 spacings = 16.5 mm) and at least one diameter.
   CHECK(report.height < 0.0165);
   CHECK(report.height > 0.0063);
-  engine::Scene scene(*prototype, io::Material{}, config.convention);
+  engine::Scene scene(*prototype, Material{}, config.convention);
   scene.restore_state(state);
   REQUIRE(scene.bodies.size() == 40);
   for (std::size_t i = 0; i < scene.bodies.size(); ++i) {
@@ -108,12 +108,12 @@ TEST_CASE("bench bed: a small bed settles in the box, is cached, and is timed") 
   }
   // The second call finds the cache.
   bool built_again = true;
-  const nlohmann::json cached = experiments::cached_bed_state(*prototype, io::Material{}, config, cache.string(),
+  const nlohmann::json cached = experiments::cached_bed_state(*prototype, Material{}, config, cache.string(),
                                                               built_again, report);
   CHECK_FALSE(built_again);
   CHECK(cached == state);
   engine::SceneSettings settings;
-  const experiments::BedTiming t = experiments::time_bed(*prototype, io::Material{}, config, state, 50, 3, settings);
+  const experiments::BedTiming t = experiments::time_bed(*prototype, Material{}, config, state, 50, 3, settings);
   CHECK(t.particles == 40);
   CHECK(t.seconds.size() == 3);
   CHECK(t.contacts > 40);  // every body rests on something

@@ -168,25 +168,25 @@ TEST_CASE("scene state saved and restored continues bit for bit") {
     scene.settings.gravity = {0.0, 0.0, -9.81};
   };
   const double dt = 1e-6;
-  engine::Scene straight(*prototype, io::Material{}, Convention::paper);
+  engine::Scene straight(*prototype, Material{}, Convention::paper);
   build(straight);
   straight.initialise(dt);
   for (int k = 0; k < 400; ++k) straight.step(dt);
 
-  engine::Scene first(*prototype, io::Material{}, Convention::paper);
+  engine::Scene first(*prototype, Material{}, Convention::paper);
   build(first);
   first.initialise(dt);
   for (int k = 0; k < 150; ++k) first.step(dt);
   const std::string saved = first.save_state().dump();
-  engine::Scene second(*prototype, io::Material{}, Convention::paper);
+  engine::Scene second(*prototype, Material{}, Convention::paper);
   build(second);
   second.restore_state(nlohmann::json::parse(saved));
   for (int k = 150; k < 400; ++k) second.step(dt);
   REQUIRE(straight.active_contacts() > 0);
   CHECK(second.save_state().dump() == straight.save_state().dump());
-  // A state for another convention is refused.
-  engine::Scene other(*prototype, io::Material{}, Convention::hertz);
-  CHECK_THROWS_AS(other.restore_state(nlohmann::json::parse(saved)), engine::EngineError);
+  // A state for another convention is refused (bad input: a checkpoint's, InputError).
+  engine::Scene other(*prototype, Material{}, Convention::hertz);
+  CHECK_THROWS_AS(other.restore_state(nlohmann::json::parse(saved)), InputError);
 }
 
 namespace {
@@ -296,7 +296,8 @@ TEST_CASE("checkpoints: a truncated or altered file is refused with a clear mess
   CHECK_THROWS_AS(io::read_checkpoint(dir + "/missing.hmc"), InputError);
 }
 
-// Fuzz findings (tests/fuzz/known_defects/): a mix file whose name is not a string threw a JSON
+// Fuzz findings (defects 7 and 8; their reproducers are the seeds regression_* of
+// tests/fuzz/corpus/fuzz_json_inputs/): a mix file whose name is not a string threw a JSON
 // type_error, and integer fields given as huge doubles (1e300) were undefined behaviour in the
 // conversion. Both are now InputError.
 TEST_CASE("fuzz regression: a mix name that is not a string, and huge integer fields in a configuration") {

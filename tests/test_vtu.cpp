@@ -13,7 +13,7 @@
 #include "engine/bodies.h"
 #include "engine/scene.h"
 #include "host/plugin_library.h"
-#include "io/vtu.h"
+#include "export/vtu.h"
 
 using namespace hertzmorph;
 namespace fs = std::filesystem;
@@ -179,7 +179,7 @@ TEST_CASE("bodies VTU: an empty set is a valid file, and a failure names the pat
 TEST_CASE("contacts VTU: a body pair and a body-wall contact as lines with their forces") {
   TempDir dir;
   const host::ModelPtr prototype = library().create_instance();
-  io::Material material;
+  Material material;
   material.friction = 0.0;
   engine::Scene scene(*prototype, material, Convention::paper);
   const ShapeParameters sphere{1.0, 1.0, 0.01};
@@ -268,7 +268,7 @@ TEST_CASE("contacts VTU: a body pair and a body-wall contact as lines with their
 TEST_CASE("contacts VTU: no active contact is an empty, valid file") {
   TempDir dir;
   const host::ModelPtr prototype = library().create_instance();
-  engine::Scene scene(*prototype, io::Material{}, Convention::paper);
+  engine::Scene scene(*prototype, Material{}, Convention::paper);
   scene.bodies.add(ShapeParameters{1.0, 1.0, 0.01}, 2500.0, Eigen::Vector3d::Zero());
   scene.bodies.add(ShapeParameters{1.0, 1.0, 0.01}, 2500.0, Eigen::Vector3d(0.02, 0.0, 0.0));
   scene.initialise(1e-7);

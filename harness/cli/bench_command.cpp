@@ -13,7 +13,7 @@
 #include "host/plugin_library.h"
 #include "io/atomic_file.h"
 #include "io/inputs.h"
-#include "io/lammps_data.h"
+#include "export/lammps_data.h"
 #include "io/plot_script.h"
 #include "io/run_directory.h"
 #include "version.h"
@@ -38,7 +38,7 @@ const FlagTable& bed_flags() {
 
 int run_bed(const Paths& paths, const BedOptions& o) {
   const io::ShapeLibrary library = load_library(paths);
-  const io::Material material = load_material(paths);
+  const Material material = load_material(paths);
   experiments::BedConfig config;
   config.shape_name = o.shape;
   config.shape = library.find(o.shape);
@@ -145,7 +145,7 @@ int run_bed(const Paths& paths, const BedOptions& o) {
         {"bed", {{"built_now", built}, {"fall_steps", report.fall_steps}, {"settle_steps", report.settle_steps},
                  {"unbalanced_force_ratio", report.unbalanced_force_ratio}, {"height", report.height},
                  {"build_seconds", report.seconds}}},
-        {"material", io::material_json(material)}};
+        {"material", material_json(material)}};
     std::cout << out.dump(2) << "\n";
     return 0;
   }

@@ -12,8 +12,8 @@ io::ShapeLibrary load_library(const Paths& paths) {
   return io::load_shapes(paths.shapes.empty() ? io::default_data_directory() + "/shapes.json" : paths.shapes);
 }
 
-io::Material load_material(const Paths& paths) {
-  return paths.material.empty() ? io::Material{} : io::load_material(paths.material);
+Material load_material(const Paths& paths) {
+  return paths.material.empty() ? Material{} : io::load_material(paths.material);
 }
 
 std::unique_ptr<host::PluginLibrary> load_plugin(const Paths& paths) {

@@ -31,7 +31,7 @@ struct Paths {
 };
 
 io::ShapeLibrary load_library(const Paths& paths);       // default: data/shapes.json
-io::Material load_material(const Paths& paths);          // default: Table 1
+Material load_material(const Paths& paths);          // default: Table 1
 std::unique_ptr<host::PluginLibrary> load_plugin(const Paths& paths);  // default: ../lib next to harness
 
 void add_input_options(CLI::App* command, Paths& paths);  // --shapes, --material

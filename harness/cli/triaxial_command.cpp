@@ -332,7 +332,7 @@ int run_campaign(const Paths& paths, const CampaignOptions& o, const char* self)
   // Everything a run will be given is checked before the first one starts: the library, the
   // material, the plugin and each sample's configuration (ranges and step budget).
   const io::ShapeLibrary shapes = load_library(paths);
-  const io::Material material = load_material(paths);
+  const Material material = load_material(paths);
   if (!o.report_only) (void)load_plugin(paths)->create_checked_instance();
   for (std::size_t k = 0; k < experiments::campaign_samples().size(); ++k) {
     const std::string& name = experiments::campaign_samples()[k];

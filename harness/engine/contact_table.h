@@ -17,14 +17,15 @@
 #include "hertzmorph/contact_model_mechanical.h"
 #include "hertzmorph/ellipsoid.h"
 #include "hertzmorph/force_law.h"
+#include "hertzmorph/run_error.h"
 #include "host/plugin_library.h"
 
 namespace hertzmorph::engine {
 
 // A run that cannot go on: the message says which contact or body, which step, what exceeded what.
-class EngineError : public std::runtime_error {
+class EngineError : public RunError {
  public:
-  using std::runtime_error::runtime_error;
+  using RunError::RunError;
 };
 
 // Cache-line aligned: threads update different contacts at once, and two records sharing a line

@@ -20,7 +20,7 @@ static_assert(kMaxWalls < kKeyWallBase, "walls count down from the top of end 1'
 
 }  // namespace
 
-Scene::Scene(const plugin::ContactModelMechanical& prototype, const io::Material& material, Convention convention)
+Scene::Scene(const plugin::ContactModelMechanical& prototype, const Material& material, Convention convention)
     : materials_{material}, convention_(convention), table_(prototype, convention) {}
 
 std::size_t Scene::active_contacts() const {
@@ -37,7 +37,7 @@ double Scene::dashpot_energy() const { return table_.dashpot_energy(); }
 double Scene::slip_energy() const { return table_.slip_energy(); }
 double Scene::strain_energy() const { return table_.strain_energy(); }
 
-std::uint32_t Scene::add_material(const io::Material& material) {
+std::uint32_t Scene::add_material(const Material& material) {
   materials_.push_back(material);
   return static_cast<std::uint32_t>(materials_.size() - 1);
 }
@@ -83,8 +83,8 @@ ContactRecord& Scene::find_or_create(std::uint64_t key, std::uint32_t a, std::ui
     throw EngineError(fmt::format("body {} refers to material {}, but the scene has {} materials",
                                   bodies.material[b] >= materials_.size() ? b : a,
                                   std::max(bodies.material[a], bodies.material[b]), materials_.size()));
-  const io::Material& material_2 = materials_[bodies.material[b]];
-  const io::Material& material_1 = wall >= 0 ? material_2 : materials_[bodies.material[a]];
+  const Material& material_2 = materials_[bodies.material[b]];
+  const Material& material_1 = wall >= 0 ? material_2 : materials_[bodies.material[a]];
   const bool own_wall_material = wall >= 0 && walls[wall].young_modulus > 0.0;
   ContactProperties p;
   p.young_modulus_1 = own_wall_material ? walls[wall].young_modulus : material_1.young_modulus;

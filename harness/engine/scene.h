@@ -20,7 +20,7 @@
 #include "hertzmorph/contact_model_mechanical.h"
 #include "hertzmorph/force_law.h"
 #include "host/plugin_library.h"
-#include "io/inputs.h"
+#include "hertzmorph/material.h"
 
 namespace hertzmorph::engine {
 
@@ -57,7 +57,7 @@ struct ContactSample {
 
 class Scene {
  public:
-  Scene(const plugin::ContactModelMechanical& prototype, const io::Material& material, Convention convention);
+  Scene(const plugin::ContactModelMechanical& prototype, const Material& material, Convention convention);
 
   Bodies bodies;
   std::vector<Wall> walls;
@@ -78,8 +78,8 @@ class Scene {
   // Materials: index 0 is the scene's own (the constructor's); bodies refer to them by index
   // (Bodies::material). A contact takes E, nu of each end, the smaller friction of the two (PFC's
   // inheritance) and the mean of their damping ratios.
-  std::uint32_t add_material(const io::Material& material);
-  const std::vector<io::Material>& materials() const { return materials_; }
+  std::uint32_t add_material(const Material& material);
+  const std::vector<Material>& materials() const { return materials_; }
   static constexpr double kAxesReplacementCosine = ContactTable::kAxesReplacementCosine;
 
   double time() const { return time_; }
@@ -101,7 +101,7 @@ class Scene {
   // highest mode of a chain of equal bodies and for an equal pair, and conservative (by sqrt 2) for a
   // body on a wall. Infinity when nothing touches.
   double critical_timestep() const;
-  const io::Material& material() const { return materials_.front(); }
+  const Material& material() const { return materials_.front(); }
   // Every active contact, in the scene's contact order.
   std::vector<ContactSample> contact_samples() const;
   // PFC's mean unbalanced-force ratio of the last force computation: the mean over free bodies of
@@ -147,7 +147,7 @@ class Scene {
   // After a restore: the key -> contact map from contacts_, and every cache marked stale.
   void rebuild_lookup();
 
-  std::vector<io::Material> materials_;  // [0]: the scene's own
+  std::vector<Material> materials_;  // [0]: the scene's own
   Convention convention_;
   ContactTable table_;  // the contacts and their models: the only code that calls the plugin
   BroadPhase broad_phase_;

@@ -12,6 +12,7 @@
 #include "engine/scene.h"
 #include "hertzmorph/input_error.h"
 #include "hertzmorph/material.h"
+#include "material/material_json.h"
 
 namespace hertzmorph::engine {
 namespace {
@@ -151,7 +152,7 @@ double Scene::unbalanced_force_ratio() const {
 
 void Scene::set_particle_friction(double friction) {
   require("friction", friction, friction_range());
-  for (io::Material& material : materials_) material.friction = friction;
+  for (Material& material : materials_) material.friction = friction;
   table_.set_body_friction(friction);
 }
 
@@ -214,8 +215,8 @@ Json Scene::save_state() const {
                  {"model", r.model->archive()}});
 
   Json materials = Json::array();
-  for (const io::Material& material : materials_) materials.push_back(io::material_json(material));
-  return {{"material", io::material_json(materials_.front())},
+  for (const Material& material : materials_) materials.push_back(material_json(material));
+  return {{"material", material_json(materials_.front())},
           {"materials", materials},
           {"convention", std::string(convention_name(convention_))},
           {"settings",
@@ -248,16 +249,16 @@ void Scene::restore_state(const Json& state) {
       throw InputError(fmt::format("{}clump_templates = {} differs from this scene's {}", kWhere,
                                    state.at("clump_templates").dump(), clumps.size()));
     // "materials" (all of them, [0] the scene's own) since per-body materials; older checkpoints
-    // have the one "material". Each with every key of io::material_json, in its range.
+    // have the one "material". Each with every key of material_json, in its range.
     auto material = [&](const Json& m, std::size_t index) {
       const std::string where = kWhere + field("materials", index);
       if (!m.is_object()) throw InputError(where + " must be a JSON object, got " + got(m));
       for (const char* key : {"young_modulus", "poisson_ratio", "density", "friction", "normal_damping_ratio",
                               "shear_damping_ratio"})
         if (!m.contains(key)) throw InputError(where + ": " + key + " is missing");
-      return io::material_from_object(m, where);
+      return material_from_object(m, where);
     };
-    std::vector<io::Material> materials;
+    std::vector<Material> materials;
     if (state.contains("materials")) {
       const Json& list = state.at("materials");
       if (!list.is_array() || list.empty())

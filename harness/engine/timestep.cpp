@@ -6,7 +6,7 @@
 
 namespace hertzmorph::engine {
 
-double rayleigh_timestep(double radius, const io::Material& material) {
+double rayleigh_timestep(double radius, const Material& material) {
   const double g = shear_modulus({material.young_modulus, material.poisson_ratio});
   return kPi * radius * std::sqrt(material.density / g) / (0.1631 * material.poisson_ratio + 0.8766);
 }
@@ -29,7 +29,7 @@ double hertz_contact_time(double effective_mass, double hertz_radius, double eff
                               (hertz_radius * effective_modulus * effective_modulus * speed), 0.2);
 }
 
-TimestepEstimate estimate_timestep(const SemiAxes& axes, const io::Material& material, double safety) {
+TimestepEstimate estimate_timestep(const SemiAxes& axes, const Material& material, double safety) {
   TimestepEstimate e;
   e.rayleigh = rayleigh_timestep(axes.shortest(), material);
   e.mass_factor = off_centre_mass_factor(axes);

@@ -10,11 +10,11 @@
 #include <Eigen/Geometry>
 
 #include "hertzmorph/ellipsoid.h"
-#include "io/inputs.h"
+#include "hertzmorph/material.h"
 
 namespace hertzmorph::engine {
 
-double rayleigh_timestep(double radius, const io::Material& material);
+double rayleigh_timestep(double radius, const Material& material);
 
 // max over the surface of 1 + m (r x n)^T I^-1 (r x n), sampled on a 64 x 32 parametric grid.
 double off_centre_mass_factor(const SemiAxes& axes);
@@ -29,6 +29,6 @@ struct TimestepEstimate {
   double recommended() const { return safety * critical; }
 };
 
-TimestepEstimate estimate_timestep(const SemiAxes& axes, const io::Material& material, double safety = 0.2);
+TimestepEstimate estimate_timestep(const SemiAxes& axes, const Material& material, double safety = 0.2);
 
 }  // namespace hertzmorph::engine

@@ -71,7 +71,7 @@ std::uint64_t settle(engine::Scene& scene, double dt, double ratio, std::uint64_
 
 }  // namespace
 
-nlohmann::json bed_key(const BedConfig& c, const io::Material& material, const std::string& model_name) {
+nlohmann::json bed_key(const BedConfig& c, const Material& material, const std::string& model_name) {
   return {{"algorithm", kBedAlgorithm},
           {"version", kVersion},
           {"model", model_name},
@@ -82,7 +82,7 @@ nlohmann::json bed_key(const BedConfig& c, const io::Material& material, const s
           {"timestep", c.timestep},
           {"seed", c.seed},
           {"convention", std::string(convention_name(c.convention))},
-          {"material", io::material_json(material)}};
+          {"material", material_json(material)}};
 }
 
 BedBuildReport build_bed(engine::Scene& scene, const BedConfig& c) {
@@ -157,7 +157,7 @@ BedBuildReport build_bed(engine::Scene& scene, const BedConfig& c) {
   return report;
 }
 
-nlohmann::json cached_bed_state(const plugin::ContactModelMechanical& prototype, const io::Material& material,
+nlohmann::json cached_bed_state(const plugin::ContactModelMechanical& prototype, const Material& material,
                                 const BedConfig& config, const std::string& cache_directory, bool& built,
                                 BedBuildReport& report) {
   const nlohmann::json key = bed_key(config, material, prototype.getName());
@@ -193,7 +193,7 @@ nlohmann::json cached_bed_state(const plugin::ContactModelMechanical& prototype,
   return state;
 }
 
-BedTiming time_bed(const plugin::ContactModelMechanical& prototype, const io::Material& material,
+BedTiming time_bed(const plugin::ContactModelMechanical& prototype, const Material& material,
                    const BedConfig& config, const nlohmann::json& state, std::uint64_t steps, int repeat,
                    const engine::SceneSettings& settings) {
   require_field(bed_config_fields(), "steps", static_cast<double>(steps));

@@ -38,7 +38,7 @@ struct BedConfig {
 };
 
 // Everything the built bed depends on (the cache key's contents).
-nlohmann::json bed_key(const BedConfig& config, const io::Material& material, const std::string& model_name);
+nlohmann::json bed_key(const BedConfig& config, const Material& material, const std::string& model_name);
 
 struct BedBuildReport {
   std::uint64_t fall_steps = 0, settle_steps = 0;
@@ -53,7 +53,7 @@ BedBuildReport build_bed(engine::Scene& scene, const BedConfig& config);
 
 // The bed's state from the cache directory, building and storing it (atomically) when it is absent
 // or was built from other inputs. `built` tells which happened.
-nlohmann::json cached_bed_state(const plugin::ContactModelMechanical& prototype, const io::Material& material,
+nlohmann::json cached_bed_state(const plugin::ContactModelMechanical& prototype, const Material& material,
                                 const BedConfig& config, const std::string& cache_directory, bool& built,
                                 BedBuildReport& report);
 
@@ -68,7 +68,7 @@ struct BedTiming {
 };
 
 // Restores `state` into a fresh scene `repeat` times and times `steps` steps of each.
-BedTiming time_bed(const plugin::ContactModelMechanical& prototype, const io::Material& material,
+BedTiming time_bed(const plugin::ContactModelMechanical& prototype, const Material& material,
                    const BedConfig& config, const nlohmann::json& state, std::uint64_t steps, int repeat,
                    const engine::SceneSettings& settings);
 

@@ -42,7 +42,7 @@ double relative(double value, double reference) { return std::abs(value - refere
 //   restitution 1.
 Json impacts(const plugin::ContactModelMechanical& prototype, int repeat) {
   const double diameter = 0.0063, radius = diameter / 2.0, speed = 1.0;
-  io::Material material;  // Table 1, without dashpots
+  Material material;  // Table 1, without dashpots
   material.normal_damping_ratio = 0.0;
   material.shear_damping_ratio = 0.0;
   const double mass = material.density * 4.0 / 3.0 * 3.14159265358979323846 * radius * radius * radius;

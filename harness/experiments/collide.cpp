@@ -9,7 +9,7 @@
 #include "hertzmorph/input_error.h"
 #include "hertzmorph/material.h"
 #include "io/atomic_file.h"
-#include "io/vtu.h"
+#include "export/vtu.h"
 #include "version.h"
 
 namespace hertzmorph::experiments {
@@ -68,8 +68,8 @@ CollideResult run_collide(const plugin::ContactModelMechanical& prototype, const
   scene.settings.energy_tracking = config.energy_tracking;
   engine::Bodies& bodies = scene.bodies;
   // Each body's material: its own (a scene material of its own) or the run's (the scene's, index 0).
-  const io::Material material_a = config.material_a.value_or(config.material);
-  const io::Material material_b = config.material_b.value_or(config.material);
+  const Material material_a = config.material_a.value_or(config.material);
+  const Material material_b = config.material_b.value_or(config.material);
   const std::uint32_t index_a = config.material_a ? scene.add_material(material_a) : 0;
   const std::uint32_t index_b = config.material_b ? scene.add_material(material_b) : 0;
 
@@ -264,9 +264,9 @@ nlohmann::ordered_json collide_json(const CollideResult& r) {
   out["dt"] = r.timestep;
   out["dt_recommended"] = r.timestep_recommended;
   out["warnings"] = r.warnings;
-  out["material"] = io::material_json(c.material);
-  out["material_a"] = io::material_json(c.material_a.value_or(c.material));
-  out["material_b"] = io::material_json(c.material_b.value_or(c.material));
+  out["material"] = material_json(c.material);
+  out["material_a"] = material_json(c.material_a.value_or(c.material));
+  out["material_b"] = material_json(c.material_b.value_or(c.material));
   out["hertzmorph_version"] = kVersion;
   return out;
 }

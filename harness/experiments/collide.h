@@ -34,9 +34,9 @@ struct CollideConfig {
   Eigen::Vector3d spin_b = Eigen::Vector3d::Zero();
   double speed = 1.0;          // m/s, relative approach speed of the centres
   double angle = 0.0;          // degrees from the normal
-  io::Material material;       // Table 1 by default
+  Material material;       // Table 1 by default
   // Each body's own material (a mixed pair; a contact takes its two ends'), else `material`.
-  std::optional<io::Material> material_a, material_b;
+  std::optional<Material> material_a, material_b;
   Convention convention = Convention::paper;
   double timestep = 0.0;       // s; 0: automatic (min of 0.2 x the Rayleigh estimate, t_H / 200)
   double initial_gap = 0.0;    // m; 0: 1e-3 x the shortest semi-axis

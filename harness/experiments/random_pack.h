@@ -21,7 +21,7 @@ struct ParticleKind {
   double number_fraction = 1.0;  // of the bodies; the fractions of a mix sum to 1
   // The kind's own material (elastic constants, density, damping; a mix file's "material"), else the
   // run's. Friction is always the run's: the triaxial stages set it.
-  std::optional<io::Material> material;
+  std::optional<Material> material;
 };
 
 struct RandomPackConfig {

@@ -17,7 +17,7 @@
 #include "io/checkpoint.h"
 #include "io/input_file.h"
 #include "io/progress.h"
-#include "io/vtu.h"
+#include "export/vtu.h"
 #include "version.h"
 
 namespace hertzmorph::experiments {
@@ -408,6 +408,17 @@ void TriaxialRun::restore(const Json& checkpoint) {
   driver_ = driver_from_json(checkpoint.at("driver"));
   scene_.restore_state(checkpoint.at("scene"));
   scene_.settings.threads = config_.threads;
+  // The driver's walls: exactly six, +x, -x, +y, -y, +z, -z in that order (WallIndex), as generate() made them.
+  const Eigen::Vector3d normals[6] = {Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
+                                      -Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitZ()};
+  if (scene_.walls.size() != 6)
+    throw InputError(fmt::format("checkpoint scene state: {} walls; a triaxial run has six (+x, -x, +y, -y, +z, -z)",
+                                 scene_.walls.size()));
+  for (int w = 0; w < 6; ++w)
+    if (scene_.walls[w].normal != normals[w])
+      throw InputError(fmt::format("checkpoint scene state: walls[{}] has the normal ({}, {}, {}); the triaxial run's "
+                                   "walls are +x, -x, +y, -y, +z, -z in that order",
+                                   w, scene_.walls[w].normal.x(), scene_.walls[w].normal.y(), scene_.walls[w].normal.z()));
   // The restored bodies, as strictly as generated ones: positive finite semi-axes and mass, finite
   // poses and velocities; and the driver's stage must fit the scene's step count.
   const engine::Bodies& b = scene_.bodies;
@@ -823,7 +834,7 @@ nlohmann::ordered_json triaxial_config_json(const TriaxialConfig& c) {
   for (const ParticleKind& k : c.kinds) {
     kinds.push_back({{"name", k.name}, {"aspect_ratio", k.shape.aspect_ratio}, {"sphericity", k.shape.sphericity_index},
                      {"equivalent_diameter", k.shape.equivalent_diameter}, {"number_fraction", k.number_fraction}});
-    if (k.material) kinds.back()["material"] = io::material_json(*k.material);
+    if (k.material) kinds.back()["material"] = material_json(*k.material);
   }
   return {{"sample", c.sample},
           {"kinds", kinds},
@@ -831,7 +842,7 @@ nlohmann::ordered_json triaxial_config_json(const TriaxialConfig& c) {
           {"particles", c.particles},
           {"paper_box", c.paper_box},
           {"seed", c.seed},
-          {"material", io::material_json(c.material)},
+          {"material", material_json(c.material)},
           {"convention", std::string(convention_name(c.convention))},
           {"geometry", c.clump_spheres > 0 ? "clump" : "exact"},
           {"clump_spheres", c.clump_spheres},
@@ -878,13 +889,13 @@ TriaxialConfig triaxial_config_from_json(const nlohmann::json& j) {
     for (const auto& k : j.at("kinds")) {
       c.kinds.push_back({k.at("name"), {k.at("aspect_ratio"), k.at("sphericity"), k.at("equivalent_diameter")},
                          k.at("number_fraction"), std::nullopt});
-      if (k.contains("material")) c.kinds.back().material = io::material_from_json(k.at("material"));
+      if (k.contains("material")) c.kinds.back().material = material_from_json(k.at("material"));
     }
     c.scale = j.at("scale") == "paper" ? TriaxialScale::paper : TriaxialScale::quick;
     c.particles = j.at("particles");
     c.paper_box = j.at("paper_box");
     c.seed = j.at("seed");
-    c.material = io::material_from_json(j.at("material"));
+    c.material = material_from_json(j.at("material"));
     const auto convention = parse_convention(j.at("convention").get<std::string>());
     if (!convention) throw InputError("triaxial configuration: unknown convention " + j.at("convention").dump());
     c.convention = *convention;
@@ -968,7 +979,7 @@ std::vector<ParticleKind> load_mix(const std::string& path, const io::ShapeLibra
         if (file.is_relative()) file = std::filesystem::path(path).parent_path() / file;
         k.material = io::load_material(file.string());
       } else {
-        k.material = io::material_from_object(m, where + ": material");
+        k.material = material_from_object(m, where + ": material");
       }
     }
     (void)semi_axes_eq5(k.shape);
@@ -994,8 +1005,13 @@ TriaxialOutcome resume_triaxial(const plugin::ContactModelMechanical& prototype,
                                 const std::atomic<bool>* interrupt, std::uint64_t stop_at_step, bool progress,
                                 int threads, const nlohmann::json& plugin) {
   const Json checkpoint = io::read_checkpoint(out_dir + "/checkpoint.hmc");
-  if (checkpoint.value("kind", "") != "triaxial")
-    throw InputError("checkpoint " + out_dir + "/checkpoint.hmc is not a triaxial run's");
+  // Its shape before anything is read from it: an object of a triaxial run with its three parts.
+  const bool triaxial = checkpoint.is_object() && checkpoint.contains("kind") && checkpoint.at("kind").is_string() &&
+                        checkpoint.at("kind").get<std::string>() == "triaxial";
+  if (!triaxial) throw InputError("checkpoint " + out_dir + "/checkpoint.hmc is not a triaxial run's");
+  for (const char* part : {"config", "driver", "scene"})
+    if (!checkpoint.contains(part) || !checkpoint.at(part).is_object())
+      throw InputError(fmt::format("checkpoint {}/checkpoint.hmc: '{}' is missing or not an object", out_dir, part));
   TriaxialConfig config = triaxial_config_from_json(checkpoint.at("config"));
   if (!plugin.is_null() && !config.plugin.is_null()) {
     for (const char* key : {"name", "version", "hash"})

@@ -38,7 +38,7 @@ struct TriaxialConfig {
   std::size_t particles = 0;            // 0: 500 (quick) or what fills the paper box at the target porosity
   double paper_box = 0.070;             // m, the article's cube
   std::uint64_t seed = 1;
-  io::Material material;                // Table 1; its friction is the shearing friction
+  Material material;                // Table 1; its friction is the shearing friction
   Convention convention = Convention::paper;
   int clump_spheres = 0;                // > 0: bodies are bubble-packed clumps of this many pebbles
   double generation_friction = 0.1;

@@ -14,6 +14,7 @@
 #include "geometry/ellipsoid_contact.h"
 #include "hertzmorph/elliptic_hertz.h"
 #include "hertzmorph/input_error.h"
+#include "hertzmorph/run_error.h"
 #include "hertzmorph/material.h"
 #include "host/contact_axes.h"
 #include "host/plugin_library.h"
@@ -33,7 +34,7 @@ constexpr double kMaxTwoParticleSteps = 1e8;  // both stages together; far below
 double get_number(const plugin::ContactModelMechanical& model, const char* name) {
   const unsigned index = model.getPropertyIndex(name);
   if (index == 0)
-    throw std::runtime_error(fmt::format("the loaded contact model '{}' has no property '{}'", model.getName(), name));
+    throw RunError(fmt::format("the loaded contact model '{}' has no property '{}'", model.getName(), name));
   return std::get<double>(model.getProperty(index));
 }
 
@@ -281,7 +282,7 @@ TwoParticleResult run_twoparticle(const plugin::ContactModelMechanical& prototyp
     if (!clump) {
       const geometry::EllipsoidContact contact = geometry::ellipsoid_contact(lower, upper, lambda);
       if (contact.status != geometry::ContactStatus::ok)
-        throw std::runtime_error(fmt::format("narrow phase failed at t = {:.9g} s (stage {}): {}", time, stage,
+        throw RunError(fmt::format("narrow phase failed at t = {:.9g} s (stage {}): {}", time, stage,
                                              contact.status == geometry::ContactStatus::no_solution
                                                  ? "the normal line misses a body"
                                                  : "the Perram-Wertheim iteration did not converge"));
@@ -337,7 +338,7 @@ TwoParticleResult run_twoparticle(const plugin::ContactModelMechanical& prototyp
   }
   const Totals at_end_of_approach = totals();
   if (at_end_of_approach.active == 0)
-    throw std::runtime_error(fmt::format(
+    throw RunError(fmt::format(
         "two-particle test: no contact formed during the approach (the closest surfaces stayed {:.4g} m apart{})",
         smallest_gap, clump ? "; the clumps do not reach the ellipsoids' surface there: try another --spheres (an odd number puts a pebble at the middle)" : ""));
   result.contacts_at_overlap = at_end_of_approach.active;
@@ -358,7 +359,7 @@ TwoParticleResult run_twoparticle(const plugin::ContactModelMechanical& prototyp
     step(1, shear_velocity, dt_shear);
   }
   const Totals at_end = totals();
-  if (at_end.active == 0) throw std::runtime_error("two-particle test: the contact opened during the tangential stage");
+  if (at_end.active == 0) throw RunError("two-particle test: the contact opened during the tangential stage");
   const double shear_elastic_dem = at_end.shear.norm();
   const double shear_dashpot_dem = result.shear_steps > 0 ? at_end.shear_dashpot.norm() : 0.0;
 

@@ -29,7 +29,7 @@ struct TwoParticleConfig {
   std::string shape_name = "custom";
   ShapeParameters shape{0.5, 0.25, 0.0063};
   Convention convention = Convention::paper;
-  io::Material material;                 // Table 1 by default
+  Material material;                 // Table 1 by default
   double overlap_target = 5e-6;          // m
   double normal_velocity = 1.0;          // m/s
   double shear_displacement = 0.5e-6;    // m

@@ -22,14 +22,15 @@
 #include <string>
 
 #include "hertzmorph/contact_model_mechanical.h"
+#include "hertzmorph/run_error.h"
 
 namespace hertzmorph::host {
 
 // A plugin call that threw something other than an InputError, or returned a value the host
 // refuses.
-class PluginCallError : public std::runtime_error {
+class PluginCallError : public RunError {
  public:
-  using std::runtime_error::runtime_error;
+  using RunError::RunError;
 };
 
 // Limits on returned values: far beyond any contact the engine accepts (Young's modulus, sizes and

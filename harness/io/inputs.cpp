@@ -35,17 +35,6 @@ nlohmann::json read_json(const std::string& path, const std::string& what) {
   }
 }
 
-double number_at(const nlohmann::json& object, const std::string& key, const std::string& where, const Range& range) {
-  const nlohmann::json& value = object.at(key);
-  if (!value.is_number()) {
-    // An array or object is named by its type: dump() recurses, and a deeply nested value would
-    // overflow the stack.
-    const std::string got = value.is_structured() ? std::string("a JSON ") + value.type_name() : value.dump();
-    throw InputError(where + ": " + key + " must be a number in " + range.to_string() + ", got " + got);
-  }
-  return require(where + ": " + key, value.get<double>(), range);
-}
-
 std::string human_bytes(std::uint64_t bytes) {
   const char* units[] = {"bytes", "KiB", "MiB", "GiB", "TiB"};
   double value = static_cast<double>(bytes);
@@ -163,52 +152,6 @@ Material load_material(const std::string& path) {
   return material_from_object(read_json(path, "material file"), "material file " + path);
 }
 
-Material material_from_object(const nlohmann::json& in, const std::string& where) {
-  if (!in.is_object()) throw InputError(where + " must hold a JSON object");
-  static const char* known[] = {"young_modulus", "poisson_ratio", "density", "friction", "normal_damping_ratio",
-                                "shear_damping_ratio", "generation_friction", "confining_pressure", "description"};
-  for (auto it = in.begin(); it != in.end(); ++it) {
-    bool ok = false;
-    for (const char* k : known) ok = ok || it.key() == k;
-    if (!ok)
-      throw InputError(where + ": unknown key '" + it.key() +
-                       "'; valid keys are young_modulus, poisson_ratio, density, friction, normal_damping_ratio, "
-                       "shear_damping_ratio, generation_friction, confining_pressure, description");
-  }
-  Material m;
-  if (in.contains("young_modulus")) m.young_modulus = number_at(in, "young_modulus", where, young_modulus_range());
-  if (in.contains("poisson_ratio")) m.poisson_ratio = number_at(in, "poisson_ratio", where, poisson_ratio_range());
-  if (in.contains("density")) m.density = number_at(in, "density", where, density_range());
-  if (in.contains("friction")) m.friction = number_at(in, "friction", where, friction_range());
-  if (in.contains("normal_damping_ratio"))
-    m.normal_damping_ratio = number_at(in, "normal_damping_ratio", where, damping_ratio_range());
-  if (in.contains("shear_damping_ratio"))
-    m.shear_damping_ratio = number_at(in, "shear_damping_ratio", where, damping_ratio_range());
-  // Used by later experiments; checked here so that a bad file fails at once.
-  if (in.contains("generation_friction")) number_at(in, "generation_friction", where, friction_range());
-  if (in.contains("confining_pressure")) number_at(in, "confining_pressure", where, positive("Pa"));
-  if (in.contains("description") && !in.at("description").is_string())
-    throw InputError(where + ": description must be a string");
-  return m;
-}
-
-nlohmann::json material_json(const Material& m) {
-  return {{"young_modulus", m.young_modulus}, {"poisson_ratio", m.poisson_ratio},
-          {"density", m.density},             {"friction", m.friction},
-          {"normal_damping_ratio", m.normal_damping_ratio}, {"shear_damping_ratio", m.shear_damping_ratio}};
-}
-
-Material material_from_json(const nlohmann::json& j) {
-  Material m;
-  m.young_modulus = j.at("young_modulus").get<double>();
-  m.poisson_ratio = j.at("poisson_ratio").get<double>();
-  m.density = j.at("density").get<double>();
-  m.friction = j.at("friction").get<double>();
-  m.normal_damping_ratio = j.at("normal_damping_ratio").get<double>();
-  m.shear_damping_ratio = j.at("shear_damping_ratio").get<double>();
-  return m;
-}
-
 const ShapeParameters& ShapeLibrary::find(const std::string& name) const {
   const auto it = particles.find(name);
   if (it == particles.end()) {
@@ -229,9 +172,9 @@ ShapeLibrary load_shapes(const std::string& path) {
     const nlohmann::json& p = it.value();
     if (!p.is_object()) throw InputError(where + " must be an object");
     try {
-      ShapeParameters shape{number_at(p, "aspect_ratio", where, aspect_ratio_range()),
-                            number_at(p, "sphericity", where, sphericity_index_range()),
-                            number_at(p, "equivalent_diameter", where, equivalent_diameter_range())};
+      ShapeParameters shape{json_number(p, "aspect_ratio", where, aspect_ratio_range()),
+                            json_number(p, "sphericity", where, sphericity_index_range()),
+                            json_number(p, "equivalent_diameter", where, equivalent_diameter_range())};
       library.particles[it.key()] = shape;
       library.names.push_back(it.key());
     } catch (const nlohmann::json::out_of_range& error) {
@@ -250,9 +193,9 @@ ShapeLibrary load_shapes(const std::string& path) {
       sample.particle = p.at("particle").get<std::string>();
       if (library.particles.count(sample.particle) == 0)
         throw InputError(where + ": particle '" + sample.particle + "' is not in the file's particles");
-      if (p.contains("box")) sample.box = number_at(p, "box", where, open_closed(0.0, 10.0, "m"));
+      if (p.contains("box")) sample.box = json_number(p, "box", where, open_closed(0.0, 10.0, "m"));
       if (p.contains("porosity_target"))
-        sample.porosity_target = number_at(p, "porosity_target", where, open_open(0.0, 1.0));
+        sample.porosity_target = json_number(p, "porosity_target", where, open_open(0.0, 1.0));
       library.samples[it.key()] = sample;
       library.sample_names.push_back(it.key());
     }

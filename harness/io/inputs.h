@@ -9,27 +9,13 @@
 #include <vector>
 
 #include "hertzmorph/ellipsoid.h"
+#include "material/material_json.h"
 
 namespace hertzmorph::io {
 
-struct Material {
-  double young_modulus = 1.0e10;  // Pa (Table 1)
-  double poisson_ratio = 0.3;
-  double density = 2500.0;  // kg/m^3
-  double friction = 0.3;
-  double normal_damping_ratio = 0.02;
-  double shear_damping_ratio = 0.02;
-};
 
 // Table 1 values; a material file may override any of them (missing keys keep Table 1).
 Material load_material(const std::string& path);
-// The same from a JSON object already read (a mix file's per-particle material); `where` names it
-// in error messages.
-Material material_from_object(const nlohmann::json& object, const std::string& where);
-// The six fields as a JSON object (for outputs, checkpoints and cache keys), and back: every key is
-// required and must be a number (throws nlohmann::json's exceptions otherwise).
-nlohmann::json material_json(const Material& material);
-Material material_from_json(const nlohmann::json& j);
 
 // A sample of Section 4: one particle of the library in a cubic box at a target porosity.
 struct SampleDefinition {

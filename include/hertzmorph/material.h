@@ -10,6 +10,17 @@ struct ElasticMaterial {
   double poisson_ratio;  // [0, 0.5)
 };
 
+// A body's material: its elastic constants, density, friction and the damping ratios of its contacts
+// (Table 1 by default). A contact combines its two ends' (engine/contact_table.h).
+struct Material {
+  double young_modulus = 1.0e10;  // Pa (Table 1)
+  double poisson_ratio = 0.3;
+  double density = 2500.0;  // kg/m^3
+  double friction = 0.3;
+  double normal_damping_ratio = 0.02;
+  double shear_damping_ratio = 0.02;
+};
+
 inline const Range& young_modulus_range() { static const Range r = positive("Pa"); return r; }
 inline const Range& poisson_ratio_range() { static const Range r = closed_open(0.0, 0.5); return r; }
 

@@ -35,7 +35,7 @@ struct ContactEntry {
   void unpack(const double* buf);
 };
 
-// A material as the harness's io::Material has it (SI units).
+// A material as the harness's Material has it (SI units).
 struct Material {
   double young_modulus = 0.0;
   double poisson_ratio = 0.0;

@@ -61,7 +61,7 @@ foreach(name ${HERTZMORPH_FUZZ_TARGETS})
 endforeach()
 target_link_libraries(fuzz_plugin_properties PRIVATE fuzz_model)
 target_link_libraries(fuzz_archive_restore PRIVATE fuzz_model)
-target_link_libraries(fuzz_json_inputs PRIVATE fuzz_harness_core)
+target_link_libraries(fuzz_json_inputs PRIVATE fuzz_harness_core fuzz_model)  # loader 7 restores model archives
 target_link_libraries(fuzz_narrow_phase PRIVATE fuzz_harness_core)
 
 add_custom_target(fuzz_targets DEPENDS ${HERTZMORPH_FUZZ_TARGETS})

@@ -27,32 +27,10 @@ namespace hertzmorph::fuzz {
     if (!(condition)) ::hertzmorph::fuzz::fail(#condition, (detail)); \
   } while (false)
 
-// Known defects in files the fuzz stage does not own, reported but not yet fixed. The targets are
-// strict by default (each aborts the run); HERTZMORPH_FUZZ_TOLERATE_KNOWN=1 tolerates exactly
-// these, so that a long run can look past them for new defects. Delete each when it is fixed.
-//   format_number: include/hertzmorph/input_error.h's format_number calls std::stod, which throws
-//     std::out_of_range("stod") for a subnormal number, so an error message about a value like
-//     -1e-310 escapes as std::out_of_range instead of hertzmorph::InputError (all but the
-//     narrow phase).
-//   load_mix: harness/experiments/triaxial.cpp reads the mix's "name" with j.value(), which throws
-//     nlohmann::json::type_error when it is not a string (fuzz_json_inputs).
-//   triaxial_config_from_json: harness/experiments/triaxial.cpp converts "particles", "seed",
-//     "max_stage_steps" and "clump_spheres" with nlohmann's get, a static_cast from double that is
-//     undefined behaviour for 1e300 or -5.5 (UBSan: float-cast-overflow) (fuzz_json_inputs).
-inline bool tolerate_known_defects() {
-  static const bool tolerate = [] {
-    const char* value = std::getenv("HERTZMORPH_FUZZ_TOLERATE_KNOWN");
-    return value != nullptr && value[0] == '1';
-  }();
-  return tolerate;
-}
-
-// True if `error` is a refusal of an input: a hertzmorph::InputError, or a tolerated known defect.
-inline bool is_refusal(const std::exception& error) {
-  if (dynamic_cast<const InputError*>(&error) != nullptr) return true;
-  return tolerate_known_defects() && dynamic_cast<const std::out_of_range*>(&error) != nullptr &&
-         std::strcmp(error.what(), "stod") == 0;
-}
+// True if `error` is a refusal of an input: a hertzmorph::InputError, the only exception a target
+// lets pass. (The tolerance of known defects, HERTZMORPH_FUZZ_TOLERATE_KNOWN, went with their
+// fixes: defects 6-8 of docs/reliability.md; their reproducers are seeds now.)
+inline bool is_refusal(const std::exception& error) { return dynamic_cast<const InputError*>(&error) != nullptr; }
 
 class Input {
  public:

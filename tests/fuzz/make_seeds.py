@@ -174,3 +174,123 @@ body = json.dumps({"kind": "triaxial", "config": config}, separators=(",", ":"))
 header = f"HERTZMORPH-CHECKPOINT format=1 version={version} bytes={len(body)} fnv1a64={fnv1a64(body):016x}\n"
 write("fuzz_json_inputs", "checkpoint_valid", LOADER["checkpoint"].encode() + header.encode() + body)
 write("fuzz_json_inputs", "checkpoint_truncated", LOADER["checkpoint"].encode() + header.encode() + body[:40])
+
+# --- fuzz_json_inputs loader 7 ('H'): structured mutations of the valid checkpoint the target makes
+# in-process (a tiny triaxial run stopped in shearing). The bytes: a flags byte (mutations << 2;
+# low bits 3: no run.json in the directory), then per mutation a walk from the root (per container
+# level: 0x00 and a u16 child index, an object's keys in sorted order; 0xff stops at a container;
+# a leaf ends the walk) and an operation with its operands (fuzz_json_inputs.cpp, mutate()).
+# The key lists below are the payload's (HERTZMORPH_FUZZ_RESUME_SETUP=/tmp/p.json writes it); if
+# the layout changes, these seeds still decode, to other mutations.
+KEYS = {
+    "root": ["config", "driver", "identity", "kind", "scene"],
+    "driver": ["box_initial", "closing_speed", "fabric", "frames", "height0", "inertial_number_max",
+               "lateral_error_max", "lateral_wall_error_max", "mean_diameter", "next_output", "next_snapshot",
+               "porosity_initial", "rows", "solid_volume", "stage", "stage_steps", "stages",
+               "stress_agreement_max", "timestep", "volume0", "wall_time"],
+    "scene": ["bodies", "clump_templates", "contacts", "convention", "material", "materials", "passes",
+              "retired_dashpot_energy", "retired_slip_energy", "settings", "steps", "time", "unbalanced", "walls"],
+    "bodies": ["angular_momentum", "aspect_ratio", "bounding_radius", "clump", "equivalent_diameter", "fixity",
+               "force", "inertia", "inverse_mass", "mass", "material", "orientation", "position",
+               "prescribed_angular_velocity", "prescribed_velocity", "semi_axes", "sphericity_index", "torque",
+               "velocity"],
+    "settings": ["detection_margin", "energy_tracking", "gravity", "local_damping", "overlap_limit",
+                 "pebble_curvature"],
+    "wall": ["elastic_force", "force", "friction", "normal", "normal_stiffness", "point", "poisson_ratio", "servo",
+             "velocity", "young_modulus"],
+    "servo": ["area", "enabled", "gain", "max_speed", "target_stress"],
+    "contact": ["a", "active", "axes", "b", "contact_point", "gap", "lambda", "model", "pebble_a", "pebble_b", "seen",
+                "wall"],
+    "material": ["density", "friction", "normal_damping_ratio", "poisson_ratio", "shear_damping_ratio",
+                 "young_modulus"],
+    "config": ["checkpoint_interval", "clump_spheres", "confining_pressure", "convention", "equilibrium_ratio",
+               "final_axial_strain", "generation_friction", "geometry", "initial_solid_fraction", "kinds", "loading",
+               "loading_value", "material", "max_stage_steps", "out_dir", "output_interval", "paper_box", "particles",
+               "plots", "plugin", "preparation_local_damping", "sample", "scale", "seed", "servo_gain",
+               "shearing_local_damping", "target_porosity", "timestep", "timestep_safety", "vtu"],
+    "frame": ["file", "part", "time"],
+    "archive": ["archive_version", "history", "model", "plugin_version", "properties"],
+    "properties": ["aspect_ratio_1", "aspect_ratio_2", "convention", "dashpot_mode", "equivalent_diameter_1",
+                   "equivalent_diameter_2", "friction", "normal_damping_ratio", "poisson_ratio_1", "poisson_ratio_2",
+                   "reference_gap", "shear_combination", "shear_damping_ratio", "sphericity_1", "sphericity_2",
+                   "young_modulus_1", "young_modulus_2"],
+}
+CHILD = {("root", "driver"): "driver", ("root", "scene"): "scene", ("root", "config"): "config",
+         ("scene", "bodies"): "bodies", ("scene", "settings"): "settings", ("scene", "walls"): "wall[]",
+         ("scene", "contacts"): "contact[]", ("scene", "materials"): "material[]", ("wall", "servo"): "servo",
+         ("config", "material"): "material", ("driver", "frames"): "frame[]", ("archive", "properties"): "properties"}
+# Operations (mutate()'s switch) and the special numbers' indices (special_number()).
+NUMBER, NUDGE, STRING, NULL, BOOL, EMPTY, WRAP, DELETE, DUPLICATE, TRUNCATE, SWAP, SPLICE, INNER, RETYPE, TO_STRING, MORE = range(16)
+N = {"0": 0, "1": 3, "-1": 4, "-1.0": 5, "2": 7, "7": 11, "64": 12, "1e308": 14, "subnormal": 16, "1e300": 20,
+     "int32_max": 24, "uint64_max": 32, "1e19": 36, "-5.5": 43}
+
+
+def walk(*path, stop=False, schema="root"):
+    out = b""
+    for step in path:
+        if isinstance(step, int):
+            out += b"\x00" + u16(step)
+            schema = schema[:-2] if schema is not None and schema.endswith("[]") else None
+        else:
+            out += b"\x00" + u16(KEYS[schema].index(step))
+            schema = CHILD.get((schema, step))
+    return out + (b"\xff" if stop else b"")
+
+
+def resume(name, *mutations, run_json=True):
+    write("fuzz_json_inputs", "resume_" + name,
+          b"H" + bytes([(len(mutations) << 2) | (0 if run_json else 3)]) + b"".join(mutations))
+
+
+resume("valid")
+resume("valid_without_run_json", run_json=False)
+resume("stage_7", walk("driver", "stage") + bytes([NUMBER, N["7"]]))
+resume("stage_steps_minus_1", walk("driver", "stage_steps") + bytes([NUMBER, N["-1"]]))
+resume("rows_stage_as_double", walk("driver", "rows", 2, 2) + bytes([NUMBER, N["-5.5"]]))
+resume("frame_file_dotdot", walk("driver", "frames", 0, "file") + bytes([STRING, 10]))
+resume("scene_steps_1e300", walk("scene", "steps") + bytes([NUMBER, N["1e300"]]))
+resume("scene_steps_minus_1", walk("scene", "steps") + bytes([NUMBER, N["-1"]]))
+resume("semi_axis_zero", walk("scene", "bodies", "semi_axes", 0, 0) + bytes([NUMBER, N["0"]]))
+resume("position_null", walk("scene", "bodies", "position", 3, 1) + bytes([NULL]))
+resume("orientation_not_unit", walk("scene", "bodies", "orientation", 2, 0) + bytes([NUMBER, N["2"]]))
+resume("fixity_64", walk("scene", "bodies", "fixity", 0) + bytes([NUMBER, N["64"]]))
+resume("clump_int32_max", walk("scene", "bodies", "clump", 1) + bytes([NUMBER, N["int32_max"]]))
+resume("bodies_position_truncated", walk("scene", "bodies", "position", stop=True) + bytes([TRUNCATE]) + u16(7))
+resume("walls_truncated", walk("scene", "walls", stop=True) + bytes([TRUNCATE]) + u16(5))
+resume("walls_swapped", walk("scene", "walls", stop=True) + bytes([SWAP]) + u16(0) + u16(1))
+resume("wall_normal_zero", walk("scene", "walls", 4, "normal", 2) + bytes([NUMBER, N["0"]]))
+resume("contact_duplicated", walk("scene", "contacts", stop=True) + bytes([DUPLICATE]) + u16(0))
+resume("contact_pebble_int32_max", walk("scene", "contacts", 2, "pebble_b") + bytes([NUMBER, N["int32_max"]]))
+resume("contact_a_1e19", walk("scene", "contacts", 2, "a") + bytes([NUMBER, N["1e19"]]))
+resume("contact_wall_7", walk("scene", "contacts", 0, "wall") + bytes([NUMBER, N["7"]]))
+resume("contact_model_negative_modulus",
+       walk("scene", "contacts", 1, "model") + bytes([INNER]) + walk("properties", "young_modulus_1", schema="archive")
+       + bytes([NUMBER, N["-1"]]))
+resume("materials_empty", walk("scene", "materials", stop=True) + bytes([TRUNCATE]) + u16(0))
+resume("material_density_minus_1", walk("scene", "materials", 0, "density") + bytes([NUMBER, N["-1"]]))
+resume("settings_damping_1", walk("scene", "settings", "local_damping") + bytes([NUMBER, N["1"]]))
+resume("unbalanced_uint64_max", walk("scene", "unbalanced", 2) + bytes([NUMBER, N["uint64_max"]]))
+resume("config_material_without_identity",
+       walk("identity", stop=True) + bytes([DELETE]), walk("config", "material", "young_modulus") + bytes([NUMBER, N["-1"]]),
+       run_json=False)
+resume("scene_not_object", walk("scene", stop=True) + bytes([NUMBER, N["1"]]))
+resume("walls_duplicated", walk("scene", "walls", stop=True) + bytes([DUPLICATE]) + u16(5))
+resume("config_friction_without_identity",
+       walk("identity", stop=True) + bytes([DELETE]), walk("config", "material", "friction") + bytes([NUMBER, N["-1"]]),
+       run_json=False)
+
+# The reproducers of defects R1-R3 that loader 7 found in harness/experiments/triaxial.cpp and the
+# material reader, fixed; kept as regression seeds (tests/fuzz/README.md).
+def known(name, *mutations, run_json=True):
+    (HERE / "corpus" / "fuzz_json_inputs" / ("regression_" + name)).write_bytes(
+        b"H" + bytes([(len(mutations) << 2) | (0 if run_json else 3)]) + b"".join(mutations))
+
+
+known("R1_kind_not_a_string", walk("kind") + bytes([NUMBER, N["1"]]))
+known("R1_driver_missing", walk("driver", stop=True) + bytes([DELETE]))
+known("R2_five_walls", walk("scene", "walls", stop=True) + bytes([TRUNCATE]) + u16(5))  # no contact on wall 5
+known("R2_seven_walls", walk("scene", "walls", stop=True) + bytes([DUPLICATE]) + u16(5))
+known("R2_walls_swapped", walk("scene", "walls", stop=True) + bytes([SWAP]) + u16(0) + u16(1))
+known("R3_run_friction_minus_1",
+      walk("identity", stop=True) + bytes([DELETE]), walk("config", "material", "friction") + bytes([NUMBER, N["-1"]]),
+      run_json=False)

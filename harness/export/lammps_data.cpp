@@ -1,4 +1,4 @@
-#include "io/lammps_data.h"
+#include "export/lammps_data.h"
 
 #include <algorithm>
 #include <fmt/format.h>

@@ -1,4 +1,4 @@
-#include "io/vtu.h"
+#include "export/vtu.h"
 
 #include <Eigen/Core>
 #include <cstdint>
