@@ -162,7 +162,7 @@ add_test(NAME cli.reliability_device_checkpoint_refused
 foreach(sig INT TERM HUP)
   add_test(NAME cli.reliability_sig${sig}_checkpoints COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/reliability_signal.sh ${HARNESS} ${REL}/sig${sig} ${sig} 1)
 endforeach()
-add_test(NAME cli.reliability_sigHUP_at_start_checkpoints COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/reliability_signal.sh ${HARNESS} ${REL}/sig_start HUP 0.2)
+add_test(NAME cli.reliability_sigHUP_at_start_checkpoints COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/reliability_signal.sh ${HARNESS} ${REL}/sig_start HUP start)
 # 2: a command without a checkpoint stops on a signal with a message and an exit status, not by the signal.
 add_test(NAME cli.reliability_sigterm_twoparticle_exits_143
   COMMAND sh -c "mkdir -p \"$1\"; \"$0\" twoparticle --dt 1e-13 >\"$1/log\" 2>&1 & p=$!; sleep 1; kill -TERM $p; wait $p; rc=$?; cat \"$1/log\"; test $rc -eq 143 && grep -q 'interrupted by SIGTERM' \"$1/log\""
