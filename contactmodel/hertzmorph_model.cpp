@@ -465,7 +465,18 @@ void HertzMorphModel::propagateStateInformation(ContactModelMechanical& old_mode
   const Eigen::Vector3d old_shear =
       old->results_.shear_force.x() * old_axes.shear_s + old->results_.shear_force.y() * old_axes.shear_t;
   const Eigen::Vector3d turned = rotate_between(old_axes.normal, new_axes.normal, old_shear);
-  results_.shear_force += Eigen::Vector2d(new_axes.shear_s.dot(turned), new_axes.shear_t.dot(turned));
+  const Eigen::Vector2d shear_force =
+      results_.shear_force + Eigen::Vector2d(new_axes.shear_s.dot(turned), new_axes.shear_t.dot(turned));
+  // Both models unchanged unless the sums are finite (huge finite forces or energies can overflow).
+  if (!shear_force.allFinite())
+    throw InputError("propagateStateInformation: the handed-over shear force (" + format_number(old_shear.norm()) +
+                     " N) added to this model's does not give a finite force; valid forces sum to finite values");
+  if (old->energies_ && energies_ &&
+      !std::isfinite(energies_->strain + old->energies_->strain + energies_->slip + old->energies_->slip +
+                     energies_->dashpot + old->energies_->dashpot))
+    throw InputError("propagateStateInformation: the handed-over energies added to this model's are not finite; "
+                     "valid energies sum to finite values");
+  results_.shear_force = shear_force;
   old->results_.shear_force.setZero();
   old->results_.shear_dashpot_force.setZero();
   // Energies move across: added to ours, zeroed in the old model.
