@@ -28,6 +28,8 @@ using OrderedJson = nlohmann::ordered_json;
 
 // Walls: the six faces of the box, normals into the sample.
 enum WallIndex { kXMin = 0, kXMax, kYMin, kYMax, kZMin, kZMax };
+// Wall w's normal, pointing into the box: +x, -x, +y, -y, +z, -z for WallIndex 0..5.
+Eigen::Vector3d wall_normal(int w) { return (w % 2 == 0 ? 1.0 : -1.0) * Eigen::Vector3d::Unit(w / 2); }
 enum Stage { kCompaction = 0, kIsotropic = 1, kShearing = 2, kDone = 3 };
 const char* const kStageNames[] = {"compaction", "isotropic", "shearing", "done"};
 // The whole run's step budget: at most this many steps (preparation caps plus shearing).
@@ -371,11 +373,9 @@ void TriaxialRun::generate() {
   double solid_volume = 0.0;
   for (std::size_t i = 0; i < scene_.bodies.size(); ++i) solid_volume += volume(scene_.bodies.axes[i]);
 
-  const Eigen::Vector3d normals[6] = {Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
-                                      -Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitZ()};
   for (int w = 0; w < 6; ++w) {
     engine::Wall wall;
-    wall.normal = normals[w];
+    wall.normal = wall_normal(w);
     wall.point = (w % 2 == 0) ? Eigen::Vector3d::Zero() : Eigen::Vector3d::Constant(side);
     wall.friction = 0.0;  // frictionless walls
     wall.servo.gain = config_.servo_gain;
@@ -409,13 +409,11 @@ void TriaxialRun::restore(const Json& checkpoint) {
   scene_.restore_state(checkpoint.at("scene"));
   scene_.settings.threads = config_.threads;
   // The driver's walls: exactly six, +x, -x, +y, -y, +z, -z in that order (WallIndex), as generate() made them.
-  const Eigen::Vector3d normals[6] = {Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
-                                      -Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitZ()};
   if (scene_.walls.size() != 6)
     throw InputError(fmt::format("checkpoint scene state: {} walls; a triaxial run has six (+x, -x, +y, -y, +z, -z)",
                                  scene_.walls.size()));
   for (int w = 0; w < 6; ++w)
-    if (scene_.walls[w].normal != normals[w])
+    if (scene_.walls[w].normal != wall_normal(w))
       throw InputError(fmt::format("checkpoint scene state: walls[{}] has the normal ({}, {}, {}); the triaxial run's "
                                    "walls are +x, -x, +y, -y, +z, -z in that order",
                                    w, scene_.walls[w].normal.x(), scene_.walls[w].normal.y(), scene_.walls[w].normal.z()));

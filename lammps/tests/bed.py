@@ -20,15 +20,10 @@ import json
 import math
 import os
 import re
-import subprocess
 import sys
 
-
-def run(cmd, cwd):
-    p = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True)
-    if p.returncode != 0:
-        sys.exit(f"FAILED ({p.returncode}): {' '.join(cmd)}\n{p.stdout[-3000:]}\n{p.stderr[-3000:]}")
-    return p.stdout
+import common
+from common import run
 
 
 def data_state(path):

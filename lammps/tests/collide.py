@@ -16,20 +16,15 @@ import json
 import math
 import os
 import re
-import subprocess
 import sys
+
+import common
+from common import run
 
 # (a, b, speed m/s, angle degrees): two ellipsoids tip on tip at 30 degrees (friction, rotation), and
 # the same ellipsoid onto the wall at 30 degrees.
 CASES = [("P3", "P3", 1.0, 30.0), ("P3", "wall", 1.0, 30.0)]
 TOLERANCE = 1e-10
-
-
-def run(cmd, cwd):
-    p = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True)
-    if p.returncode != 0:
-        sys.exit(f"FAILED ({p.returncode}): {' '.join(cmd)}\n{p.stdout[-3000:]}\n{p.stderr[-3000:]}")
-    return p.stdout
 
 
 def dot(u, v):
@@ -74,7 +69,7 @@ def main():
     ap.add_argument("--mpirun", default="", help="launcher, ';'-separated (e.g. mpirun;-np;2)")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
-    launcher = [x for x in a.mpirun.split(";") if x]
+    launcher = common.launcher(a.mpirun)
     worst = 0.0
     ok = True
     for body_a, body_b, speed, angle in CASES:

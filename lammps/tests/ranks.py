@@ -10,15 +10,10 @@ migration, a pair computed from different inputs on two ranks)."""
 import argparse
 import os
 import re
-import subprocess
 import sys
 
-
-def run(cmd, cwd):
-    p = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True)
-    if p.returncode != 0:
-        sys.exit(f"FAILED ({p.returncode}): {' '.join(cmd)}\n{p.stdout[-3000:]}\n{p.stderr[-3000:]}")
-    return p.stdout
+import common
+from common import run
 
 
 def state(path):
@@ -42,7 +37,7 @@ def main():
     ap.add_argument("--steps", type=int, default=10000)
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
-    launcher = [x for x in a.mpirun.split(";") if x]
+    launcher = common.launcher(a.mpirun)
     totals, states = {}, {}
     for ranks in (1, 2):
         out = f"state.np{ranks}.txt"

@@ -9,18 +9,13 @@ import argparse
 import json
 import os
 import re
-import subprocess
 import sys
+
+import common
+from common import run
 
 CASES = [("P3", "paper"), ("P5", "hertz"), ("P1", "paper"), ("P4", "elliptic")]
 TOLERANCE = 1e-10
-
-
-def run(cmd, cwd):
-    p = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True)
-    if p.returncode != 0:
-        sys.exit(f"FAILED ({p.returncode}): {' '.join(cmd)}\n{p.stdout[-3000:]}\n{p.stderr[-3000:]}")
-    return p.stdout
 
 
 def main():
@@ -32,7 +27,7 @@ def main():
     ap.add_argument("--mpirun", default="", help="launcher, ';'-separated (e.g. mpirun;-np;2)")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
-    launcher = [x for x in a.mpirun.split(";") if x]
+    launcher = common.launcher(a.mpirun)
     worst = 0.0
     for shape, convention in CASES:
         h = json.loads(run([a.harness, "twoparticle", "--shape", shape, "--convention", convention, "--json"], a.out))
