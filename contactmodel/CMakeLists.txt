@@ -1,6 +1,6 @@
 # The contact-model plugin: a MODULE library the host loads at run time, named like PFC's
 # contact-model DLLs (no "lib" prefix): build/lib/contactmodelmechanical3dhertzmorph.so (.dll).
-add_library(contactmodelmechanical3dhertzmorph MODULE hertzmorph_model.cpp plugin_exports.cpp)
+add_library(contactmodelmechanical3dhertzmorph MODULE hertzmorph_model.cpp hertzmorph_law.cpp plugin_exports.cpp)
 set_target_properties(contactmodelmechanical3dhertzmorph PROPERTIES
   PREFIX ""
   CXX_VISIBILITY_PRESET hidden

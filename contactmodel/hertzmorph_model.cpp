@@ -169,48 +169,6 @@ void check_axes(const char* which, const LocalAxes& axes) {
                      " are not finite orthonormal unit vectors; valid axes are orthonormal to within 1e-9");
 }
 
-#if defined(__GNUC__)
-#define HERTZMORPH_COLD __attribute__((cold, noinline))
-#elif defined(_MSC_VER)
-#define HERTZMORPH_COLD __declspec(noinline)
-#else
-#define HERTZMORPH_COLD
-#endif
-
-// The named diagnosis of a step whose results' magnitudes do not sum to a finite number: throws
-// naming the first non-finite result; returns if every one is finite (only their sum overflowed).
-// Cold: off the law's hot path.
-HERTZMORPH_COLD void check_results_finite(const ContactResults& r, const ContactEnergies& e,
-                                          const ContactState& state, double reference_gap, double timestep) {
-  const Eigen::Vector3d& du = state.relative_translation_increment;
-  const std::pair<const char*, double> outputs[] = {
-      {"overlap (reference_gap - gap)", r.overlap},
-      {"effective_radius", r.effective_radius},
-      {"hertz_force", r.hertz_force},
-      {"normal_dashpot_force", r.normal_dashpot_force},
-      {"normal_force", r.hertz_force + r.normal_dashpot_force},
-      {"normal_stiffness", r.normal_stiffness},
-      {"shear_stiffness", r.shear_stiffness},
-      {"shear_force s", r.shear_force.x()},
-      {"shear_force t", r.shear_force.y()},
-      {"shear_dashpot_force s", r.shear_dashpot_force.x()},
-      {"shear_dashpot_force t", r.shear_dashpot_force.y()},
-      {"force s", r.shear_force.x() + r.shear_dashpot_force.x()},
-      {"force t", r.shear_force.y() + r.shear_dashpot_force.y()},
-      {"normal timestep stiffness", r.timestep_stiffness.normal},
-      {"shear timestep stiffness", r.timestep_stiffness.shear},
-      {"strain energy", e.strain},
-      {"slip energy", e.slip},
-      {"dashpot energy", e.dashpot}};
-  for (const auto& [name, value] : outputs)
-    if (!std::isfinite(value))
-      throw InputError(std::string("forceDisplacementLaw: ") + name + " = " + format_number(value) + " from gap = " +
-                       format_number(state.gap) + " m, reference_gap = " + format_number(reference_gap) +
-                       " m, relative_translation_increment = (" + format_number(du.x()) + ", " +
-                       format_number(du.y()) + ", " + format_number(du.z()) + ") m, timestep = " +
-                       format_number(timestep) + " s; valid range is a state and properties whose results are finite");
-}
-
 }  // namespace
 
 void HertzMorphModel::copy(const ContactModelMechanical& from) {
@@ -218,7 +176,7 @@ void HertzMorphModel::copy(const ContactModelMechanical& from) {
   if (other == nullptr)
     throw InputError("copy: the source model is '" + from.getName() + "', expected 'hertzmorph'");
   properties_ = other->properties_;
-  derived_.current = false;
+  derived_current_ = false;
 }
 
 std::string HertzMorphModel::getProperties() const {
@@ -242,36 +200,13 @@ bool HertzMorphModel::setProperty(unsigned index, const PropertyValue& value) {
   ModelProperties next = properties_;  // all checks happen on a copy: a throw leaves *this unchanged
   property.set(next, property.name, value);
   properties_ = next;
-  derived_.current = false;
+  derived_current_ = false;
   return property.timestep;
 }
 
 void HertzMorphModel::update_derived() {
-  for (int end = 0; end < 2; ++end) {
-    const ElasticMaterial& m = properties_.material[end];
-    if (!(m.young_modulus > 0.0))
-      throw InputError("young_modulus_" + std::to_string(end + 1) + " is not set (" +
-                       format_number(m.young_modulus) + "); valid range is " + young_modulus_range().to_string());
-  }
-  DerivedCoefficients d;
-  d.effective_modulus = effective_young_modulus_eq14(properties_.material[0], properties_.material[1]);
-  d.shear = properties_.shear_combination == ShearCombination::mean
-                ? effective_shear_eq22(properties_.material[0], properties_.material[1])
-                : effective_shear_pfc_hertz(properties_.material[0], properties_.material[1]);
-  d.shear_stiffness_prefactor = shear_stiffness_prefactor_eq21(d.shear.shear_modulus, d.shear.poisson_ratio);
-  d.normal_timestep_factor = dashpot_timestep_factor(properties_.normal_damping_ratio);
-  d.shear_timestep_factor = dashpot_timestep_factor(properties_.shear_damping_ratio);
-  for (int end = 0; end < 2; ++end) {
-    const ShapeParameters& shape = properties_.shape[end];
-    auto& e = d.end[end];
-    e.has_shape = shape.equivalent_diameter > 0.0;
-    if (!e.has_shape) continue;
-    e.axes = semi_axes_eq5(shape);
-    e.is_sphere = e.axes.is_sphere();
-    e.sphere_curvature_sum = 2.0 / e.axes.a;
-  }
-  d.current = true;
-  derived_ = d;
+  derived_ = derive_law_coefficients(properties_);
+  derived_current_ = true;
 }
 
 bool HertzMorphModel::validate(ContactState& state, double /*timestep*/) {
@@ -280,38 +215,20 @@ bool HertzMorphModel::validate(ContactState& state, double /*timestep*/) {
   return checkActivity(state.gap);
 }
 
-// Sum of the two principal curvatures of one end at the contact (1/R_x + 1/R_y of Eq 13).
-// With a shape for this end, the article's way: the ellipsoid's own curvature at the contact
-// point the host gave in the end's body frame (2H, closed form); a sphere needs no point.
-// Without a shape, the host's principal curvatures (PFC's way: a ball 1/R, a facet 0).
-double HertzMorphModel::curvature_sum(int end, const EndGeometry& geometry) const {
-  const auto& e = derived_.end[end];
-  const auto which = [end] { return "end " + std::to_string(end + 1); };  // only for messages
-  if (e.has_shape) {
-    if (e.is_sphere) return e.sphere_curvature_sum;
-    if (!geometry.has_surface_point)
-      throw InputError(which() + " has an ellipsoid shape but the host gave no contact point in its body frame");
-    const Eigen::Vector3d& p = geometry.surface_point_body;
-    const double off_surface = implicit_surface(e.axes, p);
-    if (!(std::abs(off_surface) <= 1e-6))
-      throw InputError(which() + " contact point (" + format_number(p.x()) + ", " + format_number(p.y()) + ", " +
-                       format_number(p.z()) + ") m is not on its surface: x^2/a^2 + y^2/b^2 + z^2/c^2 - 1 = " +
-                       format_number(off_surface) + "; valid range is [-1e-6, 1e-6]");
-    return 2.0 * mean_curvature(e.axes, p);
-  }
-  const double sum = geometry.principal_curvature[0] + geometry.principal_curvature[1];
-  if (!(geometry.principal_curvature[0] >= 0.0 && geometry.principal_curvature[1] >= 0.0 && std::isfinite(sum)))
-    throw InputError(which() + " principal curvatures (" + format_number(geometry.principal_curvature[0]) + ", " +
-                     format_number(geometry.principal_curvature[1]) + ") 1/m are invalid; valid range is [0, inf) each");
-  return sum;
+namespace {
+// One end's curvature sum from what the host gave for it (hertzmorph_law.h).
+double curvature_sum(const LawCoefficients::End& e, int end, const EndGeometry& geometry) {
+  return end_curvature_sum(e, end, geometry.has_surface_point ? &geometry.surface_point_body : nullptr,
+                           geometry.principal_curvature);
 }
+}  // namespace
 
 // The end's curvature tensor in the contact's shear axes (s, t), for the `elliptic` convention:
 // the ellipsoid's second fundamental form at the body-frame point; a sphere or an end without a
 // shape (the host's principal curvatures, whose directions PFC does not give) is isotropic.
 Eigen::Matrix2d HertzMorphModel::curvature_tensor(int end, const EndGeometry& geometry) const {
   const auto& e = derived_.end[end];
-  const double sum = curvature_sum(end, geometry);  // checks the point or the host curvatures
+  const double sum = curvature_sum(e, end, geometry);  // checks the point or the host curvatures
   if (e.has_shape && !e.is_sphere) {
     if (!geometry.has_shear_axes || !geometry.shear_s_body.allFinite() || !geometry.shear_t_body.allFinite())
       throw InputError("end " + std::to_string(end + 1) +
@@ -322,110 +239,37 @@ Eigen::Matrix2d HertzMorphModel::curvature_tensor(int end, const EndGeometry& ge
   return Eigen::Matrix2d::Identity() * (0.5 * sum);
 }
 
-// Invariant: a call that throws leaves the model as it was (results are built on a copy).
+// Invariant: a call that throws leaves the model as it was (results are built on a copy). The
+// steps are the functions of hertzmorph_law.h, which the batch law runs too.
 bool HertzMorphModel::forceDisplacementLaw(ContactState& state, double timestep) {
-  if (!derived_.current) update_derived();
+  if (!derived_current_) update_derived();
   require("gap", state.gap, any_finite("m"));
   if (!checkActivity(state.gap)) {
     resetForcesAndMoments();
     return false;
   }
-  const ModelProperties& p = properties_;
+  const LawCoefficients& k = derived_;
   const Eigen::Vector3d& du = state.relative_translation_increment;
-  if (!du.allFinite())
-    throw InputError("relative_translation_increment = (" + format_number(du.x()) + ", " + format_number(du.y()) +
-                     ", " + format_number(du.z()) + ") m is not finite; valid range is finite values");
-  const bool damped = p.normal_damping_ratio > 0.0 || p.shear_damping_ratio > 0.0;
-  if (damped) {
-    if (!(timestep > 0.0 && std::isfinite(timestep))) throw_out_of_range("timestep", timestep, positive("s"));
-    if (!(state.effective_mass > 0.0 && std::isfinite(state.effective_mass)))
-      throw_out_of_range("effective_mass", state.effective_mass, positive("kg"));
-  }
+  check_law_motion(k, du, state.effective_mass, timestep);
   ContactResults r = results_;
-  const Eigen::Vector2d shear_increment = du.tail<2>();
-  r.overlap = p.reference_gap - state.gap;
-  if (p.convention == Convention::elliptic) {
+  r.overlap = k.reference_gap - state.gap;
+  if (k.convention == Convention::elliptic) {
     // The relative curvature (sum of the two tensors in the common shear axes): h = A x^2 + B y^2.
     const Eigen::Vector2d ab =
         elliptic::half_principal(curvature_tensor(0, state.end1) + curvature_tensor(1, state.end2));
     if (!(ab.x() > 0.0))
       throw InputError("contact curvature: the relative curvature's smaller principal value is " +
                        format_number(2.0 * ab.x()) + " 1/m; valid range is (0, inf) (flat or saddle-shaped gap)");
-    const elliptic::EllipticContact contact = elliptic::hertz_force(
-        derived_.effective_modulus, ab.x(), ab.y(), r.overlap, r.eccentricity_squared);
+    const elliptic::EllipticContact contact =
+        elliptic::hertz_force(k.effective_modulus, ab.x(), ab.y(), r.overlap, r.eccentricity_squared);
     r.effective_radius = 2.0 * contact.equivalent_radius;  // in Eq 13's scale: R for equal spheres
     r.hertz_force = contact.force;
     r.eccentricity_squared = contact.eccentricity_squared;
   } else {
-    const double curvature_1 = curvature_sum(0, state.end1);
-    const double curvature_2 = curvature_sum(1, state.end2);
-    if (!(curvature_1 + curvature_2 > 0.0))
-      throw InputError("contact curvature: the two ends' curvature sums add to " +
-                       format_number(curvature_1 + curvature_2) +
-                       " 1/m; valid range is (0, inf) (two flat ends have no effective radius)");
-    r.effective_radius = effective_radius_eq13(curvature_1, curvature_2);
-    r.hertz_force = hertz_normal_force_eq15(p.convention, derived_.effective_modulus, r.effective_radius, r.overlap);
+    circular_hertz(k, curvature_sum(k.end[0], 0, state.end1), curvature_sum(k.end[1], 1, state.end2), r);
   }
-  r.normal_stiffness = normal_stiffness_eq18(derived_.effective_modulus, r.effective_radius, r.overlap);
-  r.shear_stiffness = shear_stiffness_eq21(derived_.shear_stiffness_prefactor, r.effective_radius, r.hertz_force);
-
-  // Dashpots (Eqs 19, 26) cost nothing when their ratio is zero.
-  r.normal_dashpot_force = 0.0;
-  if (p.normal_damping_ratio > 0.0) {
-    r.normal_dashpot_force = normal_dashpot_force_eq19(p.normal_damping_ratio, state.effective_mass,
-                                                       r.normal_stiffness, -du.x() / timestep);
-    if ((p.dashpot_mode == 1 || p.dashpot_mode == 3) && r.hertz_force + r.normal_dashpot_force < 0.0)
-      r.normal_dashpot_force = -r.hertz_force;
-  }
-  const Eigen::Vector2d previous_shear = r.shear_force;
-  if (!state.can_fail) {
-    // PFC's `model solve elastic`: the Mindlin spring without the Coulomb cap, nothing slips.
-    r.shear_force -= r.shear_stiffness * shear_increment;  // Eq 20
-    r.slipping = false;
-  } else if (p.friction > 0.0) {
-    const ShearUpdate update =
-        shear_force_eq23(r.shear_force, shear_increment, r.shear_stiffness, p.friction, r.hertz_force);
-    r.shear_force = update.force;
-    r.slipping = update.slipping;
-  } else {
-    // Frictionless: no shear force and no shear history. Any tangential motion is sliding (the
-    // Coulomb limit is zero), so no shear dashpot acts either, as in Eq 23 with mu = 0.
-    r.shear_force.setZero();
-    r.slipping = shear_increment.squaredNorm() > 0.0;
-  }
-  // Modes 2 and 3 (the default 2): while slipping the tangential force is the Coulomb force alone,
-  // no shear dashpot on top of it, so that |F_s| never exceeds mu F_n. Modes 0 and 1 keep it.
-  r.shear_dashpot_force.setZero();
-  if (p.shear_damping_ratio > 0.0 && !(r.slipping && p.dashpot_mode >= 2))
-    r.shear_dashpot_force = shear_dashpot_force_eq26(p.shear_damping_ratio, state.effective_mass, r.shear_stiffness,
-                                                     shear_increment / timestep);
-  const double tangent = hertz_tangent_stiffness(r.hertz_force, r.overlap);
-  r.timestep_stiffness = {std::max(tangent, r.normal_stiffness) * derived_.normal_timestep_factor,
-                          r.shear_stiffness * derived_.shear_timestep_factor};
-
   ContactEnergies e = energies_ ? *energies_ : ContactEnergies{};  // committed with the results
-  if (state.energy_tracking) {
-    e.strain = normal_strain_energy(r.hertz_force, r.overlap) + shear_strain_energy(r.shear_force, r.shear_stiffness);
-    e.dashpot -= r.normal_dashpot_force * du.x() + r.shear_dashpot_force.dot(shear_increment);
-    if (r.slipping && r.shear_stiffness > 0.0) {
-      // Shear displacement not taken up elastically is slip; it dissipates the mean force times it.
-      const Eigen::Vector2d elastic_increment = -(r.shear_force - previous_shear) / r.shear_stiffness;
-      const Eigen::Vector2d slip_increment = shear_increment - elastic_increment;
-      // Only dissipation accumulates (PFC clamps the increment the same way).
-      e.slip -= std::min(0.0, 0.5 * (previous_shear + r.shear_force).dot(slip_increment));
-    }
-  }
-  // Finite inputs can still overflow the law (an overlap, a modulus, a curvature, an increment or a
-  // timestep near double's limits): refuse the step rather than store an infinite or NaN result.
-  // Any NaN or infinity makes this sum non-finite (so might an overflow of the sum alone: then the
-  // named check finds nothing and the step goes on).
-  const double magnitude_sum = std::abs(r.overlap) + std::abs(r.effective_radius) + std::abs(r.hertz_force) +
-                               std::abs(r.normal_dashpot_force) + std::abs(r.normal_stiffness) +
-                               std::abs(r.shear_stiffness) + r.shear_force.cwiseAbs().sum() +
-                               r.shear_dashpot_force.cwiseAbs().sum() + std::abs(r.timestep_stiffness.normal) +
-                               std::abs(r.timestep_stiffness.shear) + std::abs(e.strain) + std::abs(e.slip) +
-                               std::abs(e.dashpot);
-  if (!std::isfinite(magnitude_sum)) check_results_finite(r, e, state, p.reference_gap, timestep);
+  mindlin_step(k, state.gap, du, state.effective_mass, timestep, state.can_fail, state.energy_tracking, r, e);
   if (state.energy_tracking) {
     if (!energies_) energies_ = std::make_unique<ContactEnergies>();
     *energies_ = e;
@@ -434,16 +278,7 @@ bool HertzMorphModel::forceDisplacementLaw(ContactState& state, double timestep)
   return true;
 }
 
-void HertzMorphModel::resetForcesAndMoments() {
-  results_.hertz_force = 0.0;
-  results_.normal_dashpot_force = 0.0;
-  results_.shear_force.setZero();
-  results_.shear_dashpot_force.setZero();
-  results_.slipping = false;
-  results_.overlap = 0.0;
-  results_.timestep_stiffness = {};
-  if (energies_) energies_->strain = 0.0;
-}
+void HertzMorphModel::resetForcesAndMoments() { reset_law_results(results_, energies_.get()); }
 
 Eigen::Vector3d HertzMorphModel::getForce() const { return total_force(results_); }
 
@@ -497,7 +332,7 @@ void HertzMorphModel::setForce(const Eigen::Vector3d& local_force, double gap) {
   double reference_gap = properties_.reference_gap;
   if (local_force.x() > 0.0) {
     // The overlap at which Eq 15 gives this force with the contact's current effective radius.
-    if (!derived_.current) update_derived();
+    if (!derived_current_) update_derived();
     if (!(results_.effective_radius > 0.0) || properties_.convention == Convention::elliptic)
       throw InputError("setForce: a normal force needs the contact's effective radius from a step of the law "
                        "(and is not supported under the elliptic convention); valid normal force before that is 0");
@@ -507,6 +342,7 @@ void HertzMorphModel::setForce(const Eigen::Vector3d& local_force, double gap) {
     require("setForce: reference_gap", reference_gap, kReferenceGapRange);
   }
   properties_.reference_gap = reference_gap;
+  derived_current_ = false;  // the law's copy of the reference gap
   results_.shear_force = local_force.tail<2>();
   results_.shear_dashpot_force.setZero();
   results_.normal_dashpot_force = 0.0;
@@ -635,7 +471,7 @@ void HertzMorphModel::restore(const std::string& archived) {
       scratch->energies_->dashpot = require("restore: dashpot energy", e.at("dashpot").get<double>(), any_finite("J"));
     }
     properties_ = scratch->properties_;
-    derived_ = DerivedCoefficients{};
+    derived_current_ = false;
     results_ = scratch->results_;
     energies_ = std::move(scratch->energies_);
   } catch (const InputError&) {

@@ -18,6 +18,7 @@ add_library(harness_core STATIC
   geometry/clump.cpp
   engine/integrator.cpp
   engine/walls.cpp
+  engine/batch_store.cpp
   engine/contact_table.cpp
   engine/scene.cpp
   engine/timestep.cpp

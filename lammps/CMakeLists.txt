@@ -10,7 +10,8 @@ add_executable(hertzmorph-lmp
   src/fix_hertzmorph_nve.cpp
   src/fix_hertzmorph_wall.cpp
   src/compute_hertzmorph.cpp
-  ${PROJECT_SOURCE_DIR}/contactmodel/hertzmorph_model.cpp)
+  ${PROJECT_SOURCE_DIR}/contactmodel/hertzmorph_model.cpp
+  ${PROJECT_SOURCE_DIR}/contactmodel/hertzmorph_law.cpp)
 target_include_directories(hertzmorph-lmp PRIVATE src ${PROJECT_SOURCE_DIR}/contactmodel)
 # LAMMPS's headers as SYSTEM headers (an imported target's include directories are): they do not
 # build warning-free with -Wall -Wextra -Wpedantic.

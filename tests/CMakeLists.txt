@@ -6,7 +6,8 @@ target_link_libraries(test_main PUBLIC Catch2::Catch2)
 # A shared library that is not a contact-model plugin (no entry points), for the host's refusal test.
 add_library(not_a_plugin MODULE not_a_plugin.cpp)
 # The project's model behind a wrapper that records the host's lifecycle calls (test_lifecycle).
-add_library(recording_plugin MODULE recording_plugin.cpp ${PROJECT_SOURCE_DIR}/contactmodel/hertzmorph_model.cpp)
+add_library(recording_plugin MODULE recording_plugin.cpp ${PROJECT_SOURCE_DIR}/contactmodel/hertzmorph_model.cpp
+  ${PROJECT_SOURCE_DIR}/contactmodel/hertzmorph_law.cpp)
 set_target_properties(recording_plugin PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 target_compile_definitions(recording_plugin PRIVATE HERTZMORPH_BUILDING_PLUGIN)
 target_include_directories(recording_plugin PRIVATE ${PROJECT_SOURCE_DIR}/contactmodel)
@@ -143,7 +144,8 @@ endif()
 
 # Issue 15 (docs/reliability.md, "Failure classes"): test_reliability (Catch2) and the command-line
 # classes below. The hostile plugin misbehaves on command (HERTZMORPH_HOSTILE, tests/hostile_plugin.cpp).
-add_library(hostile_plugin MODULE hostile_plugin.cpp ${PROJECT_SOURCE_DIR}/contactmodel/hertzmorph_model.cpp)
+add_library(hostile_plugin MODULE hostile_plugin.cpp ${PROJECT_SOURCE_DIR}/contactmodel/hertzmorph_model.cpp
+  ${PROJECT_SOURCE_DIR}/contactmodel/hertzmorph_law.cpp)
 set_target_properties(hostile_plugin PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 target_compile_definitions(hostile_plugin PRIVATE HERTZMORPH_BUILDING_PLUGIN)
 target_include_directories(hostile_plugin PRIVATE ${PROJECT_SOURCE_DIR}/contactmodel)

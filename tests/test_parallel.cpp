@@ -1,5 +1,6 @@
-// Threads and specialised kernels change how the work is done, never the result: a scene stepped on
-// 1, 2 or 3 threads, or with the specialised kernels switched off, ends in the same state bit for bit
+// Threads, specialised kernels and the contact-law path (the plugin's batch law or PFC's
+// per-contact calls) change how the work is done, never the result: a scene stepped on 1, 2 or 3
+// threads, with the specialised kernels switched off, or on either path, ends in the same state bit for bit
 // (the whole saved state: positions, orientations, momenta, every contact's frame and its model's
 // history, written as shortest round-trip doubles). Also a settled bed for `harness bench bed`.
 #include <catch2/catch.hpp>
@@ -24,9 +25,18 @@ const host::PluginLibrary& library() {
 
 // A confined, jittered lattice of 64 bodies under gravity, Table 1 material (friction, dashpots),
 // the walls frictional, stepped 400 times at 2e-7 s from a start with random velocities and spins.
-std::string run(const ShapeParameters& shape, int threads, bool specialise, Convention convention = Convention::paper) {
-  const host::ModelPtr prototype = library().create_instance();
-  engine::Scene scene(*prototype, Material{}, convention);
+// The prototype is the checked one, as the harness runs it: it carries the plugin's batch law.
+struct Run {
+  int threads = 1;
+  bool specialise = true;
+  Convention convention = Convention::paper;
+  engine::ContactKernel kernel = engine::ContactKernel::batch;
+  int clump_spheres = 0;   // > 0: every body a clump of this many pebbles
+  bool pebble_curvature = false;
+};
+std::string run(const ShapeParameters& shape, const Run& r) {
+  const host::ModelPtr prototype = library().create_checked_instance();
+  engine::Scene scene(*prototype, Material{}, r.convention);
   experiments::LatticePackConfig config;
   config.shape = shape;
   config.count = 64;
@@ -35,9 +45,13 @@ std::string run(const ShapeParameters& shape, int threads, bool specialise, Conv
   experiments::build_lattice_pack(scene, config);
   for (engine::Wall& wall : scene.walls) wall.friction = 0.3;
   scene.settings.gravity = Eigen::Vector3d(0.0, 0.0, -9.81);
-  scene.settings.threads = threads;
-  scene.settings.specialise = specialise;
+  scene.settings.threads = r.threads;
+  scene.settings.specialise = r.specialise;
+  scene.settings.kernel = r.kernel;
+  scene.settings.pebble_curvature = r.pebble_curvature;
   scene.settings.energy_tracking = true;
+  if (r.clump_spheres > 0)
+    for (std::size_t i = 0; i < scene.bodies.size(); ++i) scene.make_clump(i, r.clump_spheres);
   for (std::size_t i = 0; i < scene.bodies.size(); ++i) {
     const double s = std::sin(1.0 + static_cast<double>(i)), c = std::cos(2.0 + 3.0 * static_cast<double>(i));
     scene.bodies.velocity[i] = Eigen::Vector3d(0.02 * s, -0.02 * c, 0.01 * s * c);
@@ -46,7 +60,27 @@ std::string run(const ShapeParameters& shape, int threads, bool specialise, Conv
   scene.initialise(2e-7);
   for (int k = 0; k < 400; ++k) scene.step(2e-7);
   REQUIRE(scene.active_contacts() > 50);  // the comparison covers many contacts
+  // The path asked for is the path taken (the batch law runs every convention but elliptic).
+  const bool batch = r.kernel == engine::ContactKernel::batch && r.convention != Convention::elliptic;
+  REQUIRE(scene.kernel() == (batch ? engine::ContactKernel::batch : engine::ContactKernel::pfc));
   return scene.save_state().dump();
+}
+
+std::string run(const ShapeParameters& shape, int threads, bool specialise, Convention convention = Convention::paper) {
+  Run r;
+  r.threads = threads;
+  r.specialise = specialise;
+  r.convention = convention;
+  return run(shape, r);
+}
+
+std::string run(const ShapeParameters& shape, engine::ContactKernel kernel, Convention convention = Convention::paper,
+                int threads = 1) {
+  Run r;
+  r.kernel = kernel;
+  r.convention = convention;
+  r.threads = threads;
+  return run(shape, r);
 }
 
 }  // namespace
@@ -73,6 +107,25 @@ TEST_CASE("specialised kernels give the general kernels' result bit for bit") {
   CHECK(run(p3, 1, false) == run(p3, 1, true));
   // The elliptic convention keeps the shear axes: still identical.
   CHECK(run(p3, 2, false, Convention::elliptic) == run(p3, 1, true, Convention::elliptic));
+}
+
+TEST_CASE("the plugin's batch law and PFC's per-contact calls give the same bits") {
+  using engine::ContactKernel;
+  const ShapeParameters p1{1.0, 1.0, 0.0063}, p3{0.5, 0.25, 0.0063};
+  // Ellipsoids (curvature from the body-frame points), spheres (spheres-only scene), both conventions
+  // the batch law runs; friction, dashpots, energies and frictional walls on; two threads too.
+  CHECK(run(p3, ContactKernel::batch) == run(p3, ContactKernel::pfc));
+  CHECK(run(p3, ContactKernel::batch, Convention::hertz) == run(p3, ContactKernel::pfc, Convention::hertz));
+  CHECK(run(p1, ContactKernel::batch) == run(p1, ContactKernel::pfc));
+  CHECK(run(p3, ContactKernel::batch, Convention::paper, 2) == run(p3, ContactKernel::pfc, Convention::paper, 1));
+  // Clumps: the ellipsoid's curvature where a pebble's normal meets it, or the host's pebble curvature.
+  for (const bool pebble_curvature : {false, true}) {
+    Run batch, pfc;
+    batch.clump_spheres = pfc.clump_spheres = 5;
+    batch.pebble_curvature = pfc.pebble_curvature = pebble_curvature;
+    pfc.kernel = ContactKernel::pfc;
+    CHECK(run(p3, batch) == run(p3, pfc));
+  }
 }
 
 TEST_CASE("bench bed: a small bed settles in the box, is cached, and is timed") {

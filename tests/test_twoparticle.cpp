@@ -149,3 +149,29 @@ TEST_CASE("elliptic convention: side by side, parallel and crossed prolate pairs
   // Against Eq 13 (`hertz`) the parallel pair's force is sqrt((c/2)/(R_m/2)) * factor(4) higher.
   CHECK(parallel_force / h.hertz.dem == Approx(std::sqrt((c / 2) * (1.0 / a + a / (c * c))) * elliptic::ellipticity_factor(4.0)).epsilon(1e-8));
 }
+
+TEST_CASE("two-particle test: the plugin's batch law and PFC's per-contact calls give the same bits") {
+  // The checked prototype carries the plugin's batch law (the harness's way); the summary and the
+  // whole history, every double written shortest round-trip, must match byte for byte.
+  const host::PluginLibrary library(HERTZMORPH_TEST_PLUGIN_PATH);
+  const host::ModelPtr prototype = library.create_checked_instance();
+  REQUIRE(library.batch_law() != nullptr);
+  const io::ShapeLibrary shapes = io::load_shapes(io::default_data_directory() + "/shapes.json");
+  for (const char* name : {"P1", "P3", "S5"}) {
+    for (const bool clump : {false, true}) {
+      experiments::TwoParticleConfig config;
+      config.shape_name = name;
+      config.shape = shapes.find(name);
+      config.material.normal_damping_ratio = config.material.shear_damping_ratio = 0.2;  // the dashpots too
+      if (clump) config.geometry = experiments::TwoParticleGeometry::clump;
+      config.kernel = engine::ContactKernel::batch;
+      const auto batch = experiments::run_twoparticle(*prototype, config);
+      config.kernel = engine::ContactKernel::pfc;
+      const auto pfc = experiments::run_twoparticle(*prototype, config);
+      INFO(name << (clump ? " clump" : " exact"));
+      REQUIRE(batch.history.size() > 100);
+      CHECK(experiments::history_csv(batch) == experiments::history_csv(pfc));
+      CHECK(experiments::summary_json(batch).dump() == experiments::summary_json(pfc).dump());
+    }
+  }
+}

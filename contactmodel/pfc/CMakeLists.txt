@@ -22,7 +22,8 @@ target_link_libraries(pfc_sdk_standin PUBLIC Qt5::Core)
 add_library(contactmodelmechanical3dhertzmorph_pfc MODULE
   contactmodelhertzmorph.cpp
   contactmodelhertzmorph_exports.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/../hertzmorph_model.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/../hertzmorph_model.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/../hertzmorph_law.cpp)
 set_target_properties(contactmodelmechanical3dhertzmorph_pfc PROPERTIES
   PREFIX ""
   OUTPUT_NAME contactmodelmechanical3dhertzmorph007

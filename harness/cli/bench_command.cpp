@@ -7,6 +7,7 @@
 #include <iostream>
 #include <thread>
 
+#include "engine/contact_table.h"
 #include "experiments/bed.h"
 #include "experiments/bench_suite.h"
 #include "hertzmorph/input_error.h"
@@ -90,6 +91,7 @@ int run_bed(const Paths& paths, const BedOptions& o) {
     after.walls = scene.walls;
     after.settings.threads = o.threads;
     after.settings.specialise = !o.no_skips;
+    after.settings.kernel = *engine::parse_kernel(o.kernel);
     after.settings.gravity = scene.settings.gravity;
     after.initialise(config.timestep);
     for (std::uint64_t k = 0; k < o.steps; ++k) after.step(config.timestep);
@@ -109,6 +111,8 @@ int run_bed(const Paths& paths, const BedOptions& o) {
   engine::SceneSettings settings;
   settings.threads = o.threads;
   settings.specialise = !o.no_skips;
+  settings.kernel = *engine::parse_kernel(o.kernel);  // one of the choices: checked when parsed
+  const engine::ContactKernel kernel = engine::ContactTable::kernel_for(*prototype, config.convention, settings.kernel);
   const experiments::BedTiming t =
       experiments::time_bed(*prototype, material, config, state, o.steps, o.repeat, settings);
   const double contacts_per_particle = static_cast<double>(t.contacts) / static_cast<double>(t.particles);
@@ -131,6 +135,7 @@ int run_bed(const Paths& paths, const BedOptions& o) {
         {"threads", o.threads},
         {"deterministic", true},
         {"specialised_kernels", settings.specialise},
+        {"kernel", engine::kernel_name(kernel)},
         {"hardware_threads", std::thread::hardware_concurrency()},
         {"contacts", t.contacts},
         {"body_contacts", t.body_contacts},
@@ -141,6 +146,9 @@ int run_bed(const Paths& paths, const BedOptions& o) {
         {"wall_seconds", t.median_seconds},
         {"particle_steps_per_second", t.particle_steps_per_second},
         {"neighbour_list_rebuilds", t.neighbour_list_rebuilds},
+        {"contact_updates", t.contact_updates},
+        {"stage_seconds", {{"detect", t.stage_seconds.detect}, {"update", t.stage_seconds.update},
+                           {"accumulate", t.stage_seconds.accumulate}, {"integrate", t.stage_seconds.integrate}}},
         {"max_speed_at_end", t.max_speed},
         {"bed", {{"built_now", built}, {"fall_steps", report.fall_steps}, {"settle_steps", report.settle_steps},
                  {"unbalanced_force_ratio", report.unbalanced_force_ratio}, {"height", report.height},
@@ -157,9 +165,18 @@ int run_bed(const Paths& paths, const BedOptions& o) {
              contacts_per_particle, t.body_contacts, t.wall_contacts, coordination);
   std::string each;
   for (double s : t.seconds) each += fmt::format(" {:.4f}", s);
-  fmt::print("  {} steps of {:.3g} s on {} thread{}: wall seconds {:.4f} (median of {}:{})\n", o.steps,
-             config.timestep, o.threads, o.threads == 1 ? "" : "s", t.median_seconds, t.seconds.size(), each);
+  fmt::print("  {} steps of {:.3g} s on {} thread{}, {} kernel: wall seconds {:.4f} (median of {}:{})\n", o.steps,
+             config.timestep, o.threads, o.threads == 1 ? "" : "s", engine::kernel_name(kernel), t.median_seconds,
+             t.seconds.size(), each);
   fmt::print("  particle_steps_per_second {:.4g}\n", t.particle_steps_per_second);
+  // Each stage's share and its cost per contact update (staged contacts, summed over the steps).
+  const double updates = static_cast<double>(std::max<std::uint64_t>(1, t.contact_updates));
+  const engine::Scene::StageSeconds& s = t.stage_seconds;
+  fmt::print("  stages (medians): detect {:.4f} s, update {:.4f} s, accumulate {:.4f} s, integrate {:.4f} s; per "
+             "contact update ({:.3g} per particle-step): {:.0f}, {:.0f}, {:.0f}, {:.0f} ns\n",
+             s.detect, s.update, s.accumulate, s.integrate,
+             updates / (static_cast<double>(t.particles) * static_cast<double>(o.steps)), 1e9 * s.detect / updates,
+             1e9 * s.update / updates, 1e9 * s.accumulate / updates, 1e9 * s.integrate / updates);
   return 0;
 }
 
@@ -238,6 +255,7 @@ CLI::App* add_bench_command(CLI::App& app, BenchOptions& options, Paths& paths) 
   add_field_option(bed, flags, fields, "timestep", o.timestep, "timestep")->capture_default_str();
   bed->add_option("--seed", o.seed, "seed of the bed's lattice jitter and orientations")->capture_default_str();
   add_convention_option(bed, o.convention);
+  add_kernel_option(bed, o.kernel);
   bed->add_option("--cache", o.cache_dir, "directory for settled beds (default $XDG_CACHE_HOME/hertzmorph or ~/.cache/hertzmorph)");
   bed->add_flag("--no-skips", o.no_skips, "run the general kernels even where the scene allows specialised ones");
   bed->add_flag("--json", o.json, "print the result as JSON");

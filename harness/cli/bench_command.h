@@ -12,7 +12,7 @@
 namespace hertzmorph::cli {
 
 struct BedOptions {
-  std::string shape = "P3", convention = "paper", cache_dir, export_lammps;
+  std::string shape = "P3", convention = "paper", kernel = "batch", cache_dir, export_lammps;
   std::size_t particles = 1000;
   std::uint64_t steps = 5000, seed = 1;
   int threads = 1, repeat = 1;

@@ -25,6 +25,15 @@ void add_input_options(CLI::App* command, Paths& paths) {
   command->add_option("--material", paths.material, "material JSON (missing keys take Table 1)");
 }
 
+CLI::Option* add_kernel_option(CLI::App* command, std::string& kernel) {
+  return command
+      ->add_option("--kernel", kernel,
+                   "contact-law path: the plugin's batch law (where it has one) or PFC's per-contact calls; "
+                   "bit-identical results")
+      ->check(CLI::IsMember({"batch", "pfc"}))
+      ->capture_default_str();
+}
+
 CLI::Option* add_convention_option(CLI::App* command, std::string& convention) {
   std::vector<std::string> choices;
   const std::string list = kConventionChoices;  // "paper, hertz, elliptic"

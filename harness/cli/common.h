@@ -37,6 +37,8 @@ std::unique_ptr<host::PluginLibrary> load_plugin(const Paths& paths);  // defaul
 void add_input_options(CLI::App* command, Paths& paths);  // --shapes, --material
 // --convention, one of kConventionChoices (include/hertzmorph/force_law.h).
 CLI::Option* add_convention_option(CLI::App* command, std::string& convention);
+// --kernel batch|pfc (engine/contact_kernel.h): the path of the contact law.
+CLI::Option* add_kernel_option(CLI::App* command, std::string& kernel);
 
 // Repeatable AXIS:DEG turns about global x, y or z, applied in the order given (--rotate-*).
 Eigen::Quaterniond parse_rotations(const std::string& option, const std::vector<std::string>& specs);

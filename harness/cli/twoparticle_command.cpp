@@ -60,6 +60,7 @@ int run_twoparticle(const Paths& paths, const TwoParticleOptions& o) {
     config.shape = load_library(paths).find(o.shape);
   }
   config.convention = *parse_convention(o.convention);
+  config.kernel = *engine::parse_kernel(o.kernel);
   config.material = load_material(paths);
   config.timestep = o.timestep;  // checked by the experiment
   const auto library = load_plugin(paths);
@@ -116,6 +117,7 @@ CLI::App* add_twoparticle_command(CLI::App& app, TwoParticleOptions& o, Paths& p
   add_ranged_option(two, "--sphericity", o.sphericity, sphericity_index_range(), "custom particle: sphericity index S = ab/c^2");
   add_ranged_option(two, "--de", o.diameter, equivalent_diameter_range(), "custom particle: equivalent diameter D_e");
   add_convention_option(two, o.convention);
+  add_kernel_option(two, o.kernel);
   two->add_option("--rotate-lower", o.rotate_lower,
                   "turn the lower body: AXIS:DEG about global x|y|z (repeatable; y:90 lays it on its side)");
   two->add_option("--rotate-upper", o.rotate_upper, "turn the upper body: AXIS:DEG (repeatable)");

@@ -12,7 +12,7 @@
 namespace hertzmorph::cli {
 
 struct TwoParticleOptions {
-  std::string shape = "P3", convention = "paper", out_dir, geometry = "exact", curvature = "ellipsoid";
+  std::string shape = "P3", convention = "paper", kernel = "batch", out_dir, geometry = "exact", curvature = "ellipsoid";
   std::optional<double> omega, sphericity, diameter;
   std::vector<std::string> rotate_lower, rotate_upper;
   int spheres = 10;

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <fmt/format.h>
 
+#include "engine/parallel.h"
 #include "hertzmorph/rotation.h"
+#include "host/checked_model.h"
 #include "host/contact_axes.h"
 
 namespace hertzmorph::engine {
@@ -24,16 +26,36 @@ unsigned energy_index(const plugin::ContactModelMechanical& model, std::string_v
   return 0;
 }
 
+// The principal curvatures the host hands over for one end (PFC's way; a model with the end's
+// shape uses its own): a pebble's 1/r, a sphere's 1/R, an ellipsoid's at the point.
+PrincipalCurvatures host_curvatures(const EndInput& in) {
+  const SemiAxes& axes = *in.axes;
+  return in.pebble_radius > 0.0 ? PrincipalCurvatures{1.0 / in.pebble_radius, 1.0 / in.pebble_radius}
+         : axes.is_sphere()     ? PrincipalCurvatures{1.0 / axes.a, 1.0 / axes.a}
+                                : principal_curvatures(axes, in.point_body);
+}
+
+// Carries c's axes to the new normal (unless this update replaced them), then twists them by the
+// pair's mean spin about the normal (PFC's second turn of the contact frame), which turns the
+// stored shear force with the bodies.
+void carry_axes(ContactRecord& c, const ContactMotion& motion, double dt) {
+  if (!c.axes_replaced) c.axes = host::transport_axes(c.axes, motion.normal);
+  if (const double twist = motion.spin.dot(c.axes.normal) * dt; twist != 0.0) {
+    double co = 1.0, si = 0.0;
+    small_angle_cos_sin(twist, co, si);
+    const Eigen::Vector3d s_axis = co * c.axes.shear_s + si * c.axes.shear_t;
+    c.axes.shear_t = c.axes.normal.cross(s_axis);
+    c.axes.shear_s = s_axis;
+  }
+}
+
 // One end's geometry for the model, its shear axes from the contact's local axes.
 void describe_end(plugin::EndGeometry& end, const EndInput& in, const plugin::LocalAxes& local) {
-  const SemiAxes& axes = *in.axes;
-  const PrincipalCurvatures k = in.pebble_radius > 0.0 ? PrincipalCurvatures{1.0 / in.pebble_radius, 1.0 / in.pebble_radius}
-                                : axes.is_sphere()     ? PrincipalCurvatures{1.0 / axes.a, 1.0 / axes.a}
-                                                       : principal_curvatures(axes, *in.point_body);
+  const PrincipalCurvatures k = host_curvatures(in);
   end.principal_curvature[0] = k.major;
   end.principal_curvature[1] = k.minor;
-  if (in.point_body != nullptr) {
-    end.surface_point_body = *in.point_body;
+  if (in.has_point_body) {
+    end.surface_point_body = in.point_body;
     end.has_surface_point = true;
   }
   if (in.rotation != nullptr) {
@@ -45,8 +67,10 @@ void describe_end(plugin::EndGeometry& end, const EndInput& in, const plugin::Lo
 
 }  // namespace
 
-ContactTable::ContactTable(const plugin::ContactModelMechanical& prototype, Convention convention)
+ContactTable::ContactTable(const plugin::ContactModelMechanical& prototype, Convention convention,
+                           ContactKernel kernel)
     : prototype_(prototype), convention_(convention) {
+  select_kernel(kernel);
   activity_distance_ = std::max(0.0, prototype.getActivityDistance());
   energy_index_ = {energy_index(prototype, "strain"), energy_index(prototype, "slip"), energy_index(prototype, "dashpot")};
   index_ = {resolve(prototype, "convention"),           resolve(prototype, "young_modulus_1"),
@@ -57,6 +81,30 @@ ContactTable::ContactTable(const plugin::ContactModelMechanical& prototype, Conv
             resolve(prototype, "equivalent_diameter_1"), resolve(prototype, "aspect_ratio_2"),
             resolve(prototype, "sphericity_2"),         resolve(prototype, "equivalent_diameter_2"),
             prototype.getPropertyIndex("normal_dashpot_force"), prototype.getPropertyIndex("effective_radius")};
+}
+
+ContactKernel ContactTable::kernel_for(const plugin::ContactModelMechanical& prototype, Convention convention,
+                                       ContactKernel requested) {
+  const plugin::BatchLaw* law = host::batch_law_of(prototype);
+  return requested == ContactKernel::batch && law != nullptr && law->supports(convention) ? ContactKernel::batch
+                                                                                          : ContactKernel::pfc;
+}
+
+void ContactTable::select_kernel(ContactKernel kernel) {
+  requested_ = kernel;
+  const plugin::BatchLaw* wanted = kernel_for(prototype_, convention_, kernel) == ContactKernel::batch
+                                        ? host::batch_law_of(prototype_)
+                                        : nullptr;
+  if (wanted == batch_) return;
+  if (batch_ != nullptr)
+    for (std::size_t i = 0; i < records_.size(); ++i) batch_store_model(i);
+  batch_ = wanted;
+  if (batch_ == nullptr) return;
+  store_.resize(records_.size());
+  for (std::size_t i = 0; i < records_.size(); ++i) {
+    batch_load_model(i);
+    records_[i].needs_validate = true;  // its coefficient set, at its next update
+  }
 }
 
 ContactRecord* ContactTable::find(std::uint64_t key) {
@@ -96,34 +144,71 @@ ContactRecord& ContactTable::create(std::uint64_t key, std::uint32_t a, std::uin
   c.axes = host::initial_axes(normal);
   c.needs_validate = true;  // validated with its first state (update), as PFC at creation
   records_.push_back(std::move(c));
+  staged_.emplace_back();
   lookup_[key] = records_.size() - 1;
+  if (batch_ != nullptr) {
+    store_.resize(records_.size());
+    batch_load_model(records_.size() - 1);
+  }
   return records_.back();
 }
 
-bool ContactTable::update(ContactRecord& c, const ContactMotion& motion, const EndInput* end_1, const EndInput& end_2,
-                          double dt, bool energy_tracking, bool wall_results, std::uint64_t step) {
+void ContactTable::update_staged(double dt, bool energy_tracking, std::uint64_t step, int threads) {
+  prepare_staged();
+  const std::size_t count = staged_list_.size();
+  contact_updates_ += count;
+  if (batch_ == nullptr) {
+    parallel_for(count, threads, [&](std::size_t n) {
+      const std::uint32_t i = staged_list_[n];
+      update_pfc(records_[i], staged_[i], dt, energy_tracking, step);
+    });
+    return;
+  }
+  parallel_for(count, threads, [&](std::size_t n) { stage_batch_inputs(staged_list_[n], dt); });
+  // The law in chunks of contacts, each chunk one call; the first failure (in contact order) is
+  // rethrown, as on one thread.
+  constexpr std::size_t kChunk = 256;
+  const std::size_t chunks = (count + kChunk - 1) / kChunk;
+  const plugin::BatchArrays& arrays = store_.arrays();
+  parallel_for(chunks, threads, [&](std::size_t chunk) {
+    const std::size_t begin = chunk * kChunk;
+    std::size_t failed = 0;
+    batch_->update(store_.sets().data(), arrays, staged_list_.data() + begin, std::min(kChunk, count - begin), dt,
+                   energy_tracking, &failed);
+  });
+  parallel_for(count, threads, [&](std::size_t n) { read_batch_results(staged_list_[n], step); });
+}
+
+void ContactTable::prepare_staged() {
+  staged_list_.clear();
+  for (std::size_t i = 0; i < records_.size(); ++i) {
+    ContactRecord& c = records_[i];
+    if (!c.staged) continue;
+    c.staged = false;
+    staged_list_.push_back(static_cast<std::uint32_t>(i));
+    c.axes_replaced = c.active && c.axes.normal.dot(staged_[i].motion.normal) < kAxesReplacementCosine;
+    if (c.axes_replaced) replace_axes(c, staged_[i].motion.normal);
+    if (batch_ != nullptr && c.needs_validate) {
+      // The batch path's validate: the coefficients of the model's properties, shared by equal sets.
+      store_.coefficient_set()[i] = store_.intern(batch_->coefficients(host::unchecked(*c.model)));
+      c.needs_validate = false;
+    }
+  }
+}
+
+void ContactTable::update_pfc(ContactRecord& c, const ContactGeometry& g, double dt, bool energy_tracking,
+                              std::uint64_t step) {
+  const ContactMotion& motion = g.motion;
   c.gap = motion.gap;
   c.contact_point = motion.point;
-  if (c.axes.normal.dot(motion.normal) < kAxesReplacementCosine && c.active)
-    replace_axes(c, motion.normal);
-  else
-    c.axes = host::transport_axes(c.axes, motion.normal);
-  // PFC's second turn of the contact frame: the pair's mean spin about the normal twists the shear
-  // axes (and so the stored shear force) with the bodies.
-  if (const double twist = motion.spin.dot(c.axes.normal) * dt; twist != 0.0) {
-    double co = 1.0, si = 0.0;
-    small_angle_cos_sin(twist, co, si);
-    const Eigen::Vector3d s_axis = co * c.axes.shear_s + si * c.axes.shear_t;
-    c.axes.shear_t = c.axes.normal.cross(s_axis);
-    c.axes.shear_s = s_axis;
-  }
+  carry_axes(c, motion, dt);
   plugin::ContactState state;
   state.gap = motion.gap;
   state.relative_translation_increment = c.axes.to_local(motion.relative_velocity * dt);
   state.effective_mass = motion.effective_mass;
   state.energy_tracking = energy_tracking;
-  if (end_1 != nullptr) describe_end(state.end1, *end_1, c.axes);
-  describe_end(state.end2, end_2, c.axes);
+  if (g.has_end_1) describe_end(state.end1, g.end_1, c.axes);
+  describe_end(state.end2, g.end_2, c.axes);
   if (c.needs_validate) {
     c.model->validate(state, dt);
     c.needs_validate = false;
@@ -136,12 +221,13 @@ bool ContactTable::update(ContactRecord& c, const ContactMotion& motion, const E
     c.model->resetForcesAndMoments();
   }
   c.active = active;
-  if (!active) return false;
-  c.force = c.axes.to_global(c.model->getForce());  // on end 2
+  if (!active) return;
+  c.local_force = c.model->getForce();
+  c.force = c.axes.to_global(c.local_force);  // on end 2
   if (!c.force.allFinite())
     throw EngineError(fmt::format("step {}: contact force on body {} is not finite", step, c.b));
   c.moment_2 = c.axes.to_global(c.model->getMomentOn2());
-  if (wall_results) {
+  if (c.wall >= 0) {  // the wall servo's: the dashpot force it leaves out and its gain
     c.dashpot = 0.0;
     if (index_.normal_dashpot_force != 0) {
       const plugin::PropertyValue value = c.model->getProperty(index_.normal_dashpot_force);
@@ -151,10 +237,88 @@ bool ContactTable::update(ContactRecord& c, const ContactMotion& motion, const E
   } else {
     c.moment_1 = c.axes.to_global(c.model->getMomentOn1());
   }
-  return true;
 }
 
+void ContactTable::stage_batch_inputs(std::size_t i, double dt) {
+  ContactRecord& c = records_[i];
+  const ContactGeometry& g = staged_[i];
+  const ContactMotion& motion = g.motion;
+  c.gap = motion.gap;
+  c.contact_point = motion.point;
+  carry_axes(c, motion, dt);
+  store_.gap()[i] = motion.gap;
+  const Eigen::Vector3d increment = c.axes.to_local(motion.relative_velocity * dt);
+  for (int k = 0; k < 3; ++k) store_.increment()[3 * i + k] = increment[k];
+  store_.effective_mass()[i] = motion.effective_mass;
+  const plugin::LawCoefficients& coefficients = store_.sets()[store_.coefficient_set()[i]];
+  for (int end = 0; end < 2; ++end) {
+    const bool present = end == 1 || g.has_end_1;
+    const EndInput& in = end == 0 ? g.end_1 : g.end_2;
+    // The host's curvatures only for an end whose model has no shape (the law reads them only then).
+    const PrincipalCurvatures k = present && !coefficients.end[end].has_shape ? host_curvatures(in)
+                                                                               : PrincipalCurvatures{0.0, 0.0};
+    store_.host_curvature(end)[2 * i] = k.major;
+    store_.host_curvature(end)[2 * i + 1] = k.minor;
+    const bool has_point = present && in.has_point_body;
+    store_.has_surface_point(end)[i] = has_point ? 1 : 0;
+    if (has_point)
+      for (int k3 = 0; k3 < 3; ++k3) store_.surface_point(end)[3 * i + k3] = in.point_body[k3];
+  }
+}
+
+void ContactTable::read_batch_results(std::size_t i, std::uint64_t step) {
+  ContactRecord& c = records_[i];
+  const plugin::BatchArrays& a = store_.arrays();
+  c.active = a.active[i] != 0;
+  if (!c.active) return;
+  // getForce: the Hertz and dashpot forces, normal and shear, as the model sums them.
+  c.local_force = {a.hertz_force[i] + a.normal_dashpot_force[i], a.shear_force[2 * i] + a.shear_dashpot_force[2 * i],
+                   a.shear_force[2 * i + 1] + a.shear_dashpot_force[2 * i + 1]};
+  c.force = c.axes.to_global(c.local_force);
+  if (!c.force.allFinite())
+    throw EngineError(fmt::format("step {}: contact force on body {} is not finite", step, c.b));
+  if (!(c.local_force.cwiseAbs().maxCoeff() <= host::kMaxPluginForce))
+    throw host::PluginCallError(fmt::format("{}: batch law: contact force ({:.6g}, {:.6g}, {:.6g}) N on body {} is "
+                                            "beyond the limit of {:g} N per component",
+                                            host::label_of(prototype_), c.local_force.x(), c.local_force.y(),
+                                            c.local_force.z(), c.b, host::kMaxPluginForce));
+  c.moment_1.setZero();  // a batch law's models have no contact moments (batch_law.h)
+  c.moment_2.setZero();
+  if (c.wall >= 0) {
+    c.dashpot = a.normal_dashpot_force[i];
+    c.normal_stiffness = a.timestep_stiffness[2 * i];
+  }
+}
+
+void ContactTable::batch_store_model(std::size_t i) const {
+  batch_->store(store_.arrays(), i, host::unchecked(*records_[i].model));
+}
+
+void ContactTable::batch_load_model(std::size_t i) {
+  batch_->load(host::unchecked(*records_[i].model), store_.arrays(), i);
+  store_.arrays().active[i] = records_[i].active ? 1 : 0;
+}
+
+const plugin::ContactModelMechanical& ContactTable::model(const ContactRecord& c) const {
+  if (batch_ != nullptr) batch_store_model(index(c));
+  return *c.model;
+}
+
+plugin::EffectiveStiffness ContactTable::timestep_stiffness(const ContactRecord& c) const {
+  if (batch_ == nullptr) return c.model->getEffectiveTranslationalStiffness();
+  const std::size_t i = index(c);
+  return {store_.arrays().timestep_stiffness[2 * i], store_.arrays().timestep_stiffness[2 * i + 1]};
+}
+
+// A contact leaves (deleted, or its model handed over): its accumulated energies are kept.
 void ContactTable::retire(ContactRecord& c) {
+  if (batch_ != nullptr && !c.axes_replaced) {  // the arrays hold its energies (a hand-over: its model)
+    const plugin::BatchArrays& a = store_.arrays();
+    const std::size_t i = index(c);
+    if (energy_index_.dashpot != 0 && a.has_energies[i] != 0) retired_dashpot_energy_ += a.dashpot_energy[i];
+    if (energy_index_.slip != 0 && a.has_energies[i] != 0) retired_slip_energy_ += a.slip_energy[i];
+    return;
+  }
   if (energy_index_.dashpot != 0) retired_dashpot_energy_ += c.model->getEnergy(energy_index_.dashpot);
   if (energy_index_.slip != 0) retired_slip_energy_ += c.model->getEnergy(energy_index_.slip);
   c.model->resetForcesAndMoments();
@@ -165,6 +329,7 @@ void ContactTable::retire(ContactRecord& c) {
 // energies (propagateStateInformation adds them to the new model and zeroes the old one's); the old
 // model is then freed. The new model is validated before its first law call.
 void ContactTable::replace_axes(ContactRecord& c, const Eigen::Vector3d& normal) {
+  if (batch_ != nullptr) batch_store_model(index(c));  // the hand-over works on the models
   host::ModelPtr fresh = host::make_contact_model(*c.model);
   const plugin::LocalAxes fresh_axes = host::initial_axes(normal);
   fresh->propagateStateInformation(*c.model, c.axes, fresh_axes);
@@ -172,6 +337,7 @@ void ContactTable::replace_axes(ContactRecord& c, const Eigen::Vector3d& normal)
   c.model = std::move(fresh);
   c.axes = fresh_axes;
   c.needs_validate = true;
+  if (batch_ != nullptr) batch_load_model(index(c));
   ++axes_replacements_;
 }
 
@@ -182,16 +348,21 @@ void ContactTable::remove_stale(std::uint64_t pass, std::vector<std::int32_t>& p
       ++i;
       continue;
     }
+    c.axes_replaced = false;
     retire(c);
     lookup_.erase(key_of(c));
     if (c.pair_slot >= 0) pair_contact[c.pair_slot] = -1;
     if (i + 1 != records_.size()) {
       records_[i] = std::move(records_.back());
+      staged_[i] = staged_.back();
+      if (batch_ != nullptr) store_.move(records_.size() - 1, i);
       const ContactRecord& moved = records_[i];
       lookup_[key_of(moved)] = i;
       if (moved.pair_slot >= 0) pair_contact[moved.pair_slot] = static_cast<std::int32_t>(i);
     }
     records_.pop_back();
+    staged_.pop_back();
+    if (batch_ != nullptr) store_.resize(records_.size());
   }
 }
 
@@ -201,45 +372,57 @@ void ContactTable::begin_cycles() {
 
 void ContactTable::set_body_friction(double friction) {
   for (ContactRecord& c : records_)
-    if (c.wall < 0 && c.model->setProperty(index_.friction, friction)) c.needs_validate = true;
+    // PFC validates again where setProperty asks; the batch path's coefficients follow every change.
+    if (c.wall < 0 && (c.model->setProperty(index_.friction, friction) || batch_ != nullptr)) c.needs_validate = true;
 }
 
 void ContactTable::rebuild_lookup() {
   lookup_.clear();
+  staged_.assign(records_.size(), ContactGeometry{});
+  if (batch_ != nullptr) store_.resize(records_.size());
   for (std::size_t i = 0; i < records_.size(); ++i) {
     records_[i].pair_slot = -1;
+    records_[i].staged = false;
     lookup_[key_of(records_[i])] = i;
+    if (batch_ != nullptr) {
+      batch_load_model(i);
+      records_[i].needs_validate = true;  // its coefficient set, at its next update
+    }
   }
 }
 
 void ContactTable::clear() {
   records_.clear();
+  staged_.clear();
+  store_.resize(0);
   lookup_.clear();
 }
 
+// The sum over the contacts of one energy, after `sum` (the retired contacts' part), in contact order.
+double ContactTable::energy_sum(double sum, unsigned energy, const double* batch_energy) const {
+  if (energy == 0) return sum;
+  if (batch_ == nullptr) {
+    for (const ContactRecord& c : records_) sum += c.model->getEnergy(energy);
+    return sum;
+  }
+  const std::uint8_t* has_energies = store_.arrays().has_energies;
+  for (std::size_t i = 0; i < records_.size(); ++i) sum += has_energies[i] != 0 ? batch_energy[i] : 0.0;
+  return sum;
+}
+
 double ContactTable::dashpot_energy() const {
-  double sum = retired_dashpot_energy_;
-  if (energy_index_.dashpot != 0)
-    for (const ContactRecord& c : records_) sum += c.model->getEnergy(energy_index_.dashpot);
-  return sum;
+  return energy_sum(retired_dashpot_energy_, energy_index_.dashpot, store_.arrays().dashpot_energy);
 }
-
 double ContactTable::slip_energy() const {
-  double sum = retired_slip_energy_;
-  if (energy_index_.slip != 0)
-    for (const ContactRecord& c : records_) sum += c.model->getEnergy(energy_index_.slip);
-  return sum;
+  return energy_sum(retired_slip_energy_, energy_index_.slip, store_.arrays().slip_energy);
 }
-
 double ContactTable::strain_energy() const {
-  double sum = 0.0;
-  if (energy_index_.strain != 0)
-    for (const ContactRecord& c : records_) sum += c.model->getEnergy(energy_index_.strain);
-  return sum;
+  return energy_sum(0.0, energy_index_.strain, store_.arrays().strain_energy);
 }
 
 double ContactTable::effective_radius(const ContactRecord& c) const {
   if (index_.effective_radius == 0) return 0.0;
+  if (batch_ != nullptr) return store_.arrays().effective_radius[index(c)];
   const plugin::PropertyValue value = c.model->getProperty(index_.effective_radius);
   const auto* r = std::get_if<double>(&value);
   return r != nullptr ? *r : 0.0;

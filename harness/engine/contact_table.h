@@ -14,6 +14,9 @@
 #include <unordered_map>
 #include <vector>
 
+#include "engine/batch_store.h"
+#include "engine/contact_kernel.h"
+#include "hertzmorph/batch_law.h"
 #include "hertzmorph/contact_model_mechanical.h"
 #include "hertzmorph/ellipsoid.h"
 #include "hertzmorph/force_law.h"
@@ -45,11 +48,14 @@ struct alignas(64) ContactRecord {
   // PFC's lifecycle: the model is validated (with this step's state) before its next law call when
   // the contact is new, after a property change that asked for it, and at each begin_cycles().
   bool needs_validate = true;
+  bool staged = false;         // has this step's geometry (ContactTable::stage), until the update
+  bool axes_replaced = false;  // this update handed the contact to a new model on new axes
   std::uint64_t seen = 0;  // last pass this contact's pair was near
   // The last update's results in global axes, summed into bodies and walls in contact order.
   Eigen::Vector3d force = Eigen::Vector3d::Zero();     // N, on end 2
   Eigen::Vector3d moment_1 = Eigen::Vector3d::Zero();  // N m, the model's moments beyond the force's lever arm
   Eigen::Vector3d moment_2 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d local_force = Eigen::Vector3d::Zero();  // N, the same in local axes (normal, s, t)
   double dashpot = 0.0;           // N, the normal dashpot force (wall contacts: the servo leaves it out)
   double normal_stiffness = 0.0;  // N/m, the timestep stiffness (wall contacts: the servo's gain)
 };
@@ -83,14 +89,16 @@ struct ContactProperties {
   const ShapeParameters* shape_2 = nullptr;
 };
 
-// One end as the law sees it this step.
+// One end as the law sees it this step (values: staged from the detect stage to the update stage).
 struct EndInput {
-  const SemiAxes* axes = nullptr;               // the body's semi-axes
-  const Eigen::Vector3d* point_body = nullptr;  // the contact point on its surface, body frame; nullptr:
-                                                // a sphere in a spheres-only scene (no model needs it)
-  const Eigen::Matrix3d* rotation = nullptr;    // the body's rotation when the model needs the shear
-                                                // axes in the body frame (`elliptic`), else nullptr
-  double pebble_radius = 0.0;                   // > 0: the host hands this pebble's curvature 1/r
+  const SemiAxes* axes = nullptr;  // the body's semi-axes
+  // The contact point on its surface, body frame; absent for a sphere in a spheres-only scene (no
+  // model needs it).
+  Eigen::Vector3d point_body = Eigen::Vector3d::Zero();
+  bool has_point_body = false;
+  const Eigen::Matrix3d* rotation = nullptr;  // the body's rotation when the model needs the shear
+                                              // axes in the body frame (`elliptic`), else nullptr
+  double pebble_radius = 0.0;                 // > 0: the host hands this pebble's curvature 1/r
 };
 
 // One contact's geometry and motion this step, in global axes.
@@ -105,9 +113,25 @@ struct ContactMotion {
   Eigen::Vector3d spin = Eigen::Vector3d::Zero();
 };
 
+// What the detect stage hands the update stage for one contact (ContactTable::stage).
+struct ContactGeometry {
+  ContactMotion motion;
+  EndInput end_1, end_2;
+  bool has_end_1 = false;  // false: end 1 is a wall (no geometry of its own)
+};
+
 class ContactTable {
  public:
-  ContactTable(const plugin::ContactModelMechanical& prototype, Convention convention);
+  // `kernel`: the path wanted; kernel() says the one used (batch only where the plugin has one).
+  ContactTable(const plugin::ContactModelMechanical& prototype, Convention convention,
+               ContactKernel kernel = ContactKernel::batch);
+  ContactKernel kernel() const { return batch_ != nullptr ? ContactKernel::batch : ContactKernel::pfc; }
+  ContactKernel requested_kernel() const { return requested_; }
+  // Changes the path between updates: the state moves from the models into the arrays or back.
+  void select_kernel(ContactKernel kernel);
+  // The path a table of this prototype and convention runs when `requested` is asked for.
+  static ContactKernel kernel_for(const plugin::ContactModelMechanical& prototype, Convention convention,
+                                  ContactKernel requested);
 
   std::vector<ContactRecord>& records() { return records_; }
   const std::vector<ContactRecord>& records() const { return records_; }
@@ -123,13 +147,20 @@ class ContactTable {
   ContactRecord& create(std::uint64_t key, std::uint32_t a, std::uint32_t b, std::int32_t wall, std::int32_t pebble_a,
                         std::int32_t pebble_b, const ContactProperties& properties, const Eigen::Vector3d& normal);
 
-  // One update of c: its axes carried to the new normal and twisted (or replaced past
-  // kAxesReplacementCosine), validate when due, checkActivity, the law (or the reset of a contact
-  // that stopped being active); an active contact's results read back into c (global axes).
-  // `wall_results`: also the dashpot force and the normal stiffness (a wall servo's). Returns
-  // whether c is active. Throws EngineError (naming `step`) for a non-finite force.
-  bool update(ContactRecord& c, const ContactMotion& motion, const EndInput* end_1, const EndInput& end_2, double dt,
-              bool energy_tracking, bool wall_results, std::uint64_t step);
+  // The update stage's input for contact `index` (records() order). Safe from many threads at once
+  // for different contacts.
+  void stage(std::size_t index, const ContactGeometry& geometry) { staging(index) = geometry; }
+  // The same, filled in place: contact `index`'s input, reset, to be written by the caller.
+  ContactGeometry& staging(std::size_t index) {
+    records_[index].staged = true;
+    return staged_[index] = ContactGeometry{};
+  }
+  // The update stage: every staged contact's axes carried to its new normal and twisted (or
+  // replaced past kAxesReplacementCosine, in contact order), validate when due, checkActivity,
+  // the law (or the reset of a contact that stopped being active), and an active contact's results
+  // read back into its record (global axes); on `threads` threads. Throws EngineError (naming
+  // `step`) for a non-finite force, InputError for a state the law refuses.
+  void update_staged(double dt, bool energy_tracking, std::uint64_t step, int threads);
 
   // Deletes the contacts not seen since `pass` whose models agree (isOKToDelete), keeping their
   // energies; pair_contact (the broad phase's pair -> contact index) follows the moves.
@@ -138,7 +169,8 @@ class ContactTable {
   void begin_cycles();
   // Friction of every body-body contact's model (validated again where the model asks).
   void set_body_friction(double friction);
-  // After records() were replaced (a restore): the key lookup from them.
+  // After records() were replaced (a restore): the key lookup from them, and the batch path's
+  // arrays from their models.
   void rebuild_lookup();
   void clear();
 
@@ -155,9 +187,14 @@ class ContactTable {
 
   double activity_distance() const { return activity_distance_; }  // m, the model's, at least 0
   std::uint64_t axes_replacements() const { return axes_replacements_; }
+  std::uint64_t contact_updates() const { return contact_updates_; }  // staged contacts updated so far
   void set_axes_replacements(std::uint64_t count) { axes_replacements_ = count; }
-  // A numeric property of c's model by the index resolved at construction (0 if the model has none).
+  // c's R_m (Eq 13; 0 if the model has no such property) and timestep stiffness, as of its last update.
   double effective_radius(const ContactRecord& c) const;
+  plugin::EffectiveStiffness timestep_stiffness(const ContactRecord& c) const;
+  // c's model with its state as of the last update (the batch path writes its arrays' state into
+  // it first): for archives and property reads.
+  const plugin::ContactModelMechanical& model(const ContactRecord& c) const;
   const plugin::ContactModelMechanical& prototype() const { return prototype_; }
   Convention convention() const { return convention_; }
 
@@ -177,17 +214,34 @@ class ContactTable {
     unsigned strain = 0, slip = 0, dashpot = 0;
   };
   void retire(ContactRecord& c);
+  double energy_sum(double sum, unsigned energy, const double* batch_energy) const;
   void replace_axes(ContactRecord& c, const Eigen::Vector3d& normal);
-
+  std::size_t index(const ContactRecord& c) const { return static_cast<std::size_t>(&c - records_.data()); }
+  // The serial part of the update stage, in contact order: the list of staged contacts, hand-overs
+  // of axes, validation (the batch path: the coefficient sets).
+  void prepare_staged();
+  // The per-contact (PFC) update of c after prepare_staged.
+  void update_pfc(ContactRecord& c, const ContactGeometry& g, double dt, bool energy_tracking, std::uint64_t step);
+  // The batch path's parts: the frame and inputs of contact i, then its results.
+  void stage_batch_inputs(std::size_t i, double dt);
+  void read_batch_results(std::size_t i, std::uint64_t step);
+  void batch_store_model(std::size_t i) const;  // arrays -> model
+  void batch_load_model(std::size_t i);         // model -> arrays
   const plugin::ContactModelMechanical& prototype_;
   Convention convention_;
   PropertyIndices index_{};
   EnergyIndices energy_index_;
   double activity_distance_ = 0.0;
   std::vector<ContactRecord> records_;
+  std::vector<ContactGeometry> staged_;       // per record: this step's input (while records_[i].staged)
+  std::vector<std::uint32_t> staged_list_;    // the staged records of this update, in order
+  ContactKernel requested_ = ContactKernel::batch;
+  const plugin::BatchLaw* batch_ = nullptr;   // the plugin's batch law when the batch path runs
+  mutable BatchStore store_;                  // the batch path's state (mutable: model() stores into models)
   std::unordered_map<std::uint64_t, std::size_t> lookup_;
   double retired_dashpot_energy_ = 0.0, retired_slip_energy_ = 0.0;
   std::uint64_t axes_replacements_ = 0;
+  std::uint64_t contact_updates_ = 0;
 };
 
 }  // namespace hertzmorph::engine

@@ -1,6 +1,7 @@
 #include "engine/scene.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <fmt/format.h>
@@ -17,6 +18,14 @@ namespace {
 
 // A body's index must fit a contact key.
 static_assert(kMaxWalls < kKeyWallBase, "walls count down from the top of end 1's key bits");
+
+// Seconds since `start`, and start moved to now.
+double lap(std::chrono::steady_clock::time_point& start) {
+  const auto now = std::chrono::steady_clock::now();
+  const double seconds = std::chrono::duration<double>(now - start).count();
+  start = now;
+  return seconds;
+}
 
 }  // namespace
 
@@ -61,7 +70,7 @@ double Scene::critical_timestep() const {
   };
   for (const ContactRecord& c : table_.records()) {
     if (!c.active) continue;
-    const plugin::EffectiveStiffness k = c.model->getEffectiveTranslationalStiffness();
+    const plugin::EffectiveStiffness k = table_.timestep_stiffness(c);
     add(c.b, c, k);
     if (c.wall < 0) add(c.a, c, k);
   }
@@ -104,12 +113,13 @@ ContactRecord& Scene::find_or_create(std::uint64_t key, std::uint32_t a, std::ui
   return c;
 }
 
-void Scene::update_contact(ContactRecord& c, double gap, const Eigen::Vector3d& normal, const Eigen::Vector3d& point,
-                           const Eigen::Vector3d* surface_a, const Eigen::Vector3d& surface_b, double dt,
-                           double pebble_radius_a, double pebble_radius_b, double mass_share) {
+void Scene::stage_contact(ContactRecord& c, double gap, const Eigen::Vector3d& normal, const Eigen::Vector3d& point,
+                          const Eigen::Vector3d* surface_a, const Eigen::Vector3d& surface_b, double pebble_radius_a,
+                          double pebble_radius_b, double mass_share) {
   c.seen = passes_ + 1;
   const std::size_t b = c.b;
-  ContactMotion motion;
+  ContactGeometry& g = table_.staging(static_cast<std::size_t>(&c - table_.records().data()));
+  ContactMotion& motion = g.motion;
   motion.gap = gap;
   motion.normal = normal;
   motion.point = point;
@@ -137,19 +147,40 @@ void Scene::update_contact(ContactRecord& c, double gap, const Eigen::Vector3d& 
   }
   // Shear axes in the body frames only for a model that uses the curvature's orientation.
   const bool shear_axes = convention_ == Convention::elliptic || !settings.specialise;
-  EndInput end_1, end_2;
-  if (c.wall < 0) end_1 = {&bodies.axes[c.a], surface_a, shear_axes ? &rotation_[c.a] : nullptr, pebble_radius_a};
-  end_2 = {&bodies.axes[b], spheres_only_ ? nullptr : &surface_b, shear_axes ? &rotation_[b] : nullptr, pebble_radius_b};
-  if (!table_.update(c, motion, c.wall < 0 ? &end_1 : nullptr, end_2, dt, settings.energy_tracking, c.wall >= 0, steps_ + 1))
-    return;
-  const double shortest =
-      c.wall >= 0 ? bodies.axes[b].shortest() : std::min(bodies.axes[b].shortest(), bodies.axes[c.a].shortest());
-  if (-gap > settings.overlap_limit * shortest)
-    throw EngineError(fmt::format(
-        "step {}, t = {:.6g} s: contact {} - body {}: overlap {:.4g} m exceeds {} x the shortest semi-axis "
-        "({:.4g} m); the timestep {:.3g} s is too large or the bodies move too fast",
-        steps_ + 1, time_ + dt, c.wall >= 0 ? fmt::format("wall {}", c.wall) : fmt::format("body {}", c.a), b, -gap,
-        settings.overlap_limit, settings.overlap_limit * shortest, dt));
+  if (c.wall < 0) {
+    g.has_end_1 = true;
+    g.end_1.axes = &bodies.axes[c.a];
+    if (surface_a != nullptr) {
+      g.end_1.point_body = *surface_a;
+      g.end_1.has_point_body = true;
+    }
+    g.end_1.rotation = shear_axes ? &rotation_[c.a] : nullptr;
+    g.end_1.pebble_radius = pebble_radius_a;
+  }
+  g.end_2.axes = &bodies.axes[b];
+  if (!spheres_only_) {
+    g.end_2.point_body = surface_b;
+    g.end_2.has_point_body = true;
+  }
+  g.end_2.rotation = shear_axes ? &rotation_[b] : nullptr;
+  g.end_2.pebble_radius = pebble_radius_b;
+}
+
+// The update stage's contacts beyond the overlap limit, in contact order: the run stops at the first.
+void Scene::check_overlaps(double dt) const {
+  const std::uint64_t pass = passes_ + 1;
+  for (const ContactRecord& c : table_.records()) {
+    if (c.seen != pass || !c.active) continue;
+    const std::size_t b = c.b;
+    const double shortest =
+        c.wall >= 0 ? bodies.axes[b].shortest() : std::min(bodies.axes[b].shortest(), bodies.axes[c.a].shortest());
+    if (-c.gap > settings.overlap_limit * shortest)
+      throw EngineError(fmt::format(
+          "step {}, t = {:.6g} s: contact {} - body {}: overlap {:.4g} m exceeds {} x the shortest semi-axis "
+          "({:.4g} m); the timestep {:.3g} s is too large or the bodies move too fast",
+          steps_ + 1, time_ + dt, c.wall >= 0 ? fmt::format("wall {}", c.wall) : fmt::format("body {}", c.a), b, -c.gap,
+          settings.overlap_limit, settings.overlap_limit * shortest, dt));
+  }
 }
 
 void Scene::accumulate() {
@@ -186,6 +217,7 @@ void Scene::rebuild_lookup() {
 }
 
 void Scene::compute_forces(double dt) {
+  auto clock = std::chrono::steady_clock::now();
   const std::size_t n = bodies.size();
   const int threads = std::max(1, settings.threads);
   rotation_.resize(n);
@@ -220,8 +252,15 @@ void Scene::compute_forces(double dt) {
                                   kKeyWallBase - kMaxWalls - 1, kMaxWalls));
   fresh_pairs_.resize(threads);
   fresh_walls_.resize(threads);
-  body_pairs(dt);
-  wall_contacts(dt);
+  if (table_.requested_kernel() != settings.kernel) table_.select_kernel(settings.kernel);
+  // The three stages: detect (geometry, staged per contact), update (the table: the plugin's law),
+  // accumulate (serial, in contact order).
+  body_pairs();
+  wall_contacts();
+  stage_seconds_.detect += lap(clock);
+  table_.update_staged(dt, settings.energy_tracking, steps_ + 1, threads);
+  check_overlaps(dt);
+  stage_seconds_.update += lap(clock);
   accumulate();
   remove_stale();
   ++passes_;
@@ -244,13 +283,14 @@ void Scene::compute_forces(double dt) {
       }
     }
   }
+  stage_seconds_.accumulate += lap(clock);
 }
 
 // Body pairs: the Verlet list of the broad phase (rebuilt only when something moved more than half
 // the skin), then bounding spheres, a separating axis, and the exact narrow phase. Pairs that have a
 // contact are updated in parallel (each pair owns its contact); new contacts are created after, on
 // one thread, in pair order; clump pairs run on one thread.
-void Scene::body_pairs(double dt) {
+void Scene::body_pairs() {
   const int threads = static_cast<int>(fresh_pairs_.size());
   broad_phase_.update(bodies.position, reach_);
   const std::vector<BodyPair>& pairs = broad_phase_.pairs();
@@ -298,7 +338,7 @@ void Scene::body_pairs(double dt) {
       fresh_pairs_[thread_index()].push_back({p, g});
       return;
     }
-    pair_update(table_.records()[existing], g, dt);
+    pair_update(table_.records()[existing], g);
   });
   // New contacts in pair order, whichever thread found them.
   std::vector<FreshPair>& fresh_pairs = fresh_pairs_.front();
@@ -310,18 +350,18 @@ void Scene::body_pairs(double dt) {
       ContactRecord& created = find_or_create(pair_key(a, b), a, b, -1, fresh.geometry.normal);
       pair_contact_[fresh.pair] = static_cast<std::int32_t>(&created - table_.records().data());
       created.pair_slot = static_cast<std::int32_t>(fresh.pair);
-      pair_update(created, fresh.geometry, dt);
+      pair_update(created, fresh.geometry);
     }
   if (any_clump)
     for (const BodyPair& pair : pairs)
-      if (bodies.clump[pair.a] >= 0 || bodies.clump[pair.b] >= 0) clump_pair(pair.a, pair.b, dt);
+      if (bodies.clump[pair.a] >= 0 || bodies.clump[pair.b] >= 0) clump_pair(pair.a, pair.b);
 }
 
 // One exact pair's contact from its narrow-phase result.
-void Scene::pair_update(ContactRecord& c, const geometry::EllipsoidContact& g, double dt) {
+void Scene::pair_update(ContactRecord& c, const geometry::EllipsoidContact& g) {
   c.lambda = g.lambda;
   if (spheres_only_) {
-    update_contact(c, g.gap, g.normal, g.contact_point, nullptr, Eigen::Vector3d::Zero(), dt);
+    stage_contact(c, g.gap, g.normal, g.contact_point, nullptr, Eigen::Vector3d::Zero());
     return;
   }
   // Body-frame surface points: the model needs them for the curvature of a non-spherical end.
@@ -329,11 +369,11 @@ void Scene::pair_update(ContactRecord& c, const geometry::EllipsoidContact& g, d
                                                           : g.surface_point_a_body;
   const Eigen::Vector3d sb = bodies.axes[c.b].is_sphere() ? Eigen::Vector3d(rotation_[c.b].transpose() * (-bodies.axes[c.b].a * g.normal))
                                                           : g.surface_point_b_body;
-  update_contact(c, g.gap, g.normal, g.contact_point, &sa, sb, dt);
+  stage_contact(c, g.gap, g.normal, g.contact_point, &sa, sb);
 }
 
 // Body-wall contacts, closed form; in parallel over bodies (each body owns its wall contacts).
-void Scene::wall_contacts(double dt) {
+void Scene::wall_contacts() {
   const int threads = static_cast<int>(fresh_walls_.size());
   for (auto& list : fresh_walls_) list.clear();
   if (walls.empty()) return;
@@ -360,7 +400,7 @@ void Scene::wall_contacts(double dt) {
         fresh_walls_[thread_index()].push_back({b, w, g});
         continue;
       }
-      update_contact(table_.records()[found], g.gap, wall.normal, g.contact_point, nullptr, g.surface_point_body, dt);
+      stage_contact(table_.records()[found], g.gap, wall.normal, g.contact_point, nullptr, g.surface_point_body);
     }
   });
   // New wall contacts in (body, wall) order, whichever thread found them.
@@ -373,15 +413,15 @@ void Scene::wall_contacts(double dt) {
   for (const FreshWall& fresh : fresh_walls) {
       ContactRecord& c = find_or_create(wall_key(fresh.wall, fresh.body), fresh.body, fresh.body, fresh.wall,
                                         walls[fresh.wall].normal);
-      update_contact(c, fresh.geometry.gap, walls[fresh.wall].normal, fresh.geometry.contact_point, nullptr,
-                     fresh.geometry.surface_point_body, dt);
+      stage_contact(c, fresh.geometry.gap, walls[fresh.wall].normal, fresh.geometry.contact_point, nullptr,
+                    fresh.geometry.surface_point_body);
     }
   for (std::uint32_t b = 0; b < bodies.size(); ++b) {
     if (bodies.clump[b] < 0) continue;
     for (std::int32_t w = 0; w < wall_count; ++w) {
       const double margin = detection_margin(bodies.axes[b].shortest());
       if ((bodies.position[b] - walls[w].point).dot(walls[w].normal) > bodies.bounding_radius[b] + margin) continue;
-      clump_wall(b, w, dt);
+      clump_wall(b, w);
     }
   }
 }
@@ -405,7 +445,7 @@ void Scene::make_clump(std::size_t i, int spheres) {
 // among its pebble contacts in proportion to their last normal stiffness (equally while none has
 // one yet), so that the dashpots damp the pair like one contact of the summed stiffness instead of
 // growing with the number of pebble contacts.
-void Scene::clump_pair(std::uint32_t a, std::uint32_t b, double dt) {
+void Scene::clump_pair(std::uint32_t a, std::uint32_t b) {
   if (bodies.clump[a] < 0 || bodies.clump[b] < 0)
     throw EngineError(fmt::format("bodies {} and {}: a clump against an exact ellipsoid is not supported; make both "
                                   "clumps or both exact", a, b));
@@ -427,7 +467,7 @@ void Scene::clump_pair(std::uint32_t a, std::uint32_t b, double dt) {
       if (!(distance > 0.0)) throw EngineError(fmt::format("step {}: pebbles of bodies {} and {} coincide", steps_ + 1, a, b));
       const std::int64_t existing = table_.index_of(pair_key(a, b, i, j));
       const double k = existing >= 0 && table_.records()[existing].active
-                           ? table_.records()[existing].model->getEffectiveTranslationalStiffness().normal
+                           ? table_.timestep_stiffness(table_.records()[existing]).normal
                            : 0.0;
       stiffness_sum += k;
       candidates_.push_back({i, j, distance - pi.radius - pj.radius, k, d / distance, ci});
@@ -451,15 +491,14 @@ void Scene::clump_pair(std::uint32_t a, std::uint32_t b, double dt) {
       const Eigen::Vector3d sb = settings.pebble_curvature ? Eigen::Vector3d(pj.centre + pj.radius * nb)
                                                            : geometry::surface_point_along(bodies.axes[b], pj.centre, nb);
       ContactRecord& c = find_or_create(pair_key(a, b, i, j), a, b, -1, n, i, j);
-      update_contact(c, gap, n, ci + (pi.radius + 0.5 * gap) * n, &sa, sb, dt,
-                     settings.pebble_curvature ? pi.radius : 0.0, settings.pebble_curvature ? pj.radius : 0.0,
-                     std::min(1.0, share));
+      stage_contact(c, gap, n, ci + (pi.radius + 0.5 * gap) * n, &sa, sb, settings.pebble_curvature ? pi.radius : 0.0,
+                    settings.pebble_curvature ? pj.radius : 0.0, std::min(1.0, share));
     }
   }
 }
 
 // Pebbles of a clump against a wall.
-void Scene::clump_wall(std::uint32_t b, std::int32_t w, double dt) {
+void Scene::clump_wall(std::uint32_t b, std::int32_t w) {
   const Wall& wall = walls[w];
   const geometry::ClumpTemplate& t = clumps[bodies.clump[b]];
   const Eigen::Vector3d n_body = -(rotation_[b].transpose() * wall.normal);  // toward the wall
@@ -472,8 +511,8 @@ void Scene::clump_wall(std::uint32_t b, std::int32_t w, double dt) {
                                         ? Eigen::Vector3d(p.centre + p.radius * n_body)
                                         : geometry::surface_point_along(bodies.axes[b], p.centre, n_body);
     ContactRecord& c = find_or_create(wall_key(w, b, j), b, b, w, wall.normal, -1, j);
-    update_contact(c, gap, wall.normal, centre - (p.radius + 0.5 * gap) * wall.normal, nullptr, surface, dt, 0.0,
-                   settings.pebble_curvature ? p.radius : 0.0);
+    stage_contact(c, gap, wall.normal, centre - (p.radius + 0.5 * gap) * wall.normal, nullptr, surface, 0.0,
+                  settings.pebble_curvature ? p.radius : 0.0);
   }
 }
 
@@ -486,10 +525,13 @@ void Scene::initialise(double dt) {
 
 void Scene::step(double dt) {
   const int threads = std::max(1, settings.threads);
+  auto clock = std::chrono::steady_clock::now();
   kick(bodies, 0.5 * dt, threads);
   drift(bodies, dt, threads);
   for (Wall& wall : walls) wall.point += wall.velocity * dt;
+  stage_seconds_.integrate += lap(clock);
   compute_forces(dt);
+  clock = std::chrono::steady_clock::now();
   for (Wall& wall : walls) update_servo(wall, dt);
   kick(bodies, 0.5 * dt, threads);
   time_ += dt;
@@ -498,6 +540,7 @@ void Scene::step(double dt) {
     if (!bodies.velocity[i].allFinite() || !bodies.angular_momentum[i].allFinite())
       throw EngineError(fmt::format("step {}: body {} has a non-finite velocity", steps_, i));
   });
+  stage_seconds_.integrate += lap(clock);
 }
 
 }  // namespace hertzmorph::engine

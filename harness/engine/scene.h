@@ -39,6 +39,9 @@ struct SceneSettings {
   // Specialised kernels where the scene allows them (spheres, no friction, no damping, ...); false
   // runs the general ones everywhere (for benchmarks; results are bitwise identical).
   bool specialise = true;
+  // The path of the contact law (engine/contact_table.h): the plugin's batch law where it has one,
+  // else PFC's per-contact calls; bit-identical results.
+  ContactKernel kernel = ContactKernel::batch;
 };
 
 // One active contact as the analysis sees it (Scene::contact_samples), global axes.
@@ -92,8 +95,20 @@ class Scene {
   double slip_energy() const;
   double strain_energy() const;  // stored in the current contacts
   std::uint64_t neighbour_list_rebuilds() const { return broad_phase_.rebuilds(); }
+  // Wall-clock seconds spent in each stage of the steps so far (bench bed reports them).
+  struct StageSeconds {
+    double detect = 0.0;      // caches, broad and narrow phase, staging (bodies and walls)
+    double update = 0.0;      // the contact table: frames, the plugin's law, results
+    double accumulate = 0.0;  // sums into bodies and walls, stale contacts, local damping
+    double integrate = 0.0;   // kicks, drift, walls and their servos
+  };
+  const StageSeconds& stage_seconds() const { return stage_seconds_; }
+  void reset_stage_seconds() { stage_seconds_ = {}; }
   // Contacts whose axes were replaced (normal jumps past kAxesReplacementCosine) so far.
   std::uint64_t axes_replacements() const { return table_.axes_replacements(); }
+  // The contact-law path in use (settings.kernel where the plugin allows it), and the table.
+  ContactKernel kernel() const { return table_.kernel(); }
+  const ContactTable& contact_table() const { return table_; }
   // The critical timestep of the current contacts, from the plugin's effective (timestep)
   // stiffness: min over bodies and over the normal and tangential modes of sqrt(2 m_i / (f sum k_i)),
   // with f = 1 + m (r x d)^T I^-1 (r x d) the worst off-centre factor of its contacts for direction
@@ -123,26 +138,30 @@ class Scene {
 
  private:
   void compute_forces(double dt);
-  void body_pairs(double dt);  // exact (non-clump) body pairs of the neighbour list
-  void wall_contacts(double dt);
-  void pair_update(ContactRecord& c, const geometry::EllipsoidContact& g, double dt);
+  // Detect: each stage_* hands a contact's geometry and motion to the table (ContactTable::stage).
+  void body_pairs();  // exact (non-clump) body pairs of the neighbour list
+  void wall_contacts();
+  void pair_update(ContactRecord& c, const geometry::EllipsoidContact& g);
   // Sums the contacts updated in this pass into bodies and walls, in contact order.
   void accumulate();
+  // Stops (EngineError) at the first contact of this pass, in contact order, whose overlap is beyond
+  // settings.overlap_limit.
+  void check_overlaps(double dt) const;
   // The contact of that key, or a new one with the properties its ends give it (PFC's inheritance).
   ContactRecord& find_or_create(std::uint64_t key, std::uint32_t a, std::uint32_t b, std::int32_t wall,
                                 const Eigen::Vector3d& normal, std::int32_t pebble_a = -1, std::int32_t pebble_b = -1);
-  // The contact's motion from the bodies, then the table's update; stops on an overlap beyond the
-  // limit. pebble_radius_a/b > 0: the host hands that pebble's curvature 1/r (pebble_curvature mode).
-  void update_contact(ContactRecord& c, double gap, const Eigen::Vector3d& normal, const Eigen::Vector3d& point,
-                      const Eigen::Vector3d* surface_a, const Eigen::Vector3d& surface_b, double dt,
-                      double pebble_radius_a = 0.0, double pebble_radius_b = 0.0, double mass_share = 1.0);
+  // The contact's motion from the bodies, staged for the table's update. pebble_radius_a/b > 0: the
+  // host hands that pebble's curvature 1/r (pebble_curvature mode).
+  void stage_contact(ContactRecord& c, double gap, const Eigen::Vector3d& normal, const Eigen::Vector3d& point,
+                     const Eigen::Vector3d* surface_a, const Eigen::Vector3d& surface_b, double pebble_radius_a = 0.0,
+                     double pebble_radius_b = 0.0, double mass_share = 1.0);
   // A pair's detection margin: the relative one for the smaller shortest semi-axis, at least the
   // model's activity distance (a contact must exist before its model becomes active).
   double detection_margin(double shortest) const {
     return std::max(settings.detection_margin * shortest, table_.activity_distance());
   }
-  void clump_pair(std::uint32_t a, std::uint32_t b, double dt);
-  void clump_wall(std::uint32_t b, std::int32_t w, double dt);
+  void clump_pair(std::uint32_t a, std::uint32_t b);
+  void clump_wall(std::uint32_t b, std::int32_t w);
   void remove_stale();
   // After a restore: the key -> contact map from contacts_, and every cache marked stale.
   void rebuild_lookup();
@@ -185,6 +204,7 @@ class Scene {
   bool initialising_ = false;     // forces at t = 0: zero increments
   double reach_margin_ = -1.0;    // detection_margin that reach_ was computed with
   // Unbalanced-force bookkeeping of the last force computation.
+  StageSeconds stage_seconds_;
   double body_force_sum_ = 0.0, contact_force_sum_ = 0.0;
   std::size_t free_bodies_ = 0, forced_contacts_ = 0;
 };

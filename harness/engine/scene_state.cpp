@@ -134,7 +134,7 @@ std::vector<ContactSample> Scene::contact_samples() const {
     s.wall = c.wall;
     s.normal = c.axes.normal;
     s.point = c.contact_point;
-    s.force = c.axes.to_global(c.model->getForce());
+    s.force = c.axes.to_global(c.local_force);
     s.normal_force = s.force.dot(s.normal);
     s.shear_force = (s.force - s.normal_force * s.normal).norm();
     s.overlap = -c.gap;
@@ -212,7 +212,7 @@ Json Scene::save_state() const {
                  {"contact_point", vec(r.contact_point)},
                  {"active", r.active},
                  {"seen", r.seen},
-                 {"model", r.model->archive()}});
+                 {"model", table_.model(r).archive()}});
 
   Json materials = Json::array();
   for (const Material& material : materials_) materials.push_back(material_json(material));
@@ -276,6 +276,7 @@ void Scene::restore_state(const Json& state) {
     restored_settings.detection_margin = real(s.at("detection_margin"), "settings.detection_margin", non_negative());
     restored_settings.overlap_limit = real(s.at("overlap_limit"), "settings.overlap_limit", positive());
     restored_settings.pebble_curvature = boolean(s.at("pebble_curvature"), "settings.pebble_curvature");
+    restored_settings.kernel = settings.kernel;  // the host's choice of path, not part of the state
 
     const Json& b = state.at("bodies");
     if (!b.is_object()) throw InputError(std::string(kWhere) + "bodies must be a JSON object, got " + got(b));
@@ -442,6 +443,7 @@ void Scene::restore_state(const Json& state) {
       } catch (const InputError& e) {
         throw InputError(fmt::format("{}contacts[{}]: the contact model refuses its archive ({})", kWhere, k, e.what()));
       }
+      r.local_force = r.model->getForce();  // what its archive restores of the force
       restored_contacts.push_back(std::move(r));
     }
 

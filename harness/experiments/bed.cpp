@@ -199,6 +199,7 @@ BedTiming time_bed(const plugin::ContactModelMechanical& prototype, const Materi
   require_field(bed_config_fields(), "steps", static_cast<double>(steps));
   require_field(bed_config_fields(), "repeat", repeat);
   BedTiming t;
+  std::vector<double> detect, update, accumulate, integrate;
   for (int r = 0; r < repeat; ++r) {
     engine::Scene scene(prototype, material, config.convention);
     scene.restore_state(state);
@@ -207,9 +208,17 @@ BedTiming time_bed(const plugin::ContactModelMechanical& prototype, const Materi
     scene.settings.gravity = gravity;
     scene.settings.local_damping = 0.0;
     scene.initialise(config.timestep);
+    scene.reset_stage_seconds();
+    const std::uint64_t updates_before = scene.contact_table().contact_updates();
     const auto start = std::chrono::steady_clock::now();
     for (std::uint64_t k = 0; k < steps; ++k) scene.step(config.timestep);
     t.seconds.push_back(seconds_since(start));
+    const engine::Scene::StageSeconds& s = scene.stage_seconds();
+    detect.push_back(s.detect);
+    update.push_back(s.update);
+    accumulate.push_back(s.accumulate);
+    integrate.push_back(s.integrate);
+    t.contact_updates = scene.contact_table().contact_updates() - updates_before;
     if (r + 1 == repeat) {
       t.particles = scene.bodies.size();
       for (const engine::ContactRecord& c : scene.contacts()) {
@@ -223,6 +232,7 @@ BedTiming time_bed(const plugin::ContactModelMechanical& prototype, const Materi
     }
   }
   t.median_seconds = median(t.seconds);
+  t.stage_seconds = {median(detect), median(update), median(accumulate), median(integrate)};
   t.particle_steps_per_second = static_cast<double>(t.particles) * static_cast<double>(steps) / t.median_seconds;
   return t;
 }

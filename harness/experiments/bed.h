@@ -65,6 +65,10 @@ struct BedTiming {
   double particle_steps_per_second = 0.0;  // particles x steps / median_seconds
   std::uint64_t neighbour_list_rebuilds = 0;  // of the last repetition
   double max_speed = 0.0;  // m/s, largest body speed at the end of the last repetition
+  // Each stage's wall seconds (medians over the repetitions) and the contact updates of a repetition
+  // (contacts staged, summed over its steps): the stage costs per contact.
+  engine::Scene::StageSeconds stage_seconds;
+  std::uint64_t contact_updates = 0;
 };
 
 // Restores `state` into a fresh scene `repeat` times and times `steps` steps of each.

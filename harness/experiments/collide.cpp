@@ -188,7 +188,7 @@ CollideResult run_collide(const plugin::ContactModelMechanical& prototype, const
         result.contact_normal = c.axes.normal;  // from end 1 (B or the wall) to end 2 (A)
       }
       result.max_overlap = std::max(result.max_overlap, -c.gap);
-      normal_force += c.model->getForce().x();
+      normal_force += c.local_force.x();
     }
     result.max_normal_force = std::max(result.max_normal_force, normal_force);
     if (touching) last_contact = scene.time();

@@ -191,7 +191,7 @@ TwoParticleResult run_twoparticle(const plugin::ContactModelMechanical& prototyp
   // scene keys them (end 1 the lower body 0, end 2 the upper body 1). The table runs PFC's lifecycle:
   // created (clone + properties) when the gap drops below the margin and validated with its first
   // state, forceDisplacementLaw while active, deleted when the pair parts.
-  engine::ContactTable table(prototype, config.convention);
+  engine::ContactTable table(prototype, config.convention, config.kernel);
   std::vector<std::int32_t> no_pair_slots;  // the table's broad-phase map, unused here
   std::uint64_t pass = 0;
   double lambda = 0.5;
@@ -207,8 +207,8 @@ TwoParticleResult run_twoparticle(const plugin::ContactModelMechanical& prototyp
   };
   const bool shapes_in_model = !(clump && config.pebble_curvature);
 
-  auto advance = [&](int pebble_lower, int pebble_upper, const PairGeometry& g, const Eigen::Vector3d& relative_velocity,
-                     double dt) {
+  // Detect: the contact of a pebble pair (or the exact pair) staged for this step's update.
+  auto advance = [&](int pebble_lower, int pebble_upper, const PairGeometry& g, const Eigen::Vector3d& relative_velocity) {
     const std::uint64_t key = engine::pair_key(0, 1, pebble_lower, pebble_upper);
     engine::ContactRecord* c = table.find(key);
     if (c == nullptr) {
@@ -224,15 +224,16 @@ TwoParticleResult run_twoparticle(const plugin::ContactModelMechanical& prototyp
       ++result.contacts_created;
     }
     if (g.gap < detection_margin) c->seen = pass;  // else it is deleted at the end of the step
-    engine::ContactMotion motion;
-    motion.gap = g.gap;
-    motion.normal = g.normal;
-    motion.relative_velocity = relative_velocity;
-    motion.effective_mass = effective_mass;
+    engine::ContactGeometry staged;
+    staged.motion.gap = g.gap;
+    staged.motion.normal = g.normal;
+    staged.motion.relative_velocity = relative_velocity;
+    staged.motion.effective_mass = effective_mass;
     const bool pebble_curvature = clump && config.pebble_curvature;
-    const engine::EndInput lower_end{&axes, &g.point_lower, &lower.rotation, pebble_curvature ? g.pebble_lower : 0.0};
-    const engine::EndInput upper_end{&axes, &g.point_upper, &upper.rotation, pebble_curvature ? g.pebble_upper : 0.0};
-    table.update(*c, motion, &lower_end, upper_end, dt, false, false, pass);
+    staged.has_end_1 = true;
+    staged.end_1 = {&axes, g.point_lower, true, &lower.rotation, pebble_curvature ? g.pebble_lower : 0.0};
+    staged.end_2 = {&axes, g.point_upper, true, &upper.rotation, pebble_curvature ? g.pebble_upper : 0.0};
+    table.stage(static_cast<std::size_t>(c - table.records().data()), staged);
   };
 
   // The contacts in key order (the order of the pebble pairs), whatever order they were made in.
@@ -256,7 +257,7 @@ TwoParticleResult run_twoparticle(const plugin::ContactModelMechanical& prototyp
     double strongest = -1.0;
     for (const engine::ContactRecord* c : by_key()) {
       if (!c->active) continue;
-      const plugin::ContactModelMechanical& m = *c->model;
+      const plugin::ContactModelMechanical& m = table.model(*c);
       const plugin::LocalAxes& local = c->axes;
       const double hertz = get_number(m, "hertz_force");
       t.hertz += hertz;
@@ -289,7 +290,7 @@ TwoParticleResult run_twoparticle(const plugin::ContactModelMechanical& prototyp
       lambda = contact.lambda;
       smallest_gap = contact.gap;
       advance(-1, -1, {contact.gap, contact.normal, contact.surface_point_a_body, contact.surface_point_b_body},
-              relative_velocity, dt);
+              relative_velocity);
     } else {
       for (int i = 0; i < static_cast<int>(pack.pebbles.size()); ++i) {
         const geometry::Pebble& pi = pack.pebbles[i];
@@ -308,10 +309,11 @@ TwoParticleResult run_twoparticle(const plugin::ContactModelMechanical& prototyp
                                                   : geometry::surface_point_along(axes, pi.centre, n_lower);
           g.point_upper = config.pebble_curvature ? Eigen::Vector3d(pj.centre + pj.radius * n_upper)
                                                   : geometry::surface_point_along(axes, pj.centre, n_upper);
-          advance(i, j, g, relative_velocity, dt);
+          advance(i, j, g, relative_velocity);
         }
       }
     }
+    table.update_staged(dt, false, pass, 1);  // the law of every staged contact
     const std::size_t before = table.records().size();
     table.remove_stale(pass - 1, no_pair_slots);  // pairs no longer near (or parted this step): deleted
     result.contacts_deleted += static_cast<int>(before - table.records().size());

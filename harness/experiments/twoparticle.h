@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/contact_kernel.h"
 #include "experiments/config_fields.h"
 #include "hertzmorph/contact_model_mechanical.h"
 #include "hertzmorph/ellipsoid.h"
@@ -29,6 +30,8 @@ struct TwoParticleConfig {
   std::string shape_name = "custom";
   ShapeParameters shape{0.5, 0.25, 0.0063};
   Convention convention = Convention::paper;
+  // The contact-law path (engine/contact_table.h): the plugin's batch law or PFC's per-contact calls.
+  engine::ContactKernel kernel = engine::ContactKernel::batch;
   Material material;                 // Table 1 by default
   double overlap_target = 5e-6;          // m
   double normal_velocity = 1.0;          // m/s

@@ -169,7 +169,7 @@ void write_contacts_vtu(const std::string& path, const engine::Scene& scene, dou
 
   // The force on end 2 in local axes (normal, shear_s, shear_t).
   std::vector<Eigen::Vector3d> local(n);
-  for (std::size_t i = 0; i < n; ++i) local[i] = active[i]->model->getForce();
+  for (std::size_t i = 0; i < n; ++i) local[i] = active[i]->local_force;
 
   w.put("      <CellData Vectors=\"force\" Scalars=\"normal_force\" Normals=\"normal\">\n");
   w.vectors("normal", n, [&](std::size_t i) { return active[i]->axes.normal; });

@@ -21,6 +21,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "hertzmorph/batch_law.h"
 #include "hertzmorph/contact_model_mechanical.h"
 #include "hertzmorph/run_error.h"
 
@@ -54,11 +55,15 @@ struct PluginIdentity {
 
 class CheckedModel final : public plugin::ContactModelMechanical {
  public:
-  // Takes ownership of `inner` (freed with its destroy()). `label` names the plugin in messages.
-  CheckedModel(plugin::ContactModelMechanical* inner, std::shared_ptr<const std::string> label);
+  // Takes ownership of `inner` (freed with its destroy()). `label` names the plugin in messages;
+  // `batch_law`: the plugin's batch law (nullptr: it has none), handed on to every clone.
+  CheckedModel(plugin::ContactModelMechanical* inner, std::shared_ptr<const std::string> label,
+               const plugin::BatchLaw* batch_law = nullptr);
 
   const plugin::ContactModelMechanical& inner() const { return *inner_; }
   plugin::ContactModelMechanical& inner() { return *inner_; }
+  const plugin::BatchLaw* batch_law() const { return batch_law_; }
+  const std::string& label() const { return *label_; }
 
   std::string getName() const override;
   int getMinorVersion() const override;
@@ -100,6 +105,15 @@ class CheckedModel final : public plugin::ContactModelMechanical {
 
   plugin::ContactModelMechanical* inner_;
   std::shared_ptr<const std::string> label_;
+  const plugin::BatchLaw* batch_law_ = nullptr;
 };
+
+// The batch law of the plugin a checked model came from (nullptr: none, or not a checked model),
+// and the plugin's own model behind a checked one (the batch law's calls take that).
+const plugin::BatchLaw* batch_law_of(const plugin::ContactModelMechanical& model);
+const plugin::ContactModelMechanical& unchecked(const plugin::ContactModelMechanical& model);
+plugin::ContactModelMechanical& unchecked(plugin::ContactModelMechanical& model);
+// How messages name the plugin of a model: a checked model's label, else the model's name.
+std::string label_of(const plugin::ContactModelMechanical& model);
 
 }  // namespace hertzmorph::host

@@ -157,6 +157,16 @@ PluginLibrary::PluginLibrary(const std::string& given) : path_(absolute_path(giv
     if (major_ != plugin::kInterfaceMajorVersion)
       throw PluginError("contact-model plugin " + path + " has major version " + std::to_string(major_) +
                         "; this host needs major version " + std::to_string(plugin::kInterfaceMajorVersion));
+    // The optional batch law: used when present and of this host's version, else the per-contact path.
+    if (const auto get_batch = reinterpret_cast<plugin::GetBatchLawFunction>(
+            find_symbol(handle_, plugin::kGetBatchLawSymbol))) {
+      try {
+        const plugin::BatchLaw* law = get_batch();
+        if (law != nullptr && law->version() == plugin::kBatchLawVersion) batch_law_ = law;
+      } catch (...) {
+        throw PluginError("contact-model plugin " + path + ": getBatchLaw() threw");
+      }
+    }
   } catch (...) {
     close_library(handle_);
     handle_ = nullptr;
@@ -188,7 +198,7 @@ ModelPtr PluginLibrary::create_instance() const {
 
 ModelPtr PluginLibrary::create_checked_instance() const {
   ModelPtr raw = create_instance();
-  ModelPtr checked(new CheckedModel(raw.get(), label_));
+  ModelPtr checked(new CheckedModel(raw.get(), label_, batch_law_));
   (void)raw.release();  // owned by the wrapper now
   return checked;
 }
@@ -273,8 +283,26 @@ void check_stiffness(const std::string& label, const char* call, const plugin::E
 
 }  // namespace
 
-CheckedModel::CheckedModel(plugin::ContactModelMechanical* inner, std::shared_ptr<const std::string> label)
-    : inner_(inner), label_(std::move(label)) {}
+CheckedModel::CheckedModel(plugin::ContactModelMechanical* inner, std::shared_ptr<const std::string> label,
+                           const plugin::BatchLaw* batch_law)
+    : inner_(inner), label_(std::move(label)), batch_law_(batch_law) {}
+
+const plugin::BatchLaw* batch_law_of(const plugin::ContactModelMechanical& model) {
+  const auto* checked = dynamic_cast<const CheckedModel*>(&model);
+  return checked != nullptr ? checked->batch_law() : nullptr;
+}
+const plugin::ContactModelMechanical& unchecked(const plugin::ContactModelMechanical& model) {
+  const auto* checked = dynamic_cast<const CheckedModel*>(&model);
+  return checked != nullptr ? checked->inner() : model;
+}
+std::string label_of(const plugin::ContactModelMechanical& model) {
+  const auto* checked = dynamic_cast<const CheckedModel*>(&model);
+  return checked != nullptr ? checked->label() : "contact model '" + model.getName() + "'";
+}
+plugin::ContactModelMechanical& unchecked(plugin::ContactModelMechanical& model) {
+  auto* checked = dynamic_cast<CheckedModel*>(&model);
+  return checked != nullptr ? checked->inner() : model;
+}
 
 CheckedModel::~CheckedModel() {
   try {
@@ -301,7 +329,7 @@ int CheckedModel::getMinorVersion() const {
 plugin::ContactModelMechanical* CheckedModel::clone() const {
   plugin::ContactModelMechanical* made = guarded(*label_, "clone()", [&] { return inner_->clone(); });
   if (made == nullptr) throw PluginCallError(*label_ + ": clone() returned null");
-  return new CheckedModel(made, label_);
+  return new CheckedModel(made, label_, batch_law_);
 }
 void CheckedModel::copy(const plugin::ContactModelMechanical& from) {
   guarded(*label_, "copy()", [&] { inner_->copy(unwrap(from)); });

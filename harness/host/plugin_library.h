@@ -50,6 +50,9 @@ class PluginLibrary {
   ModelPtr create_instance() const;
   // The same behind the checked boundary (host/checked_model.h): what the harness runs with.
   ModelPtr create_checked_instance() const;
+  // The plugin's batch law (include/hertzmorph/batch_law.h), nullptr when it exports none or one of
+  // another version.
+  const plugin::BatchLaw* batch_law() const { return batch_law_; }
 
  private:
   std::string path_;
@@ -58,6 +61,7 @@ class PluginLibrary {
   int major_ = 0;
   int minor_ = 0;
   plugin::CreateInstanceFunction create_ = nullptr;
+  const plugin::BatchLaw* batch_law_ = nullptr;
   PluginIdentity identity_;
   std::shared_ptr<const std::string> label_;
 };
