@@ -26,6 +26,11 @@ add_library(harness_core STATIC
   analysis/micromechanics.cpp
   experiments/random_pack.cpp
   experiments/triaxial.cpp
+  experiments/triaxial_config.cpp
+  experiments/triaxial_history.cpp
+  experiments/triaxial_state.cpp
+  experiments/triaxial_run.cpp
+  experiments/triaxial_output.cpp
   experiments/campaign.cpp
   io/checkpoint.cpp
   io/progress.cpp

@@ -31,6 +31,15 @@ namespace hertzmorph::experiments {
 enum class TriaxialScale { quick, paper };
 enum class LoadingControl { inertial_number, strain_rate, wall_speed };
 
+// Their names in the configuration JSON (triaxial_config_json). Reading a name that is not in a
+// table gives its first entry (nlohmann's rule; the reader before these tables did the same:
+// anything but "paper" is quick; triaxial_config_from_json checks that "loading" is a string). The
+// inertial-number control is written "loading_value" (sic): runs and campaigns on disk carry it.
+NLOHMANN_JSON_SERIALIZE_ENUM(TriaxialScale, {{TriaxialScale::quick, "quick"}, {TriaxialScale::paper, "paper"}})
+NLOHMANN_JSON_SERIALIZE_ENUM(LoadingControl, {{LoadingControl::inertial_number, "loading_value"},
+                                              {LoadingControl::strain_rate, "strain_rate"},
+                                              {LoadingControl::wall_speed, "wall_speed"}})
+
 struct TriaxialConfig {
   std::string sample = "Shape3";        // a name from shapes.json, "custom" or a mix's name
   std::vector<ParticleKind> kinds;      // what the sample is made of

@@ -1,0 +1,299 @@
+// The triaxial configuration: its checked fields, its JSON both ways, the step budget, mix files.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fmt/format.h>
+#include <limits>
+
+#include "engine/timestep.h"
+#include "experiments/triaxial_internal.h"
+#include "hertzmorph/input_error.h"
+#include "io/input_file.h"
+
+namespace hertzmorph::experiments {
+
+namespace triaxial_detail {
+
+std::size_t default_particles(const TriaxialConfig& c, double mean_volume) {
+  if (c.particles > 0) return c.particles;
+  if (c.scale == TriaxialScale::quick) return 500;
+  return static_cast<std::size_t>(std::lround((1.0 - c.target_porosity) * std::pow(c.paper_box, 3) / mean_volume));
+}
+
+std::uint64_t stage_cap(const TriaxialConfig& c) {
+  return c.max_stage_steps > 0 ? c.max_stage_steps : (c.scale == TriaxialScale::quick ? 40000 : 150000);
+}
+
+}  // namespace triaxial_detail
+
+using namespace triaxial_detail;  // this file's: the constants and the helpers above
+
+namespace {
+
+// An estimate of the shearing stage's steps made before the run: the box height at the target
+// porosity and the automatic (or given) timestep; a compacted sample is within a few per cent.
+double shearing_steps_estimate(const TriaxialConfig& c, double& dt, double& height) {
+  double mean_volume = 0.0, mean_diameter = 0.0, total = 0.0;
+  dt = c.timestep > 0.0 ? c.timestep : std::numeric_limits<double>::infinity();
+  for (const ParticleKind& k : c.kinds) {
+    const SemiAxes axes = semi_axes_eq5(k.shape);
+    mean_volume += k.number_fraction * volume(axes);
+    mean_diameter += k.number_fraction * k.shape.equivalent_diameter;
+    total += k.number_fraction;
+    if (c.timestep <= 0.0)
+      dt = std::min(dt, engine::estimate_timestep(axes, k.material ? *k.material : c.material, c.timestep_safety).recommended());
+  }
+  mean_volume /= total;
+  mean_diameter /= total;
+  const double count = c.particles > 0 ? static_cast<double>(c.particles)
+                       : c.scale == TriaxialScale::quick
+                           ? 500.0
+                           : (1.0 - c.target_porosity) * std::pow(c.paper_box, 3) / mean_volume;
+  height = std::cbrt(count * mean_volume / (1.0 - c.target_porosity));
+  const double rate = c.loading == LoadingControl::inertial_number
+                          ? c.loading_value / (mean_diameter * std::sqrt(c.material.density / c.confining_pressure))
+                      : c.loading == LoadingControl::strain_rate ? c.loading_value
+                                                                 : c.loading_value / height;
+  return c.final_axial_strain / (rate * dt);
+}
+
+// The configuration field (triaxial_config_fields) that holds the loading value.
+const char* loading_field(LoadingControl loading) {
+  return loading == LoadingControl::inertial_number ? "inertial_number"
+         : loading == LoadingControl::strain_rate   ? "strain_rate"
+                                                    : "wall_speed";
+}
+
+}  // namespace
+
+const ConfigFields& triaxial_config_fields() {
+  static const ConfigFields fields = {
+      {"particles", closed_closed(0.0, 1.0e5)},  // 0: from the scale
+      {"paper_box", open_closed(0.0, 10.0, "m")},
+      {"generation_friction", friction_range()},
+      {"confining_pressure", open_closed(0.0, 1.0e9, "Pa")},
+      {"target_porosity", open_open(0.0, 1.0)},
+      {"initial_solid_fraction", closed_closed(0.01, 0.3)},
+      {"inertial_number", open_closed(0.0, 1.0e3)},
+      {"strain_rate", open_closed(0.0, 1.0e3, "1/s")},
+      {"wall_speed", open_closed(0.0, 1.0e3, "m/s")},
+      {"final_axial_strain", open_closed(0.0, 0.5)},
+      {"output_interval", open_closed(0.0, 0.1)},
+      {"equilibrium_ratio", open_closed(0.0, 1.0)},
+      {"preparation_local_damping", closed_open(0.0, 1.0)},
+      {"shearing_local_damping", closed_open(0.0, 1.0)},
+      {"timestep_safety", open_closed(0.0, 1.0)},
+      {"timestep", closed_closed(0.0, 1.0, "s (0: automatic)")},
+      {"servo_gain", open_open(0.0, 1.0)},
+      {"clump_spheres", closed_closed(1.0, 4000.0)},  // when the bodies are clumps (0: exact ellipsoids)
+      {"checkpoint_interval", any_finite("s (<= 0: only on interrupt)")},
+      {"max_stage_steps", closed_closed(0.0, kMaxTriaxialSteps / 4.0)},  // 0: the scale's cap
+      {"threads", closed_closed(1.0, 256.0)},
+  };
+  return fields;
+}
+
+void check_triaxial_config(const TriaxialConfig& c) {
+  if (c.kinds.empty()) throw InputError("triaxial: the sample has no particle kinds");
+  for (const ParticleKind& k : c.kinds) {
+    (void)semi_axes_eq5(k.shape);  // checks aspect ratio, sphericity and diameter
+    require("number_fraction", k.number_fraction, Range{0.0, 1.0, false, true, ""});
+  }
+  const ConfigFields& f = triaxial_config_fields();
+  require_field(f, "particles", static_cast<double>(c.particles));
+  require_field(f, "paper_box", c.paper_box);
+  require_field(f, "generation_friction", c.generation_friction);
+  require_field(f, "confining_pressure", c.confining_pressure);
+  require_field(f, "target_porosity", c.target_porosity);
+  require_field(f, "initial_solid_fraction", c.initial_solid_fraction);
+  require_field(f, loading_field(c.loading), c.loading_value);
+  require_field(f, "final_axial_strain", c.final_axial_strain);
+  require_field(f, "output_interval", c.output_interval);
+  require_field(f, "equilibrium_ratio", c.equilibrium_ratio);
+  require_field(f, "preparation_local_damping", c.preparation_local_damping);
+  require_field(f, "shearing_local_damping", c.shearing_local_damping);
+  require_field(f, "timestep_safety", c.timestep_safety);
+  require_field(f, "timestep", c.timestep);
+  require_field(f, "servo_gain", c.servo_gain);
+  if (c.clump_spheres != 0) require_field(f, "clump_spheres", static_cast<double>(c.clump_spheres));
+  require_field(f, "checkpoint_interval", c.checkpoint_interval);
+  require_field(f, "max_stage_steps", static_cast<double>(c.max_stage_steps));
+  require_field(f, "threads", c.threads);
+  // The budget, before anything runs: what cannot finish is refused with the estimate.
+  double dt = 0.0, height = 0.0;
+  const double shearing = shearing_steps_estimate(c, dt, height);
+  const double preparation = 2.0 * static_cast<double>(stage_cap(c));
+  if (!(shearing + preparation <= kMaxTriaxialSteps))
+    throw ConfigFieldError(
+        loading_field(c.loading), c.loading_value,
+        fmt::format(": shearing to an axial strain of {} would take about {:.3g} steps of {:.3g} s (a sample about {:.3g} m "
+                    "high), beyond the run's budget of {:.0e} steps; raise it (or the timestep, or lower the final strain)",
+                    format_number(c.final_axial_strain), shearing, dt, height, kMaxTriaxialSteps));
+}
+
+// The keys in this order (ordered_json: summary.json's "inputs"), and triaxial_config_from_json
+// reads them back. Both hand-written rather than NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE (which in this
+// nlohmann version serves only nlohmann::json, not ordered_json): "geometry" is derived, the
+// reader checks the integer fields as JSON integers in range before converting them (1e300 would
+// overflow), checks the plugin's shape, and ends with check_triaxial_config's ranges.
+nlohmann::ordered_json triaxial_config_json(const TriaxialConfig& c) {
+  OrderedJson kinds = OrderedJson::array();
+  for (const ParticleKind& k : c.kinds) {
+    kinds.push_back({{"name", k.name}, {"aspect_ratio", k.shape.aspect_ratio}, {"sphericity", k.shape.sphericity_index},
+                     {"equivalent_diameter", k.shape.equivalent_diameter}, {"number_fraction", k.number_fraction}});
+    if (k.material) kinds.back()["material"] = material_json(*k.material);
+  }
+  return {{"sample", c.sample},
+          {"kinds", kinds},
+          {"scale", c.scale},
+          {"particles", c.particles},
+          {"paper_box", c.paper_box},
+          {"seed", c.seed},
+          {"material", material_json(c.material)},
+          {"convention", std::string(convention_name(c.convention))},
+          {"geometry", c.clump_spheres > 0 ? "clump" : "exact"},
+          {"clump_spheres", c.clump_spheres},
+          {"generation_friction", c.generation_friction},
+          {"confining_pressure", c.confining_pressure},
+          {"target_porosity", c.target_porosity},
+          {"initial_solid_fraction", c.initial_solid_fraction},
+          {"loading", c.loading},
+          {"loading_value", c.loading_value},
+          {"final_axial_strain", c.final_axial_strain},
+          {"output_interval", c.output_interval},
+          {"equilibrium_ratio", c.equilibrium_ratio},
+          {"max_stage_steps", c.max_stage_steps},
+          {"preparation_local_damping", c.preparation_local_damping},
+          {"shearing_local_damping", c.shearing_local_damping},
+          {"timestep_safety", c.timestep_safety},
+          {"timestep", c.timestep},
+          {"servo_gain", c.servo_gain},
+          {"out_dir", c.out_dir},
+          {"vtu", c.vtu},
+          {"plots", c.plots},
+          {"checkpoint_interval", c.checkpoint_interval},
+          {"plugin", c.plugin}};
+}
+
+TriaxialConfig triaxial_config_from_json(const nlohmann::json& j) {
+  TriaxialConfig c;
+  // Integer fields: a JSON integer in range (a double such as 1e300 would overflow the conversion).
+  auto integer = [&](const char* key, double low, double high) {
+    const nlohmann::json& v = j.at(key);
+    if (!v.is_number_integer())
+      throw InputError(fmt::format("triaxial configuration: {} must be an integer, got {}", key, v.dump()));
+    const double value = v.is_number_unsigned() ? static_cast<double>(v.get<std::uint64_t>())
+                                                : static_cast<double>(v.get<std::int64_t>());
+    require(fmt::format("triaxial configuration: {}", key), value, closed_closed(low, high));
+    return value;
+  };
+  try {
+    integer("particles", 0.0, 1e5);
+    integer("seed", 0.0, 1.8e19);
+    integer("max_stage_steps", 0.0, 1e12);
+    integer("clump_spheres", 0.0, 4000.0);
+    c.sample = j.at("sample");
+    for (const auto& k : j.at("kinds")) {
+      c.kinds.push_back({k.at("name"), {k.at("aspect_ratio"), k.at("sphericity"), k.at("equivalent_diameter")},
+                         k.at("number_fraction"), std::nullopt});
+      if (k.contains("material")) c.kinds.back().material = material_from_json(k.at("material"));
+    }
+    c.scale = j.at("scale").get<TriaxialScale>();  // not "paper": quick (the enum table's first name)
+    c.particles = j.at("particles");
+    c.paper_box = j.at("paper_box");
+    c.seed = j.at("seed");
+    c.material = material_from_json(j.at("material"));
+    const auto convention = parse_convention(j.at("convention").get<std::string>());
+    if (!convention) throw InputError("triaxial configuration: unknown convention " + j.at("convention").dump());
+    c.convention = *convention;
+    c.clump_spheres = j.at("clump_spheres");
+    c.generation_friction = j.at("generation_friction");
+    c.confining_pressure = j.at("confining_pressure");
+    c.target_porosity = j.at("target_porosity");
+    c.initial_solid_fraction = j.at("initial_solid_fraction");
+    (void)j.at("loading").get<std::string>();  // a string (a JSON type error otherwise) ...
+    c.loading = j.at("loading").get<LoadingControl>();  // ... of the table; any other: inertial number
+    c.loading_value = j.at("loading_value");
+    c.final_axial_strain = j.at("final_axial_strain");
+    c.output_interval = j.at("output_interval");
+    c.equilibrium_ratio = j.at("equilibrium_ratio");
+    c.max_stage_steps = j.at("max_stage_steps");
+    c.preparation_local_damping = j.at("preparation_local_damping");
+    c.shearing_local_damping = j.at("shearing_local_damping");
+    c.timestep_safety = j.at("timestep_safety");
+    c.timestep = j.at("timestep");
+    c.servo_gain = j.at("servo_gain");
+    c.out_dir = j.at("out_dir");
+    c.vtu = j.at("vtu");
+    c.plots = j.at("plots");
+    c.checkpoint_interval = j.at("checkpoint_interval");
+    if (j.contains("plugin")) {
+      const nlohmann::json& plugin = j.at("plugin");
+      if (!plugin.is_null() && !(plugin.is_object() && plugin.contains("name") && plugin.at("name").is_string() &&
+                                 plugin.contains("version") && plugin.at("version").is_string() &&
+                                 plugin.contains("hash") && plugin.at("hash").is_string()))
+        throw InputError("triaxial configuration: plugin must be null or an object with name, version and hash strings");
+      c.plugin = plugin;
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(fmt::format("triaxial configuration: {}", e.what()));
+  }
+  check_triaxial_config(c);
+  return c;
+}
+
+std::vector<ParticleKind> load_mix(const std::string& path, const io::ShapeLibrary& shapes, std::string& name) {
+  const std::string text = io::read_input_file(path, "mix file", io::kMaxJsonInputBytes);
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError("mix file " + path + " is not valid JSON: " + e.what());
+  }
+  if (!j.is_object() || !j.contains("particles") || !j["particles"].is_array() || j["particles"].empty())
+    throw InputError("mix file " + path + " must hold an object with a non-empty 'particles' array");
+  if (j.contains("name") && !j["name"].is_string()) throw InputError("mix file " + path + ": 'name' must be a string");
+  name = j.contains("name") ? j["name"].get<std::string>() : std::filesystem::path(path).stem().string();
+  std::vector<ParticleKind> kinds;
+  double total = 0.0;
+  for (std::size_t i = 0; i < j["particles"].size(); ++i) {
+    const nlohmann::json& p = j["particles"][i];
+    const std::string where = fmt::format("mix file {}: particles[{}]", path, i);
+    if (!p.is_object()) throw InputError(where + " must be an object");
+    auto number = [&](const char* key) {
+      if (!p.contains(key) || !p[key].is_number())
+        throw InputError(where + ": '" + key + "' must be a number");
+      return p[key].get<double>();
+    };
+    ParticleKind k;
+    if (p.contains("shape")) {
+      if (!p["shape"].is_string()) throw InputError(where + ": 'shape' must be a name from the shape library");
+      k.name = p["shape"].get<std::string>();
+      k.shape = shapes.find(k.name);
+    } else {
+      k.name = fmt::format("kind{}", i + 1);
+      k.shape = {number("aspect_ratio"), number("sphericity"), number("equivalent_diameter")};
+    }
+    k.number_fraction = require(where + ": number_fraction", number("number_fraction"), Range{0.0, 1.0, false, true, ""});
+    // A material of its own: a material file's path (relative to the mix file) or an object with a
+    // material file's keys (missing ones take Table 1).
+    if (p.contains("material")) {
+      const nlohmann::json& m = p["material"];
+      if (m.is_string()) {
+        std::filesystem::path file = m.get<std::string>();
+        if (file.is_relative()) file = std::filesystem::path(path).parent_path() / file;
+        k.material = io::load_material(file.string());
+      } else {
+        k.material = material_from_object(m, where + ": material");
+      }
+    }
+    (void)semi_axes_eq5(k.shape);
+    total += k.number_fraction;
+    kinds.push_back(k);
+  }
+  if (std::abs(total - 1.0) > 1e-6)
+    throw InputError(fmt::format("mix file {}: the number fractions sum to {}, not 1", path, total));
+  return kinds;
+}
+
+}  // namespace hertzmorph::experiments

@@ -1,0 +1,65 @@
+// The internals of `harness triaxial` that its source files share: the box's wall layout, the
+// stages, the run's constants and a few helpers. Not for other code: the API is triaxial.h.
+//
+// The files: triaxial_config.cpp (the configuration, its JSON and checks, mix files),
+// triaxial_history.{h,cpp} (the history row and history.csv), triaxial_state.{h,cpp} (the driver's
+// state and its checkpoint JSON), triaxial_run.{h,cpp} (the stages and the run loop),
+// triaxial_output.cpp (snapshots, contacts CSVs, summary.json) and triaxial.cpp (run and resume).
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "experiments/triaxial.h"
+
+namespace hertzmorph::engine {
+class Scene;
+}
+
+namespace hertzmorph::experiments {
+
+namespace triaxial_detail {
+
+using Json = nlohmann::json;
+using OrderedJson = nlohmann::ordered_json;
+
+// Walls: the six faces of the box, normals into the sample.
+enum WallIndex { kXMin = 0, kXMax, kYMin, kYMax, kZMin, kZMax };
+// Wall w's normal, pointing into the box: +x, -x, +y, -y, +z, -z for WallIndex 0..5.
+inline Eigen::Vector3d wall_normal(int w) { return (w % 2 == 0 ? 1.0 : -1.0) * Eigen::Vector3d::Unit(w / 2); }
+
+enum Stage { kCompaction = 0, kIsotropic = 1, kShearing = 2, kDone = 3 };
+inline constexpr const char* kStageNames[] = {"compaction", "isotropic", "shearing", "done"};
+
+// The whole run's step budget: at most this many steps (preparation caps plus shearing).
+inline constexpr double kMaxTriaxialSteps = 1e9;
+inline constexpr int kSnapshots = 6;               // 0, 5, ..., 25 % axial strain (of the final strain, in sixths)
+inline constexpr std::uint64_t kCheckEvery = 100;  // steps between equilibrium checks
+inline constexpr std::uint64_t kMinStageSteps = 2000;
+inline constexpr std::uint64_t kPreparationRowEvery = 2000;
+inline constexpr double kWallTolerance = 5e-3;     // a preparation stage needs every wall within this of the target
+
+// The configuration's name of an enum value (the tables above).
+template <class Enum>
+std::string json_name(Enum value) {
+  return Json(value).get<std::string>();
+}
+
+// The box (m) between the opposite walls, each wall's servo area from it (m^2), and the mean
+// stress of each pair of walls (Pa, compressive > 0): x, y, z.
+Eigen::Vector3d box_size(const engine::Scene& scene);
+void update_wall_areas(engine::Scene& scene);
+Eigen::Vector3d wall_stresses(const engine::Scene& scene);
+
+// The number of bodies a run generates (the configured one, else the scale's), and the step cap
+// of each preparation stage (the configured one, else the scale's).
+std::size_t default_particles(const TriaxialConfig& c, double mean_volume);
+std::uint64_t stage_cap(const TriaxialConfig& c);
+
+// The first line of every CSV the run writes: what made it (all inputs are in summary.json).
+std::string provenance(const TriaxialConfig& c);
+
+}  // namespace triaxial_detail
+}  // namespace hertzmorph::experiments

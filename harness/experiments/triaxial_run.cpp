@@ -1,0 +1,298 @@
+#include "experiments/triaxial_run.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fmt/format.h>
+#include <limits>
+#include <utility>
+
+#include "analysis/micromechanics.h"
+#include "engine/timestep.h"
+#include "hertzmorph/input_error.h"
+#include "io/atomic_file.h"
+#include "io/checkpoint.h"
+
+namespace hertzmorph::experiments::triaxial_detail {
+
+Eigen::Vector3d box_size(const engine::Scene& scene) {
+  return {scene.walls[kXMax].point.x() - scene.walls[kXMin].point.x(),
+          scene.walls[kYMax].point.y() - scene.walls[kYMin].point.y(),
+          scene.walls[kZMax].point.z() - scene.walls[kZMin].point.z()};
+}
+
+void update_wall_areas(engine::Scene& scene) {
+  const Eigen::Vector3d box = box_size(scene);
+  scene.walls[kXMin].servo.area = scene.walls[kXMax].servo.area = box.y() * box.z();
+  scene.walls[kYMin].servo.area = scene.walls[kYMax].servo.area = box.x() * box.z();
+  scene.walls[kZMin].servo.area = scene.walls[kZMax].servo.area = box.x() * box.y();
+}
+
+Eigen::Vector3d wall_stresses(const engine::Scene& scene) {
+  return {0.5 * (engine::wall_stress(scene.walls[kXMin]) + engine::wall_stress(scene.walls[kXMax])),
+          0.5 * (engine::wall_stress(scene.walls[kYMin]) + engine::wall_stress(scene.walls[kYMax])),
+          0.5 * (engine::wall_stress(scene.walls[kZMin]) + engine::wall_stress(scene.walls[kZMax]))};
+}
+
+void TriaxialRun::generate() {
+  double mean_volume = 0.0, mean_diameter = 0.0, total_fraction = 0.0;
+  for (const ParticleKind& k : config_.kinds) {
+    mean_volume += k.number_fraction * volume(semi_axes_eq5(k.shape));
+    mean_diameter += k.number_fraction * k.shape.equivalent_diameter;
+    total_fraction += k.number_fraction;
+  }
+  mean_volume /= total_fraction;
+  mean_diameter /= total_fraction;
+  const std::size_t count = default_particles(config_, mean_volume);
+  const double solid = static_cast<double>(count) * mean_volume;
+  const double side = std::cbrt(solid / config_.initial_solid_fraction);
+  RandomPackConfig pack;
+  pack.kinds = config_.kinds;
+  pack.count = count;
+  pack.box_min = Eigen::Vector3d::Zero();
+  pack.box_max = Eigen::Vector3d::Constant(side);
+  pack.density = config_.material.density;
+  pack.seed = config_.seed;
+  kind_of_ = random_pack(scene_.bodies, pack);
+  // Kinds with a material of their own: one scene material each, which their bodies refer to (a
+  // contact takes its two ends' materials).
+  std::vector<std::uint32_t> kind_material(config_.kinds.size(), 0);
+  for (std::size_t k = 0; k < config_.kinds.size(); ++k)
+    if (config_.kinds[k].material) kind_material[k] = scene_.add_material(*config_.kinds[k].material);
+  for (std::size_t i = 0; i < scene_.bodies.size(); ++i) scene_.bodies.material[i] = kind_material[kind_of_[i]];
+  if (config_.clump_spheres > 0)
+    for (std::size_t i = 0; i < scene_.bodies.size(); ++i) scene_.make_clump(i, config_.clump_spheres);
+  double solid_volume = 0.0;
+  for (std::size_t i = 0; i < scene_.bodies.size(); ++i) solid_volume += volume(scene_.bodies.axes[i]);
+
+  for (int w = 0; w < 6; ++w) {
+    engine::Wall wall;
+    wall.normal = wall_normal(w);
+    wall.point = (w % 2 == 0) ? Eigen::Vector3d::Zero() : Eigen::Vector3d::Constant(side);
+    wall.friction = 0.0;  // frictionless walls
+    wall.servo.gain = config_.servo_gain;
+    scene_.walls.push_back(wall);
+  }
+
+  // Timestep: the smallest of the kinds' Rayleigh estimates with the off-centre factor.
+  double dt = config_.timestep;
+  if (dt <= 0.0) {
+    dt = std::numeric_limits<double>::infinity();
+    for (const ParticleKind& k : config_.kinds)
+      dt = std::min(dt, engine::estimate_timestep(semi_axes_eq5(k.shape), k.material ? *k.material : config_.material,
+                                                  config_.timestep_safety)
+                            .recommended());
+  }
+  driver_.timestep = dt;
+  driver_.solid_volume = solid_volume;
+  driver_.mean_diameter = mean_diameter;
+  driver_.box_initial = side;
+  driver_.porosity_initial = 1.0 - solid_volume / std::pow(side, 3);
+  scene_.settings.detection_margin = 0.05;
+  scene_.settings.threads = config_.threads;
+  scene_.set_particle_friction(config_.generation_friction);
+  begin_stage(kCompaction);
+  scene_.initialise(dt);
+  record_row();
+}
+
+void TriaxialRun::restore(const Json& checkpoint) {
+  driver_ = checkpoint.at("driver").get<DriverState>();
+  scene_.restore_state(checkpoint.at("scene"));
+  scene_.settings.threads = config_.threads;
+  // The driver's walls: exactly six, +x, -x, +y, -y, +z, -z in that order (WallIndex), as generate() made them.
+  if (scene_.walls.size() != 6)
+    throw InputError(fmt::format("checkpoint scene state: {} walls; a triaxial run has six (+x, -x, +y, -y, +z, -z)",
+                                 scene_.walls.size()));
+  for (int w = 0; w < 6; ++w)
+    if (scene_.walls[w].normal != wall_normal(w))
+      throw InputError(fmt::format("checkpoint scene state: walls[{}] has the normal ({}, {}, {}); the triaxial run's "
+                                   "walls are +x, -x, +y, -y, +z, -z in that order",
+                                   w, scene_.walls[w].normal.x(), scene_.walls[w].normal.y(), scene_.walls[w].normal.z()));
+  // The restored bodies, as strictly as generated ones: positive finite semi-axes and mass, finite
+  // poses and velocities; and the driver's stage must fit the scene's step count.
+  const engine::Bodies& b = scene_.bodies;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    const SemiAxes& a = b.axes[i];
+    const bool axes_ok = std::isfinite(a.a) && std::isfinite(a.b) && std::isfinite(a.c) && a.a > 0.0 && a.b > 0.0 && a.c > 0.0;
+    if (!axes_ok || !(std::isfinite(b.mass[i]) && b.mass[i] > 0.0) || !b.position[i].allFinite() ||
+        !b.velocity[i].allFinite() || !b.angular_momentum[i].allFinite())
+      throw InputError(fmt::format("checkpoint scene state: body {} has semi-axes ({}, {}, {}) m, mass {} kg or a "
+                                   "non-finite position or velocity; semi-axes and mass must be finite and > 0",
+                                   i, a.a, a.b, a.c, b.mass[i]));
+  }
+  if (driver_.stage_steps > scene_.steps())
+    throw InputError(fmt::format("checkpoint: the stage has {} steps but the scene only {}", driver_.stage_steps,
+                                 scene_.steps()));
+}
+
+// Walls for each stage: servo on all six (preparation) or on the four lateral ones (shearing).
+void TriaxialRun::begin_stage(int stage) {
+  scene_.begin_cycles();  // PFC validates every contact at the start of a run of cycles
+  driver_.stage = stage;
+  driver_.stage_steps = 0;
+  const double dt = driver_.timestep;
+  update_wall_areas(scene_);
+  if (stage == kCompaction || stage == kIsotropic) {
+    scene_.settings.local_damping = config_.preparation_local_damping;
+    // A wall may cross a tenth of the loose box in 10,000 steps.
+    const double max_speed = 0.1 * driver_.box_initial / (1.0e4 * dt);
+    for (engine::Wall& w : scene_.walls) {
+      w.servo.enabled = true;
+      w.servo.target_stress = config_.confining_pressure;
+      w.servo.max_speed = max_speed;
+    }
+    if (stage == kIsotropic) scene_.set_particle_friction(config_.material.friction);
+  } else if (stage == kShearing) {
+    scene_.settings.local_damping = config_.shearing_local_damping;
+    const Eigen::Vector3d box = box_size(scene_);
+    driver_.height0 = box.z();
+    driver_.volume0 = box.prod();
+    const double rho = config_.material.density, p = config_.confining_pressure;
+    const double rate = config_.loading == LoadingControl::inertial_number
+                            ? config_.loading_value / (driver_.mean_diameter * std::sqrt(rho / p))  // I = rate d sqrt(rho/p)
+                        : config_.loading == LoadingControl::strain_rate ? config_.loading_value
+                                                                         : config_.loading_value / driver_.height0;
+    driver_.closing_speed = rate * driver_.height0;
+    for (int w = kXMin; w <= kYMax; ++w) scene_.walls[w].servo.max_speed = std::max(10.0 * driver_.closing_speed, 1e-3);
+    for (int w : {kZMin, kZMax}) {
+      scene_.walls[w].servo.enabled = false;
+      scene_.walls[w].velocity = 0.5 * driver_.closing_speed * scene_.walls[w].normal;
+    }
+    driver_.next_output = 0.0;
+    driver_.next_snapshot = 0;
+  }
+}
+
+void TriaxialRun::end_stage(const std::string& ended_by) {
+  const TriaxialHistoryRow row = measure_history_row(scene_, driver_, 0.0);
+  driver_.stages.push_back({kStageNames[driver_.stage], ended_by, driver_.stage_steps, scene_.unbalanced_force_ratio(),
+                            row.porosity, row.mean_stress});
+  if (driver_.rows.empty() || driver_.rows.back().step != row.step) driver_.rows.push_back(row);
+}
+
+bool TriaxialRun::preparation_done(std::string& why) {
+  if (driver_.stage_steps % kCheckEvery != 0) return false;
+  if (driver_.stage_steps >= stage_cap(config_)) {
+    why = "cap";
+    return true;
+  }
+  if (driver_.stage_steps < kMinStageSteps) return false;
+  if (driver_.stage == kCompaction) {
+    const double porosity = 1.0 - driver_.solid_volume / box_size(scene_).prod();
+    if (porosity <= config_.target_porosity) {
+      why = "porosity";
+      return true;
+    }
+  }
+  if (scene_.unbalanced_force_ratio() >= config_.equilibrium_ratio) return false;
+  for (const engine::Wall& w : scene_.walls)
+    if (std::abs(engine::wall_elastic_stress(w) / config_.confining_pressure - 1.0) > kWallTolerance) return false;
+  why = "equilibrium";
+  return true;
+}
+
+double TriaxialRun::inertial_number() const {
+  if (driver_.stage != kShearing) return 0.0;
+  const double p = std::max(analysis::mean_stress_eq30(wall_stresses(scene_).z(), config_.confining_pressure), 1.0);
+  return driver_.closing_speed / box_size(scene_).z() * driver_.mean_diameter * std::sqrt(config_.material.density / p);
+}
+
+void TriaxialRun::record_row() { driver_.rows.push_back(measure_history_row(scene_, driver_, inertial_number())); }
+
+Json TriaxialRun::identity() const {
+  Json id = triaxial_config_json(config_);
+  for (const char* volatile_key : {"out_dir", "checkpoint_interval", "vtu", "plots"}) id.erase(volatile_key);
+  if (id.at("plugin").is_object()) id["plugin"].erase("path");
+  id["bodies"] = scene_.bodies.size();
+  return id;
+}
+
+void TriaxialRun::write_identity() const {
+  const Json id = identity();
+  io::write_file_atomically(path("run.json"),
+                            Json{{"run_id", fmt::format("{:016x}", io::fnv1a64(id.dump()))}, {"identity", id}}.dump(2) + "\n");
+}
+
+TriaxialOutcome TriaxialRun::run(const std::atomic<bool>* interrupt) {
+  io::ensure_directory(config_.out_dir);
+  const auto session_start = std::chrono::steady_clock::now();
+  auto last_checkpoint = session_start;
+  const double wall_time_before = driver_.wall_time;
+  const double dt = driver_.timestep;
+  const std::uint64_t cap = stage_cap(config_);
+  TriaxialOutcome outcome;
+  outcome.out_dir = config_.out_dir;
+  while (driver_.stage != kDone) {
+    const auto now = std::chrono::steady_clock::now();
+    driver_.wall_time = wall_time_before + std::chrono::duration<double>(now - session_start).count();
+    if ((interrupt != nullptr && interrupt->load()) || (config_.stop_at_step > 0 && scene_.steps() == config_.stop_at_step)) {
+      progress_.finish();
+      write_checkpoint();
+      return outcome;  // not completed
+    }
+    if (config_.checkpoint_interval > 0.0 &&
+        std::chrono::duration<double>(now - last_checkpoint).count() > config_.checkpoint_interval) {
+      write_checkpoint();
+      last_checkpoint = now;
+    }
+    update_wall_areas(scene_);
+    scene_.step(dt);
+    ++driver_.stage_steps;
+    if (driver_.stage == kShearing) {
+      after_shearing_step();
+      continue;
+    }
+    std::string why;
+    if (driver_.stage_steps % kPreparationRowEvery == 0) record_row();
+    if (driver_.stage_steps % kCheckEvery == 0)
+      progress_.update(kStageNames[driver_.stage], static_cast<double>(driver_.stage_steps) / static_cast<double>(cap),
+                       fmt::format("ratio {:.2e} p {:.4g} kPa", scene_.unbalanced_force_ratio(),
+                                   wall_stresses(scene_).mean() / 1e3));
+    if (preparation_done(why)) {
+      end_stage(why);
+      begin_stage(driver_.stage + 1);
+    }
+  }
+  progress_.finish();
+  driver_.wall_time = wall_time_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - session_start).count();
+  write_outputs();
+  std::error_code ignored;
+  std::filesystem::remove(path("checkpoint.hmc"), ignored);
+  outcome.completed = true;
+  outcome.summary = summary();
+  return outcome;
+}
+
+void TriaxialRun::after_shearing_step() {
+  const double strain = axial_strain();
+  // Every step: sigma_3 (the mean of the four lateral walls, what enters p and q) and each wall.
+  double lateral_sum = 0.0;
+  for (int w = kXMin; w <= kYMax; ++w) {
+    const double stress = engine::wall_stress(scene_.walls[w]);
+    lateral_sum += stress;
+    driver_.lateral_wall_error_max =
+        std::max(driver_.lateral_wall_error_max, std::abs(stress / config_.confining_pressure - 1.0));
+  }
+  driver_.lateral_error_max =
+      std::max(driver_.lateral_error_max, std::abs(0.25 * lateral_sum / config_.confining_pressure - 1.0));
+  if (strain >= driver_.next_output || strain >= config_.final_axial_strain) {
+    record_row();
+    const TriaxialHistoryRow& row = driver_.rows.back();
+    driver_.inertial_number_max = std::max(driver_.inertial_number_max, row.inertial_number);
+    // Wall against contact stress, where the walls carry load (a gas has none: no ratio).
+    for (const auto& [wall, contact] : {std::pair{row.sigma1_wall, row.sigma1_contact}, std::pair{row.sigma3_wall, row.sigma3_contact}})
+      if (wall > 0.01 * config_.confining_pressure)
+        driver_.stress_agreement_max = std::max(driver_.stress_agreement_max, std::abs(contact / wall - 1.0));
+    driver_.next_output += config_.output_interval;
+    progress_.update("shearing", strain / config_.final_axial_strain,
+                     fmt::format("strain {:.2f}% q {:.4g} kPa", 100.0 * strain, row.deviatoric_stress / 1e3));
+  }
+  while (driver_.next_snapshot < kSnapshots &&
+         strain >= config_.final_axial_strain * driver_.next_snapshot / (kSnapshots - 1) - 1e-12)
+    snapshot(driver_.next_snapshot++);
+  if (strain >= config_.final_axial_strain) driver_.stage = kDone;
+}
+
+}  // namespace hertzmorph::experiments::triaxial_detail
