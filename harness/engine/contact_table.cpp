@@ -341,7 +341,8 @@ void ContactTable::replace_axes(ContactRecord& c, const Eigen::Vector3d& normal)
   ++axes_replacements_;
 }
 
-void ContactTable::remove_stale(std::uint64_t pass, std::vector<std::int32_t>& pair_contact) {
+void ContactTable::remove_stale(std::uint64_t pass, std::vector<std::int32_t>& pair_contact,
+                                std::vector<std::int32_t>& wall_contact) {
   for (std::size_t i = 0; i < records_.size();) {
     ContactRecord& c = records_[i];
     if (c.seen > pass || !c.model->isOKToDelete()) {
@@ -352,6 +353,7 @@ void ContactTable::remove_stale(std::uint64_t pass, std::vector<std::int32_t>& p
     retire(c);
     lookup_.erase(key_of(c));
     if (c.pair_slot >= 0) pair_contact[c.pair_slot] = -1;
+    if (c.wall_slot >= 0) wall_contact[c.wall_slot] = -1;
     if (i + 1 != records_.size()) {
       records_[i] = std::move(records_.back());
       staged_[i] = staged_.back();
@@ -359,6 +361,7 @@ void ContactTable::remove_stale(std::uint64_t pass, std::vector<std::int32_t>& p
       const ContactRecord& moved = records_[i];
       lookup_[key_of(moved)] = i;
       if (moved.pair_slot >= 0) pair_contact[moved.pair_slot] = static_cast<std::int32_t>(i);
+      if (moved.wall_slot >= 0) wall_contact[moved.wall_slot] = static_cast<std::int32_t>(i);
     }
     records_.pop_back();
     staged_.pop_back();
@@ -382,6 +385,7 @@ void ContactTable::rebuild_lookup() {
   if (batch_ != nullptr) store_.resize(records_.size());
   for (std::size_t i = 0; i < records_.size(); ++i) {
     records_[i].pair_slot = -1;
+    records_[i].wall_slot = -1;
     records_[i].staged = false;
     lookup_[key_of(records_[i])] = i;
     if (batch_ != nullptr) {

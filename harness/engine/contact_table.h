@@ -39,6 +39,7 @@ struct alignas(64) ContactRecord {
   std::int32_t wall = -1;  // wall index (end 1) for a body-wall contact, else -1
   std::int32_t pebble_a = -1, pebble_b = -1;  // clumps: the touching pebbles of end 1 and end 2
   std::int32_t pair_slot = -1;  // exact body pairs: its index in the broad phase's pair list, else -1
+  std::int32_t wall_slot = -1;  // exact body-wall contacts: its slot in the scene's wall-contact map, else -1
   host::ModelPtr model;
   plugin::LocalAxes axes;
   double lambda = 0.5;  // Perram-Wertheim warm start
@@ -163,8 +164,10 @@ class ContactTable {
   void update_staged(double dt, bool energy_tracking, std::uint64_t step, int threads);
 
   // Deletes the contacts not seen since `pass` whose models agree (isOKToDelete), keeping their
-  // energies; pair_contact (the broad phase's pair -> contact index) follows the moves.
-  void remove_stale(std::uint64_t pass, std::vector<std::int32_t>& pair_contact);
+  // energies; pair_contact (the broad phase's pair -> contact index) and wall_contact (the scene's
+  // (body, wall) -> contact index) follow the moves.
+  void remove_stale(std::uint64_t pass, std::vector<std::int32_t>& pair_contact,
+                    std::vector<std::int32_t>& wall_contact);
   // Every model is validated before its next law call (PFC's start of a run of cycles).
   void begin_cycles();
   // Friction of every body-body contact's model (validated again where the model asks).

@@ -205,12 +205,13 @@ void Scene::accumulate() {
   }
 }
 
-void Scene::remove_stale() { table_.remove_stale(passes_, pair_contact_); }
+void Scene::remove_stale() { table_.remove_stale(passes_, pair_contact_, wall_contact_); }
 
 void Scene::rebuild_lookup() {
   table_.rebuild_lookup();
   pair_contact_.clear();
   pair_contact_list_ = ~std::uint64_t(0);
+  wall_contact_.clear();
   reach_margin_ = -1.0;
   reach_.clear();
   broad_phase_.invalidate();
@@ -378,6 +379,17 @@ void Scene::wall_contacts() {
   for (auto& list : fresh_walls_) list.clear();
   if (walls.empty()) return;
   const std::int32_t wall_count = static_cast<std::int32_t>(walls.size());
+  if (wall_contact_.size() != bodies.size() * walls.size() || wall_contact_walls_ != walls.size()) {
+    wall_contact_walls_ = walls.size();
+    wall_contact_.assign(bodies.size() * walls.size(), -1);
+    for (std::size_t i = 0; i < table_.records().size(); ++i) {
+      ContactRecord& c = table_.records()[i];
+      c.wall_slot = -1;
+      if (c.wall < 0 || c.pebble_b >= 0) continue;
+      c.wall_slot = static_cast<std::int32_t>(c.b * walls.size() + static_cast<std::size_t>(c.wall));
+      wall_contact_[c.wall_slot] = static_cast<std::int32_t>(i);
+    }
+  }
   parallel_for(bodies.size(), threads, [&](std::size_t i) {
     const std::uint32_t b = static_cast<std::uint32_t>(i);
     if (bodies.clump[b] >= 0) return;  // below, on one thread
@@ -395,7 +407,7 @@ void Scene::wall_contacts() {
         g = geometry::ellipsoid_plane_contact({bodies.position[b], rotation_[b], bodies.axes[b]}, wall.plane());
       }
       if (g.gap >= margin) continue;
-      const std::int64_t found = table_.index_of(wall_key(w, b));
+      const std::int32_t found = wall_contact_[b * walls.size() + static_cast<std::size_t>(w)];
       if (found < 0) {
         fresh_walls_[thread_index()].push_back({b, w, g});
         continue;
@@ -413,6 +425,8 @@ void Scene::wall_contacts() {
   for (const FreshWall& fresh : fresh_walls) {
       ContactRecord& c = find_or_create(wall_key(fresh.wall, fresh.body), fresh.body, fresh.body, fresh.wall,
                                         walls[fresh.wall].normal);
+      c.wall_slot = static_cast<std::int32_t>(fresh.body * walls.size() + static_cast<std::size_t>(fresh.wall));
+      wall_contact_[c.wall_slot] = static_cast<std::int32_t>(&c - table_.records().data());
       stage_contact(c, fresh.geometry.gap, walls[fresh.wall].normal, fresh.geometry.contact_point, nullptr,
                     fresh.geometry.surface_point_body);
     }

@@ -175,6 +175,11 @@ class Scene {
   // contacts_ on creation and swap-removal (ContactRecord::pair_slot points back).
   std::vector<std::int32_t> pair_contact_;
   std::uint64_t pair_contact_list_ = ~std::uint64_t(0);  // broad_phase_.rebuilds() it was built for
+  // For each (body, wall), slot body x walls + wall, the index of its exact body-wall contact or -1:
+  // the wall loop finds a contact without hashing. Rebuilt when the bodies or walls change in number
+  // or after a restore; kept in step on creation and swap-removal (ContactRecord::wall_slot).
+  std::vector<std::int32_t> wall_contact_;
+  std::size_t wall_contact_walls_ = 0;  // the wall count wall_contact_ was built for
   std::vector<double> reach_;  // bounding radius + half the detection margin, per body
   // Per-step caches, refreshed at the start of compute_forces: rotation matrices and angular velocities.
   std::vector<Eigen::Matrix3d> rotation_;

@@ -192,7 +192,7 @@ TwoParticleResult run_twoparticle(const plugin::ContactModelMechanical& prototyp
   // created (clone + properties) when the gap drops below the margin and validated with its first
   // state, forceDisplacementLaw while active, deleted when the pair parts.
   engine::ContactTable table(prototype, config.convention, config.kernel);
-  std::vector<std::int32_t> no_pair_slots;  // the table's broad-phase map, unused here
+  std::vector<std::int32_t> no_pair_slots, no_wall_slots;  // the scene's maps, unused here
   std::uint64_t pass = 0;
   double lambda = 0.5;
   double time = 0.0;
@@ -315,7 +315,7 @@ TwoParticleResult run_twoparticle(const plugin::ContactModelMechanical& prototyp
     }
     table.update_staged(dt, false, pass, 1);  // the law of every staged contact
     const std::size_t before = table.records().size();
-    table.remove_stale(pass - 1, no_pair_slots);  // pairs no longer near (or parted this step): deleted
+    table.remove_stale(pass - 1, no_pair_slots, no_wall_slots);  // pairs no longer near (or parted this step): deleted
     result.contacts_deleted += static_cast<int>(before - table.records().size());
     if (config.record_history && !table.records().empty()) {
       const Totals t = totals();
