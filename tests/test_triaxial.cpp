@@ -317,3 +317,31 @@ TEST_CASE("fuzz regression: a mix name that is not a string, and huge integer fi
     CHECK_THROWS_AS(experiments::triaxial_config_from_json(bad), InputError);
   }
 }
+
+TEST_CASE("triaxial on the plugin's batch law and on PFC's per-contact calls: the same bits, also resumed across") {
+  // The checked prototype carries the batch law (the harness's way): a run on each path, and a run
+  // begun on the batch path and resumed on the per-contact one, end in the same state.
+  const host::ModelPtr prototype = library().create_checked_instance();
+  auto config = small_config(temp_dir("kernel-batch"), 40, 0.008);
+  config.kernel = engine::ContactKernel::batch;
+  const auto batch = experiments::run_triaxial(*prototype, config);
+  REQUIRE(batch.completed);
+  CHECK(batch.summary["kernel"] == "batch");
+  config.out_dir = temp_dir("kernel-pfc");
+  config.kernel = engine::ContactKernel::pfc;
+  const auto pfc = experiments::run_triaxial(*prototype, config);
+  REQUIRE(pfc.completed);
+  CHECK(pfc.summary["kernel"] == "pfc");
+  CHECK(pfc.summary["state_checksum"] == batch.summary["state_checksum"]);
+  CHECK(read(config.out_dir + "/history.csv") == read(batch.out_dir + "/history.csv"));
+
+  const std::uint64_t steps = batch.summary["steps"];
+  config.out_dir = temp_dir("kernel-switch");
+  config.kernel = engine::ContactKernel::batch;
+  config.stop_at_step = steps / 2;
+  REQUIRE_FALSE(experiments::run_triaxial(*prototype, config).completed);
+  const auto resumed = experiments::resume_triaxial(*prototype, config.out_dir, nullptr, 0, false, 1, nullptr,
+                                                    engine::ContactKernel::pfc);
+  REQUIRE(resumed.completed);
+  CHECK(resumed.summary["state_checksum"] == batch.summary["state_checksum"]);
+}

@@ -107,6 +107,7 @@ CLI::App* add_triaxial_command(CLI::App& app, TriaxialOptions& o, Paths& paths) 
   o.out_option = t->add_option("--out", o.out_dir, "output directory (default: triaxial_<sample>); it must not hold another run");
   t->add_flag("--overwrite", o.overwrite, "replace the run already in --out (its files are removed first)");
   add_convention_option(t, o.convention);
+  add_kernel_option(t, o.kernel);
   t->add_option("--geometry", o.geometry, "exact ellipsoids or bubble-packed clumps (the article's PFC way)")
       ->check(CLI::IsMember({"exact", "clump"}))
       ->capture_default_str();
@@ -198,7 +199,7 @@ int run_triaxial(const Paths& paths, const TriaxialOptions& o) {
     std::error_code ec;
     if (std::filesystem::is_directory(o.resume, ec)) io::check_writable_directory(o.resume, "--resume");
     outcome = experiments::resume_triaxial(*prototype, o.resume, io::stop_flag(), o.stop_at_step, !o.no_progress,
-                                           threads, library->identity().to_json());
+                                           threads, library->identity().to_json(), *engine::parse_kernel(o.kernel));
     config.out_dir = o.resume;
   } else {
     const bool custom = o.omega || o.sphericity || o.diameter;
@@ -242,6 +243,7 @@ int run_triaxial(const Paths& paths, const TriaxialOptions& o) {
     config.checkpoint_interval = o.checkpoint_interval;
     config.stop_at_step = o.stop_at_step;
     config.threads = threads;
+    config.kernel = *engine::parse_kernel(o.kernel);
     config.plugin = library->identity().to_json();
     config.out_dir = o.out_dir.empty() ? "triaxial_" + config.sample : o.out_dir;
     config.vtu = !o.no_vtu;

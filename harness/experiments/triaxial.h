@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/contact_kernel.h"
 #include "experiments/config_fields.h"
 #include "experiments/random_pack.h"
 #include "hertzmorph/contact_model_mechanical.h"
@@ -76,6 +77,8 @@ struct TriaxialConfig {
   std::uint64_t stop_at_step = 0;
   // Engine threads (results do not depend on it). Not saved: a resumed run takes its own.
   int threads = 1;
+  // The contact-law path (engine/contact_kernel.h; results do not depend on it). Not saved either.
+  engine::ContactKernel kernel = engine::ContactKernel::batch;
   // The loaded plugin's identity (host::PluginIdentity::to_json: path, name, version, hash), or
   // null. Recorded in the checkpoint and the summary; a resume with another plugin is refused.
   nlohmann::json plugin;
@@ -107,6 +110,7 @@ TriaxialOutcome run_triaxial(const plugin::ContactModelMechanical& prototype, co
                              const std::atomic<bool>* interrupt = nullptr);
 TriaxialOutcome resume_triaxial(const plugin::ContactModelMechanical& prototype, const std::string& out_dir,
                                 const std::atomic<bool>* interrupt = nullptr, std::uint64_t stop_at_step = 0,
-                                bool progress = true, int threads = 1, const nlohmann::json& plugin = nullptr);
+                                bool progress = true, int threads = 1, const nlohmann::json& plugin = nullptr,
+                                engine::ContactKernel kernel = engine::ContactKernel::batch);
 
 }  // namespace hertzmorph::experiments

@@ -91,6 +91,7 @@ void TriaxialRun::generate() {
   driver_.porosity_initial = 1.0 - solid_volume / std::pow(side, 3);
   scene_.settings.detection_margin = 0.05;
   scene_.settings.threads = config_.threads;
+  scene_.settings.kernel = config_.kernel;
   scene_.set_particle_friction(config_.generation_friction);
   begin_stage(kCompaction);
   scene_.initialise(dt);
@@ -101,6 +102,7 @@ void TriaxialRun::restore(const Json& checkpoint) {
   driver_ = checkpoint.at("driver").get<DriverState>();
   scene_.restore_state(checkpoint.at("scene"));
   scene_.settings.threads = config_.threads;
+  scene_.settings.kernel = config_.kernel;
   // The driver's walls: exactly six, +x, -x, +y, -y, +z, -z in that order (WallIndex), as generate() made them.
   if (scene_.walls.size() != 6)
     throw InputError(fmt::format("checkpoint scene state: {} walls; a triaxial run has six (+x, -x, +y, -y, +z, -z)",
