@@ -75,7 +75,7 @@ void print_summary(const nlohmann::ordered_json& s, const std::string& out_dir) 
   fmt::print("wrote {}/summary.json, history.csv, contacts_start.csv, contacts_end.csv\n", out_dir);
 }
 
-// What a triaxial run writes into its directory (experiments/triaxial.cpp, scripts/plot_triaxial.py).
+// What a triaxial run writes into its directory (experiments/triaxial_output.cpp, scripts/plot_triaxial.py).
 io::RunFiles triaxial_run_files() {
   io::RunFiles run;
   run.markers = {"run.json", "checkpoint.hmc", "summary.json"};
@@ -146,7 +146,7 @@ CLI::App* add_triaxial_command(CLI::App& app, TriaxialOptions& o, Paths& paths) 
   t->add_flag("--no-vtu", o.no_vtu, "skip the VTU snapshots");
   t->add_flag("--no-plots", o.no_plots, "skip the PNG figures");
   t->add_flag("--no-progress", o.no_progress, "no progress line on stderr");
-  add_field_option(t, flags, fields, "threads", o.threads, "engine threads (results do not depend on it)")->capture_default_str();
+  add_field_option(t, flags, fields, "threads", o.threads, "engine threads, 0: every core (results do not depend on it)")->capture_default_str();
   add_input_options(t, paths);
   return t;
 }

@@ -17,7 +17,7 @@ struct TriaxialOptions {
   std::optional<double> inertial_number, strain_rate, wall_speed;
   std::size_t particles = 0;
   std::uint64_t seed = 1;
-  int spheres = 20, threads = 1;
+  int spheres = 20, threads = 0;
   double confining_pressure = 4.0e5, target_porosity = 0.25, final_strain = 0.25, output_interval = 0.0025;
   double equilibrium_ratio = 1.0e-5, timestep = 0.0, checkpoint_interval = 300.0, shearing_local_damping = 0.0;
   std::uint64_t max_stage_steps = 0, stop_at_step = 0;

@@ -7,6 +7,7 @@
 // not spread evenly over the pair list), so per-thread lists must be sorted by item after joining.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <exception>
 #include <limits>
@@ -23,6 +24,16 @@ inline int thread_index() {
   return omp_get_thread_num();
 #else
   return 0;
+#endif
+}
+
+// The threads to run on: `requested`, or with 0 every core the machine reports (at least 1).
+inline int resolve_threads(int requested) {
+  if (requested > 0) return requested;
+#ifdef _OPENMP
+  return std::max(1, omp_get_num_procs());
+#else
+  return 1;
 #endif
 }
 

@@ -42,12 +42,15 @@ std::string run_dir(const CampaignConfig& c, const std::string& sample, int repl
 std::vector<std::string> run_arguments(const CampaignConfig& c, std::size_t s, int r) {
   const std::string& sample = campaign_samples()[s];
   const std::string dir = run_dir(c, sample, r);
+  // The cores shared among the runs at once (results do not depend on the thread count).
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const std::string threads = std::to_string(std::max(1, cores / (c.jobs > 0 ? c.jobs : cores)));
   if (std::filesystem::exists(dir + "/checkpoint.hmc"))  // an interrupted run: continue it
-    return {c.harness, "triaxial", "--resume", dir, "--no-progress"};
+    return {c.harness, "triaxial", "--resume", dir, "--no-progress", "--threads", threads};
   std::vector<std::string> a = {c.harness, "triaxial", "--sample", sample, "--scale", c.scale,
                                 "--seed", std::to_string(campaign_seed(c.seed, s, r)), "--out", run_dir(c, sample, r),
                                 "--convention", c.convention, "--strain", fmt::format("{}", c.final_axial_strain),
-                                "--no-vtu", "--no-plots", "--no-progress", "--overwrite"};  // no checkpoint: a fresh run
+                                "--no-vtu", "--no-plots", "--no-progress", "--overwrite", "--threads", threads};  // no checkpoint: a fresh run
   if (c.clump_spheres > 0) a.insert(a.end(), {"--geometry", "clump", "--spheres", std::to_string(c.clump_spheres)});
   if (c.max_stage_steps > 0) a.insert(a.end(), {"--max-stage-steps", std::to_string(c.max_stage_steps)});
   if (c.particles > 0) a.insert(a.end(), {"--particles", std::to_string(c.particles)});

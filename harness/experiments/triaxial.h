@@ -75,8 +75,8 @@ struct TriaxialConfig {
   // > 0: at this step the run writes a checkpoint and returns as if interrupted (to split a long
   // run across batch jobs, and for the bit-for-bit resume test). Not saved: a resumed run goes on.
   std::uint64_t stop_at_step = 0;
-  // Engine threads (results do not depend on it). Not saved: a resumed run takes its own.
-  int threads = 1;
+  // Engine threads, 0: every core (results do not depend on it). Not saved: a resumed run takes its own.
+  int threads = 0;
   // The contact-law path (engine/contact_kernel.h; results do not depend on it). Not saved either.
   engine::ContactKernel kernel = engine::ContactKernel::batch;
   // The loaded plugin's identity (host::PluginIdentity::to_json: path, name, version, hash), or
@@ -110,7 +110,7 @@ TriaxialOutcome run_triaxial(const plugin::ContactModelMechanical& prototype, co
                              const std::atomic<bool>* interrupt = nullptr);
 TriaxialOutcome resume_triaxial(const plugin::ContactModelMechanical& prototype, const std::string& out_dir,
                                 const std::atomic<bool>* interrupt = nullptr, std::uint64_t stop_at_step = 0,
-                                bool progress = true, int threads = 1, const nlohmann::json& plugin = nullptr,
+                                bool progress = true, int threads = 0, const nlohmann::json& plugin = nullptr,
                                 engine::ContactKernel kernel = engine::ContactKernel::batch);
 
 }  // namespace hertzmorph::experiments

@@ -153,7 +153,7 @@ OrderedJson TriaxialRun::summary() const {
   s["steps"] = scene_.steps();
   s["simulated_time"] = scene_.time();
   s["wall_time"] = driver_.wall_time;
-  s["threads"] = config_.threads;  // of this (last) session; results do not depend on it
+  s["threads"] = scene_.settings.threads;  // of this (last) session; results do not depend on it
   s["kernel"] = engine::kernel_name(scene_.kernel());  // the contact-law path of this session; nor on it
   // A fingerprint of the final state (every body, wall and contact, bit for bit): equal for two
   // runs exactly when they ended in the same state, e.g. a resumed run and an uninterrupted one.

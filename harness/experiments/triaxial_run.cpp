@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "analysis/micromechanics.h"
+#include "engine/parallel.h"
 #include "engine/timestep.h"
 #include "hertzmorph/input_error.h"
 #include "io/atomic_file.h"
@@ -90,7 +91,7 @@ void TriaxialRun::generate() {
   driver_.box_initial = side;
   driver_.porosity_initial = 1.0 - solid_volume / std::pow(side, 3);
   scene_.settings.detection_margin = 0.05;
-  scene_.settings.threads = config_.threads;
+  scene_.settings.threads = engine::resolve_threads(config_.threads);
   scene_.settings.kernel = config_.kernel;
   scene_.set_particle_friction(config_.generation_friction);
   begin_stage(kCompaction);
@@ -101,7 +102,7 @@ void TriaxialRun::generate() {
 void TriaxialRun::restore(const Json& checkpoint) {
   driver_ = checkpoint.at("driver").get<DriverState>();
   scene_.restore_state(checkpoint.at("scene"));
-  scene_.settings.threads = config_.threads;
+  scene_.settings.threads = engine::resolve_threads(config_.threads);
   scene_.settings.kernel = config_.kernel;
   // The driver's walls: exactly six, +x, -x, +y, -y, +z, -z in that order (WallIndex), as generate() made them.
   if (scene_.walls.size() != 6)

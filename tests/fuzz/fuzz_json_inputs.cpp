@@ -1,8 +1,8 @@
 // Fuzzes the harness's input files: the first byte picks the loader, the rest is the file.
 //   0 io::load_material (harness/io/inputs.cpp)          material files (data/material_table1.json)
 //   1 io::load_shapes (harness/io/inputs.cpp)            particle and sample definitions (data/shapes.json)
-//   2 experiments::load_mix (harness/experiments/triaxial.cpp)  mix files, against data/shapes.json
-//   3 experiments::triaxial_config_from_json (triaxial.cpp)     a run's configuration (checkpoints, summaries)
+//   2 experiments::load_mix (harness/experiments/triaxial_config.cpp)  mix files, against data/shapes.json
+//   3 experiments::triaxial_config_from_json (triaxial_config.cpp)     a run's configuration (checkpoints, summaries)
 //   4 io::read_checkpoint (harness/io/checkpoint.cpp)     checksummed checkpoint files
 //   5 io::read_input_file (harness/io/inputs.cpp), the bounded reader behind every loader: the
 //     next byte picks what the path is (a regular file of the rest, a FIFO with no writer, a
@@ -33,8 +33,8 @@
 // for Eq 5, every sample's particle in the library). For 7, a state that resume accepts is valid:
 // the checkpoint it writes back holds no non-finite number, semi-axes and masses > 0, the stage
 // 0-2, non-negative integer step counts, the stage's steps within the scene's; and it resumes
-// again. Three defects of triaxial.cpp it found are open (R1-R3 below, tests/fuzz/README.md): the
-// loader steps around exactly those until they are fixed.
+// again. The three defects of the triaxial driver it found (R1-R3 below, tests/fuzz/README.md) are
+// fixed; their reproducers are seeds.
 #include <atomic>
 #include <cstdint>
 #include <cstdio>
@@ -501,7 +501,7 @@ void mutate(nlohmann::json& root, const nlohmann::json& original, hertzmorph::fu
   }
 }
 
-// Defects this loader found in harness/experiments/triaxial.cpp and the material reader, fixed
+// Defects this loader found in the triaxial driver (harness/experiments/triaxial*.cpp) and the material reader, fixed
 // (their reproducers are seeds, corpus/fuzz_json_inputs/regression_R*): R1 a payload that is not an
 // object, a "kind" that is not a string or a missing part escaped as nlohmann's exceptions; R2 five,
 // seven or reordered walls were accepted (five then read past the end of Scene::walls); R3 the run's

@@ -279,7 +279,7 @@ resume("config_friction_without_identity",
        walk("identity", stop=True) + bytes([DELETE]), walk("config", "material", "friction") + bytes([NUMBER, N["-1"]]),
        run_json=False)
 
-# The reproducers of defects R1-R3 that loader 7 found in harness/experiments/triaxial.cpp and the
+# The reproducers of defects R1-R3 that loader 7 found in harness/experiments/triaxial*.cpp and the
 # material reader, fixed; kept as regression seeds (tests/fuzz/README.md).
 def known(name, *mutations, run_json=True):
     (HERE / "corpus" / "fuzz_json_inputs" / ("regression_" + name)).write_bytes(
