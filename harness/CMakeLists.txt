@@ -17,6 +17,7 @@ add_library(harness_core STATIC
   engine/broad_phase.cpp
   geometry/clump.cpp
   engine/integrator.cpp
+  engine/periodic_cell.cpp
   engine/walls.cpp
   engine/batch_store.cpp
   engine/contact_table.cpp

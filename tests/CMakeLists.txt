@@ -37,6 +37,7 @@ hertzmorph_test(test_triaxial)
 hertzmorph_test(test_hostile)
 hertzmorph_test(test_fuzz_regressions)
 hertzmorph_test(test_parallel)
+hertzmorph_test(test_periodic)
 hertzmorph_test(test_lifecycle)
 target_link_libraries(test_lifecycle PRIVATE ${CMAKE_DL_LIBS})
 

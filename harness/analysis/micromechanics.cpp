@@ -18,6 +18,13 @@ Eigen::Matrix3d average_stress(const std::vector<engine::ContactSample>& contact
   return 0.5 * (stress + stress.transpose());
 }
 
+Eigen::Matrix3d love_weber_stress(const std::vector<engine::ContactSample>& contacts, double volume) {
+  Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
+  for (const engine::ContactSample& c : contacts) sum += c.branch * c.force.transpose();
+  const Eigen::Matrix3d stress = sum / volume;
+  return 0.5 * (stress + stress.transpose());
+}
+
 std::vector<engine::ContactSample> load_bearing_pairs(const std::vector<engine::ContactSample>& contacts) {
   std::vector<engine::ContactSample> pairs;
   pairs.reserve(contacts.size());

@@ -19,6 +19,13 @@ namespace hertzmorph::analysis {
 Eigen::Matrix3d average_stress(const std::vector<engine::ContactSample>& contacts,
                                const std::vector<Eigen::Vector3d>& positions, double volume);
 
+// Love-Weber stress from the contacts' branch vectors (ContactSample::branch), compression positive,
+// symmetrised:   sigma = sym( (1/V) sum_c l_c (x) f_c ),   f_c the force on end 2.
+// In a periodic cell (no walls) V is the cell's volume and l the minimum-image branch vector, so
+// contacts across faces count like interior ones; for any scene it equals average_stress (a wall
+// contact's branch is from its contact point to the body's centre).
+Eigen::Matrix3d love_weber_stress(const std::vector<engine::ContactSample>& contacts, double volume);
+
 // The body-body contacts that carry load (normal force > 0); wall contacts are left out of every
 // measure below.
 std::vector<engine::ContactSample> load_bearing_pairs(const std::vector<engine::ContactSample>& contacts);

@@ -37,7 +37,8 @@ std::size_t BroadPhase::memory_bytes() const {
   return built_positions_.capacity() * sizeof(Eigen::Vector3d) + built_radii_.capacity() * sizeof(double) +
          (sorted_.capacity() + scratch_.capacity()) * sizeof(Keyed) + cells_.capacity() * sizeof(Cell) +
          (pairs_.capacity() + pair_scratch_.capacity()) * sizeof(BodyPair) +
-         counts_.capacity() * sizeof(std::uint32_t);
+         (counts_.capacity() + cell_start_.capacity() + cell_bodies_.capacity() + body_cell_.capacity()) *
+             sizeof(std::uint32_t);
 }
 
 void BroadPhase::check(const std::vector<Eigen::Vector3d>& positions, const std::vector<double>& radii) const {
@@ -57,7 +58,7 @@ void BroadPhase::check(const std::vector<Eigen::Vector3d>& positions, const std:
 bool BroadPhase::update(const std::vector<Eigen::Vector3d>& positions, const std::vector<double>& radii) {
   check(positions, radii);
   const std::size_t n = positions.size();
-  bool stale = !valid_ || n != built_positions_.size();
+  bool stale = !valid_ || n != built_positions_.size() || periodic_;
   // Drift of body i: |x_i - x_i(build)| + max(0, r_i - r_i(build)); stale once one exceeds skin/2.
   const double half = 0.5 * skin_;
   for (std::size_t i = 0; i < n && !stale; ++i) {
@@ -82,6 +83,7 @@ void BroadPhase::rebuild(const std::vector<Eigen::Vector3d>& positions, const st
   cells_.clear();
   sorted_.clear();
   valid_ = true;
+  periodic_ = false;
   ++rebuilds_;
 
   double max_radius = 0.0, sum_radius = 0.0;
@@ -103,6 +105,7 @@ void BroadPhase::rebuild(const std::vector<Eigen::Vector3d>& positions, const st
   }
   if (!(h > 0.0) || !std::isfinite(h)) h = 1.0;  // all radii and the skin zero: no pair can be within reach
   cell_size_ = h;
+  max_radius_ = max_radius;
   if (n < 2) return;
 
   // Cell coordinates c_k = floor((x_k - low_k) / h) in [0, n_k), stored shifted by one in a
@@ -154,6 +157,144 @@ void BroadPhase::rebuild(const std::vector<Eigen::Vector3d>& positions, const st
       }
     }
   }
+  sort_pairs(n);
+}
+
+// ---- Periodic cell (see the header): minimum-image distances on a dense wrapping grid. ----
+
+void BroadPhase::check_cell(const std::vector<Eigen::Vector3d>& positions, const PeriodicCell& cell) const {
+  check_periodic_cell(cell);
+  for (std::size_t i = 0; i < positions.size(); ++i)
+    for (int k = 0; k < 3; ++k)
+      if (!(positions[i][k] >= 0.0 && positions[i][k] < cell.lengths[k]))
+        throw InputError(fmt::format("broad phase: body {} is outside the periodic cell: component {} = {} m; valid "
+                                     "range is [0, {}) m", i, k, positions[i][k], cell.lengths[k]));
+}
+
+// Every length at least twice the longest reach, 2 (2 max r + skin): a pair within reach then has
+// a single nearest image, and the grid at least two cells per axis.
+void BroadPhase::check_cell_length(const PeriodicCell& cell, double max_radius, double skin) const {
+  static constexpr const char* kAxis[3] = {"x", "y", "z"};
+  const double shortest = 2.0 * (2.0 * max_radius + skin);
+  for (int k = 0; k < 3; ++k)
+    if (!(cell.lengths[k] >= shortest))
+      throw InputError(fmt::format("periodic cell length L_{} = {} m is shorter than 2 x (2 x the largest radius {} m "
+                                   "(bounding radius + its share of the detection margin) + skin {} m); valid range "
+                                   "is [{}, inf) m", kAxis[k],
+                                   format_number(cell.lengths[k]), format_number(max_radius), format_number(skin),
+                                   format_number(shortest)));
+}
+
+bool BroadPhase::update(const std::vector<Eigen::Vector3d>& positions, const std::vector<double>& radii,
+                        const PeriodicCell& cell) {
+  check(positions, radii);
+  check_cell(positions, cell);
+  const std::size_t n = positions.size();
+  bool stale = !valid_ || n != built_positions_.size() || !periodic_;
+  if (!stale) check_cell_length(cell, max_radius_, skin_);  // the cell may have shrunk since the build
+  // Drift of body i: |min_image(x_i - x_i(build))| + max(0, r_i - r_i(build)); stale once one
+  // exceeds (skin - |L - L(build)|) / 2.
+  const double allowed = stale ? 0.0 : 0.5 * (skin_ - (cell.lengths - built_cell_.lengths).norm());
+  stale = stale || !(allowed > 0.0);
+  for (std::size_t i = 0; i < n && !stale; ++i) {
+    const double drift = minimum_image(cell, positions[i] - built_positions_[i]).norm();
+    stale = drift + std::max(0.0, radii[i] - built_radii_[i]) > allowed;
+  }
+  if (stale) rebuild_periodic(positions, radii, cell);
+  return stale;
+}
+
+void BroadPhase::force_rebuild(const std::vector<Eigen::Vector3d>& positions, const std::vector<double>& radii,
+                               const PeriodicCell& cell) {
+  check(positions, radii);
+  check_cell(positions, cell);
+  rebuild_periodic(positions, radii, cell);
+}
+
+void BroadPhase::rebuild_periodic(const std::vector<Eigen::Vector3d>& positions, const std::vector<double>& radii,
+                                  const PeriodicCell& cell) {
+  const std::size_t n = positions.size();
+  double max_radius = 0.0, sum_radius = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    max_radius = std::max(max_radius, radii[i]);
+    sum_radius += radii[i];
+  }
+  const double skin = requested_skin_ > 0.0 ? requested_skin_ : n > 0 ? 0.1 * sum_radius / double(n) : 0.0;
+  check_cell_length(cell, max_radius, skin);  // before anything changes: a refused cell leaves the list as it was
+  built_positions_.assign(positions.begin(), positions.end());
+  built_radii_.assign(radii.begin(), radii.end());
+  built_cell_ = cell;
+  pairs_.clear();
+  cells_.clear();
+  sorted_.clear();
+  valid_ = true;
+  periodic_ = true;
+  ++rebuilds_;
+  skin_ = skin;
+  max_radius_ = max_radius;
+
+  // Cells of side h_k = L_k / n_k >= the longest reach (with the open grid's rounding margin): two
+  // bodies within reach by minimum image lie in the same or cyclically adjacent cells.
+  const double reach = std::max((2.0 * max_radius + skin) * (1.0 + 1e-9), minimum_cell_size_);
+  std::array<double, 3> count{};
+  for (int k = 0; k < 3; ++k)
+    count[k] = std::clamp(std::floor(cell.lengths[k] / reach), 1.0, double(kMaxCellsPerAxis));
+  const double limit = 4.0 * double(n) + 64.0;  // at most this many cells: memory and time O(N)
+  const double total = count[0] * count[1] * count[2];
+  if (total > limit)
+    for (double& c : count) c = std::max(1.0, std::floor(c * std::cbrt(limit / total)));
+  std::array<std::uint32_t, 3> cells{};
+  for (int k = 0; k < 3; ++k) cells[k] = static_cast<std::uint32_t>(count[k]);
+  cell_size_ = std::min({cell.lengths[0] / count[0], cell.lengths[1] / count[1], cell.lengths[2] / count[2]});
+  if (n < 2) return;
+
+  // Bodies by cell (counting sort: bodies of a cell in index order).
+  const std::size_t cell_count = std::size_t(cells[0]) * cells[1] * cells[2];
+  body_cell_.resize(n);
+  cell_start_.assign(cell_count + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::array<std::uint32_t, 3> c{};
+    for (int k = 0; k < 3; ++k) {
+      const double index = std::floor(positions[i][k] / (cell.lengths[k] / count[k]));
+      c[k] = static_cast<std::uint32_t>(std::clamp(index, 0.0, count[k] - 1.0));  // x < L, but x / h rounds
+    }
+    body_cell_[i] = c[0] + cells[0] * (c[1] + cells[1] * c[2]);
+    ++cell_start_[body_cell_[i] + 1];
+  }
+  for (std::size_t c = 0; c < cell_count; ++c) cell_start_[c + 1] += cell_start_[c];
+  cell_bodies_.resize(n);
+  counts_.assign(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::uint32_t i = 0; i < n; ++i) cell_bodies_[counts_[body_cell_[i]]++] = i;
+
+  // Distinct neighbour offsets per axis: -1, 0, 1 with three cells or more; 0, 1 with two (both
+  // neighbours are the other cell); 0 with one.
+  std::array<std::array<std::uint32_t, 3>, 3> offsets{};
+  std::array<int, 3> offset_count{};
+  for (int k = 0; k < 3; ++k) {
+    const std::uint32_t m = cells[k];
+    offset_count[k] = m >= 3 ? 3 : static_cast<int>(m);
+    offsets[k] = m >= 3 ? std::array<std::uint32_t, 3>{m - 1, 0, 1} : std::array<std::uint32_t, 3>{0, 1, 0};
+  }
+  auto test = [&](std::uint32_t a, std::uint32_t b) {  // a < b
+    const double r = radii[a] + radii[b] + skin;
+    if (minimum_image(cell, positions[b] - positions[a]).squaredNorm() < r * r) pairs_.push_back({a, b});
+  };
+  for (std::uint32_t cz = 0; cz < cells[2]; ++cz)
+    for (std::uint32_t cy = 0; cy < cells[1]; ++cy)
+      for (std::uint32_t cx = 0; cx < cells[0]; ++cx) {
+        const std::uint32_t here = cx + cells[0] * (cy + cells[1] * cz);
+        if (cell_start_[here] == cell_start_[here + 1]) continue;
+        for (int oz = 0; oz < offset_count[2]; ++oz)
+          for (int oy = 0; oy < offset_count[1]; ++oy)
+            for (int ox = 0; ox < offset_count[0]; ++ox) {
+              const std::uint32_t there = (cx + offsets[0][ox]) % cells[0] +
+                                          cells[0] * ((cy + offsets[1][oy]) % cells[1] +
+                                                      cells[1] * ((cz + offsets[2][oz]) % cells[2]));
+              for (std::uint32_t s = cell_start_[here]; s < cell_start_[here + 1]; ++s)
+                for (std::uint32_t t = cell_start_[there]; t < cell_start_[there + 1]; ++t)
+                  if (cell_bodies_[s] < cell_bodies_[t]) test(cell_bodies_[s], cell_bodies_[t]);
+            }
+      }
   sort_pairs(n);
 }
 

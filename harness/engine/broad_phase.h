@@ -26,6 +26,20 @@
 // Order: pairs() is sorted by (a, b), each pair once, a < b; it depends only on the positions,
 // radii and skin, not on the grid (two counting-sort passes, by b then by a, after generation).
 //
+// Periodic cell (the overloads taking a PeriodicCell; engine/periodic_cell.h): the same list and
+// invariant with the minimum-image distance |min_image(x_b - x_a)| for |x_b - x_a|, the positions
+// in [0, L). The grid is dense over the cell, n_k = floor(L_k / h) cells per axis (fewer, so that
+// there are at most 4 N + 64, when the cell is large against the bodies), neighbours wrapping
+// around; each occupied cell is tested against its distinct neighbours (27, fewer where n_k < 3)
+// and a pair (p, q) of bodies only once, from p < q. Cost linear in N. The cell must be at least
+// 2 (2 max r + skin) long on every axis, so that a pair within reach has one nearest image (refused
+// otherwise, at every update: a shrinking cell can fall below it). Drift of a periodic list: the
+// bodies' displacements by minimum image (a body that re-entered at the other face has moved by
+// its short way round) and the change of the lengths, |L - L(build)|, which moves each image
+// x_b + k L by at most that for |k_j| <= 1: a pair left out at the build is still at distance
+// >= r_a + r_b while drift_a + drift_b + |L - L(build)| <= skin, so update() rebuilds when some
+// drift exceeds (skin - |L - L(build)|) / 2.
+//
 // Allocation: all work arrays are members and keep their capacity; once the body count and the
 // number of pairs have settled, update() and rebuilds allocate nothing.
 #pragma once
@@ -34,6 +48,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <vector>
+
+#include "engine/periodic_cell.h"
 
 namespace hertzmorph::engine {
 
@@ -61,6 +77,12 @@ class BroadPhase {
   bool update(const std::vector<Eigen::Vector3d>& positions, const std::vector<double>& radii);
   // Rebuilds now, whatever the drift.
   void force_rebuild(const std::vector<Eigen::Vector3d>& positions, const std::vector<double>& radii);
+  // The same in a periodic cell (see above): positions in [0, L); also throws InputError naming the
+  // cell's length that is shorter than 2 (2 max r + skin), or a body outside the cell. Switching
+  // between the open and the periodic form rebuilds.
+  bool update(const std::vector<Eigen::Vector3d>& positions, const std::vector<double>& radii, const PeriodicCell& cell);
+  void force_rebuild(const std::vector<Eigen::Vector3d>& positions, const std::vector<double>& radii,
+                     const PeriodicCell& cell);
   // The next update() rebuilds (e.g. after bodies were moved by hand or replaced).
   void invalidate() { valid_ = false; }
 
@@ -83,6 +105,10 @@ class BroadPhase {
 
   void check(const std::vector<Eigen::Vector3d>& positions, const std::vector<double>& radii) const;
   void rebuild(const std::vector<Eigen::Vector3d>& positions, const std::vector<double>& radii);
+  void check_cell(const std::vector<Eigen::Vector3d>& positions, const PeriodicCell& cell) const;
+  void check_cell_length(const PeriodicCell& cell, double max_radius, double skin) const;
+  void rebuild_periodic(const std::vector<Eigen::Vector3d>& positions, const std::vector<double>& radii,
+                        const PeriodicCell& cell);
   void sort_bodies(int key_bits);
   void sort_pairs(std::size_t bodies);
 
@@ -92,6 +118,9 @@ class BroadPhase {
   double cell_size_ = 0.0;
   bool valid_ = false;
   std::uint64_t rebuilds_ = 0;
+  bool periodic_ = false;      // the last build was in a periodic cell
+  PeriodicCell built_cell_;    // that cell, as of the build
+  double max_radius_ = 0.0;    // m, of the last build
 
   std::vector<Eigen::Vector3d> built_positions_;
   std::vector<double> built_radii_;
@@ -99,6 +128,7 @@ class BroadPhase {
   std::vector<Cell> cells_;
   std::vector<BodyPair> pairs_, pair_scratch_;
   std::vector<std::uint32_t> counts_;
+  std::vector<std::uint32_t> cell_start_, cell_bodies_, body_cell_;  // periodic grid: bodies by cell
 };
 
 }  // namespace hertzmorph::engine

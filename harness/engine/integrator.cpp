@@ -74,4 +74,8 @@ void drift(Bodies& bodies, double step, int threads) {
   });
 }
 
+void affine_map(Bodies& bodies, const Eigen::Vector3d& factor, int threads) {
+  parallel_for(bodies.size(), threads, [&](std::size_t i) { bodies.position[i] = bodies.position[i].cwiseProduct(factor); });
+}
+
 }  // namespace hertzmorph::engine

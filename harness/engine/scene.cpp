@@ -61,8 +61,10 @@ double Scene::critical_timestep() const {
     const Eigen::Vector3d lever = bodies.orientation[i].conjugate() * arm.cross(direction);
     return 1.0 + bodies.mass[i] * lever.cwiseProduct(lever).cwiseQuotient(bodies.inertia[i]).sum();
   };
-  auto add = [&](std::size_t i, const ContactRecord& c, const plugin::EffectiveStiffness& k) {
-    const Eigen::Vector3d arm = c.contact_point - bodies.position[i];
+  // centre: body i's (in a periodic cell, end 2's image nearest end 1, where the contact point is).
+  auto add = [&](std::size_t i, const Eigen::Vector3d& centre, const ContactRecord& c,
+                 const plugin::EffectiveStiffness& k) {
+    const Eigen::Vector3d arm = c.contact_point - centre;
     normal[i] += k.normal;
     shear[i] += k.shear;
     normal_factor[i] = std::max(normal_factor[i], factor(i, arm, c.axes.normal));
@@ -71,8 +73,8 @@ double Scene::critical_timestep() const {
   for (const ContactRecord& c : table_.records()) {
     if (!c.active) continue;
     const plugin::EffectiveStiffness k = table_.timestep_stiffness(c);
-    add(c.b, c, k);
-    if (c.wall < 0) add(c.a, c, k);
+    add(c.b, c.wall < 0 ? image_of(c.b, c.a) : bodies.position[c.b], c, k);
+    if (c.wall < 0) add(c.a, bodies.position[c.a], c, k);
   }
   double critical = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < n; ++i) {
@@ -125,8 +127,10 @@ void Scene::stage_contact(ContactRecord& c, double gap, const Eigen::Vector3d& n
   motion.point = point;
   // The pair's mean spin about the normal twists the shear axes (PFC's second turn of the frame).
   const Eigen::Vector3d spin = c.wall >= 0 ? omega_[b] : Eigen::Vector3d(0.5 * (omega_[b] + omega_[c.a]));
-  // Relative velocity of end 2's material point at the contact against end 1's.
-  Eigen::Vector3d relative = bodies.velocity[b] + omega_[b].cross(point - bodies.position[b]);
+  // Relative velocity of end 2's material point at the contact against end 1's (in a periodic cell
+  // end 2's image nearest end 1, and the homogeneous field's part below).
+  const Eigen::Vector3d centre_b = c.wall < 0 ? image_of(c.b, c.a) : bodies.position[b];
+  Eigen::Vector3d relative = bodies.velocity[b] + omega_[b].cross(point - centre_b);
   // A body held in all six degrees of freedom counts as infinitely heavy, like a wall.
   const auto inertial_mass = [&](std::size_t i) {
     return bodies.fixity[i] == kFixAll ? std::numeric_limits<double>::infinity() : bodies.mass[i];
@@ -137,6 +141,8 @@ void Scene::stage_contact(ContactRecord& c, double gap, const Eigen::Vector3d& n
   } else {
     const std::size_t a = c.a;
     relative -= bodies.velocity[a] + omega_[a].cross(point - bodies.position[a]);
+    // The cell's field rate o x at the two centres: rate o (x_b' - x_a) = rate o (x_b - x_a) + k o Ldot.
+    if (cell) relative += cell->strain_rate.cwiseProduct(centre_b - bodies.position[a]);
     effective_mass = effective_mass_eq18(inertial_mass(a), inertial_mass(b));
   }
   if (std::isinf(effective_mass)) effective_mass = bodies.mass[b];  // two held bodies: any finite value
@@ -191,7 +197,10 @@ void Scene::accumulate() {
     ++forced_contacts_;
     const std::size_t b = c.b;
     bodies.force[b] += c.force;
-    bodies.torque[b] += (c.contact_point - bodies.position[b]).cross(c.force) + c.moment_2;
+    // The lever arm from end 2's centre, in a periodic cell its image nearest end 1 (the one the
+    // contact was found with: the positions have not changed since).
+    const Eigen::Vector3d centre_b = c.wall < 0 ? image_of(c.b, c.a) : bodies.position[b];
+    bodies.torque[b] += (c.contact_point - centre_b).cross(c.force) + c.moment_2;
     if (c.wall >= 0) {
       Wall& wall = walls[c.wall];
       wall.force -= c.force;
@@ -217,10 +226,22 @@ void Scene::rebuild_lookup() {
   broad_phase_.invalidate();
 }
 
+void Scene::prepare_cell() {
+  check_periodic_cell(*cell);
+  if (!walls.empty())
+    throw InputError(fmt::format("the scene has {} walls and a periodic cell; walls are not supported with a "
+                                 "periodic cell (valid: 0 walls)", walls.size()));
+  for (Eigen::Vector3d& x : bodies.position) {
+    if (!x.allFinite()) continue;  // the broad phase names the body
+    x = wrap(*cell, x).position;
+  }
+}
+
 void Scene::compute_forces(double dt) {
   auto clock = std::chrono::steady_clock::now();
   const std::size_t n = bodies.size();
   const int threads = std::max(1, settings.threads);
+  if (cell) prepare_cell();
   rotation_.resize(n);
   omega_.resize(n);
   spheres_only_ = settings.specialise && convention_ != Convention::elliptic;
@@ -293,7 +314,10 @@ void Scene::compute_forces(double dt) {
 // one thread, in pair order; clump pairs run on one thread.
 void Scene::body_pairs() {
   const int threads = static_cast<int>(fresh_pairs_.size());
-  broad_phase_.update(bodies.position, reach_);
+  if (cell)
+    broad_phase_.update(bodies.position, reach_, *cell);
+  else
+    broad_phase_.update(bodies.position, reach_);
   const std::vector<BodyPair>& pairs = broad_phase_.pairs();
   if (pair_contact_list_ != broad_phase_.rebuilds()) {  // a new list: map its pairs to contacts once
     pair_contact_list_ = broad_phase_.rebuilds();
@@ -314,7 +338,8 @@ void Scene::body_pairs() {
     if (any_clump && (bodies.clump[a] >= 0 || bodies.clump[b] >= 0)) return;
     const double margin = detection_margin(std::min(bodies.axes[a].shortest(), bodies.axes[b].shortest()));
     const double reach = bodies.bounding_radius[a] + bodies.bounding_radius[b] + margin;
-    const Eigen::Vector3d r = bodies.position[b] - bodies.position[a];
+    const Eigen::Vector3d centre_b = image_of(b, a);  // b itself without a periodic cell
+    const Eigen::Vector3d r = centre_b - bodies.position[a];
     if (r.squaredNorm() > reach * reach) return;
     const bool spheres = bodies.axes[a].is_sphere() && bodies.axes[b].is_sphere();
     // Separating-axis test along the line of centres: if the two bodies' extents along it do not
@@ -328,9 +353,9 @@ void Scene::body_pairs() {
     }
     const std::int32_t existing = pair_contact_[p];  // this pair's contact, or -1
     const geometry::EllipsoidContact g =
-        spheres ? geometry::sphere_contact(bodies.position[a], bodies.axes[a].a, bodies.position[b], bodies.axes[b].a)
+        spheres ? geometry::sphere_contact(bodies.position[a], bodies.axes[a].a, centre_b, bodies.axes[b].a)
                 : geometry::ellipsoid_contact({bodies.position[a], rotation_[a], bodies.axes[a]},
-                                              {bodies.position[b], rotation_[b], bodies.axes[b]},
+                                              {centre_b, rotation_[b], bodies.axes[b]},
                                               existing >= 0 ? table_.records()[existing].lambda : 0.5);
     if (g.status == geometry::ContactStatus::not_converged)
       throw EngineError(fmt::format("step {}: narrow phase did not converge for bodies {} and {}", steps_ + 1, a, b));
@@ -465,6 +490,7 @@ void Scene::clump_pair(std::uint32_t a, std::uint32_t b) {
                                   "clumps or both exact", a, b));
   const geometry::ClumpTemplate& ta = clumps[bodies.clump[a]];
   const geometry::ClumpTemplate& tb = clumps[bodies.clump[b]];
+  const Eigen::Vector3d centre_b = image_of(b, a);  // b itself without a periodic cell
   candidates_.clear();
   double stiffness_sum = 0.0;
   for (std::int32_t i = 0; i < static_cast<std::int32_t>(ta.pebbles.size()); ++i) {
@@ -472,7 +498,7 @@ void Scene::clump_pair(std::uint32_t a, std::uint32_t b) {
     const Eigen::Vector3d ci = bodies.position[a] + rotation_[a] * pi.centre;
     for (std::int32_t j = 0; j < static_cast<std::int32_t>(tb.pebbles.size()); ++j) {
       const geometry::Pebble& pj = tb.pebbles[j];
-      const Eigen::Vector3d d = bodies.position[b] + rotation_[b] * pj.centre - ci;
+      const Eigen::Vector3d d = centre_b + rotation_[b] * pj.centre - ci;
       const double margin = detection_margin(std::min(pi.radius, pj.radius));
       const double reach = pi.radius + pj.radius + margin;
       const double distance2 = d.squaredNorm();
@@ -539,9 +565,20 @@ void Scene::initialise(double dt) {
 
 void Scene::step(double dt) {
   const int threads = std::max(1, settings.threads);
+  // The cell after this step, checked before anything moves (InputError for rate dt <= -1).
+  PeriodicCell deformed;
+  if (cell) {
+    check_periodic_cell(*cell);
+    deformed = *cell;
+    deformed.deform(dt);
+  }
   auto clock = std::chrono::steady_clock::now();
   kick(bodies, 0.5 * dt, threads);
   drift(bodies, dt, threads);
+  if (cell) {  // the homogeneous deformation: lengths and centres by 1 + rate dt (wrapped in compute_forces)
+    cell->lengths = deformed.lengths;
+    affine_map(bodies, cell->step_factor(dt), threads);
+  }
   for (Wall& wall : walls) wall.point += wall.velocity * dt;
   stage_seconds_.integrate += lap(clock);
   compute_forces(dt);

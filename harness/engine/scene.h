@@ -3,10 +3,13 @@
 // active, deletion when the bodies part). The scene does not know which model is loaded.
 //
 // One step (velocity Verlet):  kick(dt/2); drift(dt); move walls; forces; servo walls; kick(dt/2).
+// With a periodic cell (Scene::cell):  kick(dt/2); drift(dt); the cell and the centres mapped by
+// 1 + rate dt (engine/periodic_cell.h); forces (the bodies wrapped into the cell first); kick(dt/2).
 #pragma once
 
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
@@ -15,6 +18,7 @@
 #include "engine/bodies.h"
 #include "engine/broad_phase.h"
 #include "engine/contact_table.h"
+#include "engine/periodic_cell.h"
 #include "engine/walls.h"
 #include "geometry/clump.h"
 #include "hertzmorph/contact_model_mechanical.h"
@@ -56,6 +60,10 @@ struct ContactSample {
   double shear_force = 0.0;       // N, |force - normal_force normal|
   double overlap = 0.0;           // m, -gap
   double effective_radius = 0.0;  // m, the model's R_m (Eq 13; 0 if the model has no such property)
+  // m: the branch vector, for the Love-Weber stress sum branch (x) force: a pair's from end 1's
+  // centre to end 2's (in a periodic cell, to end 2's image nearest end 1); a wall contact's from
+  // the contact point to the body's centre.
+  Eigen::Vector3d branch = Eigen::Vector3d::Zero();
 };
 
 class Scene {
@@ -70,6 +78,22 @@ class Scene {
   std::vector<geometry::ClumpTemplate> clumps;
   // Makes body i a clump of `spheres` pebbles (a template per shape and count, shared).
   void make_clump(std::size_t i, int spheres);
+  // A periodic cell (engine/periodic_cell.h), off by default; with it off the scene is as it was,
+  // bit for bit. With it on, in every direction:
+  //  - positions are wrapped into [0, L) at the start of each force computation (a body leaving
+  //    at one face re-enters at the other); contact points stay near end 1 (may lie outside);
+  //  - a pair's geometry (narrow phase, contact point, lever arms, relative velocity) uses end 2's
+  //    image nearest end 1, x_b + k o L with k = image_shift(x_b - x_a), recomputed each force
+  //    computation rather than stored: a contact lives only while its pair is within reach,
+  //    |x_b + k L - x_a| < r_a + r_b + margin, less than half of every length (the broad phase
+  //    refuses a shorter cell), so the nearest image is unique and continuous in time: k changes
+  //    only when a body wraps, and then x_b + k o L stays where it was;
+  //  - each step maps centres and lengths by 1 + rate dt; velocities are fluctuations about the
+  //    homogeneous field rate o x, so a contact's relative velocity is
+  //      v_b + w_b x (p - x_b') - v_a - w_a x (p - x_a) + rate o (x_b' - x_a),  x_b' = x_b + k o L,
+  //    i.e. b's image moves at its total velocity plus k o Ldot; kinetic_energy() is the fluctuations';
+  //  - walls are refused (InputError): a periodic scene has none; held bodies move with the cell too.
+  std::optional<PeriodicCell> cell;
 
   // Forces at the current positions (call once before the first step; steps keep them current).
   void initialise(double dt);
@@ -126,8 +150,8 @@ class Scene {
   // Friction of the body-body contacts from now on (every material's): the existing contacts' models
   // and the new ones.
   void set_particle_friction(double friction);
-  // The whole dynamic state (bodies, walls, contacts with their models' archives, time, counters)
-  // as JSON; restore_state on a scene made with the same model, material and convention continues
+  // The whole dynamic state (bodies, walls, contacts with their models' archives, time, counters,
+  // the periodic cell's lengths and strain rate when there is one) as JSON; restore_state on a scene made with the same model, material and convention continues
   // the run bit for bit. Doubles are written shortest-round-trip, so they read back exactly.
   // restore_state checks a state as strictly as a new scene is built (every value's type and
   // range, each body's shape, indices within the scene, no repeated contact) and refuses one with
@@ -138,6 +162,14 @@ class Scene {
 
  private:
   void compute_forces(double dt);
+  // With a cell: its checks, no walls, every body wrapped into it.
+  void prepare_cell();
+  // Body b's centre as seen from body a: itself without a cell, else its image nearest a.
+  Eigen::Vector3d image_of(std::uint32_t b, std::uint32_t a) const {
+    if (!cell) return bodies.position[b];
+    const Eigen::Vector3i shift = image_shift(*cell, bodies.position[b] - bodies.position[a]);
+    return shift.isZero() ? bodies.position[b] : Eigen::Vector3d(bodies.position[b] + image_offset(*cell, shift));
+  }
   // Detect: each stage_* hands a contact's geometry and motion to the table (ContactTable::stage).
   void body_pairs();  // exact (non-clump) body pairs of the neighbour list
   void wall_contacts();

@@ -139,6 +139,10 @@ std::vector<ContactSample> Scene::contact_samples() const {
     s.shear_force = (s.force - s.normal_force * s.normal).norm();
     s.overlap = -c.gap;
     s.effective_radius = table_.effective_radius(c);
+    // From end 1's centre to end 2's image nearest it (the one the contact was found with), or from
+    // a wall's contact point to the body's centre.
+    s.branch = c.wall >= 0 ? Eigen::Vector3d(bodies.position[c.b] - c.contact_point)
+                           : Eigen::Vector3d(image_of(c.b, c.a) - bodies.position[c.a]);
     samples.push_back(s);
   }
   return samples;
@@ -216,7 +220,7 @@ Json Scene::save_state() const {
 
   Json materials = Json::array();
   for (const Material& material : materials_) materials.push_back(material_json(material));
-  return {{"material", material_json(materials_.front())},
+  Json state = {{"material", material_json(materials_.front())},
           {"materials", materials},
           {"convention", std::string(convention_name(convention_))},
           {"settings",
@@ -236,6 +240,9 @@ Json Scene::save_state() const {
           {"bodies", b},
           {"walls", w},
           {"contacts", c}};
+  // Only with a cell: a scene without one saves what it saved before (old checkpoints restore as now).
+  if (cell) state["cell"] = {{"lengths", vec(cell->lengths)}, {"strain_rate", vec(cell->strain_rate)}};
+  return state;
 }
 
 void Scene::restore_state(const Json& state) {
@@ -386,6 +393,21 @@ void Scene::restore_state(const Json& state) {
       restored_walls.push_back(wall);
     }
 
+    // The periodic cell, when the state has one ("cell" absent: none): lengths > 0, a finite strain
+    // rate, and no walls (a periodic scene has none; Scene::cell).
+    std::optional<PeriodicCell> restored_cell;
+    if (state.contains("cell")) {
+      const Json& j = state.at("cell");
+      if (!j.is_object()) throw InputError(std::string(kWhere) + "cell must be a JSON object, got " + got(j));
+      PeriodicCell periodic;
+      periodic.lengths = vector3(j.at("lengths"), "cell.lengths", positive("m"));
+      periodic.strain_rate = vector3(j.at("strain_rate"), "cell.strain_rate", any_finite("1/s"));
+      if (!restored_walls.empty())
+        throw InputError(fmt::format("{}cell with {} walls: a periodic scene has none (valid: 0 walls)", kWhere,
+                                     restored_walls.size()));
+      restored_cell = periodic;
+    }
+
     const Json& contact_list = state.at("contacts");
     if (!contact_list.is_array())
       throw InputError(std::string(kWhere) + "contacts must be an array, got " + got(contact_list));
@@ -464,6 +486,7 @@ void Scene::restore_state(const Json& state) {
     settings = restored_settings;
     bodies = std::move(restored);
     walls = std::move(restored_walls);
+    cell = restored_cell;
     table_.records() = std::move(restored_contacts);
     time_ = time;
     steps_ = steps;
