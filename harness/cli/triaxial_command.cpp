@@ -146,7 +146,7 @@ CLI::App* add_triaxial_command(CLI::App& app, TriaxialOptions& o, Paths& paths) 
   t->add_flag("--no-vtu", o.no_vtu, "skip the VTU snapshots");
   t->add_flag("--no-plots", o.no_plots, "skip the PNG figures");
   t->add_flag("--no-progress", o.no_progress, "no progress line on stderr");
-  add_field_option(t, flags, fields, "threads", o.threads, "engine threads, 0: every core (results do not depend on it)")->capture_default_str();
+  add_field_option(t, flags, fields, "threads", o.threads, "engine threads, 0: automatic (every core, at most one per 256 bodies; results do not depend on it)")->capture_default_str();
   add_input_options(t, paths);
   return t;
 }

@@ -27,15 +27,27 @@ inline int thread_index() {
 #endif
 }
 
-// The threads to run on: `requested`, or with 0 every core the machine reports (at least 1).
-inline int resolve_threads(int requested) {
+// Bodies per thread below which an automatic thread count stops adding threads: the loops of a
+// small scene cost less than waking a thread (and waiting threads spin: two processes of two
+// threads on two cores slowed a 30-body run by 5-20x).
+inline constexpr std::size_t kBodiesPerThread = 256;
+
+// The threads for a scene of `bodies` bodies: `requested`, or with 0 (automatic) every core the
+// machine reports, at most one per kBodiesPerThread bodies, at least 1.
+inline int threads_for(int requested, std::size_t bodies) {
   if (requested > 0) return requested;
 #ifdef _OPENMP
-  return std::max(1, omp_get_num_procs());
+  const std::size_t by_size = std::max<std::size_t>(1, bodies / kBodiesPerThread);
+  return static_cast<int>(std::min<std::size_t>(by_size, static_cast<std::size_t>(std::max(1, omp_get_num_procs()))));
 #else
+  (void)bodies;
   return 1;
 #endif
 }
+
+// A requested thread count as a scene setting: the count, or 0 (automatic: threads_for decides
+// from the scene's size at each step).
+inline int resolve_threads(int requested) { return requested > 0 ? requested : 0; }
 
 inline bool parallel_available() {
 #ifdef _OPENMP

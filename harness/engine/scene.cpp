@@ -240,7 +240,7 @@ void Scene::prepare_cell() {
 void Scene::compute_forces(double dt) {
   auto clock = std::chrono::steady_clock::now();
   const std::size_t n = bodies.size();
-  const int threads = std::max(1, settings.threads);
+  const int threads = threads_for(settings.threads, bodies.size());
   if (cell) prepare_cell();
   rotation_.resize(n);
   omega_.resize(n);
@@ -564,7 +564,7 @@ void Scene::initialise(double dt) {
 }
 
 void Scene::step(double dt) {
-  const int threads = std::max(1, settings.threads);
+  const int threads = threads_for(settings.threads, bodies.size());
   // The cell after this step, checked before anything moves (InputError for rate dt <= -1).
   PeriodicCell deformed;
   if (cell) {

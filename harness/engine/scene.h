@@ -37,8 +37,9 @@ struct SceneSettings {
   // Clumps: true hands the model each pebble's curvature (PFC's default); false (the article's
   // way) the ellipsoid's curvature where the pebble's normal meets the ellipsoid.
   bool pebble_curvature = false;
-  // Threads for contact detection and force evaluation (OpenMP). Forces are always summed in the
-  // contact order, so results do not depend on the thread count.
+  // Threads for contact detection and force evaluation (OpenMP); 0: automatic (every core, at most
+  // one per engine::kBodiesPerThread bodies). Forces are always summed in the contact order, so
+  // results do not depend on the thread count.
   int threads = 1;
   // Specialised kernels where the scene allows them (spheres, no friction, no damping, ...); false
   // runs the general ones everywhere (for benchmarks; results are bitwise identical).

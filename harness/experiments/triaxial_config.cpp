@@ -88,7 +88,7 @@ const ConfigFields& triaxial_config_fields() {
       {"clump_spheres", closed_closed(1.0, 4000.0)},  // when the bodies are clumps (0: exact ellipsoids)
       {"checkpoint_interval", any_finite("s (<= 0: only on interrupt)")},
       {"max_stage_steps", closed_closed(0.0, kMaxTriaxialSteps / 4.0)},  // 0: the scale's cap
-      {"threads", closed_closed(0.0, 256.0, "(0: every core)")},
+      {"threads", closed_closed(0.0, 256.0, "(0: automatic, every core for scenes of 256 bodies per core)")},
   };
   return fields;
 }
