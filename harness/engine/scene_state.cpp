@@ -214,6 +214,7 @@ Json Scene::save_state() const {
                  {"lambda", r.lambda},
                  {"gap", r.gap},
                  {"contact_point", vec(r.contact_point)},
+                 {"local_force", vec(r.local_force)},
                  {"active", r.active},
                  {"seen", r.seen},
                  {"model", table_.model(r).archive()}});
@@ -465,7 +466,12 @@ void Scene::restore_state(const Json& state) {
       } catch (const InputError& e) {
         throw InputError(fmt::format("{}contacts[{}]: the contact model refuses its archive ({})", kWhere, k, e.what()));
       }
-      r.local_force = r.model->getForce();  // what its archive restores of the force
+      // The last update's force (local axes), which the model's archive does not hold (its Hertz
+      // force is a result, not history); a state written before it was saved: the archive's part.
+      r.local_force = c.contains("local_force")
+                          ? vector3(c.at("local_force"), "contacts[].local_force", any_finite("N"), k)
+                          : r.model->getForce();
+      r.force = r.axes.to_global(r.local_force);
       restored_contacts.push_back(std::move(r));
     }
 
