@@ -70,6 +70,8 @@ add_test(NAME cli.triaxial_nan_inertial_number_exits_2
   COMMAND sh ${EXPECT} 2 "--inertial-number: 'nan' is not a finite number" ${HARNESS} triaxial --inertial-number nan)
 add_test(NAME cli.triaxial_resume_without_checkpoint_exits_2
   COMMAND sh ${EXPECT} 2 "checkpoint /nonexistent/checkpoint.hmc: cannot open it" ${HARNESS} triaxial --resume /nonexistent)
+add_test(NAME cli.triaxial_unknown_boundary_exits_2
+  COMMAND sh ${EXPECT} 2 "--boundary: bogus not in" ${HARNESS} triaxial --boundary bogus)
 add_test(NAME cli.triaxial_custom_particle_needs_all_three_exits_2
   COMMAND sh ${EXPECT} 2 "needs all of --omega, --sphericity and --de" ${HARNESS} triaxial --omega 0.5)
 # A tiny triaxial end to end, then the same split in two by --stop-at-step (exit 130) and --resume:

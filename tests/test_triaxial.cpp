@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <unistd.h>
 
@@ -181,6 +182,15 @@ TEST_CASE("scene state saved and restored continues bit for bit") {
   engine::Scene second(*prototype, Material{}, Convention::paper);
   build(second);
   second.restore_state(nlohmann::json::parse(saved));
+  // The contacts as the analysis sees them, straight after the restore, are those before the save
+  // (the forces too: the models' archives hold the shear history, not the Hertz force).
+  const auto before = first.contact_samples(), after = second.contact_samples();
+  REQUIRE(before.size() == after.size());
+  REQUIRE_FALSE(before.empty());
+  for (std::size_t i = 0; i < before.size(); ++i) {
+    CHECK(after[i].force == before[i].force);
+    CHECK(after[i].normal_force == before[i].normal_force);
+  }
   for (int k = 150; k < 400; ++k) second.step(dt);
   REQUIRE(straight.active_contacts() > 0);
   CHECK(second.save_state().dump() == straight.save_state().dump());
@@ -344,4 +354,124 @@ TEST_CASE("triaxial on the plugin's batch law and on PFC's per-contact calls: th
                                                     engine::ContactKernel::pfc);
   REQUIRE(resumed.completed);
   CHECK(resumed.summary["state_checksum"] == batch.summary["state_checksum"]);
+}
+
+namespace {
+
+// history.csv's last row by column name (the stage column as its index in kStageNames order is not needed).
+std::map<std::string, double> last_history_row(const std::string& path) {
+  std::istringstream in(read(path));
+  std::string line, header, last;
+  std::getline(in, line);  // provenance
+  std::getline(in, header);
+  while (std::getline(in, line))
+    if (!line.empty()) last = line;
+  std::map<std::string, double> row;
+  std::istringstream h(header), v(last);
+  std::string name, value;
+  while (std::getline(h, name, ',') && std::getline(v, value, ',')) {
+    try {
+      row[name] = std::stod(value);
+    } catch (const std::exception&) {
+      row[name] = std::nan("");  // the stage's name
+    }
+  }
+  return row;
+}
+
+}  // namespace
+
+// Issue 13: the stress-controlled periodic cell (no walls). One straight run and the same run
+// split mid-shearing serve every check (a small sample to a short strain: fast, also under the
+// sanitizers).
+TEST_CASE("periodic triaxial: sigma_11 and sigma_22 within 1 %, symmetric stress, bodies in the cell, bit-for-bit resume") {
+  const host::ModelPtr prototype = library().create_instance();
+  auto config = small_config(temp_dir("periodic_straight"), 60, 0.006);
+  config.boundary = experiments::TriaxialBoundary::periodic;
+  const auto straight = experiments::run_triaxial(*prototype, config);
+  REQUIRE(straight.completed);
+  const auto& s = straight.summary;
+  CHECK(s["inputs"]["boundary"] == "periodic");
+  for (const auto& stage : s["stages"]) {
+    CHECK(stage["ended_by"] == "equilibrium");
+    CHECK(stage["mean_stress"].get<double>() == Approx(4e5).epsilon(0.005));
+  }
+  // The servo: sigma_11 and sigma_22 within 1 % of the confining stress at every step of shearing
+  // and at its end; the axial stress well above them (q > 0).
+  CHECK(s["lateral_stress_error_max"].get<double>() < 0.01);
+  CHECK(s["lateral_wall_stress_error_max"].is_null());  // no walls
+  CHECK(s["wall_contact_stress_difference_max"].is_null());
+  const auto end = last_history_row(straight.out_dir + "/history.csv");
+  CHECK(end.at("axial_strain") == Approx(0.006).epsilon(0.01));
+  CHECK(end.at("sigma_xx_wall") == Approx(4e5).epsilon(0.01));
+  CHECK(end.at("sigma_yy_wall") == Approx(4e5).epsilon(0.01));
+  CHECK(end.at("deviatoric_stress") > 0.2 * 4e5);
+  CHECK(s["peak"]["deviatoric_stress"].get<double>() > 0.2 * 4e5);
+  // Strains and porosity are the cell's.
+  CHECK(end.at("porosity") > 0.2);
+  CHECK(end.at("porosity") < 0.5);
+  CHECK(end.at("box_z") < s["sample"]["box"][2].get<double>());
+
+  // Split mid-shearing, resumed: the same bits.
+  const std::uint64_t steps = s["steps"];
+  std::uint64_t shearing_from = 0;
+  for (const auto& stage : s["stages"]) shearing_from += stage["steps"].get<std::uint64_t>();
+  REQUIRE(steps > shearing_from + 1000);
+  config.out_dir = temp_dir("periodic_split");
+  config.stop_at_step = shearing_from + 1000;
+  const auto first = experiments::run_triaxial(*prototype, config);
+  REQUIRE_FALSE(first.completed);
+  const std::string checkpoint_path = config.out_dir + "/checkpoint.hmc";
+  REQUIRE(std::filesystem::exists(checkpoint_path));
+
+  // The scene mid-shearing, from the checkpoint: a cell and no walls, every body inside [0, L)
+  // (wrapped at the last force computation), the contacts' stress tensor symmetric before the
+  // symmetrisation (sum of branch (x) force / V), its diagonal the servo's.
+  {
+    const nlohmann::json checkpoint = io::read_checkpoint(checkpoint_path);
+    CHECK(checkpoint.at("config").at("boundary") == "periodic");
+    engine::Scene scene(*prototype, config.material, config.convention);
+    scene.restore_state(checkpoint.at("scene"));
+    REQUIRE(scene.cell);
+    // One step on, as the resumed run takes it: the contacts' forces are then the live ones.
+    scene.step(checkpoint.at("driver").at("timestep").get<double>());
+    CHECK(scene.walls.empty());
+    const Eigen::Vector3d L = scene.cell->lengths;
+    for (std::size_t i = 0; i < scene.bodies.size(); ++i)
+      for (int k = 0; k < 3; ++k) {
+        CHECK(scene.bodies.position[i][k] >= 0.0);
+        CHECK(scene.bodies.position[i][k] < L[k]);
+      }
+    const std::vector<engine::ContactSample> samples = scene.contact_samples();
+    REQUIRE(!samples.empty());
+    Eigen::Matrix3d raw = Eigen::Matrix3d::Zero();
+    for (const engine::ContactSample& c : samples) raw += c.branch * c.force.transpose();
+    raw /= scene.cell->volume();
+    const double scale = raw.diagonal().cwiseAbs().maxCoeff();
+    CHECK(scale == Approx(raw.trace() / 3.0).epsilon(0.5));  // a compressed sample: the diagonal carries it
+    CHECK((raw - raw.transpose()).cwiseAbs().maxCoeff() < 1e-4 * scale);  // measured: 2.5e-5
+    const Eigen::Matrix3d sym = analysis::love_weber_stress(samples, scene.cell->volume());
+    CHECK(sym(0, 0) == Approx(4e5).epsilon(0.01));
+    CHECK(sym(1, 1) == Approx(4e5).epsilon(0.01));
+    CHECK(sym(2, 2) > sym(0, 0));
+  }
+
+  const auto resumed = experiments::resume_triaxial(*prototype, config.out_dir, nullptr, 0, false);
+  REQUIRE(resumed.completed);
+  CHECK(resumed.summary["state_checksum"] == s["state_checksum"]);
+  CHECK(resumed.summary["steps"] == s["steps"]);
+  CHECK(read(config.out_dir + "/history.csv") == read(straight.out_dir + "/history.csv"));
+}
+
+TEST_CASE("triaxial configuration: boundary saved, read back, and walls when the key is absent") {
+  auto config = small_config("unused", 60, 0.006);
+  CHECK(experiments::triaxial_config_json(config).at("boundary") == "walls");
+  config.boundary = experiments::TriaxialBoundary::periodic;
+  nlohmann::json j = experiments::triaxial_config_json(config);
+  CHECK(j.at("boundary") == "periodic");
+  CHECK(experiments::triaxial_config_from_json(j).boundary == experiments::TriaxialBoundary::periodic);
+  j.erase("boundary");  // a configuration or checkpoint from before issue 13
+  CHECK(experiments::triaxial_config_from_json(j).boundary == experiments::TriaxialBoundary::walls);
+  j["boundary"] = "bogus";
+  CHECK_THROWS_AS(experiments::triaxial_config_from_json(j), InputError);
 }

@@ -66,10 +66,14 @@ void print_summary(const nlohmann::ordered_json& s, const std::string& out_dir) 
   for (const auto& f : s["fabric_anisotropy"])
     fabric += fmt::format(" {:.0f}%: {:.4f}", 100.0 * f["axial_strain"].get<double>(), f["value"].get<double>());
   fmt::print("  fabric anisotropy (Eq 29){}\n", fabric);
-  fmt::print("  sigma_3 error max {:.3f} % (worst single wall {:.3f} %), wall - contact stress difference max {:.3f} %, "
-             "inertial number max {:.3g}\n",
-             100.0 * s["lateral_stress_error_max"].get<double>(), 100.0 * s["lateral_wall_stress_error_max"].get<double>(),
-             100.0 * s["wall_contact_stress_difference_max"].get<double>(), s["inertial_number_max"].get<double>());
+  if (s["lateral_wall_stress_error_max"].is_null())  // a periodic cell: no walls
+    fmt::print("  sigma_11, sigma_22 error max {:.3f} % (periodic cell), inertial number max {:.3g}\n",
+               100.0 * s["lateral_stress_error_max"].get<double>(), s["inertial_number_max"].get<double>());
+  else
+    fmt::print("  sigma_3 error max {:.3f} % (worst single wall {:.3f} %), wall - contact stress difference max {:.3f} %, "
+               "inertial number max {:.3g}\n",
+               100.0 * s["lateral_stress_error_max"].get<double>(), 100.0 * s["lateral_wall_stress_error_max"].get<double>(),
+               100.0 * s["wall_contact_stress_difference_max"].get<double>(), s["inertial_number_max"].get<double>());
   fmt::print("  dt {:.4g} s, {} steps, {:.4g} s simulated, wall time {:.1f} s\n", s["timestep"].get<double>(),
              s["steps"].get<std::uint64_t>(), s["simulated_time"].get<double>(), s["wall_time"].get<double>());
   fmt::print("wrote {}/summary.json, history.csv, contacts_start.csv, contacts_end.csv\n", out_dir);
@@ -99,6 +103,10 @@ CLI::App* add_triaxial_command(CLI::App& app, TriaxialOptions& o, Paths& paths) 
                                  "equivalent_diameter; number_fraction}]}");
   t->add_option("--scale", o.scale, "quick: about 500 particles; paper: the article's 70 mm box")
       ->check(CLI::IsMember({"quick", "paper"}))
+      ->capture_default_str();
+  t->add_option("--boundary", o.boundary,
+                "walls: six servo walls; periodic: a stress-controlled periodic cell, no walls")
+      ->check(CLI::IsMember({"walls", "periodic"}))
       ->capture_default_str();
   const FlagTable& flags = triaxial_flags();
   const experiments::ConfigFields& fields = experiments::triaxial_config_fields();
@@ -220,6 +228,7 @@ int run_triaxial(const Paths& paths, const TriaxialOptions& o) {
     config.scale = o.scale == "paper" ? experiments::TriaxialScale::paper : experiments::TriaxialScale::quick;
     config.particles = o.particles;
     config.seed = o.seed;
+    config.boundary = o.boundary == "periodic" ? experiments::TriaxialBoundary::periodic : experiments::TriaxialBoundary::walls;
     config.material = load_material(paths);
     config.convention = *parse_convention(o.convention);
     config.clump_spheres = o.geometry == "clump" ? o.spheres : 0;

@@ -13,6 +13,7 @@ namespace hertzmorph::cli {
 struct TriaxialOptions {
   std::string sample = "Shape3", mix, scale = "quick", out_dir, convention = "paper", geometry = "exact", resume;
   std::string kernel = "batch";
+  std::string boundary = "walls";  // walls or periodic (TriaxialConfig::boundary)
   std::optional<double> omega, sphericity, diameter;
   std::optional<double> inertial_number, strain_rate, wall_speed;
   std::size_t particles = 0;

@@ -31,6 +31,9 @@ namespace hertzmorph::experiments {
 
 enum class TriaxialScale { quick, paper };
 enum class LoadingControl { inertial_number, strain_rate, wall_speed };
+// How the sample is confined: six servo walls (the article's box), or a stress-controlled periodic
+// cell (issue 13: no walls, the cell's strain rates servoed on the contacts' Love-Weber stress).
+enum class TriaxialBoundary { walls, periodic };
 
 // Their names in the configuration JSON (triaxial_config_json). Reading a name that is not in a
 // table gives its first entry (nlohmann's rule; the reader before these tables did the same:
@@ -40,6 +43,7 @@ NLOHMANN_JSON_SERIALIZE_ENUM(TriaxialScale, {{TriaxialScale::quick, "quick"}, {T
 NLOHMANN_JSON_SERIALIZE_ENUM(LoadingControl, {{LoadingControl::inertial_number, "loading_value"},
                                               {LoadingControl::strain_rate, "strain_rate"},
                                               {LoadingControl::wall_speed, "wall_speed"}})
+NLOHMANN_JSON_SERIALIZE_ENUM(TriaxialBoundary, {{TriaxialBoundary::walls, "walls"}, {TriaxialBoundary::periodic, "periodic"}})
 
 struct TriaxialConfig {
   std::string sample = "Shape3";        // a name from shapes.json, "custom" or a mix's name
@@ -66,6 +70,9 @@ struct TriaxialConfig {
   double timestep_safety = 0.3;         // dt = this x the Rayleigh estimate with the off-centre factor
   double timestep = 0.0;                // s; 0: automatic
   double servo_gain = 0.5;
+  // walls (the default for now; issue 13 asks for periodic as the default later) or periodic. Saved
+  // as "boundary"; a configuration or checkpoint without the key reads as walls.
+  TriaxialBoundary boundary = TriaxialBoundary::walls;
   // Output.
   std::string out_dir = "triaxial";
   bool vtu = true;

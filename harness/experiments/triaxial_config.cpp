@@ -168,6 +168,7 @@ nlohmann::ordered_json triaxial_config_json(const TriaxialConfig& c) {
           {"timestep_safety", c.timestep_safety},
           {"timestep", c.timestep},
           {"servo_gain", c.servo_gain},
+          {"boundary", c.boundary},
           {"out_dir", c.out_dir},
           {"vtu", c.vtu},
           {"plots", c.plots},
@@ -223,6 +224,12 @@ TriaxialConfig triaxial_config_from_json(const nlohmann::json& j) {
     c.timestep_safety = j.at("timestep_safety");
     c.timestep = j.at("timestep");
     c.servo_gain = j.at("servo_gain");
+    if (j.contains("boundary")) {  // absent (a run from before issue 13): walls
+      const nlohmann::json& b = j.at("boundary");
+      if (!b.is_string() || (b.get<std::string>() != "walls" && b.get<std::string>() != "periodic"))
+        throw InputError("triaxial configuration: boundary must be \"walls\" or \"periodic\", got " + b.dump());
+      c.boundary = b.get<TriaxialBoundary>();
+    }
     c.out_dir = j.at("out_dir");
     c.vtu = j.at("vtu");
     c.plots = j.at("plots");

@@ -127,7 +127,10 @@ TriaxialHistoryRow measure_history_row(const engine::Scene& scene, const DriverS
   const Eigen::Vector3d box = box_size(scene);
   const double volume = box.prod();
   const Eigen::Vector3d wall = wall_stresses(scene);
-  const Eigen::Matrix3d stress = analysis::average_stress(contacts, scene.bodies.position, volume);
+  // In a periodic cell, the minimum-image branch vectors' sum (the positions' differences would
+  // take a pair across a face for one across the whole cell).
+  const Eigen::Matrix3d stress = scene.cell ? analysis::love_weber_stress(contacts, volume)
+                                            : analysis::average_stress(contacts, scene.bodies.position, volume);
   const Eigen::Matrix3d fabric = analysis::fabric_tensor(pairs);  // Eq 27
   const analysis::ForceStatistics forces = analysis::force_statistics(pairs);
   const double sigma1 = wall.z(), sigma3 = 0.5 * (wall.x() + wall.y());

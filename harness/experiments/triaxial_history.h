@@ -1,7 +1,9 @@
 // One row of a triaxial run's history (history.csv, and the checkpoint's "rows"): the sample as it
 // stands at one step. SI units; stresses and strains compressive > 0; walls: the mean of each
 // pair of opposite walls; "contact" stresses: the Love-Weber average over the contacts
-// (analysis/micromechanics.h); forces and fabric over the load-bearing body pairs.
+// (analysis/micromechanics.h); forces and fabric over the load-bearing body pairs. In a periodic
+// cell (the periodic boundary) there are no walls: the "wall" columns hold the contacts'
+// Love-Weber stress over the cell volume too, strains and porosity are the cell's, box_* its lengths.
 #pragma once
 
 #include <array>

@@ -48,10 +48,32 @@ std::string json_name(Enum value) {
 }
 
 // The box (m) between the opposite walls, each wall's servo area from it (m^2), and the mean
-// stress of each pair of walls (Pa, compressive > 0): x, y, z.
+// stress of each pair of walls (Pa, compressive > 0): x, y, z. With a periodic cell (the
+// periodic boundary): the cell's lengths, nothing (no walls), and the diagonal of the contacts'
+// Love-Weber stress over the cell volume.
 Eigen::Vector3d box_size(const engine::Scene& scene);
 void update_wall_areas(engine::Scene& scene);
 Eigen::Vector3d wall_stresses(const engine::Scene& scene);
+
+// The periodic cell's servo (the periodic boundary; PFC's periodic servo, YADE's
+// PeriTriaxController), the cell analogue of the wall servo (engine/walls.h). After each step (the
+// rates of the next one, saved with the cell in checkpoints), for each servoed axis k:
+//   rate_k = alpha (sigma_kk - sigma_target) / (M_k dt),  clamped to |rate_k| <= max_rate,
+// with sigma the contacts' Love-Weber stress (compression > 0) and M_k = (1/V) sum_c k_c (l_c,k n_c,k)^2
+// the affine stiffness of sigma_kk against the strain of axis k (a strain d eps_k of the cell maps
+// every branch vector affinely and closes contact c by l_k n_k d eps_k), k_c = 3/2 F_n / overlap
+// the Hertzian tangent stiffness of the contact. So one step takes the fraction alpha of the error
+// off (the bodies are mapped with the cell, the overlaps change at once), the analogue of the
+// wall's alpha A / (k_sum dt). Stable for alpha < 1.2 with the cross-coupling of the axes (an
+// isotropic fabric's K D^-1 has eigenvalues 2/3 and 5/3); the non-affine relaxation only
+// lowers the true stiffness. With no contact on an axis yet (M_k = 0) the cell closes at max_rate.
+// sigma includes the normal dashpot forces (the samples do not separate them); their feedback
+// through the rate is alpha 2 beta / (omega dt) ~ 0.1 at the default damping ratio 0.02.
+struct CellStress {
+  Eigen::Matrix3d stress = Eigen::Matrix3d::Zero();       // Pa, Love-Weber, symmetrised, compression > 0
+  Eigen::Vector3d stiffness = Eigen::Vector3d::Zero();    // Pa, M_k
+};
+CellStress cell_stress(const engine::Scene& scene);
 
 // The number of bodies a run generates (the configured one, else the scale's), and the step cap
 // of each preparation stage (the configured one, else the scale's).

@@ -138,9 +138,13 @@ OrderedJson TriaxialRun::summary() const {
   s["mean_contact_force"] = mean(force);
   s["porosity_critical_state"] = mean(porosity_window);
   s["fabric_anisotropy"] = fabric;
-  s["lateral_stress_error_max"] = driver_.lateral_error_max;            // sigma_3, every step of shearing
-  s["lateral_wall_stress_error_max"] = driver_.lateral_wall_error_max;  // the worst single lateral wall
-  s["wall_contact_stress_difference_max"] = driver_.stress_agreement_max;
+  // Walls: sigma_3, every step of shearing; a periodic cell: the worse of sigma_11 and sigma_22.
+  s["lateral_stress_error_max"] = driver_.lateral_error_max;
+  // The worst single lateral wall, and the walls' stress against the contacts': null in a periodic
+  // cell (no walls; its stresses are the contacts').
+  s["lateral_wall_stress_error_max"] = scene_.cell ? OrderedJson(nullptr) : OrderedJson(driver_.lateral_wall_error_max);
+  s["wall_contact_stress_difference_max"] =
+      scene_.cell ? OrderedJson(nullptr) : OrderedJson(driver_.stress_agreement_max);
   s["inertial_number_max"] = driver_.inertial_number_max;
   s["loading"] = {{"closing_speed", driver_.closing_speed},
                   {"strain_rate_initial", driver_.height0 > 0.0 ? driver_.closing_speed / driver_.height0 : 0.0}};

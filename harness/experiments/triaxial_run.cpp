@@ -18,19 +18,36 @@
 namespace hertzmorph::experiments::triaxial_detail {
 
 Eigen::Vector3d box_size(const engine::Scene& scene) {
+  if (scene.cell) return scene.cell->lengths;
   return {scene.walls[kXMax].point.x() - scene.walls[kXMin].point.x(),
           scene.walls[kYMax].point.y() - scene.walls[kYMin].point.y(),
           scene.walls[kZMax].point.z() - scene.walls[kZMin].point.z()};
 }
 
 void update_wall_areas(engine::Scene& scene) {
+  if (scene.cell) return;  // no walls
   const Eigen::Vector3d box = box_size(scene);
   scene.walls[kXMin].servo.area = scene.walls[kXMax].servo.area = box.y() * box.z();
   scene.walls[kYMin].servo.area = scene.walls[kYMax].servo.area = box.x() * box.z();
   scene.walls[kZMin].servo.area = scene.walls[kZMax].servo.area = box.x() * box.y();
 }
 
+CellStress cell_stress(const engine::Scene& scene) {
+  CellStress out;
+  const double volume = scene.cell->volume();
+  const std::vector<engine::ContactSample> samples = scene.contact_samples();
+  out.stress = analysis::love_weber_stress(samples, volume);
+  for (const engine::ContactSample& c : samples) {
+    if (!(c.overlap > 0.0 && c.normal_force > 0.0)) continue;
+    const double k = 1.5 * c.normal_force / c.overlap;  // Hertz: F ~ overlap^(3/2)
+    out.stiffness += k * c.branch.cwiseProduct(c.normal).cwiseAbs2();
+  }
+  out.stiffness /= volume;
+  return out;
+}
+
 Eigen::Vector3d wall_stresses(const engine::Scene& scene) {
+  if (scene.cell) return cell_stress(scene).stress.diagonal();
   return {0.5 * (engine::wall_stress(scene.walls[kXMin]) + engine::wall_stress(scene.walls[kXMax])),
           0.5 * (engine::wall_stress(scene.walls[kYMin]) + engine::wall_stress(scene.walls[kYMax])),
           0.5 * (engine::wall_stress(scene.walls[kZMin]) + engine::wall_stress(scene.walls[kZMax]))};
@@ -67,7 +84,14 @@ void TriaxialRun::generate() {
   double solid_volume = 0.0;
   for (std::size_t i = 0; i < scene_.bodies.size(); ++i) solid_volume += volume(scene_.bodies.axes[i]);
 
-  for (int w = 0; w < 6; ++w) {
+  // The periodic boundary: the same sample in a periodic cell of the box's size (the box is at the
+  // origin already), no walls. The walls: six frictionless servo walls on the box's faces.
+  if (config_.boundary == TriaxialBoundary::periodic) {
+    engine::PeriodicCell cell;
+    cell.lengths = Eigen::Vector3d::Constant(side);
+    scene_.cell = cell;
+  }
+  for (int w = 0; w < (scene_.cell ? 0 : 6); ++w) {
     engine::Wall wall;
     wall.normal = wall_normal(w);
     wall.point = (w % 2 == 0) ? Eigen::Vector3d::Zero() : Eigen::Vector3d::Constant(side);
@@ -96,6 +120,7 @@ void TriaxialRun::generate() {
   scene_.set_particle_friction(config_.generation_friction);
   begin_stage(kCompaction);
   scene_.initialise(dt);
+  if (scene_.cell) update_cell_servo();  // the first step's rates
   record_row();
 }
 
@@ -104,11 +129,20 @@ void TriaxialRun::restore(const Json& checkpoint) {
   scene_.restore_state(checkpoint.at("scene"));
   scene_.settings.threads = engine::resolve_threads(config_.threads);
   scene_.settings.kernel = config_.kernel;
+  if (config_.boundary == TriaxialBoundary::periodic) {
+    // The periodic boundary: a cell and no walls (the cell's own checks are restore_state's).
+    if (!scene_.cell || !scene_.walls.empty())
+      throw InputError(fmt::format("checkpoint scene state: {} and {} walls; a periodic triaxial run has a periodic "
+                                   "cell and no walls", scene_.cell ? "a periodic cell" : "no periodic cell",
+                                   scene_.walls.size()));
+  } else if (scene_.cell) {
+    throw InputError("checkpoint scene state: a periodic cell; a triaxial run with walls has none");
+  }
   // The driver's walls: exactly six, +x, -x, +y, -y, +z, -z in that order (WallIndex), as generate() made them.
-  if (scene_.walls.size() != 6)
+  if (!scene_.cell && scene_.walls.size() != 6)
     throw InputError(fmt::format("checkpoint scene state: {} walls; a triaxial run has six (+x, -x, +y, -y, +z, -z)",
                                  scene_.walls.size()));
-  for (int w = 0; w < 6; ++w)
+  for (int w = 0; w < static_cast<int>(scene_.walls.size()); ++w)
     if (scene_.walls[w].normal != wall_normal(w))
       throw InputError(fmt::format("checkpoint scene state: walls[{}] has the normal ({}, {}, {}); the triaxial run's "
                                    "walls are +x, -x, +y, -y, +z, -z in that order",
@@ -158,14 +192,19 @@ void TriaxialRun::begin_stage(int stage) {
                         : config_.loading == LoadingControl::strain_rate ? config_.loading_value
                                                                          : config_.loading_value / driver_.height0;
     driver_.closing_speed = rate * driver_.height0;
-    for (int w = kXMin; w <= kYMax; ++w) scene_.walls[w].servo.max_speed = std::max(10.0 * driver_.closing_speed, 1e-3);
+    if (!scene_.cell) {
+      for (int w = kXMin; w <= kYMax; ++w) scene_.walls[w].servo.max_speed = std::max(10.0 * driver_.closing_speed, 1e-3);
+    }
     for (int w : {kZMin, kZMax}) {
+      if (scene_.cell) break;  // the cell's axial rate is set each step (update_cell_servo)
       scene_.walls[w].servo.enabled = false;
       scene_.walls[w].velocity = 0.5 * driver_.closing_speed * scene_.walls[w].normal;
     }
     driver_.next_output = 0.0;
     driver_.next_snapshot = 0;
   }
+  // The cell's rates for the stage's first step (the axial one at the loading speed while shearing).
+  if (scene_.cell && stage != kCompaction) update_cell_servo();
 }
 
 void TriaxialRun::end_stage(const std::string& ended_by) {
@@ -190,6 +229,11 @@ bool TriaxialRun::preparation_done(std::string& why) {
     }
   }
   if (scene_.unbalanced_force_ratio() >= config_.equilibrium_ratio) return false;
+  if (scene_.cell) {  // every axis of the cell's stress within the tolerance
+    const Eigen::Vector3d stress = cell_stress(scene_).stress.diagonal();
+    for (int k = 0; k < 3; ++k)
+      if (std::abs(stress[k] / config_.confining_pressure - 1.0) > kWallTolerance) return false;
+  }
   for (const engine::Wall& w : scene_.walls)
     if (std::abs(engine::wall_elastic_stress(w) / config_.confining_pressure - 1.0) > kWallTolerance) return false;
   why = "equilibrium";
@@ -208,6 +252,9 @@ Json TriaxialRun::identity() const {
   Json id = triaxial_config_json(config_);
   for (const char* volatile_key : {"out_dir", "checkpoint_interval", "vtu", "plots"}) id.erase(volatile_key);
   if (id.at("plugin").is_object()) id["plugin"].erase("path");
+  // The boundary only when periodic: a walls run's identity stays what it was before the key (so
+  // its run.json and checkpoints from before issue 13 still match).
+  if (config_.boundary == TriaxialBoundary::walls) id.erase("boundary");
   id["bodies"] = scene_.bodies.size();
   return id;
 }
@@ -243,6 +290,11 @@ TriaxialOutcome TriaxialRun::run(const std::atomic<bool>* interrupt) {
     update_wall_areas(scene_);
     scene_.step(dt);
     ++driver_.stage_steps;
+    // The cell's rates for the next step, from this step's forces. Set here, after the step, and
+    // saved with the cell in the scene state: a resumed run reads them rather than measuring a
+    // restored scene (whose contact samples are not those of the live run before the next force
+    // computation: Scene::contact_samples right after restore_state gives other forces).
+    if (scene_.cell) update_cell_servo();
     if (driver_.stage == kShearing) {
       after_shearing_step();
       continue;
@@ -268,25 +320,53 @@ TriaxialOutcome TriaxialRun::run(const std::atomic<bool>* interrupt) {
   return outcome;
 }
 
+void TriaxialRun::update_cell_servo() {
+  engine::PeriodicCell& cell = *scene_.cell;
+  const double dt = driver_.timestep;
+  const bool shearing = driver_.stage == kShearing;
+  // The largest rate: what the walls' largest speed (each of two opposite walls) gives the box.
+  const double max_rate = shearing ? 2.0 * std::max(10.0 * driver_.closing_speed, 1e-3) / driver_.box_initial
+                                   : 2.0 * 0.1 / (1.0e4 * dt);
+  const CellStress m = cell_stress(scene_);
+  for (int k = 0; k < 3; ++k) {
+    if (shearing && k == 2) {  // the axial axis closes at the loading speed, as the platens do
+      cell.strain_rate[k] = -driver_.closing_speed / cell.lengths[k];
+      continue;
+    }
+    const double error = m.stress(k, k) - config_.confining_pressure;  // > 0: too much stress, expand
+    const double rate = m.stiffness[k] > 0.0 ? config_.servo_gain * error / (m.stiffness[k] * dt) : -max_rate;
+    cell.strain_rate[k] = std::clamp(rate, -max_rate, max_rate);
+  }
+}
+
 void TriaxialRun::after_shearing_step() {
   const double strain = axial_strain();
+  if (scene_.cell) {
+    // The cell: sigma_11 and sigma_22 of the contacts, each against the confining stress.
+    const Eigen::Vector3d stress = cell_stress(scene_).stress.diagonal();
+    for (int k = 0; k < 2; ++k)
+      driver_.lateral_error_max =
+          std::max(driver_.lateral_error_max, std::abs(stress[k] / config_.confining_pressure - 1.0));
+  }
   // Every step: sigma_3 (the mean of the four lateral walls, what enters p and q) and each wall.
   double lateral_sum = 0.0;
-  for (int w = kXMin; w <= kYMax; ++w) {
+  for (int w = kXMin; w <= kYMax && !scene_.cell; ++w) {
     const double stress = engine::wall_stress(scene_.walls[w]);
     lateral_sum += stress;
     driver_.lateral_wall_error_max =
         std::max(driver_.lateral_wall_error_max, std::abs(stress / config_.confining_pressure - 1.0));
   }
-  driver_.lateral_error_max =
-      std::max(driver_.lateral_error_max, std::abs(0.25 * lateral_sum / config_.confining_pressure - 1.0));
+  if (!scene_.cell)
+    driver_.lateral_error_max =
+        std::max(driver_.lateral_error_max, std::abs(0.25 * lateral_sum / config_.confining_pressure - 1.0));
   if (strain >= driver_.next_output || strain >= config_.final_axial_strain) {
     record_row();
     const TriaxialHistoryRow& row = driver_.rows.back();
     driver_.inertial_number_max = std::max(driver_.inertial_number_max, row.inertial_number);
     // Wall against contact stress, where the walls carry load (a gas has none: no ratio).
+    // (The cell has no walls: its "wall" columns are the contact stress; summary.json writes null.)
     for (const auto& [wall, contact] : {std::pair{row.sigma1_wall, row.sigma1_contact}, std::pair{row.sigma3_wall, row.sigma3_contact}})
-      if (wall > 0.01 * config_.confining_pressure)
+      if (!scene_.cell && wall > 0.01 * config_.confining_pressure)
         driver_.stress_agreement_max = std::max(driver_.stress_agreement_max, std::abs(contact / wall - 1.0));
     driver_.next_output += config_.output_interval;
     progress_.update("shearing", strain / config_.final_axial_strain,

@@ -40,6 +40,10 @@ class TriaxialRun {
   // One shearing step's bookkeeping after the step: the lateral stress errors, a history row when
   // due, the snapshots; ends the run at the final strain.
   void after_shearing_step();
+  // The periodic boundary: the cell's strain rates for the coming step, from the forces of the
+  // last one (CellStress in triaxial_internal.h: the servoed axes from the stress error, the axial
+  // one while shearing at the loading speed). Called after each step and at a stage's start.
+  void update_cell_servo();
   void record_row();
   double inertial_number() const;
   double axial_strain() const { return (driver_.height0 - box_size(scene_).z()) / driver_.height0; }
