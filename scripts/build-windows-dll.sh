@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Cross-build the contact-model plugin as a Windows DLL with Debian's mingw-w64 and check it:
-# its export table holds PFC's four C entry points and it imports no mingw runtime DLLs.
+# its export table holds PFC's four C entry points and hertzmorph's optional batch law (getBatchLaw,
+# include/hertzmorph/batch_law.h), nothing else, and it imports no mingw runtime DLLs.
 #
 #   scripts/build-windows-dll.sh [build-dir]      (default build-mingw; -j from $JOBS, default nproc)
 #
@@ -14,7 +15,7 @@ case "$BUILD" in /*) ;; *) BUILD="$ROOT/$BUILD" ;; esac
 JOBS="${JOBS:-$(nproc)}"
 TRIPLE=x86_64-w64-mingw32
 DLL_NAME=contactmodelmechanical3dhertzmorph.dll
-EXPORTS=(getName getMajorVersion getMinorVersion createInstance)
+EXPORTS=(getName getMajorVersion getMinorVersion createInstance getBatchLaw)
 RUNTIME_DLLS=(libstdc++-6.dll libgcc_s_seh-1.dll libwinpthread-1.dll)
 EIGEN_DIR=/usr/include/eigen3
 JSON_HEADER_DIR=/usr/include/nlohmann
@@ -70,7 +71,7 @@ EXTRA=()
 for name in "${NAMES[@]}"; do
   case " ${EXPORTS[*]} " in *" $name "*) ;; *) EXTRA+=("$name") ;; esac
 done
-[ "${#EXTRA[@]}" -eq 0 ] || fail "$DLL exports more than the four entry points: ${EXTRA[*]}"
+[ "${#EXTRA[@]}" -eq 0 ] || fail "$DLL exports more than its five entry points: ${EXTRA[*]}"
 
 IMPORTS="$(sed -n -E 's/^[[:space:]]*DLL Name: (.*)$/\1/p' "$HEADERS")"
 echo "windows-dll: imported DLLs: $(tr '\n' ' ' <<<"$IMPORTS")"
