@@ -14,6 +14,7 @@ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-g -O1"
 cmake --build "$build" -j"$(nproc)"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-# The two long triaxial runs (minutes under the sanitizers) are left to the Release stage; the
-# same code runs here through cli.triaxial_tiny_run_writes_summary and cli.triaxial_stop_and_resume.
-ctest --test-dir "$build" --output-on-failure -j"$(nproc)" -E "small triaxial|resumed from a checkpoint"
+# The four long triaxial runs (minutes under the sanitizers) are left to the Release stage; the
+# same code runs here through cli.triaxial_tiny_run_writes_summary and cli.triaxial_stop_and_resume,
+# the batch law through test_parallel and test_twoparticle, the periodic cell through test_periodic.
+ctest --test-dir "$build" --output-on-failure -j"$(nproc)" -E "small triaxial|resumed from a checkpoint|periodic triaxial|triaxial on the plugin"
