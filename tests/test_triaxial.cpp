@@ -382,8 +382,8 @@ std::map<std::string, double> last_history_row(const std::string& path) {
 }  // namespace
 
 // Issue 13: the stress-controlled periodic cell (no walls). One straight run and the same run
-// split mid-shearing serve every check (a small sample to a short strain: fast, also under the
-// sanitizers).
+// split mid-shearing serve every check (a small sample to a short strain: fast; run in the
+// Release stage only: scripts/test-sanitize.sh leaves it out).
 TEST_CASE("periodic triaxial: sigma_11 and sigma_22 within 1 %, symmetric stress, bodies in the cell, bit-for-bit resume") {
   const host::ModelPtr prototype = library().create_instance();
   auto config = small_config(temp_dir("periodic_straight"), 60, 0.006);
