@@ -25,6 +25,8 @@ add_library(harness_core STATIC
   engine/timestep.cpp
   engine/scene_state.cpp
   analysis/micromechanics.cpp
+  analysis/porosity.cpp
+  analysis/critical_state.cpp
   experiments/random_pack.cpp
   experiments/triaxial.cpp
   experiments/triaxial_config.cpp

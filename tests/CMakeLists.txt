@@ -38,6 +38,7 @@ hertzmorph_test(test_hostile)
 hertzmorph_test(test_fuzz_regressions)
 hertzmorph_test(test_parallel)
 hertzmorph_test(test_periodic)
+hertzmorph_test(test_analysis)
 hertzmorph_test(test_lifecycle)
 target_link_libraries(test_lifecycle PRIVATE ${CMAKE_DL_LIBS})
 
@@ -72,11 +73,15 @@ add_test(NAME cli.triaxial_resume_without_checkpoint_exits_2
   COMMAND sh ${EXPECT} 2 "checkpoint /nonexistent/checkpoint.hmc: cannot open it" ${HARNESS} triaxial --resume /nonexistent)
 add_test(NAME cli.triaxial_unknown_boundary_exits_2
   COMMAND sh ${EXPECT} 2 "--boundary: bogus not in" ${HARNESS} triaxial --boundary bogus)
+# P3 at 6.3 mm: c = 3.15 mm / 0.25^(1/3) = 5.000 mm, V = (4/3) pi 3.15^3 = 130.92 mm^3. The cell must
+# keep 4.3 c = 21.50 mm at 25 % strain: N >= 0.74 (21.50 / 0.75)^3 / 130.92 = 133.2, so 134.
+add_test(NAME cli.triaxial_periodic_cell_too_small_exits_2
+  COMMAND sh ${EXPECT} 2 "--particles = 30: a periodic cell of 30 bodies .* use at least 134 particles" ${HARNESS} triaxial --particles 30)
 add_test(NAME cli.triaxial_custom_particle_needs_all_three_exits_2
   COMMAND sh ${EXPECT} 2 "needs all of --omega, --sphericity and --de" ${HARNESS} triaxial --omega 0.5)
 # A tiny triaxial end to end, then the same split in two by --stop-at-step (exit 130) and --resume:
 # short enough for the sanitizer stage, which skips the two long triaxial test cases.
-set(TINY triaxial --particles 30 --strain 0.004 --max-stage-steps 2000 --no-plots --no-progress --checkpoint-interval 0)
+set(TINY triaxial --boundary walls --particles 30 --strain 0.004 --max-stage-steps 2000 --no-plots --no-progress --checkpoint-interval 0)
 add_test(NAME cli.triaxial_tiny_run_writes_summary
   COMMAND sh -c "d=\"$1\"; shift; rm -rf \"$d\" && \"$0\" \"$@\" --out \"$d\" && test -s \"$d/summary.json\" && test -s \"$d/vtu/triaxial.pvd\""
           ${HARNESS} ${CMAKE_CURRENT_BINARY_DIR}/tiny_triaxial ${TINY})
@@ -174,7 +179,7 @@ add_test(NAME cli.reliability_sigterm_twoparticle_exits_143
           ${HARNESS} ${REL}/twoparticle_term)
 # 2: a closed pipe never loses a run: the run finishes and writes its summary.
 add_test(NAME cli.reliability_closed_pipe_keeps_run
-  COMMAND sh -c "rm -rf \"$1\"; \"$0\" triaxial --particles 30 --strain 0.004 --max-stage-steps 2000 --no-plots --checkpoint-interval 0 --out \"$1\" 2>&1 | head -c 20 >/dev/null; test -s \"$1/summary.json\""
+  COMMAND sh -c "rm -rf \"$1\"; \"$0\" triaxial --boundary walls --particles 30 --strain 0.004 --max-stage-steps 2000 --no-plots --checkpoint-interval 0 --out \"$1\" 2>&1 | head -c 20 >/dev/null; test -s \"$1/summary.json\""
           ${HARNESS} ${REL}/pipe)
 # 3: a directory belongs to one run.
 add_test(NAME cli.reliability_new_run_over_interrupted_one_refused

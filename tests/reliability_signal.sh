@@ -6,7 +6,7 @@
 # the checkpoint must resume to a finished run (docs/reliability.md, class 2).
 h="$1"; d="$2"; sig="$3"; delay="$4"
 rm -rf "$d" "$d.log"
-"$h" triaxial --particles 30 --strain 0.05 --max-stage-steps 2000 --no-plots --no-vtu --no-progress \
+"$h" triaxial --boundary walls --particles 30 --strain 0.05 --max-stage-steps 2000 --no-plots --no-vtu --no-progress \
   --checkpoint-interval 0 --out "$d" >"$d.log" 2>&1 &
 pid=$!
 if [ "$delay" = start ]; then

@@ -296,6 +296,7 @@ TEST_CASE("fuzz regression: a resumed checkpoint with a malformed scene is refus
   experiments::TriaxialConfig c;
   c.kinds = {{"P3", {0.5, 0.25, 0.0063}, 1.0, std::nullopt}};
   c.particles = 8;
+  c.boundary = experiments::TriaxialBoundary::walls;
   c.initial_solid_fraction = 0.15;
   c.final_axial_strain = 0.004;
   c.max_stage_steps = 100;

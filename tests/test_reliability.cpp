@@ -75,6 +75,7 @@ experiments::TriaxialConfig tiny_config(const std::string& out) {
   c.plots = false;
   c.progress = false;
   c.checkpoint_interval = 0.0;
+  c.boundary = experiments::TriaxialBoundary::walls;  // the walled box (the periodic cases say so)
   return c;
 }
 

@@ -213,6 +213,7 @@ experiments::TriaxialConfig small_config(const std::string& out, std::size_t par
   c.plots = false;
   c.progress = false;
   c.checkpoint_interval = 0.0;
+  c.boundary = experiments::TriaxialBoundary::walls;  // the walled box (the periodic cases say so)
   return c;
 }
 
@@ -464,6 +465,7 @@ TEST_CASE("periodic triaxial: sigma_11 and sigma_22 within 1 %, symmetric stress
 }
 
 TEST_CASE("triaxial configuration: boundary saved, read back, and walls when the key is absent") {
+  CHECK(experiments::TriaxialConfig{}.boundary == experiments::TriaxialBoundary::periodic);  // the default (issue 13)
   auto config = small_config("unused", 60, 0.006);
   CHECK(experiments::triaxial_config_json(config).at("boundary") == "walls");
   config.boundary = experiments::TriaxialBoundary::periodic;

@@ -23,6 +23,7 @@ namespace {
 const FlagTable& triaxial_flags() {
   static const FlagTable flags = {
       {"particles", "--particles"},
+      {"generation_friction", "--prep-friction"},
       {"confining_pressure", "--confining-pressure"},
       {"target_porosity", "--target-porosity"},
       {"inertial_number", "--inertial-number"},
@@ -50,6 +51,12 @@ void print_summary(const nlohmann::ordered_json& s, const std::string& out_dir) 
              sample["porosity_generation"].get<double>(), sample["porosity_after_compaction"].get<double>(),
              sample["porosity_target"].get<double>(), sample["porosity_target_reached"].get<bool>() ? ", reached" : ", not reached",
              sample["porosity_initial"].get<double>());
+  if (sample["boundary"] == "walls") {
+    auto shown = [](const nlohmann::ordered_json& v) { return v.is_null() ? std::string("-") : fmt::format("{:.4f}", v.get<double>()); };
+    fmt::print("  porosity one particle length inside the walls: {} at shearing, {} at the end (whole box {:.4f})\n",
+               shown(sample["porosity_interior_initial"]), shown(sample["porosity_interior_final"]),
+               sample["porosity_final"].get<double>());
+  }
   for (const auto& stage : s["stages"])
     fmt::print("  {:<11} {:>7} steps, ended by {:<11} unbalanced ratio {:.2e}, p {:.4g} kPa\n",
                stage["name"].get<std::string>(), stage["steps"].get<std::uint64_t>(), stage["ended_by"].get<std::string>(),
@@ -59,6 +66,11 @@ void print_summary(const nlohmann::ordered_json& s, const std::string& out_dir) 
   fmt::print("  critical state ratio M {:.4f} (mean q/p over axial strain {:.0f}-{:.0f} %)\n",
              s["critical_state_ratio"].get<double>(), 100.0 * s["critical_state_window"][0].get<double>(),
              100.0 * s["critical_state_window"][1].get<double>());
+  const auto& critical = s["critical_state"];
+  fmt::print("  over that window d(q/p)/d eps_a {:.3g}, d eps_v/d eps_a {:.3g}: {}\n",
+             critical["stress_ratio_slope"].get<double>(), critical["volumetric_strain_slope"].get<double>(),
+             critical["levelled"].get<bool>() ? "levelled off (a critical state)"
+                                              : "not levelled off (shear further: --strain up to 0.5)");
   fmt::print("  K_mor (Eq 33) {:.3f}, strong contacts {:.1f} %, mean normal contact force {:.4g} N\n",
              s["stress_concentration_factor"].get<double>(), 100.0 * s["strong_contact_fraction"].get<double>(),
              s["mean_contact_force"].get<double>());
@@ -105,7 +117,7 @@ CLI::App* add_triaxial_command(CLI::App& app, TriaxialOptions& o, Paths& paths) 
       ->check(CLI::IsMember({"quick", "paper"}))
       ->capture_default_str();
   t->add_option("--boundary", o.boundary,
-                "walls: six servo walls; periodic: a stress-controlled periodic cell, no walls")
+                "periodic: a stress-controlled periodic cell, no walls (the article's domain); walls: six servo walls")
       ->check(CLI::IsMember({"walls", "periodic"}))
       ->capture_default_str();
   const FlagTable& flags = triaxial_flags();
@@ -121,6 +133,10 @@ CLI::App* add_triaxial_command(CLI::App& app, TriaxialOptions& o, Paths& paths) 
       ->capture_default_str();
   add_field_option(t, flags, fields, "clump_spheres", o.spheres, "pebbles per clump (--geometry clump)")->capture_default_str();
   add_field_option(t, flags, fields, "confining_pressure", o.confining_pressure, "confining stress")->capture_default_str();
+  add_field_option(t, flags, fields, "generation_friction", o.prep_friction,
+                   "particle friction while compacting (0: the densest jammed sample; the article: 0.1); then the "
+                   "material's for the isotropic stage and shearing")
+      ->capture_default_str();
   o.target_porosity_option =
       add_field_option(t, flags, fields, "target_porosity", o.target_porosity,
                        "compaction target (default: the sample's; reported if not reached)")
@@ -233,6 +249,7 @@ int run_triaxial(const Paths& paths, const TriaxialOptions& o) {
     config.convention = *parse_convention(o.convention);
     config.clump_spheres = o.geometry == "clump" ? o.spheres : 0;
     config.confining_pressure = o.confining_pressure;
+    config.generation_friction = o.prep_friction;
     if (o.target_porosity_option->count() > 0) config.target_porosity = o.target_porosity;
     config.final_axial_strain = o.final_strain;
     if (o.strain_rate) {
@@ -295,7 +312,8 @@ int run_triaxial(const Paths& paths, const TriaxialOptions& o) {
 const FlagTable& campaign_flags() {
   static const FlagTable flags = {{"replicates", "--replicates"},     {"jobs", "--jobs"},
                                   {"particles", "--particles"},       {"final_axial_strain", "--strain"},
-                                  {"clump_spheres", "--spheres"},     {"max_stage_steps", "--max-stage-steps"}};
+                                  {"clump_spheres", "--spheres"},     {"max_stage_steps", "--max-stage-steps"},
+                                  {"generation_friction", "--prep-friction"}, {"threads", "--threads"}};
   return flags;
 }
 
@@ -317,6 +335,16 @@ CLI::App* add_campaign_command(CLI::App& app, CampaignOptions& o, Paths& paths) 
   add_field_option(c, flags, run, "particles", o.particles, "particles per sample (0: from the scale)")->capture_default_str();
   add_field_option(c, flags, run, "max_stage_steps", o.max_stage_steps, "step cap per preparation stage (0: the scale's)")
       ->capture_default_str();
+  c->add_option("--boundary", o.boundary, "periodic (a stress-controlled periodic cell) or walls (six servo walls)")
+      ->check(CLI::IsMember({"walls", "periodic"}))
+      ->capture_default_str();
+  add_field_option(c, flags, run, "generation_friction", o.prep_friction,
+                   "particle friction while compacting (0: the densest samples; the article: 0.1)")
+      ->capture_default_str();
+  add_field_option(c, flags, run, "threads", o.threads, "engine threads of each run (0: the cores shared among the runs at once)")
+      ->capture_default_str();
+  c->add_option("--samples", o.samples, "run only these samples (comma-separated, e.g. Shape1,Shape5; default all ten)")
+      ->delimiter(',');
   c->add_flag("--no-plots", o.no_plots, "skip the PNG figures");
   c->add_flag("--report-only", o.report_only, "run nothing: the table and figures from the runs already in --out");
   add_input_options(c, paths);
@@ -338,6 +366,11 @@ int run_campaign(const Paths& paths, const CampaignOptions& o, const char* self)
   config.final_axial_strain = o.final_strain;
   config.max_stage_steps = o.max_stage_steps;
   config.particles = o.particles;
+  config.threads = o.threads;
+  config.boundary = o.boundary;
+  config.prep_friction = o.prep_friction;
+  experiments::check_campaign_samples(o.samples);
+  config.samples = o.samples;
   config.harness = self;
   config.paths = {paths.model, paths.shapes, paths.material};
   // Everything a run will be given is checked before the first one starts: the library, the
@@ -358,9 +391,12 @@ int run_campaign(const Paths& paths, const CampaignOptions& o, const char* self)
     run.clump_spheres = config.clump_spheres;
     run.final_axial_strain = config.final_axial_strain;
     run.max_stage_steps = config.max_stage_steps;
+    run.boundary = config.boundary == "walls" ? experiments::TriaxialBoundary::walls : experiments::TriaxialBoundary::periodic;
+    run.generation_friction = config.prep_friction;
     experiments::check_triaxial_config(run);
     // A sample defined exactly as an earlier one (Size3 = Shape3) shares its runs.
     for (std::size_t j = 0; j < k; ++j) {
+      if (!experiments::campaign_selects(config, experiments::campaign_samples()[j])) continue;  // not run
       const io::SampleDefinition* earlier = shapes.find_sample(experiments::campaign_samples()[j]);
       const ShapeParameters a = shapes.find(sample->particle), b = shapes.find(earlier->particle);
       if (a.aspect_ratio == b.aspect_ratio && a.sphericity_index == b.sphericity_index &&

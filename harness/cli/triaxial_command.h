@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "cli/common.h"
 
@@ -13,13 +14,13 @@ namespace hertzmorph::cli {
 struct TriaxialOptions {
   std::string sample = "Shape3", mix, scale = "quick", out_dir, convention = "paper", geometry = "exact", resume;
   std::string kernel = "batch";
-  std::string boundary = "walls";  // walls or periodic (TriaxialConfig::boundary)
+  std::string boundary = "periodic";  // periodic or walls (TriaxialConfig::boundary)
   std::optional<double> omega, sphericity, diameter;
   std::optional<double> inertial_number, strain_rate, wall_speed;
   std::size_t particles = 0;
   std::uint64_t seed = 1;
   int spheres = 20, threads = 0;
-  double confining_pressure = 4.0e5, target_porosity = 0.25, final_strain = 0.25, output_interval = 0.0025;
+  double prep_friction = 0.1, confining_pressure = 4.0e5, target_porosity = 0.25, final_strain = 0.25, output_interval = 0.0025;
   double equilibrium_ratio = 1.0e-5, timestep = 0.0, checkpoint_interval = 300.0, shearing_local_damping = 0.0;
   std::uint64_t max_stage_steps = 0, stop_at_step = 0;
   bool no_vtu = false, no_plots = false, no_progress = false, overwrite = false;
@@ -30,8 +31,10 @@ struct TriaxialOptions {
 };
 
 struct CampaignOptions {
-  std::string scale = "quick", out_dir = "campaign", convention = "paper", geometry = "exact";
-  int replicates = 3, jobs = 0, spheres = 20;
+  std::string scale = "quick", out_dir = "campaign", convention = "paper", geometry = "exact", boundary = "periodic";
+  std::vector<std::string> samples;  // empty: all ten
+  double prep_friction = 0.1;
+  int replicates = 3, jobs = 0, spheres = 20, threads = 0;
   std::uint64_t seed = 1;
   double final_strain = 0.25;
   std::uint64_t max_stage_steps = 0;

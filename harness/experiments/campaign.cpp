@@ -44,12 +44,14 @@ std::vector<std::string> run_arguments(const CampaignConfig& c, std::size_t s, i
   const std::string dir = run_dir(c, sample, r);
   // The cores shared among the runs at once (results do not depend on the thread count).
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const std::string threads = std::to_string(std::max(1, cores / (c.jobs > 0 ? c.jobs : cores)));
+  const std::string threads =
+      std::to_string(c.threads > 0 ? c.threads : std::max(1, cores / (c.jobs > 0 ? c.jobs : cores)));
   if (std::filesystem::exists(dir + "/checkpoint.hmc"))  // an interrupted run: continue it
     return {c.harness, "triaxial", "--resume", dir, "--no-progress", "--threads", threads};
   std::vector<std::string> a = {c.harness, "triaxial", "--sample", sample, "--scale", c.scale,
                                 "--seed", std::to_string(campaign_seed(c.seed, s, r)), "--out", run_dir(c, sample, r),
                                 "--convention", c.convention, "--strain", fmt::format("{}", c.final_axial_strain),
+                                "--boundary", c.boundary, "--prep-friction", fmt::format("{}", c.prep_friction),
                                 "--no-vtu", "--no-plots", "--no-progress", "--overwrite", "--threads", threads};  // no checkpoint: a fresh run
   if (c.clump_spheres > 0) a.insert(a.end(), {"--geometry", "clump", "--spheres", std::to_string(c.clump_spheres)});
   if (c.max_stage_steps > 0) a.insert(a.end(), {"--max-stage-steps", std::to_string(c.max_stage_steps)});
@@ -114,6 +116,19 @@ const std::vector<std::string>& campaign_samples() {
   return names;
 }
 
+void check_campaign_samples(const std::vector<std::string>& samples) {
+  for (const std::string& name : samples)
+    if (std::find(campaign_samples().begin(), campaign_samples().end(), name) == campaign_samples().end()) {
+      std::string valid;
+      for (const std::string& n : campaign_samples()) valid += (valid.empty() ? "" : ", ") + n;
+      throw InputError("--samples: '" + name + "' is not a campaign sample; valid samples are " + valid);
+    }
+}
+
+bool campaign_selects(const CampaignConfig& config, const std::string& name) {
+  return config.samples.empty() || std::find(config.samples.begin(), config.samples.end(), name) != config.samples.end();
+}
+
 std::uint64_t campaign_seed(std::uint64_t base, std::size_t sample, int replicate) {
   std::uint64_t z = base + 0x9E3779B97F4A7C15ULL * (1 + sample * 1000 + static_cast<std::uint64_t>(replicate));
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
@@ -129,6 +144,7 @@ CampaignReport run_campaign(const CampaignConfig& config) {
   };
   std::vector<Job> todo;
   for (std::size_t s = 0; s < campaign_samples().size(); ++s) {
+    if (!campaign_selects(config, campaign_samples()[s])) continue;
     if (canonical(config, campaign_samples()[s]) != campaign_samples()[s]) continue;  // shares another's runs
     for (int r = 0; r < config.replicates; ++r)
       if (!std::filesystem::exists(run_dir(config, campaign_samples()[s], r) + "/summary.json")) todo.push_back({s, r});
@@ -177,11 +193,13 @@ CampaignReport campaign_report(const CampaignConfig& config) {
   OrderedJson samples = OrderedJson::array();
   std::string table =
       "| sample | Ω | S | D_e (mm) | particles | porosity at shearing | peak q (kPa) | axial strain at peak (%) | M | M "
-      "(article) | K_mor | K_mor (article) | strong contacts (%) | mean F_n (N) | Δ at the end |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+      "(article) | levelled | K_mor | K_mor (article) | strong contacts (%) | mean F_n (N) | Δ at the end |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   std::vector<double> peak_means(campaign_samples().size(), 0.0);
   for (std::size_t s = 0; s < campaign_samples().size(); ++s) {
     const std::string& name = campaign_samples()[s];
+    if (!campaign_selects(config, name)) continue;
+    int levelled = 0;  // runs whose q/p and volume had levelled off over the critical-state window
     std::vector<double> peak, peak_strain, m, kmor, strong, force, delta, porosity, particles, wall_time;
     OrderedJson runs = OrderedJson::array();
     OrderedJson sample_info;
@@ -218,7 +236,11 @@ CampaignReport campaign_report(const CampaignConfig& config) {
                       {"critical_state_ratio", j["critical_state_ratio"]},
                       {"stress_concentration_factor", j["stress_concentration_factor"]},
                       {"strong_contact_fraction", j["strong_contact_fraction"]},
-                      {"final_fabric_anisotropy", delta.back()}, {"wall_time", j["wall_time"]}});
+                      {"final_fabric_anisotropy", delta.back()}, {"wall_time", j["wall_time"]},
+                      {"porosity_initial", j["sample"]["porosity_initial"]},
+                      {"porosity_interior_initial", j["sample"].value("porosity_interior_initial", nlohmann::json())},
+                      {"critical_state", j.value("critical_state", nlohmann::json())}});
+      if (j.contains("critical_state") && j["critical_state"].value("levelled", false)) ++levelled;
     }
     const Stats sp = stats(peak), ss = stats(peak_strain), sm = stats(m), sk = stats(kmor), sst = stats(strong),
                 sf = stats(force), sd = stats(delta), spo = stats(porosity), sn = stats(particles), sw = stats(wall_time);
@@ -231,31 +253,39 @@ CampaignReport campaign_report(const CampaignConfig& config) {
                        {"stress_concentration_factor", stat_json(sk)},
                        {"stress_concentration_factor_article", kArticleKmor[s]},
                        {"strong_contact_percent", stat_json(sst)}, {"mean_contact_force", stat_json(sf)},
-                       {"final_fabric_anisotropy", stat_json(sd)}, {"wall_time", stat_json(sw)}});
+                       {"final_fabric_anisotropy", stat_json(sd)}, {"wall_time", stat_json(sw)},
+                       {"critical_state_levelled_runs", levelled}});
     const bool have = !sample_info.is_null();
     const std::string shared = canonical(config, name) != name ? fmt::format(" (= {})", canonical(config, name)) : "";
-    table += fmt::format("| {}{} | {} | {} | {} | {} | {} | {} | {} | {} | {:.2f} | {} | {:.2f} | {} | {} | {} |\n", name, shared,
+    table += fmt::format("| {}{} | {} | {} | {} | {} | {} | {} | {} | {} | {:.2f} | {} | {} | {:.2f} | {} | {} | {} |\n", name, shared,
                          have ? fmt::format("{:.2f}", sample_info["aspect_ratio"].get<double>()) : "-",
                          have ? fmt::format("{:.2f}", sample_info["sphericity"].get<double>()) : "-",
                          have ? fmt::format("{:.2f}", 1e3 * sample_info["equivalent_diameter"].get<double>()) : "-",
                          sn.n ? fmt::format("{:.0f}", sn.mean) : "-", pm(spo, "{:.3f}"), pm(sp, "{:.0f}"), pm(ss, "{:.1f}"),
-                         pm(sm, "{:.3f}"), kArticleM[s], pm(sk, "{:.2f}"), kArticleKmor[s], pm(sst, "{:.1f}"),
+                         pm(sm, "{:.3f}"), kArticleM[s], sm.n ? fmt::format("{}/{}", levelled, sm.n) : "-", pm(sk, "{:.2f}"), kArticleKmor[s], pm(sst, "{:.1f}"),
                          pm(sf, "{:.1f}"), pm(sd, "{:.3f}"));
   }
   auto ratio = [&](std::size_t a, std::size_t b) { return peak_means[a] > 0.0 ? peak_means[b] / peak_means[a] : 0.0; };
   const double shape_trend = ratio(0, 4), size_trend = ratio(5, 9);
-  std::string md = fmt::format("# Triaxial campaign, scale {}, {} replicate(s) per sample, convention {}, geometry {}\n\n",
+  std::string md = fmt::format("# Triaxial campaign, scale {}, {} replicate(s) per sample, convention {}, geometry {}, "
+                               "boundary {}, preparation friction {}, to {} % axial strain\n\n",
                                config.scale, config.replicates, config.convention,
-                               config.clump_spheres > 0 ? fmt::format("clumps of {}", config.clump_spheres) : "exact");
+                               config.clump_spheres > 0 ? fmt::format("clumps of {}", config.clump_spheres) : "exact",
+                               config.boundary, config.prep_friction, 100.0 * config.final_axial_strain);
   md += fmt::format("{} of {} runs completed. Values are mean ± standard deviation over the replicates.\n\n", report.completed,
                     report.runs);
+  md += "\"levelled\": the runs whose q/p and volumetric strain had levelled off over the window M is taken from "
+        "(summary.json's critical_state).\n\n";
   md += table;
   md += fmt::format("\nPeak q, Shape5 / Shape1: {:.3f} (article: 1.15-1.40). Size5 / Size1: {:.3f} (article: 1.20-1.35).\n",
                     shape_trend, size_trend);
   report.markdown = md;
   report.json = {{"scale", config.scale}, {"replicates", config.replicates}, {"convention", config.convention},
                  {"clump_spheres", config.clump_spheres}, {"base_seed", config.seed},
-                 {"final_axial_strain", config.final_axial_strain}, {"runs", report.runs},
+                 {"final_axial_strain", config.final_axial_strain}, {"boundary", config.boundary},
+                 {"prep_friction", config.prep_friction}, {"particles", config.particles},
+                 {"samples", config.samples.empty() ? OrderedJson(campaign_samples()) : OrderedJson(config.samples)},
+                 {"runs", report.runs},
                  {"completed", report.completed}, {"samples", samples},
                  {"peak_ratio_shape5_shape1", shape_trend}, {"peak_ratio_size5_size1", size_trend},
                  {"article", {{"peak_ratio_shape5_shape1", {1.15, 1.40}}, {"peak_ratio_size5_size1", {1.20, 1.35}},

@@ -27,6 +27,11 @@ struct CampaignConfig {
   double final_axial_strain = 0.25;
   std::uint64_t max_stage_steps = 0;
   std::size_t particles = 0;
+  int threads = 0;                    // each run's --threads; 0: the cores shared among the runs at once
+  std::string boundary = "periodic";  // each run's --boundary
+  double prep_friction = 0.1;         // each run's --prep-friction (the article's generation friction)
+  // The samples to run, a subset of campaign_samples() (check_campaign_samples); empty: all ten.
+  std::vector<std::string> samples;
   std::string harness;  // the harness executable to run
   // Samples whose definition equals an earlier one's: name -> that earlier sample (its runs serve both).
   std::map<std::string, std::string> same_as;
@@ -40,6 +45,11 @@ const ConfigFields& campaign_config_fields();
 
 // Shape1..Shape5, Size1..Size5.
 const std::vector<std::string>& campaign_samples();
+
+// The names in `samples` are campaign_samples() (InputError naming --samples and the valid names).
+void check_campaign_samples(const std::vector<std::string>& samples);
+// Whether the campaign runs sample name (an empty selection runs all).
+bool campaign_selects(const CampaignConfig& config, const std::string& name);
 
 // The seed of replicate r (0-based) of sample s (its index in campaign_samples()): a SplitMix64
 // hash of the base seed, s and r, so that no two runs share a stream.

@@ -70,9 +70,10 @@ struct TriaxialConfig {
   double timestep_safety = 0.3;         // dt = this x the Rayleigh estimate with the off-centre factor
   double timestep = 0.0;                // s; 0: automatic
   double servo_gain = 0.5;
-  // walls (the default for now; issue 13 asks for periodic as the default later) or periodic. Saved
-  // as "boundary"; a configuration or checkpoint without the key reads as walls.
-  TriaxialBoundary boundary = TriaxialBoundary::walls;
+  // periodic (the default: the article's periodic domain, no wall layers) or walls (six servo
+  // walls). Saved as "boundary"; a configuration or checkpoint without the key (from before the
+  // periodic cell) reads as walls, the only boundary there was.
+  TriaxialBoundary boundary = TriaxialBoundary::periodic;
   // Output.
   std::string out_dir = "triaxial";
   bool vtu = true;

@@ -57,6 +57,35 @@ double shearing_steps_estimate(const TriaxialConfig& c, double& dt, double& heig
   return c.final_axial_strain / (rate * dt);
 }
 
+// A periodic cell must stay at least twice the reach of its largest body on every axis, or a pair
+// would meet two images of each other (the broad phase refuses it: engine/broad_phase.h):
+// 2 (2 r + skin) <= L with r = 1.0125 c (the longest semi-axis c and its share of the run's
+// detection margin) and the skin 0.1 r: 4.25 c; 4.3 c here. The cell is smallest along z at the
+// end of shearing: at most the side of the sample at the densest packing of ellipsoids (solid
+// fraction 0.74, above any random packing's) times (1 - the final strain). Refused before anything runs, naming the particle count that would do.
+void check_periodic_size(const TriaxialConfig& c) {
+  double mean_volume = 0.0, total = 0.0, longest = 0.0;
+  for (const ParticleKind& k : c.kinds) {
+    const SemiAxes axes = semi_axes_eq5(k.shape);
+    mean_volume += k.number_fraction * volume(axes);
+    total += k.number_fraction;
+    longest = std::max(longest, axes.longest());
+  }
+  mean_volume /= total;
+  constexpr double kDensest = 0.74, kReach = 4.3;
+  const double count = static_cast<double>(default_particles(c, mean_volume));
+  const double smallest = std::cbrt(count * mean_volume / kDensest) * (1.0 - c.final_axial_strain);
+  const double needed = kReach * longest;
+  if (smallest >= needed) return;
+  const double fewest = std::ceil(kDensest * std::pow(needed / (1.0 - c.final_axial_strain), 3) / mean_volume);
+  throw ConfigFieldError(
+      "particles", count,
+      fmt::format(": a periodic cell of {} bodies would be about {:.3g} m high at the final axial strain {} and at the "
+                  "densest packing, shorter than the {:.3g} m (4.3 longest semi-axes) its minimum image needs; use at "
+                  "least {:.0f} particles, a smaller final strain, or --boundary walls",
+                  format_number(count), smallest, format_number(c.final_axial_strain), needed, fewest));
+}
+
 // The configuration field (triaxial_config_fields) that holds the loading value.
 const char* loading_field(LoadingControl loading) {
   return loading == LoadingControl::inertial_number ? "inertial_number"
@@ -119,6 +148,7 @@ void check_triaxial_config(const TriaxialConfig& c) {
   require_field(f, "checkpoint_interval", c.checkpoint_interval);
   require_field(f, "max_stage_steps", static_cast<double>(c.max_stage_steps));
   require_field(f, "threads", c.threads);
+  if (c.boundary == TriaxialBoundary::periodic) check_periodic_size(c);
   // The budget, before anything runs: what cannot finish is refused with the estimate.
   double dt = 0.0, height = 0.0;
   const double shearing = shearing_steps_estimate(c, dt, height);
@@ -229,6 +259,8 @@ TriaxialConfig triaxial_config_from_json(const nlohmann::json& j) {
       if (!b.is_string() || (b.get<std::string>() != "walls" && b.get<std::string>() != "periodic"))
         throw InputError("triaxial configuration: boundary must be \"walls\" or \"periodic\", got " + b.dump());
       c.boundary = b.get<TriaxialBoundary>();
+    } else {
+      c.boundary = TriaxialBoundary::walls;
     }
     c.out_dir = j.at("out_dir");
     c.vtu = j.at("vtu");

@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "experiments/triaxial.h"
@@ -74,6 +75,12 @@ struct CellStress {
   Eigen::Vector3d stiffness = Eigen::Vector3d::Zero();    // Pa, M_k
 };
 CellStress cell_stress(const engine::Scene& scene);
+
+// The porosity away from the walls: of the region one particle length (the largest bounding
+// diameter of the bodies) inside every wall, sampled on a grid of a quarter of the smallest
+// semi-axis (analysis/porosity.h; about 1e-3 of sampling error at 500 bodies); none when the box is
+// too small to hold such a region. In a periodic cell, which has no walls, the cell's porosity.
+std::optional<double> interior_porosity(const engine::Scene& scene, double solid_volume);
 
 // The number of bodies a run generates (the configured one, else the scale's), and the step cap
 // of each preparation stage (the configured one, else the scale's).

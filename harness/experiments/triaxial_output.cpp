@@ -3,7 +3,9 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <numeric>
+#include <optional>
 
+#include "analysis/critical_state.h"
 #include "analysis/micromechanics.h"
 #include "experiments/triaxial_run.h"
 #include "export/vtu.h"
@@ -81,24 +83,35 @@ OrderedJson TriaxialRun::summary() const {
   for (const TriaxialHistoryRow& row : driver_.rows)
     if (row.stage == kShearing || row.stage == kDone) shear_rows.push_back(&row);
   double peak_q = 0.0, peak_strain = 0.0;
-  std::vector<double> ratio, kmor, strong, force, porosity_window;
+  std::vector<double> axial, ratio, volumetric;
   for (const TriaxialHistoryRow* row : shear_rows) {
     if (row->deviatoric_stress > peak_q) {
       peak_q = row->deviatoric_stress;
       peak_strain = row->axial_strain;
     }
-    // Critical state: the last 5 % of axial strain.
-    if (row->axial_strain >= config_.final_axial_strain - 0.05 - 1e-12) {
-      ratio.push_back(row->stress_ratio);
+    axial.push_back(row->axial_strain);
+    ratio.push_back(row->stress_ratio);
+    volumetric.push_back(row->volumetric_strain);
+  }
+  // Critical state: the window of the last strain (analysis/critical_state.h), its means and slopes.
+  const analysis::CriticalStateWindow critical =
+      analysis::critical_state_window(axial, ratio, volumetric, config_.final_axial_strain);
+  std::vector<double> kmor, strong, force, porosity_window;
+  for (const TriaxialHistoryRow* row : shear_rows)
+    if (row->axial_strain >= critical.begin - 1e-12) {
       kmor.push_back(row->stress_concentration_factor);
       strong.push_back(row->strong_contact_fraction);
       force.push_back(row->mean_normal_force);
       porosity_window.push_back(row->porosity);
     }
-  }
   double shear_start_porosity = 0.0;
+  std::optional<double> shear_start_interior;
   for (const StageRecord& s : driver_.stages)
-    if (s.name == "isotropic") shear_start_porosity = s.porosity;
+    if (s.name == "isotropic") {
+      shear_start_porosity = s.porosity;
+      shear_start_interior = s.porosity_interior;
+    }
+  auto optional_json = [](const std::optional<double>& v) { return v ? OrderedJson(*v) : OrderedJson(nullptr); };
   const double compaction_porosity = driver_.stages.empty() ? 0.0 : driver_.stages.front().porosity;
 
   const OrderedJson kinds = triaxial_config_json(config_).at("kinds");
@@ -128,11 +141,24 @@ OrderedJson TriaxialRun::summary() const {
                  {"porosity_generation", driver_.porosity_initial},
                  {"porosity_after_compaction", compaction_porosity},
                  {"porosity_target", config_.target_porosity},
-                 {"porosity_target_reached", compaction_porosity <= config_.target_porosity}};
+                 {"porosity_target_reached", compaction_porosity <= config_.target_porosity},
+                 // Away from the walls (one particle length inside them; a periodic cell: the cell's),
+                 // at the start of shearing and at the end, and the whole box's at the end.
+                 {"porosity_interior_initial", optional_json(shear_start_interior)},
+                 {"porosity_interior_final", optional_json(interior_porosity(scene_, driver_.solid_volume))},
+                 {"porosity_final", 1.0 - driver_.solid_volume / box_size(scene_).prod()},
+                 {"boundary", json_name(config_.boundary)}};
   s["confining_pressure"] = config_.confining_pressure;
   s["peak"] = {{"deviatoric_stress", peak_q}, {"axial_strain", peak_strain}};
-  s["critical_state_ratio"] = mean(ratio);
-  s["critical_state_window"] = {config_.final_axial_strain - 0.05, config_.final_axial_strain};
+  s["critical_state_ratio"] = critical.stress_ratio_mean;
+  s["critical_state_window"] = {critical.begin, critical.end};
+  // Whether q/p and the volume had levelled off over the window (the slopes per unit axial strain).
+  s["critical_state"] = {{"stress_ratio_slope", critical.stress_ratio_slope},
+                         {"volumetric_strain_slope", critical.volumetric_strain_slope},
+                         {"rows", critical.rows},
+                         {"levelled", critical.levelled},
+                         {"levelled_if", fmt::format("|slope of q/p| x window <= {} x M and |d eps_v / d eps_a| <= {}",
+                                                     analysis::kLevelledStressRatioDrift, analysis::kLevelledDilatancy)}};
   s["stress_concentration_factor"] = mean(kmor);
   s["strong_contact_fraction"] = mean(strong);
   s["mean_contact_force"] = mean(force);

@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "analysis/micromechanics.h"
+#include "analysis/porosity.h"
 #include "engine/parallel.h"
 #include "engine/timestep.h"
 #include "hertzmorph/input_error.h"
@@ -51,6 +52,20 @@ Eigen::Vector3d wall_stresses(const engine::Scene& scene) {
   return {0.5 * (engine::wall_stress(scene.walls[kXMin]) + engine::wall_stress(scene.walls[kXMax])),
           0.5 * (engine::wall_stress(scene.walls[kYMin]) + engine::wall_stress(scene.walls[kYMax])),
           0.5 * (engine::wall_stress(scene.walls[kZMin]) + engine::wall_stress(scene.walls[kZMax]))};
+}
+
+std::optional<double> interior_porosity(const engine::Scene& scene, double solid_volume) {
+  const Eigen::Vector3d box = box_size(scene);
+  if (scene.cell) return 1.0 - solid_volume / box.prod();
+  double reach = 0.0, finest = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < scene.bodies.size(); ++i) {
+    reach = std::max(reach, scene.bodies.bounding_radius[i]);
+    finest = std::min(finest, scene.bodies.axes[i].shortest());
+  }
+  const Eigen::Vector3d low(scene.walls[kXMin].point.x(), scene.walls[kYMin].point.y(), scene.walls[kZMin].point.z());
+  const Eigen::Vector3d margin = Eigen::Vector3d::Constant(2.0 * reach);
+  if (scene.bodies.size() == 0 || !((box.array() > 2.0 * margin.array()).all())) return std::nullopt;
+  return analysis::sampled_porosity(scene.bodies, low + margin, low + box - margin, 0.25 * finest).porosity;
 }
 
 void TriaxialRun::generate() {
@@ -210,7 +225,7 @@ void TriaxialRun::begin_stage(int stage) {
 void TriaxialRun::end_stage(const std::string& ended_by) {
   const TriaxialHistoryRow row = measure_history_row(scene_, driver_, 0.0);
   driver_.stages.push_back({kStageNames[driver_.stage], ended_by, driver_.stage_steps, scene_.unbalanced_force_ratio(),
-                            row.porosity, row.mean_stress});
+                            row.porosity, row.mean_stress, interior_porosity(scene_, driver_.solid_volume)});
   if (driver_.rows.empty() || driver_.rows.back().step != row.step) driver_.rows.push_back(row);
 }
 

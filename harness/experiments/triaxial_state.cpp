@@ -87,7 +87,9 @@ void from_json(const Json& j, StageRecord& s) {
   s = StageRecord{j.at("name"), j.at("ended_by"), checked_count(j.at("steps"), "stages[].steps", kMaxTriaxialSteps),
                   checked_number(j.at("unbalanced_force_ratio"), "stages[].unbalanced_force_ratio", non_negative()),
                   checked_number(j.at("porosity"), "stages[].porosity", closed_closed(0.0, 1.0)),
-                  checked_number(j.at("mean_stress"), "stages[].mean_stress", any_finite("Pa"))};
+                  checked_number(j.at("mean_stress"), "stages[].mean_stress", any_finite("Pa")), std::nullopt};
+  if (const auto it = j.find("porosity_interior"); it != j.end() && !it->is_null())
+    s.porosity_interior = checked_number(*it, "stages[].porosity_interior", closed_closed(0.0, 1.0));
 }
 
 void to_json(Json& j, const DriverState& d) {

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -22,6 +23,9 @@ struct StageRecord {
   double unbalanced_force_ratio = 0.0;
   double porosity = 0.0;
   double mean_stress = 0.0;  // Pa, p of the walls
+  // Of the interior region one particle length inside the walls (interior_porosity), or of the
+  // periodic cell; none in checkpoints written before it (null in JSON).
+  std::optional<double> porosity_interior;
 };
 
 // The same keys in the checkpoint (nlohmann::json) and in summary.json's "stages" (ordered_json:
@@ -33,7 +37,8 @@ void to_json(BasicJson& j, const StageRecord& s) {
                 {"steps", s.steps},
                 {"unbalanced_force_ratio", s.unbalanced_force_ratio},
                 {"porosity", s.porosity},
-                {"mean_stress", s.mean_stress}};
+                {"mean_stress", s.mean_stress},
+                {"porosity_interior", s.porosity_interior ? BasicJson(*s.porosity_interior) : BasicJson(nullptr)}};
 }
 // Checked: steps a non-negative integer within the budget, every number finite and in its range,
 // refusals InputError (NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE's reader checks no range). A JSON

@@ -304,6 +304,7 @@ const ResumeSetup& resume_setup() {
     c.sample = "Shape3";
     c.kinds = {{"P3", {0.5, 0.25, 0.0063}, 1.0, std::nullopt}};
     c.particles = 4;
+    c.boundary = experiments::TriaxialBoundary::walls;  // the walls close on the sample (wall_speed below)
     c.initial_solid_fraction = 0.1;
     c.max_stage_steps = 100;  // compaction and isotropic end on their cap at steps 100 and 200
     c.loading = experiments::LoadingControl::wall_speed;
