@@ -122,6 +122,8 @@ add_test(NAME cli.reliability_empty_material_refused
 # Class 7: a campaign checks what its runs will be given before it starts one (it used to launch
 # ten runs that each failed): a missing material file and a missing plugin are refused, exit 2,
 # and no campaign directory is made.
+add_test(NAME cli.campaign_unknown_sample_exits_2
+  COMMAND sh ${EXPECT} 2 "--samples: 'Shape9' is not a campaign sample; valid samples are Shape1, Shape2" ${HARNESS} campaign --samples Shape1,Shape9 --out ${CMAKE_CURRENT_BINARY_DIR}/campaign_unknown_sample)
 add_test(NAME cli.reliability_campaign_checks_before_launch
   COMMAND sh -c "rm -rf \"$1\"; sh \"$2\" 2 'no-such-material.json' \"$0\" campaign --material no-such-material.json --out \"$1\" && \
                  sh \"$2\" 2 'no-such-plugin.so' \"$0\" --model no-such-plugin.so campaign --out \"$1\" && test ! -e \"$1\""

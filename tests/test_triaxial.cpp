@@ -253,6 +253,21 @@ TEST_CASE("small triaxial: sigma_3 within 2 %, wall and contact stress within 5 
   double smallest = fabric.front()["value"].get<double>();
   for (const auto& f : fabric) smallest = std::min(smallest, f["value"].get<double>());
   CHECK(fabric.back()["value"].get<double>() > 1.5 * smallest);
+  // Porosity one particle length inside the walls: 100 P3 fill a box of about 37 mm, so the region
+  // is about 37 - 4 x 5.0 = 17 mm wide. The whole box counts the loose layers along the walls, the
+  // region does not: denser, and a porosity at all.
+  const auto& sample = s["sample"];
+  REQUIRE(sample["porosity_interior_initial"].is_number());
+  REQUIRE(sample["porosity_interior_final"].is_number());
+  CHECK(sample["porosity_interior_initial"].get<double>() > 0.2);
+  CHECK(sample["porosity_interior_initial"].get<double>() < sample["porosity_initial"].get<double>());
+  CHECK(sample["porosity_interior_final"].get<double>() < sample["porosity_final"].get<double>());
+  // The critical-state window of a 3 % run: from 0 (the run is shorter than the 5 % window), its
+  // slopes reported; a 3 % run of a dense sample is still hardening or dilating.
+  CHECK(s["critical_state_window"][0].get<double>() == 0.0);
+  CHECK(s["critical_state"]["rows"].get<std::size_t>() >= 3u);
+  CHECK(std::isfinite(s["critical_state"]["stress_ratio_slope"].get<double>()));
+  CHECK_FALSE(s["critical_state"]["levelled"].get<bool>());
 }
 
 TEST_CASE("triaxial resumed from a checkpoint ends bit for bit as an uninterrupted run") {
@@ -412,6 +427,12 @@ TEST_CASE("periodic triaxial: sigma_11 and sigma_22 within 1 %, symmetric stress
   CHECK(end.at("porosity") > 0.2);
   CHECK(end.at("porosity") < 0.5);
   CHECK(end.at("box_z") < s["sample"]["box"][2].get<double>());
+  // A cell has no walls and no wall layers: its interior porosity is the cell's, 1 - V_solid / V_cell
+  // (60 P3 of (4/3) pi 3.15^3 mm^3 each) in the cell as it ends.
+  const double solid = 60.0 * (4.0 / 3.0) * M_PI * std::pow(0.00315, 3);
+  CHECK(s["sample"]["porosity_final"].get<double>() ==
+        Approx(1.0 - solid / (end.at("box_x") * end.at("box_y") * end.at("box_z"))).epsilon(1e-6));
+  CHECK(s["sample"]["porosity_interior_final"].get<double>() == s["sample"]["porosity_final"].get<double>());
 
   // Split mid-shearing, resumed: the same bits.
   const std::uint64_t steps = s["steps"];
