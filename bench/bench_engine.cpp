@@ -55,7 +55,8 @@ BENCHMARK_CAPTURE(narrow_phase, cold, false);
 
 // One whole step of a two-body scene: two P3 bodies side by side (parallel, overlapping 2.5 um),
 // exact ellipsoids (range 0) or clumps of range(0) pebbles: the cost of one body pair per step,
-// narrow phase, contact models and integration included.
+// narrow phase, contact models and integration included. range(1): 1 culls the pebble pairs along
+// the pebble line (the default), 0 tests all N^2 of them.
 void pair_step(benchmark::State& state) {
   const host::ModelPtr prototype = library().create_instance();
   engine::Scene scene(*prototype, Material{}, Convention::paper);
@@ -65,6 +66,7 @@ void pair_step(benchmark::State& state) {
   scene.bodies.add(p3, 2500.0, Eigen::Vector3d::Zero(), side);
   scene.bodies.add(p3, 2500.0, Eigen::Vector3d(0, 0, 2.0 * axes.a - 2.5e-6), side);
   const int spheres = static_cast<int>(state.range(0));
+  scene.settings.cull_pebbles = state.range(1) != 0;
   if (spheres > 0) {
     scene.make_clump(0, spheres);
     scene.make_clump(1, spheres);
@@ -75,7 +77,7 @@ void pair_step(benchmark::State& state) {
   for (auto _ : state) scene.step(1e-8);
   state.counters["contacts"] = static_cast<double>(scene.active_contacts());
 }
-BENCHMARK(pair_step)->Arg(0)->Arg(5)->Arg(11)->Arg(21)->Arg(41);
+BENCHMARK(pair_step)->Args({0, 1})->ArgsProduct({{5, 11, 21, 41, 101, 301}, {1, 0}});
 
 // A settled lattice pack of range(0) bodies. `checked`: each contact's model behind the plugin
 // boundary's checks (host::CheckedModel, what the harness runs) instead of the plugin's own

@@ -33,6 +33,7 @@ struct Run {
   engine::ContactKernel kernel = engine::ContactKernel::batch;
   int clump_spheres = 0;   // > 0: every body a clump of this many pebbles
   bool pebble_curvature = false;
+  bool cull_pebbles = true;
 };
 std::string run(const ShapeParameters& shape, const Run& r) {
   const host::ModelPtr prototype = library().create_checked_instance();
@@ -49,6 +50,7 @@ std::string run(const ShapeParameters& shape, const Run& r) {
   scene.settings.specialise = r.specialise;
   scene.settings.kernel = r.kernel;
   scene.settings.pebble_curvature = r.pebble_curvature;
+  scene.settings.cull_pebbles = r.cull_pebbles;
   scene.settings.energy_tracking = true;
   if (r.clump_spheres > 0)
     for (std::size_t i = 0; i < scene.bodies.size(); ++i) scene.make_clump(i, r.clump_spheres);
@@ -125,6 +127,22 @@ TEST_CASE("the plugin's batch law and PFC's per-contact calls give the same bits
     batch.pebble_curvature = pfc.pebble_curvature = pebble_curvature;
     pfc.kernel = ContactKernel::pfc;
     CHECK(run(p3, batch) == run(p3, pfc));
+  }
+}
+
+TEST_CASE("culled pebble pairs give the bits of testing all pebble pairs") {
+  // 64 clumps of 20 pebbles (P3) and of 7 (a sphere's clump: 7 pebbles on a line too), and 2 threads:
+  // the pebble line's cut (Scene::clump_pair) leaves out only pairs that cannot touch, and the
+  // contacts it keeps are made in the same (pebble, pebble) order.
+  const ShapeParameters p3{0.5, 0.25, 0.0063}, p1{1.0, 1.0, 0.0063};
+  for (const auto& [shape, spheres] : {std::pair{p3, 20}, std::pair{p1, 7}}) {
+    Run culled, all;
+    culled.clump_spheres = all.clump_spheres = spheres;
+    all.cull_pebbles = false;
+    const std::string expected = run(shape, all);
+    CHECK(run(shape, culled) == expected);
+    culled.threads = 2;
+    CHECK(run(shape, culled) == expected);
   }
 }
 

@@ -493,10 +493,29 @@ void Scene::clump_pair(std::uint32_t a, std::uint32_t b) {
   const Eigen::Vector3d centre_b = image_of(b, a);  // b itself without a periodic cell
   candidates_.clear();
   double stiffness_sum = 0.0;
+  while (pebble_axes_.size() < clumps.size()) pebble_axes_.push_back(geometry::pebble_axis(clumps[pebble_axes_.size()]));
+  const geometry::PebbleAxis& line = pebble_axes_[bodies.clump[b]];
+  const bool cull = settings.cull_pebbles && line.axis >= 0;
+  const std::int32_t count_b = static_cast<std::int32_t>(tb.pebbles.size());
   for (std::int32_t i = 0; i < static_cast<std::int32_t>(ta.pebbles.size()); ++i) {
     const geometry::Pebble& pi = ta.pebbles[i];
     const Eigen::Vector3d ci = bodies.position[a] + rotation_[a] * pi.centre;
-    for (std::int32_t j = 0; j < static_cast<std::int32_t>(tb.pebbles.size()); ++j) {
+    std::int32_t first = 0, last = count_b;  // the pebbles of b to test: [first, last)
+    if (cull) {
+      // Pebble j of b is within reach only if |t_j - s| <= |d| <= r_i + r_j + margin <= reach, s
+      // the coordinate of pebble i along b's pebble line (the margin grows with the radius); and
+      // the distance of pebble i from that line is at most the reach too. The 1e-9 relative slack
+      // keeps the cut wider than the rounding of the test below, so no pair it passes is cut.
+      const Eigen::Vector3d local = rotation_[b].transpose() * (ci - centre_b);
+      const double reach = (pi.radius + line.radius_max + detection_margin(line.radius_max)) * (1.0 + 1e-9);
+      const double along = local[line.axis];
+      if (local.squaredNorm() - along * along > reach * reach) continue;
+      first = static_cast<std::int32_t>(std::lower_bound(line.coordinate.begin(), line.coordinate.end(), along - reach) -
+                                        line.coordinate.begin());
+      last = static_cast<std::int32_t>(std::upper_bound(line.coordinate.begin(), line.coordinate.end(), along + reach) -
+                                       line.coordinate.begin());
+    }
+    for (std::int32_t j = first; j < last; ++j) {
       const geometry::Pebble& pj = tb.pebbles[j];
       const Eigen::Vector3d d = centre_b + rotation_[b] * pj.centre - ci;
       const double margin = detection_margin(std::min(pi.radius, pj.radius));

@@ -44,6 +44,10 @@ struct SceneSettings {
   // Specialised kernels where the scene allows them (spheres, no friction, no damping, ...); false
   // runs the general ones everywhere (for benchmarks; results are bitwise identical).
   bool specialise = true;
+  // Clump pairs test only the pebbles of b within reach of each pebble of a along b's pebble line
+  // (geometry::PebbleAxis), not all N_a x N_b pairs. Exact: the same contacts in the same order,
+  // bit-identical to testing all pairs (false: test all; for the test that says so).
+  bool cull_pebbles = true;
   // The path of the contact law (engine/contact_table.h): the plugin's batch law where it has one,
   // else PFC's per-contact calls; bit-identical results.
   ContactKernel kernel = ContactKernel::batch;
@@ -222,6 +226,9 @@ class Scene {
     Eigen::Vector3d normal, centre_a;
   };
   std::vector<PebbleCandidate> candidates_;  // reused: no allocation once warm
+  // Each clump template's pebbles as a line (geometry::PebbleAxis), for culling; index = template.
+  // Templates are only appended (make_clump), so the cache is extended when clumps grows.
+  std::vector<geometry::PebbleAxis> pebble_axes_;
   std::vector<Eigen::Vector3d> omega_;
   // Contacts found this pass that do not exist yet, per thread (joined in thread order = item order).
   struct FreshPair {

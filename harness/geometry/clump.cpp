@@ -65,6 +65,25 @@ ClumpTemplate bubble_pack(const SemiAxes& axes, int spheres) {
   return clump;
 }
 
+PebbleAxis pebble_axis(const ClumpTemplate& clump) {
+  PebbleAxis line;
+  if (clump.pebbles.empty()) return line;
+  for (const Pebble& p : clump.pebbles) line.radius_max = std::max(line.radius_max, p.radius);
+  for (int axis = 0; axis < 3; ++axis) {
+    bool on_axis = true;
+    for (std::size_t k = 0; k < clump.pebbles.size() && on_axis; ++k) {
+      const Eigen::Vector3d& c = clump.pebbles[k].centre;
+      on_axis = c[(axis + 1) % 3] == 0.0 && c[(axis + 2) % 3] == 0.0 &&
+                (k == 0 || clump.pebbles[k - 1].centre[axis] <= c[axis]);
+    }
+    if (!on_axis) continue;
+    line.axis = axis;
+    for (const Pebble& p : clump.pebbles) line.coordinate.push_back(p.centre[axis]);
+    return line;
+  }
+  return line;  // not a line: every pair is tested
+}
+
 Eigen::Vector3d surface_point_along(const SemiAxes& axes, const Eigen::Vector3d& inside, const Eigen::Vector3d& direction) {
   double t = 0.0;
   if (!ray_to_surface(axes, inside, direction, t)) t = 0.0;  // cannot miss from inside; round-off guard

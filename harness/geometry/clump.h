@@ -30,6 +30,17 @@ struct ClumpTemplate {
   double surface_error_mean = 0.0;
 };
 
+// A clump's pebbles as a sorted line, for culling pebble pairs (Scene::clump_pair): when every
+// pebble centre lies on one body axis in ascending order (bubble_pack's do), a pebble of another
+// clump at coordinate s along that axis can only touch the pebbles with |t_j - s| <= its reach,
+// a contiguous range found by bisection, instead of all N of them.
+struct PebbleAxis {
+  int axis = -1;                     // the body axis the centres lie on; -1: not a line (test all)
+  std::vector<double> coordinate;    // m, each pebble's centre along it, ascending (pebble order)
+  double radius_max = 0.0;           // m, the largest pebble
+};
+PebbleAxis pebble_axis(const ClumpTemplate& clump);
+
 // Radius of the largest sphere inside the ellipsoid centred at t along body axis `axis` (0, 1, 2):
 // the distance to the surface, minimised in the two principal planes that contain the axis.
 double inscribed_radius_on_axis(const SemiAxes& axes, int axis, double t);
