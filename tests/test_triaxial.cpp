@@ -497,4 +497,17 @@ TEST_CASE("triaxial configuration: boundary saved, read back, and walls when the
   CHECK(experiments::triaxial_config_from_json(j).boundary == experiments::TriaxialBoundary::walls);
   j["boundary"] = "bogus";
   CHECK_THROWS_AS(experiments::triaxial_config_from_json(j), InputError);
+  // Every enum of the configuration: a name not in its table is refused (nlohmann's reader would
+  // give the table's first entry: a hand-edited "scale": "Paper" ran at the quick scale).
+  j["boundary"] = "periodic";
+  for (const char* key : {"scale", "loading"}) {
+    nlohmann::json bad = j;
+    bad[key] = "bogus";
+    CHECK_THROWS_WITH(experiments::triaxial_config_from_json(bad),
+                      Catch::Contains(std::string(key) + " must be") && Catch::Contains("got \"bogus\""));
+    bad[key] = 3;
+    CHECK_THROWS_AS(experiments::triaxial_config_from_json(bad), InputError);
+  }
+  j["scale"] = "paper";
+  CHECK(experiments::triaxial_config_from_json(j).scale == experiments::TriaxialScale::paper);
 }

@@ -86,6 +86,18 @@ void check_periodic_size(const TriaxialConfig& c) {
                   format_number(count), smallest, format_number(c.final_axial_strain), needed, fewest));
 }
 
+// An enum of the configuration by its name in the NLOHMANN_JSON_SERIALIZE_ENUM table (triaxial.h).
+// The table's reader gives its first entry for a name it lacks; a name that does not read back as
+// itself is refused instead, naming the key, the value and the valid names.
+template <class Enum>
+Enum checked_enum(const nlohmann::json& j, const char* key, const char* valid) {
+  const nlohmann::json& v = j.at(key);
+  const Enum value = v.is_string() ? v.get<Enum>() : Enum{};
+  if (!v.is_string() || nlohmann::json(value) != v)
+    throw InputError(fmt::format("triaxial configuration: {} must be {}, got {}", key, valid, v.dump()));
+  return value;
+}
+
 // The configuration field (triaxial_config_fields) that holds the loading value.
 const char* loading_field(LoadingControl loading) {
   return loading == LoadingControl::inertial_number ? "inertial_number"
@@ -229,7 +241,7 @@ TriaxialConfig triaxial_config_from_json(const nlohmann::json& j) {
                          k.at("number_fraction"), std::nullopt});
       if (k.contains("material")) c.kinds.back().material = material_from_json(k.at("material"));
     }
-    c.scale = j.at("scale").get<TriaxialScale>();  // not "paper": quick (the enum table's first name)
+    c.scale = checked_enum<TriaxialScale>(j, "scale", "\"quick\" or \"paper\"");
     c.particles = j.at("particles");
     c.paper_box = j.at("paper_box");
     c.seed = j.at("seed");
@@ -242,8 +254,7 @@ TriaxialConfig triaxial_config_from_json(const nlohmann::json& j) {
     c.confining_pressure = j.at("confining_pressure");
     c.target_porosity = j.at("target_porosity");
     c.initial_solid_fraction = j.at("initial_solid_fraction");
-    (void)j.at("loading").get<std::string>();  // a string (a JSON type error otherwise) ...
-    c.loading = j.at("loading").get<LoadingControl>();  // ... of the table; any other: inertial number
+    c.loading = checked_enum<LoadingControl>(j, "loading", "\"loading_value\", \"strain_rate\" or \"wall_speed\"");
     c.loading_value = j.at("loading_value");
     c.final_axial_strain = j.at("final_axial_strain");
     c.output_interval = j.at("output_interval");
@@ -255,10 +266,7 @@ TriaxialConfig triaxial_config_from_json(const nlohmann::json& j) {
     c.timestep = j.at("timestep");
     c.servo_gain = j.at("servo_gain");
     if (j.contains("boundary")) {  // absent (a run from before issue 13): walls
-      const nlohmann::json& b = j.at("boundary");
-      if (!b.is_string() || (b.get<std::string>() != "walls" && b.get<std::string>() != "periodic"))
-        throw InputError("triaxial configuration: boundary must be \"walls\" or \"periodic\", got " + b.dump());
-      c.boundary = b.get<TriaxialBoundary>();
+      c.boundary = checked_enum<TriaxialBoundary>(j, "boundary", "\"walls\" or \"periodic\"");
     } else {
       c.boundary = TriaxialBoundary::walls;
     }
