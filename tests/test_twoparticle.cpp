@@ -56,6 +56,19 @@ TEST_CASE("two-particle P3 against numbers worked by hand (Table 1, paper conven
   CHECK(r.shear_dashpot.dem == Approx(0.1928054).epsilon(1e-5));
 }
 
+TEST_CASE("two-particle P3 at another overlap: Hertz scales as overlap^(3/2), R_m unchanged") {
+  const host::PluginLibrary library(HERTZMORPH_TEST_PLUGIN_PATH);
+  const host::ModelPtr prototype = library.create_instance();
+  experiments::TwoParticleConfig config;  // P3 tip to tip, paper convention
+  config.overlap_target = 12e-6;          // a 400 kPa triaxial's median overlap (harness twoparticle --overlap)
+  const auto r = experiments::run_twoparticle(*prototype, config);
+  CHECK(r.effective_radius_dem == Approx(1.250078e-3).epsilon(1e-6));
+  // 2.895949 N at 5 um (the case above) times (12/5)^1.5 = 3.718064: 10.767325 N.
+  CHECK(r.hertz.dem == Approx(10.767325).epsilon(1e-5));
+  config.overlap_target = std::nan("");
+  CHECK_THROWS_WITH(experiments::run_twoparticle(*prototype, config), Catch::Contains("overlap = nan"));
+}
+
 TEST_CASE("two-particle test rejects bad configuration, naming the value") {
   const host::PluginLibrary library(HERTZMORPH_TEST_PLUGIN_PATH);
   const host::ModelPtr prototype = library.create_instance();

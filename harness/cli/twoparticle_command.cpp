@@ -14,7 +14,7 @@ namespace hertzmorph::cli {
 namespace {
 
 const FlagTable& twoparticle_flags() {
-  static const FlagTable flags = {{"timestep", "--dt"}, {"spheres", "--spheres"}};
+  static const FlagTable flags = {{"timestep", "--dt"}, {"spheres", "--spheres"}, {"overlap", "--overlap"}};
   return flags;
 }
 
@@ -63,6 +63,7 @@ int run_twoparticle(const Paths& paths, const TwoParticleOptions& o) {
   config.kernel = *engine::parse_kernel(o.kernel);
   config.material = load_material(paths);
   config.timestep = o.timestep;  // checked by the experiment
+  config.overlap_target = o.overlap;
   const auto library = load_plugin(paths);
   const host::ModelPtr prototype = library->create_checked_instance();
   const auto result = experiments::run_twoparticle(*prototype, config);
@@ -132,6 +133,9 @@ CLI::App* add_twoparticle_command(CLI::App& app, TwoParticleOptions& o, Paths& p
   two->add_option("--out", o.out_dir, "directory for the history CSV and summary JSON");
   two->add_flag("--json", o.json, "print the summary as JSON");
   add_field_option(two, flags, fields, "timestep", o.timestep, "largest timestep")->capture_default_str();
+  add_field_option(two, flags, fields, "overlap", o.overlap,
+                   "overlap at the end of the approach (the article: 5 um; a 400 kPa triaxial: 12 um median)")
+      ->capture_default_str();
   add_input_options(two, paths);
   return two;
 }

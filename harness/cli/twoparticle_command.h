@@ -16,7 +16,7 @@ struct TwoParticleOptions {
   std::optional<double> omega, sphericity, diameter;
   std::vector<std::string> rotate_lower, rotate_upper;
   int spheres = 10;
-  double timestep = 1e-8;
+  double timestep = 1e-8, overlap = 5e-6;
   bool json = false;
   CLI::Option* shape_option = nullptr;
 };

@@ -23,7 +23,9 @@
 namespace hertzmorph::experiments {
 
 const ConfigFields& twoparticle_config_fields() {
-  static const ConfigFields fields = {{"timestep", open_closed(0.0, 1e-3, "s")}, {"spheres", closed_closed(1.0, 1000.0)}};
+  static const ConfigFields fields = {{"timestep", open_closed(0.0, 1e-3, "s")},
+                                      {"spheres", closed_closed(1.0, 1000.0)},
+                                      {"overlap", open_closed(0.0, 1.0, "m (and less than half the shortest semi-axis)")}};
   return fields;
 }
 
@@ -65,7 +67,7 @@ Eigen::Matrix3d long_axis_up(const SemiAxes& axes) {
 void check_config(const TwoParticleConfig& c) {
   check_shape(c.shape);
   if (c.geometry == TwoParticleGeometry::clump) require_field(twoparticle_config_fields(), "spheres", c.spheres);
-  require("overlap", c.overlap_target, positive("m"));
+  require_field(twoparticle_config_fields(), "overlap", c.overlap_target);
   require("normal_velocity", c.normal_velocity, positive("m/s"));
   require("shear_displacement", c.shear_displacement, non_negative("m"));
   require("shear_velocity", c.shear_velocity, positive("m/s"));
@@ -152,7 +154,9 @@ TwoParticleResult run_twoparticle(const plugin::ContactModelMechanical& prototyp
   result.wadell_sphericity = wadell_sphericity(result.axes);
   const SemiAxes& axes = result.axes;
   if (config.overlap_target >= 0.5 * axes.shortest())
-    throw_out_of_range("overlap", config.overlap_target, open_open(0.0, 0.5 * axes.shortest(), "m (half the shortest semi-axis)"));
+    throw ConfigFieldError("overlap", config.overlap_target,
+                           out_of_range_detail(config.overlap_target,
+                                               open_open(0.0, 0.5 * axes.shortest(), "m (half the shortest semi-axis)")));
 
   // Poses: the lower body (end 1) fixed at the origin, the upper (end 2) above it.
   // Each body's long axis along z, then its turn; the upper body's lowest point sits
