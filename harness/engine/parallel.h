@@ -87,13 +87,29 @@ class FirstError {
 };
 
 // for (i = 0; i < count; ++i) body(i), on `threads` threads (serial when 1 or without OpenMP);
-// exceptions are caught per item and the lowest item's rethrown after the loop.
+// exceptions are caught per item and the lowest item's rethrown after the loop (every item runs
+// either way, as on many threads).
 template <class Body>
 void parallel_for(std::size_t count, int threads, Body&& body) {
   FirstError first;
 #ifdef _OPENMP
+  // One thread: the plain loop, without entering OpenMP at all. An `if (false)` parallel region
+  // still starts a team of one and hands out the dynamic schedule's chunks through libgomp: with
+  // the step's several loops that was most of a small scene's step (a two-body step took 12-20 us,
+  // 30 % of it in futex system calls, on a loaded 2-core machine). Same items, same order.
+  if (threads <= 1) {
+    for (std::size_t i = 0; i < count; ++i) {
+      try {
+        body(i);
+      } catch (...) {
+        first.record(i, std::current_exception());
+      }
+    }
+    first.rethrow();
+    return;
+  }
   const long long n = static_cast<long long>(count);
-#pragma omp parallel for if (threads > 1) num_threads(threads) schedule(dynamic, 64)
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 64)
   for (long long i = 0; i < n; ++i) {
     try {
       body(static_cast<std::size_t>(i));
