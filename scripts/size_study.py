@@ -75,8 +75,9 @@ def main(argv):
           "Made by `scripts/size_study.sh` (one `harness campaign --samples Shape1,Shape5 --particles N "
           "--prep-friction 0 --boundary periodic --replicates 3` per size). Mean ± standard deviation over the seeds; "
           "M is the mean q/p over the last 5 % of axial strain (20-25 %); \"levelled\" counts the runs whose q/p "
-          "and volume had levelled off there (summary.json's critical_state). Wall time: one run, one thread, "
-          "this 2-core VM with a build on the other core.", "",
+          "and volume had levelled off there (summary.json's critical_state). Wall time: one run on the threads "
+          f"in its summary.json ({sorted(set(r['threads'] for r in runs))}), this 2-core VM, with other work on the "
+          "other core.", "",
           "| sample | particles | seeds | porosity at shearing | peak q (kPa) | M | levelled | d(q/p)/dε_a | dε_v/dε_a | wall time per run (s) |",
           "|---|---|---|---|---|---|---|---|---|---|"]
     for (sample, n), rs in sorted(groups.items()):

@@ -43,7 +43,7 @@ TEST_CASE("sampled porosity: a rotated ellipsoid counts its own volume, and two 
   const double solid = (4.0 / 3.0) * M_PI * (std::pow(0.00315, 3) + std::pow(0.002, 3));  // 1.3093e-7 + 3.351e-8 m^3
   const double volume = 0.04 * 0.03 * 0.03;                                                // [-0.015, 0.025] x [-0.015, 0.015]^2
   const auto sampled = analysis::sampled_porosity(bodies, {-0.015, -0.015, -0.015}, {0.025, 0.015, 0.015}, 2e-4);
-  CHECK(sampled.porosity == Approx(1.0 - solid / volume).margin(5e-4));  // 0.99539
+  CHECK(sampled.porosity == Approx(1.0 - solid / volume).margin(5e-4));  // 1 - 1.6444e-7 / 3.6e-5 = 0.99543
 }
 
 TEST_CASE("sampled porosity refuses an empty region or a spacing that is not positive") {

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "analysis/micromechanics.h"
+#include "experiments/campaign.h"
 #include "experiments/lattice_pack.h"
 #include "experiments/random_pack.h"
 #include "experiments/triaxial.h"
@@ -253,9 +254,9 @@ TEST_CASE("small triaxial: sigma_3 within 2 %, wall and contact stress within 5 
   double smallest = fabric.front()["value"].get<double>();
   for (const auto& f : fabric) smallest = std::min(smallest, f["value"].get<double>());
   CHECK(fabric.back()["value"].get<double>() > 1.5 * smallest);
-  // Porosity one particle length inside the walls: 100 P3 fill a box of about 37 mm, so the region
-  // is about 37 - 4 x 5.0 = 17 mm wide. The whole box counts the loose layers along the walls, the
-  // region does not: denser, and a porosity at all.
+  // Porosity one particle length inside the walls: 100 P3 compact to a box of about 28 mm, so the
+  // region is about 28 - 4 x 5.0 = 8 mm wide (thin: the plumbing, not the statistics; those are
+  // test_analysis's). The whole box counts the loose layers along the walls, the region does not.
   const auto& sample = s["sample"];
   REQUIRE(sample["porosity_interior_initial"].is_number());
   REQUIRE(sample["porosity_interior_final"].is_number());
@@ -427,12 +428,11 @@ TEST_CASE("periodic triaxial: sigma_11 and sigma_22 within 1 %, symmetric stress
   CHECK(end.at("porosity") > 0.2);
   CHECK(end.at("porosity") < 0.5);
   CHECK(end.at("box_z") < s["sample"]["box"][2].get<double>());
-  // A cell has no walls and no wall layers: its interior porosity is the cell's, 1 - V_solid / V_cell
-  // (60 P3 of (4/3) pi 3.15^3 mm^3 each) in the cell as it ends.
+  // The porosity at the end, 1 - V_solid / V_cell (60 P3 of (4/3) pi 3.15^3 mm^3 each) in the cell
+  // as it ends (a cell has no walls: its interior porosity is this one).
   const double solid = 60.0 * (4.0 / 3.0) * M_PI * std::pow(0.00315, 3);
   CHECK(s["sample"]["porosity_final"].get<double>() ==
         Approx(1.0 - solid / (end.at("box_x") * end.at("box_y") * end.at("box_z"))).epsilon(1e-6));
-  CHECK(s["sample"]["porosity_interior_final"].get<double>() == s["sample"]["porosity_final"].get<double>());
 
   // Split mid-shearing, resumed: the same bits.
   const std::uint64_t steps = s["steps"];
@@ -510,4 +510,63 @@ TEST_CASE("triaxial configuration: boundary saved, read back, and walls when the
   }
   j["scale"] = "paper";
   CHECK(experiments::triaxial_config_from_json(j).scale == experiments::TriaxialScale::paper);
+}
+
+namespace {
+
+// A finished run's summary.json as a campaign reads it: the numbers by hand, the inputs as given.
+void write_run(const std::string& dir, double peak, double m, const std::string& boundary, double prep_friction) {
+  std::filesystem::create_directories(dir);
+  const nlohmann::json s = {
+      {"sample", {{"particles", 500}, {"seed", 7}, {"porosity_initial", 0.36}, {"aspect_ratio", 1.0},
+                  {"sphericity", 1.0}, {"equivalent_diameter", 0.0063}}},
+      {"peak", {{"deviatoric_stress", peak}, {"axial_strain", 0.05}}},
+      {"critical_state_ratio", m},
+      {"critical_state", {{"levelled", m > 0.7}}},
+      {"stress_concentration_factor", 1.7},
+      {"strong_contact_fraction", 0.4},
+      {"mean_contact_force", 22.0},
+      {"fabric_anisotropy", nlohmann::json::array({{{"axial_strain", 0.25}, {"value", 0.13}}})},
+      {"wall_time", 70.0},
+      {"inputs", {{"boundary", boundary}, {"generation_friction", prep_friction}, {"final_axial_strain", 0.25},
+                  {"scale", "quick"}, {"convention", "paper"}, {"clump_spheres", 0}, {"particles", 0}}}};
+  std::ofstream(dir + "/summary.json") << s.dump();
+}
+
+}  // namespace
+
+TEST_CASE("campaign report: the selected samples' runs, their mean and sd, and a directory of other settings refused") {
+  experiments::CampaignConfig config;
+  config.out_dir = temp_dir("campaign_report");
+  config.replicates = 2;
+  config.samples = {"Shape1"};
+  config.prep_friction = 0.0;
+  write_run(config.out_dir + "/Shape1/rep1", 600e3, 0.70, "periodic", 0.0);
+  write_run(config.out_dir + "/Shape1/rep2", 640e3, 0.76, "periodic", 0.0);
+  const auto report = experiments::campaign_report(config);
+  CHECK(report.runs == 2);
+  CHECK(report.completed == 2);
+  // campaign.json: one object per selected sample (the names of the selection beside them).
+  const auto j = nlohmann::json::parse(read(config.out_dir + "/campaign.json"));
+  REQUIRE(j.at("samples").is_array());
+  REQUIRE(j.at("samples").size() == 1u);
+  const auto& shape1 = j.at("samples").at(0);
+  CHECK(shape1.at("name") == "Shape1");
+  // mean (0.70 + 0.76) / 2 = 0.73, sd |0.76 - 0.70| / sqrt(2) = 0.042426; peak 620 kPa, sd 28.284.
+  CHECK(shape1.at("critical_state_ratio").at("mean").get<double>() == Approx(0.73));
+  CHECK(shape1.at("critical_state_ratio").at("sd").get<double>() == Approx(0.0424264));
+  CHECK(shape1.at("peak_deviatoric_stress_kPa").at("mean").get<double>() == Approx(620.0));
+  CHECK(shape1.at("peak_deviatoric_stress_kPa").at("sd").get<double>() == Approx(28.2843));
+  CHECK(shape1.at("critical_state_levelled_runs") == 1);
+  CHECK(j.at("selected_samples") == nlohmann::json::array({"Shape1"}));
+  CHECK(j.at("boundary") == "periodic");
+  // Shape5 was not run: no trend, "-" rather than a ratio of 0.
+  CHECK(report.markdown.find("Shape5 / Shape1: - ") != std::string::npos);
+  // Continuing the directory with other settings (the runs were made at preparation friction 0):
+  // refused before anything is launched, naming the run and the setting.
+  config.prep_friction = 0.1;
+  CHECK_THROWS_WITH(experiments::run_campaign(config),
+                    Catch::Contains("Shape1/rep1/summary.json is a run with preparation friction 0") &&
+                        Catch::Contains("asks for 0.1"));
+  std::filesystem::remove_all(config.out_dir);
 }

@@ -70,7 +70,7 @@ void print_summary(const nlohmann::ordered_json& s, const std::string& out_dir) 
   fmt::print("  over that window d(q/p)/d eps_a {:.3g}, d eps_v/d eps_a {:.3g}: {}\n",
              critical["stress_ratio_slope"].get<double>(), critical["volumetric_strain_slope"].get<double>(),
              critical["levelled"].get<bool>() ? "levelled off (a critical state)"
-                                              : "not levelled off (shear further: --strain up to 0.5)");
+                                              : "not levelled off (shear further: a larger --strain, up to 0.5)");
   fmt::print("  K_mor (Eq 33) {:.3f}, strong contacts {:.1f} %, mean normal contact force {:.4g} N\n",
              s["stress_concentration_factor"].get<double>(), 100.0 * s["strong_contact_fraction"].get<double>(),
              s["mean_contact_force"].get<double>());
@@ -380,6 +380,7 @@ int run_campaign(const Paths& paths, const CampaignOptions& o, const char* self)
   if (!o.report_only) (void)load_plugin(paths)->create_checked_instance();
   for (std::size_t k = 0; k < experiments::campaign_samples().size(); ++k) {
     const std::string& name = experiments::campaign_samples()[k];
+    if (!experiments::campaign_selects(config, name)) continue;  // not run: not checked
     const io::SampleDefinition* sample = shapes.find_sample(name);
     if (sample == nullptr) throw InputError("the shape library has no sample '" + name + "'");
     experiments::TriaxialConfig run = library_sample_config(shapes, name, "campaign sample");

@@ -62,6 +62,38 @@ std::vector<std::string> run_arguments(const CampaignConfig& c, std::size_t s, i
   return a;
 }
 
+// A finished run in the campaign's directory must be a run of this campaign's settings: continuing
+// an old directory with other settings (a walled campaign with the periodic default, another
+// preparation friction or strain) would mix them in one table under this campaign's header.
+void check_finished_run(const CampaignConfig& c, const std::string& dir) {
+  const std::string path = dir + "/summary.json";
+  nlohmann::json inputs;
+  try {
+    inputs = nlohmann::json::parse(io::read_input_file(path, "run summary", io::kMaxJsonInputBytes)).at("inputs");
+  } catch (const nlohmann::json::exception&) {
+    return;  // unreadable: the report leaves it out (campaign_report), the run is not repeated
+  }
+  const std::string boundary = inputs.value("boundary", std::string("walls"));  // absent: before the cell
+  struct Setting {
+    const char* name;
+    std::string run, campaign;
+  };
+  const Setting settings[] = {
+      {"boundary", boundary, c.boundary},
+      {"preparation friction", fmt::format("{}", inputs.value("generation_friction", -1.0)), fmt::format("{}", c.prep_friction)},
+      {"final axial strain", fmt::format("{}", inputs.value("final_axial_strain", -1.0)), fmt::format("{}", c.final_axial_strain)},
+      {"scale", inputs.value("scale", std::string()), c.scale},
+      {"convention", inputs.value("convention", std::string()), c.convention},
+      {"pebbles per clump", fmt::format("{}", inputs.value("clump_spheres", -1)), fmt::format("{}", c.clump_spheres)},
+      {"particles", fmt::format("{}", inputs.value("particles", std::size_t{0})), fmt::format("{}", c.particles)},
+  };
+  for (const Setting& s : settings)
+    if (s.run != s.campaign)
+      throw InputError(fmt::format("campaign: {} is a run with {} {}, this campaign asks for {}; give another --out "
+                                   "(a campaign directory holds the runs of one set of settings)",
+                                   path, s.name, s.run, s.campaign));
+}
+
 // Starts a child with stdout and stderr in log_path; returns its pid.
 pid_t spawn(const std::vector<std::string>& arguments, const std::string& log_path) {
   const pid_t pid = ::fork();
@@ -146,8 +178,13 @@ CampaignReport run_campaign(const CampaignConfig& config) {
   for (std::size_t s = 0; s < campaign_samples().size(); ++s) {
     if (!campaign_selects(config, campaign_samples()[s])) continue;
     if (canonical(config, campaign_samples()[s]) != campaign_samples()[s]) continue;  // shares another's runs
-    for (int r = 0; r < config.replicates; ++r)
-      if (!std::filesystem::exists(run_dir(config, campaign_samples()[s], r) + "/summary.json")) todo.push_back({s, r});
+    for (int r = 0; r < config.replicates; ++r) {
+      const std::string dir = run_dir(config, campaign_samples()[s], r);
+      if (std::filesystem::exists(dir + "/summary.json"))
+        check_finished_run(config, dir);  // before anything is launched
+      else
+        todo.push_back({s, r});
+    }
   }
   const int jobs = config.jobs > 0 ? config.jobs : std::max(1u, std::thread::hardware_concurrency());
   std::map<pid_t, Job> running;
@@ -277,14 +314,15 @@ CampaignReport campaign_report(const CampaignConfig& config) {
   md += "\"levelled\": the runs whose q/p and volumetric strain had levelled off over the window M is taken from "
         "(summary.json's critical_state).\n\n";
   md += table;
-  md += fmt::format("\nPeak q, Shape5 / Shape1: {:.3f} (article: 1.15-1.40). Size5 / Size1: {:.3f} (article: 1.20-1.35).\n",
-                    shape_trend, size_trend);
+  auto shown = [](double r) { return r > 0.0 ? fmt::format("{:.3f}", r) : std::string("-"); };  // -: a sample not run
+  md += fmt::format("\nPeak q, Shape5 / Shape1: {} (article: 1.15-1.40). Size5 / Size1: {} (article: 1.20-1.35).\n",
+                    shown(shape_trend), shown(size_trend));
   report.markdown = md;
   report.json = {{"scale", config.scale}, {"replicates", config.replicates}, {"convention", config.convention},
                  {"clump_spheres", config.clump_spheres}, {"base_seed", config.seed},
                  {"final_axial_strain", config.final_axial_strain}, {"boundary", config.boundary},
                  {"prep_friction", config.prep_friction}, {"particles", config.particles},
-                 {"samples", config.samples.empty() ? OrderedJson(campaign_samples()) : OrderedJson(config.samples)},
+                 {"selected_samples", config.samples.empty() ? OrderedJson(campaign_samples()) : OrderedJson(config.samples)},
                  {"runs", report.runs},
                  {"completed", report.completed}, {"samples", samples},
                  {"peak_ratio_shape5_shape1", shape_trend}, {"peak_ratio_size5_size1", size_trend},

@@ -97,7 +97,10 @@ struct TriaxialConfig {
 // of the configuration out of its range or beyond the step budget: ConfigFieldError, by the field
 // names of triaxial_config_fields(), which are the keys of triaxial_config_json).
 const ConfigFields& triaxial_config_fields();
-void check_triaxial_config(const TriaxialConfig& config);
+// new_run: also what only a run about to be generated must meet (a periodic cell large enough for
+// its particles, check_periodic_size); a configuration read back from a checkpoint is not held to
+// rules added after it was written.
+void check_triaxial_config(const TriaxialConfig& config, bool new_run = true);
 nlohmann::ordered_json triaxial_config_json(const TriaxialConfig& config);
 TriaxialConfig triaxial_config_from_json(const nlohmann::json& j);
 

@@ -61,8 +61,8 @@ double shearing_steps_estimate(const TriaxialConfig& c, double& dt, double& heig
 // would meet two images of each other (the broad phase refuses it: engine/broad_phase.h):
 // 2 (2 r + skin) <= L with r = 1.0125 c (the longest semi-axis c and its share of the run's
 // detection margin) and the skin 0.1 r: 4.25 c; 4.3 c here. The cell is smallest along z at the
-// end of shearing: at most the side of the sample at the densest packing of ellipsoids (solid
-// fraction 0.74, above any random packing's) times (1 - the final strain). Refused before anything runs, naming the particle count that would do.
+// end of shearing, and at least the side of the sample at the densest packing of ellipsoids (solid
+// fraction 0.74, above any random packing's) times (1 - the final strain) there. Refused before anything runs, naming the particle count that would do.
 void check_periodic_size(const TriaxialConfig& c) {
   double mean_volume = 0.0, total = 0.0, longest = 0.0;
   for (const ParticleKind& k : c.kinds) {
@@ -134,7 +134,7 @@ const ConfigFields& triaxial_config_fields() {
   return fields;
 }
 
-void check_triaxial_config(const TriaxialConfig& c) {
+void check_triaxial_config(const TriaxialConfig& c, bool new_run) {
   if (c.kinds.empty()) throw InputError("triaxial: the sample has no particle kinds");
   for (const ParticleKind& k : c.kinds) {
     (void)semi_axes_eq5(k.shape);  // checks aspect ratio, sphericity and diameter
@@ -160,7 +160,7 @@ void check_triaxial_config(const TriaxialConfig& c) {
   require_field(f, "checkpoint_interval", c.checkpoint_interval);
   require_field(f, "max_stage_steps", static_cast<double>(c.max_stage_steps));
   require_field(f, "threads", c.threads);
-  if (c.boundary == TriaxialBoundary::periodic) check_periodic_size(c);
+  if (new_run && c.boundary == TriaxialBoundary::periodic) check_periodic_size(c);
   // The budget, before anything runs: what cannot finish is refused with the estimate.
   double dt = 0.0, height = 0.0;
   const double shearing = shearing_steps_estimate(c, dt, height);
@@ -285,7 +285,7 @@ TriaxialConfig triaxial_config_from_json(const nlohmann::json& j) {
   } catch (const nlohmann::json::exception& e) {
     throw InputError(fmt::format("triaxial configuration: {}", e.what()));
   }
-  check_triaxial_config(c);
+  check_triaxial_config(c, false);
   return c;
 }
 
