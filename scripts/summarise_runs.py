@@ -1,6 +1,6 @@
 """A markdown table of triaxial runs, grouped: M, peak q, porosity and the critical-state slopes.
 
-Usage:  python3 scripts/summarise_runs.py [--title TITLE] "LABEL=GLOB" ...
+Usage:  python3 scripts/summarise_runs.py [--title TITLE] "LABEL=GLOB" (split at the last "=") ...
 
 Each GLOB names run directories (their summary.json); each group is one row, mean ± standard
 deviation over its runs. Printed on stdout.
@@ -41,7 +41,7 @@ def main(argv):
               "d(q/p)/dε_a | dε_v/dε_a | levelled | inertial number max | wall time (s) |",
               "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for arg in args:
-        label, pattern = arg.split("=", 1)
+        label, pattern = arg.rsplit("=", 1)  # a label may hold "=", a path pattern here does not
         runs = []
         for d in sorted(glob.glob(pattern)):
             path = os.path.join(d, "summary.json")
