@@ -25,4 +25,12 @@ done
 /usr/bin/python3 scripts/summarise_runs.py --title "Shape1 in the periodic cell, dense: what moves M (500 particles, 3 seeds each)" \
   "monodisperse, 25 %, I = 5e-4=$out/base_*" "polydisperse (4.2-8.4 mm), 25 %=$out/poly_*" \
   "monodisperse, 50 %=$out/e50_*" "monodisperse, 25 %, I = 1e-4=$out/i1e4_*" > docs/campaign/shape1_checks.md.tmp
+cat >> docs/campaign/shape1_checks.md.tmp <<'NOTE'
+
+Made by `scripts/shape1_checks.sh` (seeds 101-103; `--boundary periodic --prep-friction 0`, Table 1
+material, 400 kPa; the 50 % runs are the 25 % runs' seeds continued, so their peaks are the same).
+Mean ± standard deviation over the seeds. "levelled": runs whose q/p and volume had levelled off
+over the window (summary.json's critical_state). Wall time: one thread each, this 2-core VM with
+other work on the other core.
+NOTE
 mv docs/campaign/shape1_checks.md.tmp docs/campaign/shape1_checks.md
