@@ -71,9 +71,9 @@ void TriaxialRun::write_checkpoint() {
   io::write_file_atomically(path("history.csv"), history_csv(driver_.rows, provenance(config_)));
 }
 
-void TriaxialRun::write_outputs() {
+void TriaxialRun::write_outputs(const OrderedJson& summary) {
   io::write_file_atomically(path("history.csv"), history_csv(driver_.rows, provenance(config_)));
-  io::write_file_atomically(path("summary.json"), summary().dump(2) + "\n");
+  io::write_file_atomically(path("summary.json"), summary.dump(2) + "\n");
 }
 
 // summary.json: the sample, the peak and critical state, the micromechanics at the end, the run's

@@ -327,11 +327,12 @@ TriaxialOutcome TriaxialRun::run(const std::atomic<bool>* interrupt) {
   }
   progress_.finish();
   driver_.wall_time = wall_time_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - session_start).count();
-  write_outputs();
+  // The summary once (it samples the interior porosity and hashes the whole state): written, then returned.
+  outcome.summary = summary();
+  write_outputs(outcome.summary);
   std::error_code ignored;
   std::filesystem::remove(path("checkpoint.hmc"), ignored);
   outcome.completed = true;
-  outcome.summary = summary();
   return outcome;
 }
 

@@ -52,7 +52,7 @@ class TriaxialRun {
   // Output (triaxial_output.cpp).
   void snapshot(int index);
   void write_checkpoint();
-  void write_outputs();
+  void write_outputs(const OrderedJson& summary);  // history.csv and summary.json
   OrderedJson summary() const;
 
   TriaxialConfig config_;
