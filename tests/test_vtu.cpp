@@ -1,5 +1,6 @@
 // The ParaView writers: the files are read back as text and their arrays checked against values
 // computed here.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <cmath>
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "engine/bodies.h"
+#include "engine/periodic_cell.h"
 #include "engine/scene.h"
 #include "host/plugin_library.h"
 #include "export/vtu.h"
@@ -278,6 +280,88 @@ TEST_CASE("contacts VTU: no active contact is an empty, valid file") {
   check_balanced(text);
   CHECK(text.find("NumberOfPoints=\"0\" NumberOfCells=\"0\"") != std::string::npos);
   CHECK(array_values(text, "normal_force").empty());
+}
+
+TEST_CASE("periodic VTU: image shifts of a body reaching across faces") {
+  engine::PeriodicCell cell;
+  cell.lengths = Eigen::Vector3d(0.01, 0.02, 0.03);
+  using Shifts = std::vector<Eigen::Vector3i>;
+  // Inside by more than the radius on every axis: none.
+  CHECK(io::periodic_image_shifts(cell, Eigen::Vector3d(0.005, 0.01, 0.015), 0.001).empty());
+  // 0.5 mm from x = 0 with a 1 mm radius: the image one cell along +x (it reaches in below x = L).
+  CHECK(io::periodic_image_shifts(cell, Eigen::Vector3d(0.0005, 0.01, 0.015), 0.001) == Shifts{{1, 0, 0}});
+  // Near x = L and y = L: -x, -y and the corner image -x -y.
+  Shifts corner = io::periodic_image_shifts(cell, Eigen::Vector3d(0.0095, 0.0195, 0.015), 0.001);
+  std::sort(corner.begin(), corner.end(), [](const Eigen::Vector3i& p, const Eigen::Vector3i& q) {
+    return std::lexicographical_compare(p.data(), p.data() + 3, q.data(), q.data() + 3);
+  });
+  CHECK(corner == Shifts{{-1, -1, 0}, {-1, 0, 0}, {0, -1, 0}});
+  // Within the radius of both x faces (a body as long as the cell): both images on x.
+  CHECK(io::periodic_image_shifts(cell, Eigen::Vector3d(0.005, 0.01, 0.015), 0.006).size() == 2);
+  // Near all three low faces: 2^3 - 1 = 7 images.
+  CHECK(io::periodic_image_shifts(cell, Eigen::Vector3d(0.0001, 0.0001, 0.0001), 0.001).size() == 7);
+}
+
+TEST_CASE("periodic VTU: bodies drawn with their images across faces, contacts to the nearest image, the cell") {
+  TempDir dir;
+  const host::ModelPtr prototype = library().create_instance();
+  engine::Scene scene(*prototype, Material{}, Convention::paper);
+  // L = 2^-6 m and positions in multiples of u = 2^-14 m: every image and separation is exact.
+  const double length = 0.015625, u = 1.0 / 16384.0;
+  engine::PeriodicCell cell;
+  cell.lengths = Eigen::Vector3d::Constant(length);
+  scene.cell = cell;
+  const ShapeParameters sphere{1.0, 1.0, 0.002};  // radius 1 mm = 16.384 u
+  // a: 16 u from x = 0 (reaches below 0: one image at +L on x); b: 16 u below x = L (reaches beyond L:
+  // one image at -L). Through the x face they are 32 u = 1.953 mm apart: overlapping by 47 um.
+  // c: in the middle, touching nothing and no face.
+  const Eigen::Vector3d xa(16 * u, 128 * u, 128 * u), xb(length - 16 * u, 128 * u, 128 * u), xc(128 * u, 60 * u, 200 * u);
+  scene.bodies.add(sphere, 2500.0, xa);
+  scene.bodies.add(sphere, 2500.0, xb);
+  scene.bodies.add(sphere, 2500.0, xc);
+  scene.initialise(1e-7);
+  REQUIRE(scene.active_contacts() == 1);
+
+  io::write_bodies_vtu(dir.file("bodies.vtu"), scene);
+  const std::string bodies_text = read_text(dir.file("bodies.vtu"));
+  check_balanced(bodies_text);
+  CHECK(bodies_text.find("NumberOfPoints=\"5\"") != std::string::npos);  // 3 bodies, 2 images
+  CHECK(array_values(bodies_text, "id") == std::vector<double>{0, 1, 2, 0, 1});
+  CHECK(array_values(bodies_text, "image") == std::vector<double>{0, 0, 0, 1, 1});
+  const std::vector<double> points = array_values(bodies_text, "Points");
+  REQUIRE(points.size() == 15);
+  CHECK(points[9] == xa.x() + length);  // a's image
+  CHECK(points[12] == xb.x() - length);  // b's image
+  CHECK(points[10] == xa.y());
+  CHECK(array_values(bodies_text, "equivalent_diameter") == std::vector<double>{0.002, 0.002, 0.002, 0.002, 0.002});
+
+  io::write_contacts_vtu(dir.file("contacts.vtu"), scene);
+  const std::string contacts_text = read_text(dir.file("contacts.vtu"));
+  const std::vector<double> line = array_values(contacts_text, "Points");
+  REQUIRE(line.size() == 6);
+  // From a's centre to b's image nearest a, 32 u along -x (not across the cell to b itself).
+  const Eigen::Vector3d a_end(line[0], line[1], line[2]), b_end(line[3], line[4], line[5]);
+  const int first = array_values(contacts_text, "body_1")[0] == 0 ? 0 : 1;  // the pair's order (a, b) or (b, a)
+  const Eigen::Vector3d expected_a = first == 0 ? xa : xb;
+  const Eigen::Vector3d expected_b = first == 0 ? Eigen::Vector3d(xa.x() - 32 * u, xa.y(), xa.z())
+                                                : Eigen::Vector3d(xb.x() + 32 * u, xb.y(), xb.z());
+  CHECK(a_end == expected_a);
+  CHECK(b_end == expected_b);
+  CHECK(array_values(contacts_text, "overlap")[0] == Approx(2e-3 - 32 * u).epsilon(1e-9));
+
+  engine::PeriodicCell deforming = cell;
+  deforming.strain_rate = Eigen::Vector3d(0.5, 0.5, -1.0);
+  io::write_cell_vtu(dir.file("cell.vtu"), deforming, 0.125);
+  const std::string cell_text = read_text(dir.file("cell.vtu"));
+  check_balanced(cell_text);
+  CHECK(array_values(cell_text, "types") == std::vector<double>{12});  // VTK_HEXAHEDRON
+  CHECK(array_values(cell_text, "connectivity") == std::vector<double>{0, 1, 2, 3, 4, 5, 6, 7});
+  const std::vector<double> corners = array_values(cell_text, "Points");
+  REQUIRE(corners.size() == 24);
+  CHECK(std::vector<double>(corners.begin() + 18, corners.end()) == std::vector<double>{length, length, length, 0, length, length});
+  CHECK(array_values(cell_text, "strain_rate") == std::vector<double>{0.5, 0.5, -1.0});
+  CHECK(array_values(cell_text, "TIME") == std::vector<double>{0.125});
+  CHECK_FALSE(dir.has_temporary_files());
 }
 
 TEST_CASE("pvd collection lists the files with their times, escaped") {

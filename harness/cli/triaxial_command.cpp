@@ -113,7 +113,7 @@ CLI::App* add_triaxial_command(CLI::App& app, TriaxialOptions& o, Paths& paths) 
   add_ranged_option(t, "--de", o.diameter, equivalent_diameter_range(), "custom particle: equivalent diameter");
   t->add_option("--mix", o.mix, "a mix of particles: JSON file {name, particles: [{shape | aspect_ratio, sphericity, "
                                  "equivalent_diameter; number_fraction}]}");
-  t->add_option("--scale", o.scale, "quick: about 500 particles; paper: the article's 70 mm box")
+  t->add_option("--scale", o.scale, "quick: 500 particles; paper: what fills the article's 70 mm cell when jammed (porosity 0.36)")
       ->check(CLI::IsMember({"quick", "paper"}))
       ->capture_default_str();
   t->add_option("--boundary", o.boundary,

@@ -49,8 +49,8 @@ struct TriaxialConfig {
   std::string sample = "Shape3";        // a name from shapes.json, "custom" or a mix's name
   std::vector<ParticleKind> kinds;      // what the sample is made of
   TriaxialScale scale = TriaxialScale::quick;
-  std::size_t particles = 0;            // 0: 500 (quick) or what fills the paper box at the target porosity
-  double paper_box = 0.070;             // m, the article's cube
+  std::size_t particles = 0;            // 0: 500 (quick) or what fills the paper cell when jammed (paper)
+  double paper_box = 0.070;             // m, the article's cell (a cube)
   std::uint64_t seed = 1;
   Material material;                // Table 1; its friction is the shearing friction
   Convention convention = Convention::paper;

@@ -14,10 +14,14 @@ namespace hertzmorph::experiments {
 
 namespace triaxial_detail {
 
+double default_particle_count(const TriaxialConfig& c, double mean_volume) {
+  if (c.particles > 0) return static_cast<double>(c.particles);
+  if (c.scale == TriaxialScale::quick) return 500.0;
+  return (1.0 - kPaperSizingPorosity) * std::pow(c.paper_box, 3) / mean_volume;
+}
+
 std::size_t default_particles(const TriaxialConfig& c, double mean_volume) {
-  if (c.particles > 0) return c.particles;
-  if (c.scale == TriaxialScale::quick) return 500;
-  return static_cast<std::size_t>(std::lround((1.0 - c.target_porosity) * std::pow(c.paper_box, 3) / mean_volume));
+  return static_cast<std::size_t>(std::lround(default_particle_count(c, mean_volume)));
 }
 
 std::uint64_t stage_cap(const TriaxialConfig& c) {
@@ -45,11 +49,8 @@ double shearing_steps_estimate(const TriaxialConfig& c, double& dt, double& heig
   }
   mean_volume /= total;
   mean_diameter /= total;
-  const double count = c.particles > 0 ? static_cast<double>(c.particles)
-                       : c.scale == TriaxialScale::quick
-                           ? 500.0
-                           : (1.0 - c.target_porosity) * std::pow(c.paper_box, 3) / mean_volume;
-  height = std::cbrt(count * mean_volume / (1.0 - c.target_porosity));
+  const double count = default_particle_count(c, mean_volume);
+  height = std::cbrt(count * mean_volume / (1.0 - kPaperSizingPorosity));  // a jammed sample's height
   const double rate = c.loading == LoadingControl::inertial_number
                           ? c.loading_value / (mean_diameter * std::sqrt(c.material.density / c.confining_pressure))
                       : c.loading == LoadingControl::strain_rate ? c.loading_value

@@ -82,8 +82,18 @@ CellStress cell_stress(const engine::Scene& scene);
 // too small to hold such a region. In a periodic cell, which has no walls, the cell's porosity.
 std::optional<double> interior_porosity(const engine::Scene& scene, double solid_volume);
 
-// The number of bodies a run generates (the configured one, else the scale's), and the step cap
-// of each preparation stage (the configured one, else the scale's).
+// The porosity the `paper` scale sizes its sample by: the count is what fills the article's cell
+// (paper_box, 70 mm) once jammed, (1 - n) L^3 / mean body volume. 0.36 is the random close packing
+// of spheres (Scott & Kilgour 1969; our dense Shape1 reaches 0.362); ellipsoids pack denser (dense
+// Shape5 0.340), so their cell ends up to about 1 % shorter than 70 mm, and a looser preparation
+// (friction 0.1) a few per cent longer. The summary records the cell reached. (The article's
+// porosity of 0.25, target_porosity, is below any jammed packing of these shapes: docs/validation.md.)
+inline constexpr double kPaperSizingPorosity = 0.36;
+
+// The number of bodies a run generates (the configured one, else the scale's; as a real number
+// before rounding for estimates), and the step cap of each preparation stage (the configured one,
+// else the scale's).
+double default_particle_count(const TriaxialConfig& c, double mean_volume);
 std::size_t default_particles(const TriaxialConfig& c, double mean_volume);
 std::uint64_t stage_cap(const TriaxialConfig& c);
 

@@ -1,5 +1,6 @@
 // What a triaxial run writes into its directory: contacts_start.csv and contacts_end.csv, the VTU
-// snapshots and their .pvd, history.csv, checkpoint.hmc and summary.json.
+// snapshots and their .pvd, history.csv, checkpoint.hmc, summary.json and, for exact geometry,
+// shearing_start.data (the sample at the start of shearing as a LAMMPS data file).
 #include <cmath>
 #include <fmt/format.h>
 #include <numeric>
@@ -8,6 +9,7 @@
 #include "analysis/critical_state.h"
 #include "analysis/micromechanics.h"
 #include "experiments/triaxial_run.h"
+#include "export/lammps_data.h"
 #include "export/vtu.h"
 #include "io/atomic_file.h"
 #include "io/checkpoint.h"
@@ -52,7 +54,10 @@ std::string provenance(const TriaxialConfig& c) {
 void TriaxialRun::snapshot(int index) {
   const double strain = axial_strain();
   driver_.fabric.push_back({strain, analysis::fabric_anisotropy_xz(analysis::load_bearing_pairs(scene_.contact_samples()))});
-  if (index == 0) io::write_file_atomically(path("contacts_start.csv"), contacts_csv(scene_, config_));
+  if (index == 0) {
+    io::write_file_atomically(path("contacts_start.csv"), contacts_csv(scene_, config_));
+    write_shearing_start_data();
+  }
   if (index == kSnapshots - 1) io::write_file_atomically(path("contacts_end.csv"), contacts_csv(scene_, config_));
   if (!config_.vtu) return;
   io::ensure_directory(path("vtu"));
@@ -61,7 +66,29 @@ void TriaxialRun::snapshot(int index) {
   io::write_contacts_vtu(path("vtu/contacts_" + stem), scene_);
   driver_.frames.push_back({scene_.time(), "bodies_" + stem, 0});
   driver_.frames.push_back({scene_.time(), "contacts_" + stem, 1});
+  if (scene_.cell) {  // the cell's outline, part 2
+    io::write_cell_vtu(path("vtu/cell_" + stem), *scene_.cell, scene_.time());
+    driver_.frames.push_back({scene_.time(), "cell_" + stem, 2});
+  }
   io::write_pvd(path("vtu/triaxial.pvd"), driver_.frames);
+}
+
+// The sample as it starts shearing, for a peer code to shear the very same packing
+// (scripts/peer_triaxial.sh): stock LAMMPS (pair_style granular) for spheres, hertzmorph-lmp for
+// ellipsoids. Positions, masses, velocities (and orientations); not the contacts' shear history.
+// Clumps have no LAMMPS form here: nothing is written for them.
+void TriaxialRun::write_shearing_start_data() const {
+  if (config_.clump_spheres > 0) return;
+  bool spheres = true;
+  for (std::size_t i = 0; i < scene_.bodies.size(); ++i) spheres = spheres && scene_.bodies.axes[i].is_sphere();
+  const Eigen::Vector3d low = scene_.cell ? Eigen::Vector3d::Zero()
+                                          : Eigen::Vector3d(scene_.walls[kXMin].point.x(), scene_.walls[kYMin].point.y(),
+                                                            scene_.walls[kZMin].point.z());
+  const std::string title = fmt::format("hertzmorph {} triaxial {} seed {} at the start of shearing, {} boundary, step {}",
+                                        kVersion, config_.sample, config_.seed, json_name(config_.boundary), scene_.steps());
+  io::write_file_atomically(path("shearing_start.data"),
+                            io::lammps_data(scene_.bodies, low, low + box_size(scene_), title,
+                                            spheres ? io::LammpsFlavour::granular : io::LammpsFlavour::hertzmorph));
 }
 
 void TriaxialRun::write_checkpoint() {

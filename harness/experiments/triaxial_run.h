@@ -51,6 +51,7 @@ class TriaxialRun {
 
   // Output (triaxial_output.cpp).
   void snapshot(int index);
+  void write_shearing_start_data() const;
   void write_checkpoint();
   void write_outputs(const OrderedJson& summary);  // history.csv and summary.json
   OrderedJson summary() const;

@@ -134,7 +134,7 @@ void from_json(const Json& j, DriverState& out) {
       if (file.empty() || file.find('/') != std::string::npos || file.find("..") != std::string::npos)
         throw InputError(kWhere + "frames[].file '" + file + "' must be a file name in vtu/");
       d.frames.push_back({checked_number(f.at("time"), "frames[].time", non_negative("s")), file,
-                          static_cast<int>(checked_count(f.at("part"), "frames[].part", 1))});
+                          static_cast<int>(checked_count(f.at("part"), "frames[].part", 2))});  // bodies, contacts, cell
     }
     out = std::move(d);
   } catch (const nlohmann::json::exception& e) {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "engine/bodies.h"
+#include "engine/periodic_cell.h"
 #include "engine/scene.h"
 #include "io/atomic_file.h"
 
@@ -17,6 +18,7 @@ namespace {
 
 constexpr int kVtkVertex = 1;
 constexpr int kVtkLine = 3;
+constexpr int kVtkHexahedron = 12;
 
 // Builds one file's text. Doubles are written with 17 significant digits (they round-trip).
 class Writer {
@@ -105,45 +107,119 @@ std::string xml_escaped(const std::string& s) {
 
 }  // namespace
 
-void write_bodies_vtu(const std::string& path, const engine::Bodies& bodies, double time) {
-  const std::size_t n = bodies.size();
+namespace {
+
+// One drawn body: the index of the body it shows and the offset of its image (zero for the body
+// itself; k o L for a periodic image).
+struct DrawnBody {
+  std::size_t body;
+  Eigen::Vector3d offset;
+  bool ghost;
+};
+
+void write_drawn_bodies(const std::string& path, const engine::Bodies& bodies, const std::vector<DrawnBody>& drawn,
+                        double time, bool with_image) {
+  const std::size_t n = drawn.size();
   Writer w;
   w.text.reserve(1024 + n * 1200);
   w.header(time);
   w.put("    <Piece NumberOfPoints=\"{}\" NumberOfCells=\"{}\">\n", n, n);
   w.put("      <Points>\n");
-  w.vectors("Points", n, [&](std::size_t i) { return bodies.position[i]; });
+  w.vectors("Points", n, [&](std::size_t i) -> Eigen::Vector3d { return bodies.position[drawn[i].body] + drawn[i].offset; });
   w.put("      </Points>\n");
   w.cells(n, 1, kVtkVertex);
 
   w.put("      <PointData Vectors=\"velocity\" Tensors=\"orientation\" Scalars=\"equivalent_diameter\">\n");
-  w.vectors("velocity", n, [&](std::size_t i) { return bodies.velocity[i]; });
-  w.vectors("angular_velocity", n, [&](std::size_t i) { return bodies.angular_velocity(i); });
+  w.vectors("velocity", n, [&](std::size_t i) { return bodies.velocity[drawn[i].body]; });
+  w.vectors("angular_velocity", n, [&](std::size_t i) { return bodies.angular_velocity(drawn[i].body); });
   w.vectors("semi_axes", n, [&](std::size_t i) {
-    return Eigen::Vector3d(bodies.axes[i].a, bodies.axes[i].b, bodies.axes[i].c);
+    const SemiAxes& axes = bodies.axes[drawn[i].body];
+    return Eigen::Vector3d(axes.a, axes.b, axes.c);
   });
   // R diag(a, b, c), column by column (vtkTensorGlyph reads components 0-2 as the first column).
   w.open_array("Float64", "orientation", 9);
-  for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Matrix3d m =
-        bodies.rotation(i) * Eigen::Vector3d(bodies.axes[i].a, bodies.axes[i].b, bodies.axes[i].c).asDiagonal();
+  for (const DrawnBody& d : drawn) {
+    const SemiAxes& axes = bodies.axes[d.body];
+    const Eigen::Matrix3d m = bodies.rotation(d.body) * Eigen::Vector3d(axes.a, axes.b, axes.c).asDiagonal();
     w.put("         ");
     for (int column = 0; column < 3; ++column)
       for (int r = 0; r < 3; ++r) w.put(" {:.17g}", m(r, column));
     w.put("\n");
   }
   w.close_array();
-  w.scalars("equivalent_diameter", n, [&](std::size_t i) { return bodies.shape[i].equivalent_diameter; });
-  w.integers("id", n, [](std::size_t i) { return i; });
-  w.vectors("force", n, [&](std::size_t i) { return bodies.force[i]; });
-  w.vectors("torque", n, [&](std::size_t i) { return bodies.torque[i]; });
+  w.scalars("equivalent_diameter", n, [&](std::size_t i) { return bodies.shape[drawn[i].body].equivalent_diameter; });
+  w.integers("id", n, [&](std::size_t i) { return drawn[i].body; });
+  if (with_image) w.integers("image", n, [&](std::size_t i) { return drawn[i].ghost ? 1 : 0; });
+  w.vectors("force", n, [&](std::size_t i) { return bodies.force[drawn[i].body]; });
+  w.vectors("torque", n, [&](std::size_t i) { return bodies.torque[drawn[i].body]; });
   w.put("      </PointData>\n");
   w.footer();
   write_file_atomically(path, w.text);
 }
 
+}  // namespace
+
+void write_bodies_vtu(const std::string& path, const engine::Bodies& bodies, double time) {
+  std::vector<DrawnBody> drawn;
+  drawn.reserve(bodies.size());
+  for (std::size_t i = 0; i < bodies.size(); ++i) drawn.push_back({i, Eigen::Vector3d::Zero(), false});
+  write_drawn_bodies(path, bodies, drawn, time, false);
+}
+
+std::vector<Eigen::Vector3i> periodic_image_shifts(const engine::PeriodicCell& cell, const Eigen::Vector3d& centre,
+                                                   double radius) {
+  // Per axis, the shifts whose image reaches into [0, L]: +1 when the body reaches below 0 (its
+  // image at x + L reaches below L), -1 when it reaches beyond L.
+  int options[3][2];
+  int count[3];
+  for (int k = 0; k < 3; ++k) {
+    count[k] = 0;
+    if (centre[k] < radius) options[k][count[k]++] = 1;
+    if (centre[k] > cell.lengths[k] - radius) options[k][count[k]++] = -1;
+  }
+  std::vector<Eigen::Vector3i> shifts;
+  for (int i = -1; i < count[0]; ++i)
+    for (int j = -1; j < count[1]; ++j)
+      for (int k = -1; k < count[2]; ++k) {
+        const Eigen::Vector3i shift(i < 0 ? 0 : options[0][i], j < 0 ? 0 : options[1][j], k < 0 ? 0 : options[2][k]);
+        if (!shift.isZero()) shifts.push_back(shift);
+      }
+  return shifts;
+}
+
 void write_bodies_vtu(const std::string& path, const engine::Scene& scene) {
-  write_bodies_vtu(path, scene.bodies, scene.time());
+  if (!scene.cell) {
+    write_bodies_vtu(path, scene.bodies, scene.time());
+    return;
+  }
+  const engine::Bodies& bodies = scene.bodies;
+  std::vector<DrawnBody> drawn;
+  drawn.reserve(bodies.size() + bodies.size() / 2);
+  for (std::size_t i = 0; i < bodies.size(); ++i) drawn.push_back({i, Eigen::Vector3d::Zero(), false});
+  for (std::size_t i = 0; i < bodies.size(); ++i)
+    for (const Eigen::Vector3i& shift : periodic_image_shifts(*scene.cell, bodies.position[i], bodies.bounding_radius[i]))
+      drawn.push_back({i, engine::image_offset(*scene.cell, shift), true});
+  write_drawn_bodies(path, bodies, drawn, scene.time(), true);
+}
+
+void write_cell_vtu(const std::string& path, const engine::PeriodicCell& cell, double time) {
+  Writer w;
+  w.header(time);
+  w.put("    <Piece NumberOfPoints=\"8\" NumberOfCells=\"1\">\n");
+  w.put("      <Points>\n");
+  // VTK_HEXAHEDRON's order: the bottom face (z = 0) counter-clockwise seen from above, then the top.
+  const Eigen::Vector3d& l = cell.lengths;
+  const Eigen::Vector3d corners[8] = {{0, 0, 0},           {l.x(), 0, 0},           {l.x(), l.y(), 0},           {0, l.y(), 0},
+                                      {0, 0, l.z()},       {l.x(), 0, l.z()},       {l.x(), l.y(), l.z()},       {0, l.y(), l.z()}};
+  w.vectors("Points", 8, [&](std::size_t i) { return corners[i]; });
+  w.put("      </Points>\n");
+  w.cells(1, 8, kVtkHexahedron);
+  w.put("      <CellData Vectors=\"strain_rate\">\n");
+  w.vectors("lengths", 1, [&](std::size_t) { return cell.lengths; });
+  w.vectors("strain_rate", 1, [&](std::size_t) { return cell.strain_rate; });
+  w.put("      </CellData>\n");
+  w.footer();
+  write_file_atomically(path, w.text);
 }
 
 void write_contacts_vtu(const std::string& path, const engine::Scene& scene, double time) {
@@ -161,7 +237,9 @@ void write_contacts_vtu(const std::string& path, const engine::Scene& scene, dou
   w.open_array("Float64", "Points", 3);
   for (const engine::ContactRecord* c : active) {
     w.row(c->wall >= 0 ? c->contact_point : bodies.position[c->a]);
-    w.row(bodies.position[c->b]);
+    // In a periodic cell, b's image nearest a (a line across a face, not across the cell).
+    w.row(c->wall < 0 && scene.cell ? Eigen::Vector3d(bodies.position[c->a] + engine::minimum_image(*scene.cell, bodies.position[c->b] - bodies.position[c->a]))
+                                    : bodies.position[c->b]);
   }
   w.close_array();
   w.put("      </Points>\n");

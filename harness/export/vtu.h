@@ -14,11 +14,13 @@
 // the unit sphere becomes R diag(a, b, c) (unit sphere) = the body.
 #pragma once
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
 
 namespace hertzmorph::engine {
 struct Bodies;
+struct PeriodicCell;
 class Scene;
 }  // namespace hertzmorph::engine
 
@@ -33,11 +35,27 @@ namespace hertzmorph::io {
 // Active attributes: Vectors = velocity, Tensors = orientation, Scalars = equivalent_diameter.
 void write_bodies_vtu(const std::string& path, const engine::Bodies& bodies, double time);
 
-// The scene's bodies, at the scene's time.
+// The scene's bodies, at the scene's time. In a periodic cell every body that reaches across a face
+// (its bounding sphere, the longest semi-axis, beyond 0 or L on an axis) is drawn again at each
+// image that reaches into the cell (periodic_image_shifts), so that the cell looks whole in
+// ParaView: those images follow the bodies (n + images points); `id` is the body each point draws
+// and an extra PointData array `image` (Int32) is 0 for the body itself, 1 for an image. Clip or
+// threshold on `image` to see the bodies alone.
 void write_bodies_vtu(const std::string& path, const engine::Scene& scene);
 
-// One VTK_LINE cell per active contact, from end 1 to end 2: the centres of bodies a and b, or for a
-// body-wall contact from the contact point to the body's centre. Each line has its own two points.
+// The image shifts k (each component -1, 0 or +1; never all zero) at which a body at `centre`
+// (in [0, L)) with bounding radius `radius` (m) also reaches into the cell [0, L]: +1 on an axis
+// where centre_k < radius, -1 where centre_k > L_k - radius, and every combination of those.
+std::vector<Eigen::Vector3i> periodic_image_shifts(const engine::PeriodicCell& cell, const Eigen::Vector3d& centre,
+                                                   double radius);
+
+// The periodic cell as one VTK_HEXAHEDRON from (0, 0, 0) to (L_x, L_y, L_z) (ParaView: Outline or
+// Wireframe); CellData lengths (3, m) and strain_rate (3, 1/s).
+void write_cell_vtu(const std::string& path, const engine::PeriodicCell& cell, double time);
+
+// One VTK_LINE cell per active contact, from end 1 to end 2: the centres of bodies a and b (in a
+// periodic cell, b's image nearest a, so a contact across a face is a short line that leaves the
+// cell), or for a body-wall contact from the contact point to the body's centre. Each line has its own two points.
 // CellData (one tuple per active contact, in the scene's contact order):
 //   normal (3, unit, global, from end 1 to end 2), normal_force (N, > 0 compressive),
 //   shear_force (3, N, global), force (3, N, global: the force on end 2 = normal_force normal +

@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# Shape1 in the periodic triaxial, the harness against stock LAMMPS on the very same samples: is
+# the low M of smooth spheres (docs/validation.md) the contact law, or the test?
+#
+#   scripts/peer_triaxial.sh [OUT [PARTICLES [SEEDS...]]]    (default /tmp/hertzmorph-peer-triaxial, 500, 11 12 13)
+#
+# For each seed: `harness triaxial --sample Shape1 --convention hertz` (dense: --prep-friction 0;
+# periodic; to 25 %), which writes the sample at the start of shearing as shearing_start.data; then
+# LAMMPS (bench/peers/triaxial_periodic.lmp, the same law through bench/peers/material.lmp) shears
+# that sample at the harness's closing speed and timestep, its lateral lengths on a Berendsen servo
+# to the same 400 kPa. Both M over 20-25 %; the table goes to docs/campaign/peer_triaxial.{md,json}.
+# `hertz` is the classical Hertz-Mindlin that LAMMPS's hertz/material + mindlin implement
+# (bench/peers/probe.lmp checks the two laws agree); the article's `paper` convention is sqrt(2)
+# stiffer in the normal direction and has no LAMMPS form.
+# HARNESS (default build/bin/harness) and LMP (default lmp) override the executables. A seed whose
+# peer.json exists is not run again; a finished harness run is kept.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+harness="${HARNESS:-build/bin/harness}"
+lmp="${LMP:-lmp}"
+out="${1:-/tmp/hertzmorph-peer-triaxial}"
+particles="${2:-500}"
+shift 2 || shift $# || true
+seeds=("$@")
+[ ${#seeds[@]} -gt 0 ] || seeds=(11 12 13)
+command -v "$lmp" >/dev/null || { echo "peer_triaxial.sh: LAMMPS '$lmp' not found (apt-get install lammps, or set LMP)" >&2; exit 2; }
+[ -x "$harness" ] || { echo "peer_triaxial.sh: harness '$harness' not found (build it, or set HARNESS)" >&2; exit 2; }
+mkdir -p "$out"
+for seed in "${seeds[@]}"; do
+  dir="$out/n${particles}_seed$seed"
+  [ -f "$dir/peer.json" ] && continue
+  if [ ! -f "$dir/summary.json" ] || [ ! -f "$dir/shearing_start.data" ]; then
+    echo "peer_triaxial.sh: seed $seed, $particles particles: harness"
+    "$harness" triaxial --sample Shape1 --particles "$particles" --prep-friction 0 --boundary periodic --convention hertz \
+    --seed "$seed" --threads 1 --no-vtu --no-plots --no-progress --overwrite --out "$dir" > "$dir.harness.log"
+  fi
+  read -r speed dt steps < <(/usr/bin/env python3 - "$dir" <<'EOF'
+import json, math, sys
+d = sys.argv[1]
+s = json.load(open(d + "/summary.json"))
+zlo, zhi = next(map(float, l.split()[:2]) for l in open(d + "/shearing_start.data") if l.rstrip().endswith("zlo zhi"))
+speed = s["loading"]["closing_speed"]
+dt = s["timestep"]
+print(f"{speed:.17g} {dt:.17g} {math.ceil(s['inputs']['final_axial_strain'] * (zhi - zlo) / speed / dt)}")
+EOF
+)
+  echo "peer_triaxial.sh: seed $seed: LAMMPS, $steps steps at dt $dt s, closing at $speed m/s"
+  "$lmp" -in bench/peers/triaxial_periodic.lmp -var here bench/peers -var data "$dir/shearing_start.data" \
+    -var closing_speed "$speed" -var timestep "$dt" -var steps "$steps" -log "$dir/lammps.log" -screen none
+  python3 scripts/peer_triaxial.py log "$dir/lammps.log" > "$dir/peer.json.tmp"
+  mv "$dir/peer.json.tmp" "$dir/peer.json"
+done
+python3 scripts/peer_triaxial.py report "$out" docs/campaign/peer_triaxial
