@@ -83,51 +83,63 @@ def mean_sd(values, spec=".3f"):
     if not values:
         return "-"
     sd = statistics.stdev(values) if len(values) > 1 else 0.0
-    return f"{statistics.fmean(values):{spec}} ± {sd:{spec}}"
+    mean = float(f"{statistics.fmean(values):{spec}}") + 0.0  # no "-0"
+    return f"{mean:{spec}} ± {sd:{spec}}"
 
 
 def report(directory, stem):
     runs = []
     for name in sorted(os.listdir(directory)):
-        peer = os.path.join(directory, name, "peer.json")
-        summary = os.path.join(directory, name, "summary.json")
-        if os.path.exists(peer) and os.path.exists(summary):
-            with open(peer) as f, open(summary) as g:
-                runs.append({"run": name, "lammps": json.load(f), "harness": json.load(g)})
+        paths = {k: os.path.join(directory, name, f) for k, f in
+                 (("x", "peer_x.json"), ("v", "peer_v.json"), ("harness", "summary.json"))}
+        if all(os.path.exists(p) for p in paths.values()):
+            loaded = {}
+            for k, p in paths.items():
+                with open(p) as f:
+                    loaded[k] = json.load(f)
+            loaded["run"] = name
+            runs.append(loaded)
     if not runs:
-        sys.exit(f"peer_triaxial.py: no finished pairs (summary.json and peer.json) under {directory}")
+        sys.exit(f"peer_triaxial.py: no finished runs (summary.json, peer_x.json, peer_v.json) under {directory}")
     table = [
-        "| run | seed | M harness | M LAMMPS | peak q harness (kPa) | peak q LAMMPS (kPa) | lateral error harness (%) | lateral error LAMMPS (%) | wall time harness (s) | LAMMPS (s) |",
-        "|---|---|---|---|---|---|---|---|---|---|",
+        "| run | particles | seed | M harness | M LAMMPS remap x | M LAMMPS remap v | peak q harness (kPa) | peak q remap x | peak q remap v | lateral error harness / x / v (%) | wall time (s): harness (preparation and shearing) / x / v (shearing) |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     out = []
     for r in runs:
-        h, l = r["harness"], r["lammps"]
+        h, x, v = r["harness"], r["x"], r["v"]
         table.append(
-            f"| {r['run']} | {h['inputs']['seed']} | {h['critical_state_ratio']:.3f} | {l['critical_state_ratio']:.3f} | "
-            f"{h['peak']['deviatoric_stress'] / 1e3:.0f} | {l['peak_deviatoric_stress'] / 1e3:.0f} | "
-            f"{100 * h['lateral_stress_error_max']:.2f} | {100 * l['lateral_stress_error_max']:.2f} | "
-            f"{h['wall_time']:.0f} | {l['cpu_time']:.0f} |")
+            f"| {r['run']} | {h['inputs']['particles']} | {h['inputs']['seed']} | {h['critical_state_ratio']:.3f} | "
+            f"{x['critical_state_ratio']:.3f} | {v['critical_state_ratio']:.3f} | "
+            f"{h['peak']['deviatoric_stress'] / 1e3:.0f} | {x['peak_deviatoric_stress'] / 1e3:.0f} | "
+            f"{v['peak_deviatoric_stress'] / 1e3:.0f} | {100 * h['lateral_stress_error_max']:.2f} / "
+            f"{100 * x['lateral_stress_error_max']:.2f} / {100 * v['lateral_stress_error_max']:.2f} | "
+            f"{h['wall_time']:.0f} / {x['cpu_time']:.0f} / {v['cpu_time']:.0f} |")
         out.append({"run": r["run"], "seed": h["inputs"]["seed"], "sample": h["inputs"]["sample"],
                     "convention": h["inputs"]["convention"], "particles": h["inputs"]["particles"],
                     "harness": {"critical_state_ratio": h["critical_state_ratio"],
                                 "peak_deviatoric_stress": h["peak"]["deviatoric_stress"],
                                 "lateral_stress_error_max": h["lateral_stress_error_max"],
                                 "wall_time": h["wall_time"], "hertzmorph_version": h["hertzmorph_version"]},
-                    "lammps": l})
+                    "lammps_remap_x": x, "lammps_remap_v": v})
     for particles in sorted({r["harness"]["inputs"]["particles"] for r in runs}):
         group = [r for r in runs if r["harness"]["inputs"]["particles"] == particles]
-        hm = [r["harness"]["critical_state_ratio"] for r in group]
-        lm = [r["lammps"]["critical_state_ratio"] for r in group]
-        hq = [r["harness"]["peak"]["deviatoric_stress"] / 1e3 for r in group]
-        lq = [r["lammps"]["peak_deviatoric_stress"] / 1e3 for r in group]
-        difference = [h - l for h, l in zip(hm, lm)]
-        table.append(f"| {particles} particles, mean ± sd | | {mean_sd(hm)} | {mean_sd(lm)} | {mean_sd(hq, '.0f')} | {mean_sd(lq, '.0f')} | | | | |")
-        table.append(f"| {particles} particles, M harness − LAMMPS (paired) | | {mean_sd(difference)} | | | | | | | |")
+        m = {k: [r[k]["critical_state_ratio"] for r in group] for k in ("harness", "x", "v")}
+        q = {"harness": [r["harness"]["peak"]["deviatoric_stress"] / 1e3 for r in group],
+             "x": [r["x"]["peak_deviatoric_stress"] / 1e3 for r in group],
+             "v": [r["v"]["peak_deviatoric_stress"] / 1e3 for r in group]}
+        table.append(f"| mean ± sd | {particles} | {len(group)} seeds | {mean_sd(m['harness'])} | {mean_sd(m['x'])} | "
+                     f"{mean_sd(m['v'])} | {mean_sd(q['harness'], '.0f')} | {mean_sd(q['x'], '.0f')} | "
+                     f"{mean_sd(q['v'], '.0f')} | | |")
+        table.append(f"| harness − LAMMPS, paired | {particles} | | | {mean_sd([h - l for h, l in zip(m['harness'], m['x'])])} | "
+                     f"{mean_sd([h - l for h, l in zip(m['harness'], m['v'])])} | | "
+                     f"{mean_sd([h - l for h, l in zip(q['harness'], q['x'])], '.0f')} | "
+                     f"{mean_sd([h - l for h, l in zip(q['harness'], q['v'])], '.0f')} | | |")
     with open(stem + ".md.tmp", "w") as f:
         f.write("\n".join(table) + "\n")
     with open(stem + ".json.tmp", "w") as f:
-        json.dump({"runs": out, "units": "SI (stresses Pa, times s)"}, f, indent=2)
+        json.dump({"runs": out, "units": "SI (stresses Pa, times s)",
+                   "made_by": "scripts/peer_triaxial.sh (bench/peers/triaxial_periodic.lmp)"}, f, indent=2)
         f.write("\n")
     os.replace(stem + ".md.tmp", stem + ".md")
     os.replace(stem + ".json.tmp", stem + ".json")

@@ -8,12 +8,15 @@
 # periodic; to 25 %), which writes the sample at the start of shearing as shearing_start.data; then
 # LAMMPS (bench/peers/triaxial_periodic.lmp, the same law through bench/peers/material.lmp) shears
 # that sample at the harness's closing speed and timestep, its lateral lengths on a Berendsen servo
-# to the same 400 kPa. Both M over 20-25 %; the table goes to docs/campaign/peer_triaxial.{md,json}.
+# to the same 400 kPa, twice: with `fix deform ... remap x` (positions mapped affinely, velocities
+# the fluctuations: the contacts' tangential increments miss the affine part of the relative
+# motion) and `remap v` (the bodies carry the streaming velocity: the whole relative motion, as the
+# harness's contacts see it). M over 20-25 %; the table goes to docs/campaign/peer_triaxial.{md,json}.
 # `hertz` is the classical Hertz-Mindlin that LAMMPS's hertz/material + mindlin implement
 # (bench/peers/probe.lmp checks the two laws agree); the article's `paper` convention is sqrt(2)
 # stiffer in the normal direction and has no LAMMPS form.
 # HARNESS (default build/bin/harness) and LMP (default lmp) override the executables. A seed whose
-# peer.json exists is not run again; a finished harness run is kept.
+# finished harness run and LAMMPS runs (peer_x.json, peer_v.json) are kept.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 harness="${HARNESS:-build/bin/harness}"
@@ -28,7 +31,6 @@ command -v "$lmp" >/dev/null || { echo "peer_triaxial.sh: LAMMPS '$lmp' not foun
 mkdir -p "$out"
 for seed in "${seeds[@]}"; do
   dir="$out/n${particles}_seed$seed"
-  [ -f "$dir/peer.json" ] && continue
   if [ ! -f "$dir/summary.json" ] || [ ! -f "$dir/shearing_start.data" ]; then
     echo "peer_triaxial.sh: seed $seed, $particles particles: harness"
     "$harness" triaxial --sample Shape1 --particles "$particles" --prep-friction 0 --boundary periodic --convention hertz \
@@ -44,10 +46,14 @@ dt = s["timestep"]
 print(f"{speed:.17g} {dt:.17g} {math.ceil(s['inputs']['final_axial_strain'] * (zhi - zlo) / speed / dt)}")
 EOF
 )
-  echo "peer_triaxial.sh: seed $seed: LAMMPS, $steps steps at dt $dt s, closing at $speed m/s"
-  "$lmp" -in bench/peers/triaxial_periodic.lmp -var here bench/peers -var data "$dir/shearing_start.data" \
-    -var closing_speed "$speed" -var timestep "$dt" -var steps "$steps" -log "$dir/lammps.log" -screen none
-  python3 scripts/peer_triaxial.py log "$dir/lammps.log" > "$dir/peer.json.tmp"
-  mv "$dir/peer.json.tmp" "$dir/peer.json"
+  for remap in x v; do
+    [ -f "$dir/peer_$remap.json" ] && continue
+    echo "peer_triaxial.sh: seed $seed: LAMMPS (remap $remap), $steps steps at dt $dt s, closing at $speed m/s"
+    "$lmp" -in bench/peers/triaxial_periodic.lmp -var here bench/peers -var data "$dir/shearing_start.data" \
+      -var closing_speed "$speed" -var timestep "$dt" -var steps "$steps" -var remap "$remap" \
+      -log "$dir/lammps_$remap.log" -screen none
+    python3 scripts/peer_triaxial.py log "$dir/lammps_$remap.log" > "$dir/peer_$remap.json.tmp"
+    mv "$dir/peer_$remap.json.tmp" "$dir/peer_$remap.json"
+  done
 done
 python3 scripts/peer_triaxial.py report "$out" docs/campaign/peer_triaxial

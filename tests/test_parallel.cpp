@@ -34,6 +34,8 @@ struct Run {
   int clump_spheres = 0;   // > 0: every body a clump of this many pebbles
   bool pebble_curvature = false;
   bool cull_pebbles = true;
+  bool skip_separated = true;
+  int steps = 400;
 };
 std::string run(const ShapeParameters& shape, const Run& r) {
   const host::ModelPtr prototype = library().create_checked_instance();
@@ -51,6 +53,7 @@ std::string run(const ShapeParameters& shape, const Run& r) {
   scene.settings.kernel = r.kernel;
   scene.settings.pebble_curvature = r.pebble_curvature;
   scene.settings.cull_pebbles = r.cull_pebbles;
+  scene.settings.skip_separated = r.skip_separated;
   scene.settings.energy_tracking = true;
   if (r.clump_spheres > 0)
     for (std::size_t i = 0; i < scene.bodies.size(); ++i) scene.make_clump(i, r.clump_spheres);
@@ -60,7 +63,7 @@ std::string run(const ShapeParameters& shape, const Run& r) {
     scene.bodies.set_angular_velocity(i, Eigen::Vector3d(5.0 * c, 3.0 * s, -4.0 * s * c));
   }
   scene.initialise(2e-7);
-  for (int k = 0; k < 400; ++k) scene.step(2e-7);
+  for (int k = 0; k < r.steps; ++k) scene.step(2e-7);
   REQUIRE(scene.active_contacts() > 50);  // the comparison covers many contacts
   // The path asked for is the path taken (the batch law runs every convention but elliptic).
   const bool batch = r.kernel == engine::ContactKernel::batch && r.convention != Convention::elliptic;
@@ -143,6 +146,22 @@ TEST_CASE("culled pebble pairs give the bits of testing all pebble pairs") {
     CHECK(run(shape, culled) == expected);
     culled.threads = 2;
     CHECK(run(shape, culled) == expected);
+  }
+}
+
+TEST_CASE("skipping separated pairs gives the bits of testing every pair every step") {
+  // 64 jittered, spinning ellipsoids (P3 and P2 shapes) between frictional walls, 1,000
+  // steps: pairs come apart and together again; a skipped pair must be one the narrow phase would
+  // have found apart (scene.h, pair_skip_limit_). On one and two threads.
+  const ShapeParameters p3{0.5, 0.25, 0.0063}, p2{0.67, 0.44, 0.0063};
+  for (const ShapeParameters& shape : {p3, p2}) {
+    Run skipping, every;
+    skipping.steps = every.steps = 1000;
+    every.skip_separated = false;
+    const std::string expected = run(shape, every);
+    CHECK(run(shape, skipping) == expected);
+    skipping.threads = 2;
+    CHECK(run(shape, skipping) == expected);
   }
 }
 

@@ -275,6 +275,12 @@ TEST_CASE("periodic cell: save, restore and continue bit for bit") {
   two->initialise(dt);
   for (int k = 0; k < 600; ++k) two->step(dt);
   CHECK(two->save_state().dump() == straight->save_state().dump());
+  // Testing every pair every step (no skipping of separated pairs) gives the same bits too.
+  auto every = make();
+  every->settings.skip_separated = false;
+  every->initialise(dt);
+  for (int k = 0; k < 600; ++k) every->step(dt);
+  CHECK(every->save_state().dump() == straight->save_state().dump());
 
   // Without a cell the state has no "cell" and restores without one.
   engine::Scene open(prototype(), Material{}, Convention::paper);

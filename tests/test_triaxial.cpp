@@ -512,6 +512,27 @@ TEST_CASE("triaxial configuration: boundary saved, read back, and walls when the
   CHECK(experiments::triaxial_config_from_json(j).scale == experiments::TriaxialScale::paper);
 }
 
+TEST_CASE("triaxial particle count: 500 quick, the jammed 70 mm cell at paper scale, or as given") {
+  experiments::TriaxialConfig config;
+  config.kinds = {{"P1", ShapeParameters{1.0, 1.0, 0.0063}, 1.0, std::nullopt}};
+  CHECK(experiments::triaxial_particle_count(config) == 500);
+  config.scale = experiments::TriaxialScale::paper;
+  // (1 - 0.36) 0.07^3 / (pi/6 0.0063^3) = 0.64 x 3.43e-4 / 1.30924e-7 = 1676.7
+  CHECK(experiments::triaxial_particle_count(config) == 1677);
+  // Twice the diameter: an eighth as many, 209.6. Half 6.3 mm and half 12.6 mm by number: the mean
+  // volume is 4.5 x the small one's, 372.6.
+  config.kinds[0].shape.equivalent_diameter = 0.0126;
+  CHECK(experiments::triaxial_particle_count(config) == 210);
+  config.kinds = {{"P1", ShapeParameters{1.0, 1.0, 0.0063}, 0.5, std::nullopt},
+                  {"big", ShapeParameters{1.0, 1.0, 0.0126}, 0.5, std::nullopt}};
+  CHECK(experiments::triaxial_particle_count(config) == 373);
+  // The shape does not matter at one equivalent diameter (Eq 5 keeps the volume): P5's 0.35, 0.15.
+  config.kinds = {{"P5", ShapeParameters{0.35, 0.15, 0.0063}, 1.0, std::nullopt}};
+  CHECK(experiments::triaxial_particle_count(config) == 1677);
+  config.particles = 42;
+  CHECK(experiments::triaxial_particle_count(config) == 42);
+}
+
 namespace {
 
 // A finished run's summary.json as a campaign reads it: the numbers by hand, the inputs as given.

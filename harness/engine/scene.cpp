@@ -214,6 +214,13 @@ void Scene::accumulate() {
   }
 }
 
+void Scene::advance_travel(std::size_t i, const Eigen::Matrix3d& rotation) {
+  Eigen::Vector3d moved = bodies.position[i] - travel_position_[i];
+  if (cell) moved = minimum_image(*cell, moved);  // a body wrapped across a face moved little
+  travel_[i] += moved.norm() + bodies.bounding_radius[i] * (rotation - rotation_[i]).norm();
+  travel_position_[i] = bodies.position[i];
+}
+
 void Scene::remove_stale() { table_.remove_stale(passes_, pair_contact_, wall_contact_); }
 
 void Scene::rebuild_lookup() {
@@ -224,6 +231,7 @@ void Scene::rebuild_lookup() {
   reach_margin_ = -1.0;
   reach_.clear();
   broad_phase_.invalidate();
+  travel_valid_ = false;
 }
 
 void Scene::prepare_cell() {
@@ -247,9 +255,28 @@ void Scene::compute_forces(double dt) {
   spheres_only_ = settings.specialise && convention_ != Convention::elliptic;
   for (std::size_t i = 0; i < n && spheres_only_; ++i)
     spheres_only_ = bodies.axes[i].is_sphere() && bodies.clump[i] < 0;
+  // Skipping separated pairs: the bodies' travel (see scene.h), advanced from the last step's
+  // positions and rotation matrices, or started afresh (every pair tested this step).
+  const bool track = settings.skip_separated && !spheres_only_;
+  const bool advance = track && travel_valid_ && travel_.size() == n;
+  if (!advance) {
+    travel_.assign(n, 0.0);
+    travel_position_ = bodies.position;
+    cell_travel_ = 0.0;
+    travel_lengths_ = cell ? cell->lengths : Eigen::Vector3d::Zero();
+    pair_skip_limit_.clear();  // body_pairs refills it with -inf: test every pair
+    travel_valid_ = track;
+  } else if (cell) {
+    cell_travel_ += (cell->lengths - travel_lengths_).norm();
+    travel_lengths_ = cell->lengths;
+  }
   // Spheres only: no rotation matrix is used (no body-frame points, no curvature, no half-widths).
   parallel_for(n, threads, [&](std::size_t i) {
-    if (!spheres_only_) rotation_[i] = bodies.rotation(i);
+    if (!spheres_only_) {
+      const Eigen::Matrix3d rotation = bodies.rotation(i);
+      if (advance) advance_travel(i, rotation);
+      rotation_[i] = rotation;
+    }
     omega_[i] = bodies.angular_velocity(i);
     bodies.force[i] = bodies.mass[i] * settings.gravity;
     bodies.torque[i].setZero();
@@ -329,7 +356,18 @@ void Scene::body_pairs() {
       pair_contact_[p] = static_cast<std::int32_t>(found);
       table_.records()[found].pair_slot = static_cast<std::int32_t>(p);
     }
+    pair_skip_limit_.clear();
   }
+  if (pair_skip_limit_.size() != pairs.size()) pair_skip_limit_.assign(pairs.size(), -std::numeric_limits<double>::infinity());
+  const bool skipping = travel_valid_;
+  // A pair found apart with a lower bound `clearance` of its bodies' distance: skipped until the
+  // bodies could have travelled that far (scene.h, pair_skip_limit_).
+  const auto skip_until_near = [&](std::size_t p, std::uint32_t a, std::uint32_t b, const Eigen::Vector3d& r,
+                                   double clearance, double margin) {
+    double horizon = clearance;
+    if (cell) horizon = std::min(horizon, margin + (0.5 * cell->lengths.minCoeff() - r.cwiseAbs().maxCoeff()) / 1.5);
+    pair_skip_limit_[p] = travel_[a] + travel_[b] + cell_travel_ + horizon;
+  };
   for (auto& list : fresh_pairs_) list.clear();
   bool any_clump = false;
   for (std::size_t i = 0; i < bodies.size() && !any_clump; ++i) any_clump = bodies.clump[i] >= 0;
@@ -337,19 +375,28 @@ void Scene::body_pairs() {
     const std::uint32_t a = pairs[p].a, b = pairs[p].b;
     if (any_clump && (bodies.clump[a] >= 0 || bodies.clump[b] >= 0)) return;
     const double margin = detection_margin(std::min(bodies.axes[a].shortest(), bodies.axes[b].shortest()));
-    const double reach = bodies.bounding_radius[a] + bodies.bounding_radius[b] + margin;
+    const double bounding = bodies.bounding_radius[a] + bodies.bounding_radius[b];
+    // Still too far to have come within the margin since found apart (the guard: round-off).
+    if (skipping && travel_[a] + travel_[b] + cell_travel_ < pair_skip_limit_[p] - margin - 1e-6 * bounding) return;
+    const double reach = bounding + margin;
     const Eigen::Vector3d centre_b = image_of(b, a);  // b itself without a periodic cell
     const Eigen::Vector3d r = centre_b - bodies.position[a];
-    if (r.squaredNorm() > reach * reach) return;
+    if (r.squaredNorm() > reach * reach) {
+      if (skipping) skip_until_near(p, a, b, r, r.norm() - bounding, margin);
+      return;
+    }
     const bool spheres = bodies.axes[a].is_sphere() && bodies.axes[b].is_sphere();
     // Separating-axis test along the line of centres: if the two bodies' extents along it do not
     // reach each other (plus the margin), they are apart; cheaper than the narrow phase.
     if (!spheres) {
       const double distance = r.norm();
       const Eigen::Vector3d d = r / distance;
-      if (distance > half_width(bodies.axes[a], rotation_[a].transpose() * d) +
-                         half_width(bodies.axes[b], rotation_[b].transpose() * d) + margin)
+      const double extents = half_width(bodies.axes[a], rotation_[a].transpose() * d) +
+                             half_width(bodies.axes[b], rotation_[b].transpose() * d);
+      if (distance > extents + margin) {
+        if (skipping) skip_until_near(p, a, b, r, distance - extents, margin);
         return;
+      }
     }
     const std::int32_t existing = pair_contact_[p];  // this pair's contact, or -1
     const geometry::EllipsoidContact g =

@@ -48,6 +48,11 @@ struct SceneSettings {
   // (geometry::PebbleAxis), not all N_a x N_b pairs. Exact: the same contacts in the same order,
   // bit-identical to testing all pairs (false: test all; for the test that says so).
   bool cull_pebbles = true;
+  // Body pairs found apart by their bounding spheres or by the separating axis along the line of
+  // centres are not tested again until the two bodies (and the cell) could have moved enough to
+  // come within the detection margin (Scene::pair_skip_limit_). Exact: bit-identical to testing
+  // every pair every step (false: test every step; for the test that says so).
+  bool skip_separated = true;
   // The path of the contact law (engine/contact_table.h): the plugin's batch law where it has one,
   // else PFC's per-contact calls; bit-identical results.
   ContactKernel kernel = ContactKernel::batch;
@@ -218,6 +223,29 @@ class Scene {
   std::vector<std::int32_t> wall_contact_;
   std::size_t wall_contact_walls_ = 0;  // the wall count wall_contact_ was built for
   std::vector<double> reach_;  // bounding radius + half the detection margin, per body
+  // Skipping separated pairs (settings.skip_separated). Invariants:
+  // - travel_[i] only grows: it bounds how far any point of body i has moved since tracking began,
+  //   the path length of its centre (minimum image across faces) plus its bounding radius times
+  //   ||R_new - R_old||_F per step (|R_new p - R_old p| <= ||R_new - R_old||_2 |p|);
+  //   cell_travel_ likewise sums |L_new - L_old|, which bounds how far an image moved with the cell.
+  // - pair_skip_limit_[p] (per pair of the broad phase's list; -inf: test it) is set when pair p
+  //   is found apart by a lower bound g of the bodies' distance (bounding spheres: |r| - r_a - r_b;
+  //   the separating axis: |r| - h_a(d) - h_b(d), the projections along d = r/|r|), to
+  //   travel_a + travel_b + cell_travel_ + g. While the sum of travels stays below the limit minus
+  //   the detection margin (and a round-off guard), the bodies are more than the margin apart, so
+  //   the narrow phase, whose gap is the distance between two surface points and never below the
+  //   true distance, would report them apart: the pair is skipped with no bit changed. In a cell,
+  //   g is capped so that the pair's nearest image cannot change within the skip.
+  // - Reset (every pair tested) on a new list, a restore, a change of body count, or when the
+  //   scene held only spheres (no rotation matrices kept).
+  std::vector<double> travel_;
+  std::vector<Eigen::Vector3d> travel_position_;  // each body's centre when travel_ was last advanced
+  double cell_travel_ = 0.0;
+  Eigen::Vector3d travel_lengths_ = Eigen::Vector3d::Zero();
+  bool travel_valid_ = false;
+  std::vector<double> pair_skip_limit_;
+  // Advances travel_ (rotation_ still holds the last step's matrices); called in compute_forces.
+  void advance_travel(std::size_t i, const Eigen::Matrix3d& rotation);
   // Per-step caches, refreshed at the start of compute_forces: rotation matrices and angular velocities.
   std::vector<Eigen::Matrix3d> rotation_;
   struct PebbleCandidate {  // a near pebble pair of two clumps, this step

@@ -101,6 +101,9 @@ const ConfigFields& triaxial_config_fields();
 // its particles, check_periodic_size); a configuration read back from a checkpoint is not held to
 // rules added after it was written.
 void check_triaxial_config(const TriaxialConfig& config, bool new_run = true);
+// The number of bodies a new run of this configuration generates: `particles` when set, else 500
+// (quick) or what fills paper_box^3 once jammed at porosity 0.36 (paper).
+std::size_t triaxial_particle_count(const TriaxialConfig& config);
 nlohmann::ordered_json triaxial_config_json(const TriaxialConfig& config);
 TriaxialConfig triaxial_config_from_json(const nlohmann::json& j);
 

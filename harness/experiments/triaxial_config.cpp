@@ -135,6 +135,16 @@ const ConfigFields& triaxial_config_fields() {
   return fields;
 }
 
+std::size_t triaxial_particle_count(const TriaxialConfig& c) {
+  double mean_volume = 0.0, total = 0.0;
+  for (const ParticleKind& k : c.kinds) {
+    mean_volume += k.number_fraction * volume(semi_axes_eq5(k.shape));
+    total += k.number_fraction;
+  }
+  if (!(total > 0.0 && mean_volume > 0.0)) return c.particles > 0 ? c.particles : (c.scale == TriaxialScale::quick ? 500 : 0);
+  return default_particles(c, mean_volume / total);
+}
+
 void check_triaxial_config(const TriaxialConfig& c, bool new_run) {
   if (c.kinds.empty()) throw InputError("triaxial: the sample has no particle kinds");
   for (const ParticleKind& k : c.kinds) {

@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# The campaigns of issue 13 (docs/validation.md): Shape1-5 and Size1-5, three replicates each, in the
+# periodic cell, at 500 particles (the size at which Shape1 stopped moving: docs/campaign/size_study),
+# to 25 % axial strain. One command per campaign:
+#
+#   scripts/campaigns.sh dense   [OUT]   compaction at friction 0 (the densest jammed samples)
+#   scripts/campaigns.sh article [OUT]   compaction at friction 0.1 (the article's preparation)
+#
+# OUT defaults to campaign_<name>. A campaign continues where it stopped when run again (each run
+# resumes from its checkpoint; finished runs are kept). One run at a time on one thread
+# (--jobs 1 --threads 1), so that a 2-core machine keeps a core free; JOBS and THREADS override.
+# Then the table and figures (scripts/plot_campaign.py) are copied to docs/campaign/<name>/.
+# HARNESS overrides the executable (default build/bin/harness).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+harness="${HARNESS:-build/bin/harness}"
+name="${1:-}"
+case "$name" in
+  dense) friction=0 ;;
+  article) friction=0.1 ;;
+  *) echo "usage: scripts/campaigns.sh dense|article [OUT]" >&2; exit 2 ;;
+esac
+out="${2:-campaign_$name}"
+[ -x "$harness" ] || { echo "campaigns.sh: harness '$harness' not found (build it, or set HARNESS)" >&2; exit 2; }
+"$harness" campaign --particles 500 --prep-friction "$friction" --boundary periodic --replicates 3 \
+  --jobs "${JOBS:-1}" --threads "${THREADS:-1}" --no-plots --out "$out"
+/usr/bin/python3 scripts/plot_campaign.py "$out"  # Debian's python3-matplotlib
+mkdir -p "docs/campaign/$name"
+cp "$out"/campaign.md "$out"/campaign.json "$out"/campaign_*.png "docs/campaign/$name/"
