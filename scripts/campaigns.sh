@@ -26,4 +26,6 @@ out="${2:-campaign_$name}"
   --jobs "${JOBS:-1}" --threads "${THREADS:-1}" --no-plots --out "$out"
 /usr/bin/python3 scripts/plot_campaign.py "$out"  # Debian's python3-matplotlib
 mkdir -p "docs/campaign/$name"
-cp "$out"/campaign.md "$out"/campaign.json "$out"/campaign_*.png "docs/campaign/$name/"
+cp "$out"/campaign.md "$out"/campaign.json "docs/campaign/$name/"
+shopt -s nullglob  # the figures, where matplotlib made them
+for figure in "$out"/campaign_*.png; do cp "$figure" "docs/campaign/$name/"; done

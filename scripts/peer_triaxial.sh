@@ -33,6 +33,7 @@ for seed in "${seeds[@]}"; do
   dir="$out/n${particles}_seed$seed"
   if [ ! -f "$dir/summary.json" ] || [ ! -f "$dir/shearing_start.data" ]; then
     echo "peer_triaxial.sh: seed $seed, $particles particles: harness"
+    rm -f "$dir"/peer_*.json "$dir"/lammps_*.log  # a new sample: LAMMPS results of another one go
     "$harness" triaxial --sample Shape1 --particles "$particles" --prep-friction 0 --boundary periodic --convention hertz \
     --seed "$seed" --threads 1 --no-vtu --no-plots --no-progress --overwrite --out "$dir" > "$dir.harness.log"
   fi

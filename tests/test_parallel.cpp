@@ -3,6 +3,7 @@
 // threads, with the specialised kernels switched off, or on either path, ends in the same state bit for bit
 // (the whole saved state: positions, orientations, momenta, every contact's frame and its model's
 // history, written as shortest round-trip doubles). Also a settled bed for `harness bench bed`.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
@@ -163,6 +164,61 @@ TEST_CASE("skipping separated pairs gives the bits of testing every pair every s
     skipping.threads = 2;
     CHECK(run(shape, skipping) == expected);
   }
+}
+
+namespace {
+
+// Two bodies, one fast: its state after `steps` steps of dt, and how many pair tests were skipped.
+struct PairRun {
+  std::string state;
+  std::uint64_t skipped = 0;
+  std::size_t peak_contacts = 0;
+};
+PairRun pair_run(const ShapeParameters& shape_a, const Eigen::Vector3d& velocity_a, const Eigen::Vector3d& spin_a,
+                 const ShapeParameters& shape_b, const Eigen::Vector3d& centre_b, double dt, int steps, bool skip) {
+  const host::ModelPtr prototype = library().create_checked_instance();
+  engine::Scene scene(*prototype, Material{}, Convention::paper);
+  scene.settings.skip_separated = skip;
+  scene.bodies.add(shape_a, 2500.0, Eigen::Vector3d::Zero());
+  scene.bodies.add(shape_b, 2500.0, centre_b);
+  scene.bodies.velocity[0] = velocity_a;
+  scene.bodies.set_angular_velocity(0, spin_a);
+  scene.initialise(dt);
+  PairRun out;
+  for (int k = 0; k < steps; ++k) {
+    scene.step(dt);
+    out.peak_contacts = std::max(out.peak_contacts, scene.active_contacts());
+  }
+  out.state = scene.save_state().dump();
+  out.skipped = scene.skipped_pair_tests();
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("skipping separated pairs: a fast approach and a spinning tip are caught in time") {
+  // A P3 body (semi-axes 2.5, 2.5, 5 mm; long axis z) 1 mm from a P3 neighbour's side along x, coming
+  // at 5 m/s: 1,750 of the 2,000 steps of 1e-7 s before they meet can be skipped (the gap less the
+  // 125 um margin, at 0.5 um a step). A travel bound even a few times too small would skip past the
+  // first touch: the states would differ (or the overlap limit would stop the run).
+  const ShapeParameters p3{0.5, 0.25, 0.0063}, sphere{1.0, 1.0, 0.004};
+  const SemiAxes p3_axes = semi_axes_eq5(p3);
+  const Eigen::Vector3d side(2.0 * p3_axes.a + 1e-3, 0.0, 0.0);
+  const PairRun skipped = pair_run(p3, Eigen::Vector3d(5.0, 0.0, 0.0), Eigen::Vector3d::Zero(), p3, side, 1e-7, 3000, true);
+  const PairRun every = pair_run(p3, Eigen::Vector3d(5.0, 0.0, 0.0), Eigen::Vector3d::Zero(), p3, side, 1e-7, 3000, false);
+  CHECK(skipped.peak_contacts == 1);  // they met
+  CHECK(skipped.skipped > 1000);
+  CHECK(every.skipped == 0);
+  CHECK(skipped.state == every.state);
+  // The P3 body spinning at 300 1/s about y, at rest otherwise: its 5 mm tip sweeps through x, where a
+  // 2 mm sphere sits 40 um inside its reach (at x = 5 mm + 2 mm - 40 um). Only the rotation brings
+  // the tip there (1.5 m/s): the travel bound's rotation term must end the skip in time.
+  const Eigen::Vector3d beside(p3_axes.c + 2e-3 - 40e-6, 0.0, 0.0);
+  const PairRun spun = pair_run(p3, Eigen::Vector3d::Zero(), Eigen::Vector3d(0.0, 300.0, 0.0), sphere, beside, 1e-6, 6000, true);
+  const PairRun spun_every = pair_run(p3, Eigen::Vector3d::Zero(), Eigen::Vector3d(0.0, 300.0, 0.0), sphere, beside, 1e-6, 6000, false);
+  CHECK(spun.peak_contacts == 1);
+  CHECK(spun.skipped > 100);
+  CHECK(spun.state == spun_every.state);
 }
 
 TEST_CASE("bench bed: a small bed settles in the box, is cached, and is timed") {

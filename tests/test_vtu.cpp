@@ -358,7 +358,9 @@ TEST_CASE("periodic VTU: bodies drawn with their images across faces, contacts t
   CHECK(array_values(cell_text, "connectivity") == std::vector<double>{0, 1, 2, 3, 4, 5, 6, 7});
   const std::vector<double> corners = array_values(cell_text, "Points");
   REQUIRE(corners.size() == 24);
-  CHECK(std::vector<double>(corners.begin() + 18, corners.end()) == std::vector<double>{length, length, length, 0, length, length});
+  // VTK_HEXAHEDRON: the base (z = 0) counter-clockwise seen from +z, then the top above it.
+  const double l = length;
+  CHECK(corners == std::vector<double>{0, 0, 0, l, 0, 0, l, l, 0, 0, l, 0, 0, 0, l, l, 0, l, l, l, l, 0, l, l});
   CHECK(array_values(cell_text, "strain_rate") == std::vector<double>{0.5, 0.5, -1.0});
   CHECK(array_values(cell_text, "TIME") == std::vector<double>{0.125});
   CHECK_FALSE(dir.has_temporary_files());

@@ -257,15 +257,24 @@ void Scene::compute_forces(double dt) {
     spheres_only_ = bodies.axes[i].is_sphere() && bodies.clump[i] < 0;
   // Skipping separated pairs: the bodies' travel (see scene.h), advanced from the last step's
   // positions and rotation matrices, or started afresh (every pair tested this step).
+  // A change of the detection margin (reach_ below) restarts it too: the skips' cell caps hold it.
   const bool track = settings.skip_separated && !spheres_only_;
-  const bool advance = track && travel_valid_ && travel_.size() == n;
-  if (!advance) {
+  const bool margin_changed = reach_.size() != n || reach_margin_ != settings.detection_margin;
+  const bool advance = track && travel_valid_ && travel_.size() == n && !margin_changed;
+  if (!track) {
+    if (travel_valid_ || !travel_.empty()) {  // once, when tracking stops: nothing per step
+      travel_.clear();
+      travel_position_.clear();
+      pair_skip_limit_.clear();
+    }
+    travel_valid_ = false;
+  } else if (!advance) {
     travel_.assign(n, 0.0);
     travel_position_ = bodies.position;
     cell_travel_ = 0.0;
     travel_lengths_ = cell ? cell->lengths : Eigen::Vector3d::Zero();
     pair_skip_limit_.clear();  // body_pairs refills it with -inf: test every pair
-    travel_valid_ = track;
+    travel_valid_ = true;
   } else if (cell) {
     cell_travel_ += (cell->lengths - travel_lengths_).norm();
     travel_lengths_ = cell->lengths;
@@ -358,8 +367,11 @@ void Scene::body_pairs() {
     }
     pair_skip_limit_.clear();
   }
-  if (pair_skip_limit_.size() != pairs.size()) pair_skip_limit_.assign(pairs.size(), -std::numeric_limits<double>::infinity());
   const bool skipping = travel_valid_;
+  if (skipping && pair_skip_limit_.size() != pairs.size())
+    pair_skip_limit_.assign(pairs.size(), -std::numeric_limits<double>::infinity());
+  for (std::uint64_t& count : skipped_per_thread_) count = 0;
+  skipped_per_thread_.resize(static_cast<std::size_t>(threads), 0);
   // A pair found apart with a lower bound `clearance` of its bodies' distance: skipped until the
   // bodies could have travelled that far (scene.h, pair_skip_limit_).
   const auto skip_until_near = [&](std::size_t p, std::uint32_t a, std::uint32_t b, const Eigen::Vector3d& r,
@@ -377,7 +389,10 @@ void Scene::body_pairs() {
     const double margin = detection_margin(std::min(bodies.axes[a].shortest(), bodies.axes[b].shortest()));
     const double bounding = bodies.bounding_radius[a] + bodies.bounding_radius[b];
     // Still too far to have come within the margin since found apart (the guard: round-off).
-    if (skipping && travel_[a] + travel_[b] + cell_travel_ < pair_skip_limit_[p] - margin - 1e-6 * bounding) return;
+    if (skipping && travel_[a] + travel_[b] + cell_travel_ < pair_skip_limit_[p] - margin - 1e-6 * bounding) {
+      ++skipped_per_thread_[static_cast<std::size_t>(thread_index())];
+      return;
+    }
     const double reach = bounding + margin;
     const Eigen::Vector3d centre_b = image_of(b, a);  // b itself without a periodic cell
     const Eigen::Vector3d r = centre_b - bodies.position[a];
@@ -413,6 +428,7 @@ void Scene::body_pairs() {
     }
     pair_update(table_.records()[existing], g);
   });
+  for (const std::uint64_t count : skipped_per_thread_) skipped_pair_tests_ += count;
   // New contacts in pair order, whichever thread found them.
   std::vector<FreshPair>& fresh_pairs = fresh_pairs_.front();
   for (std::size_t t = 1; t < fresh_pairs_.size(); ++t)

@@ -129,6 +129,8 @@ class Scene {
   double slip_energy() const;
   double strain_energy() const;  // stored in the current contacts
   std::uint64_t neighbour_list_rebuilds() const { return broad_phase_.rebuilds(); }
+  // Pair tests left out so far because the pair was known to be apart (settings.skip_separated).
+  std::uint64_t skipped_pair_tests() const { return skipped_pair_tests_; }
   // Wall-clock seconds spent in each stage of the steps so far (bench bed reports them).
   struct StageSeconds {
     double detect = 0.0;      // caches, broad and narrow phase, staging (bodies and walls)
@@ -236,14 +238,20 @@ class Scene {
   //   the narrow phase, whose gap is the distance between two surface points and never below the
   //   true distance, would report them apart: the pair is skipped with no bit changed. In a cell,
   //   g is capped so that the pair's nearest image cannot change within the skip.
-  // - Reset (every pair tested) on a new list, a restore, a change of body count, or when the
-  //   scene held only spheres (no rotation matrices kept).
+  // - Reset (every pair tested) on a new list, a restore, a change of body count or of the
+  //   detection margin; not kept while the scene holds only spheres (no rotation matrices).
+  // - Assumes a body's shape (axes, bounding radius) does not change while the body count stays
+  //   (nothing changes them after Bodies::add; reach_ assumes the same).
+  // - Exact in results, not in failures: a skipped pair is never handed to the narrow phase, so a
+  //   pair far apart whose iteration would not have converged (EngineError) is not reported.
   std::vector<double> travel_;
   std::vector<Eigen::Vector3d> travel_position_;  // each body's centre when travel_ was last advanced
   double cell_travel_ = 0.0;
   Eigen::Vector3d travel_lengths_ = Eigen::Vector3d::Zero();
   bool travel_valid_ = false;
   std::vector<double> pair_skip_limit_;
+  std::vector<std::uint64_t> skipped_per_thread_;  // this pass's skips, per thread (no shared counter)
+  std::uint64_t skipped_pair_tests_ = 0;
   // Advances travel_ (rotation_ still holds the last step's matrices); called in compute_forces.
   void advance_travel(std::size_t i, const Eigen::Matrix3d& rotation);
   // Per-step caches, refreshed at the start of compute_forces: rotation matrices and angular velocities.

@@ -77,7 +77,7 @@ void TriaxialRun::generate() {
   }
   mean_volume /= total_fraction;
   mean_diameter /= total_fraction;
-  const std::size_t count = default_particles(config_, mean_volume);
+  const std::size_t count = triaxial_particle_count(config_);
   const double solid = static_cast<double>(count) * mean_volume;
   const double side = std::cbrt(solid / config_.initial_solid_fraction);
   RandomPackConfig pack;
