@@ -127,17 +127,22 @@ class Campaign:
                 cache[key] = None
         return cache[key]
 
+    def _dir(self, name, run):
+        """A sample that shares another's runs (Size3 = Shape3: "runs_of") reads them there."""
+        owner = self.samples.get(name, {}).get("runs_of")
+        return run_dir(self.root, owner if isinstance(owner, str) and owner else name, run)
+
     def history(self, name, run):
-        d = run_dir(self.root, name, run)
+        d = self._dir(name, run)
         h = self._load(self._history, d, tx.read_history, os.path.join(d, "history.csv"))
         return tx.shearing_rows(h) if h is not None else None
 
     def summary(self, name, run):
-        d = run_dir(self.root, name, run)
+        d = self._dir(name, run)
         return self._load(self._summary, d, tx.read_json, os.path.join(d, "summary.json"))
 
     def contacts_end(self, name, run):
-        d = run_dir(self.root, name, run)
+        d = self._dir(name, run)
         return self._load(self._contacts, d, tx.read_contacts, os.path.join(d, "contacts_end.csv"))
 
 
