@@ -215,9 +215,13 @@ CampaignReport run_campaign(const CampaignConfig& config) {
     if (it == running.end()) continue;
     ++finished;
     const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    // Exit 130 after the campaign's own SIGTERM: the run wrote its checkpoint and continues next time.
+    const bool paused = stopping && WIFEXITED(status) && WEXITSTATUS(status) == 130;
     std::cerr << fmt::format("campaign: [{}/{}] {} replicate {} {}\n", finished, total, campaign_samples()[it->second.sample],
                it->second.replicate + 1,
-               ok ? "done" : fmt::format("FAILED (exit {}; see its log.txt)", WIFEXITED(status) ? WEXITSTATUS(status) : -1));
+               ok       ? "done"
+               : paused ? std::string("interrupted (checkpoint written; it continues when the campaign is run again)")
+                        : fmt::format("FAILED (exit {}; see its log.txt)", WIFEXITED(status) ? WEXITSTATUS(status) : -1));
     running.erase(it);
   }
   CampaignReport report = campaign_report(config);
