@@ -37,8 +37,10 @@ void to_json(BasicJson& j, const StageRecord& s) {
                 {"steps", s.steps},
                 {"unbalanced_force_ratio", s.unbalanced_force_ratio},
                 {"porosity", s.porosity},
-                {"mean_stress", s.mean_stress},
-                {"porosity_interior", s.porosity_interior ? BasicJson(*s.porosity_interior) : BasicJson(nullptr)}};
+                {"mean_stress", s.mean_stress}};
+  // Absent, not null, where there was no interior region (a walled box too small for one): a
+  // written null means a non-finite number (the checkpoint fuzzer's invariant).
+  if (s.porosity_interior) j["porosity_interior"] = *s.porosity_interior;
 }
 // Checked: steps a non-negative integer within the budget, every number finite and in its range,
 // refusals InputError (NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE's reader checks no range). A JSON
