@@ -506,7 +506,8 @@ void mutate(nlohmann::json& root, const nlohmann::json& original, hertzmorph::fu
 // (their reproducers are seeds, corpus/fuzz_json_inputs/regression_R*): R1 a payload that is not an
 // object, a "kind" that is not a string or a missing part escaped as nlohmann's exceptions; R2 five,
 // seven or reordered walls were accepted (five then read past the end of Scene::walls); R3 the run's
-// material was read without its ranges (friction -1 resumed).
+// material was read without its ranges (friction -1 resumed); R4 a stage with no interior region
+// (a walled box too small for one) wrote its porosity_interior as null, which reads as non-finite.
 
 // The numbers of a written checkpoint are finite (a non-finite one is written as null) and the
 // restored state is a valid one: each body's semi-axes and mass > 0, its pose and momenta finite,
