@@ -74,7 +74,7 @@ void check_periodic_size(const TriaxialConfig& c) {
   }
   mean_volume /= total;
   constexpr double kDensest = 0.74, kReach = 4.3;
-  const double count = static_cast<double>(default_particles(c, mean_volume));
+  const double count = static_cast<double>(triaxial_particle_count(c));
   const double smallest = std::cbrt(count * mean_volume / kDensest) * (1.0 - c.final_axial_strain);
   const double needed = kReach * longest;
   if (smallest >= needed) return;
