@@ -70,6 +70,9 @@ LawCoefficients derive_law_coefficients(const ModelProperties& p) {
   k.shear_modulus = shear.shear_modulus;
   k.shear_poisson_ratio = shear.poisson_ratio;
   k.shear_stiffness_prefactor = shear_stiffness_prefactor_eq21(shear.shear_modulus, shear.poisson_ratio);
+  if (p.convention != Convention::elliptic)
+    k.shear_stiffness_overlap_prefactor =
+        shear_stiffness_overlap_prefactor_eq21(p.convention, k.shear_stiffness_prefactor, k.effective_modulus);
   k.normal_timestep_factor = dashpot_timestep_factor(p.normal_damping_ratio);
   k.shear_timestep_factor = dashpot_timestep_factor(p.shear_damping_ratio);
   k.friction = p.friction;
@@ -127,14 +130,21 @@ void circular_hertz(const LawCoefficients& k, double curvature_1, double curvatu
     throw InputError("contact curvature: the two ends' curvature sums add to " + format_number(curvature_1 + curvature_2) +
                      " 1/m; valid range is (0, inf) (two flat ends have no effective radius)");
   r.effective_radius = effective_radius_eq13(curvature_1, curvature_2);
-  r.hertz_force = hertz_normal_force_eq15(k.convention, k.effective_modulus, r.effective_radius, r.overlap);
+  const CircularHertzMindlin law = circular_hertz_mindlin(k.convention, k.effective_modulus,
+                                                          k.shear_stiffness_overlap_prefactor, r.effective_radius, r.overlap);
+  r.hertz_force = law.hertz_force;
+  r.normal_stiffness = law.normal_stiffness;
+  r.shear_stiffness = law.shear_stiffness;
+}
+
+void elliptic_stiffnesses(const LawCoefficients& k, ContactResults& r) {
+  r.normal_stiffness = normal_stiffness_eq18(k.effective_modulus, r.effective_radius, r.overlap);
+  r.shear_stiffness = shear_stiffness_eq21(k.shear_stiffness_prefactor, r.effective_radius, r.hertz_force);
 }
 
 void mindlin_step(const LawCoefficients& k, double gap, const Eigen::Vector3d& du, double effective_mass,
                   double timestep, bool can_fail, bool energy_tracking, ContactResults& r, ContactEnergies& e) {
   const Eigen::Vector2d shear_increment = du.tail<2>();
-  r.normal_stiffness = normal_stiffness_eq18(k.effective_modulus, r.effective_radius, r.overlap);
-  r.shear_stiffness = shear_stiffness_eq21(k.shear_stiffness_prefactor, r.effective_radius, r.hertz_force);
 
   // Dashpots (Eqs 19, 26) cost nothing when their ratio is zero.
   r.normal_dashpot_force = 0.0;

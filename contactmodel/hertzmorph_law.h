@@ -68,11 +68,15 @@ double end_curvature_sum(const LawCoefficients::End& coefficients, int end, cons
 void check_law_motion(const LawCoefficients& k, const Eigen::Vector3d& increment, double effective_mass,
                       double timestep);
 
-// Eqs 13 and 15 (conventions paper and hertz): R_m and the Hertz force from the two ends'
-// curvature sums, for r.overlap (set by the caller).
+// Eqs 13, 15, 18 and 21 (conventions paper and hertz): R_m from the two ends' curvature sums, then
+// the Hertz force and both stiffnesses for r.overlap (set by the caller), from one square root
+// (force_law.h, circular_hertz_mindlin).
 void circular_hertz(const LawCoefficients& k, double curvature_sum_1, double curvature_sum_2, ContactResults& r);
 
-// The rest of a step once r holds the overlap, R_m and the Hertz force (Eqs 18-26): stiffnesses,
+// Eqs 18 and 21 for the `elliptic` convention, once r holds the overlap, R_m and the Hertz force.
+void elliptic_stiffnesses(const LawCoefficients& k, ContactResults& r);
+
+// The rest of a step once r holds the overlap, R_m, the Hertz force and the stiffnesses (Eqs 19-26):
 // dashpots, the shear update from r's previous shear force, the timestep stiffness and, when
 // tracking, the energies e. Then the results' finiteness: throws InputError (naming the first
 // non-finite result) before anything is committed by the caller.

@@ -265,6 +265,7 @@ bool HertzMorphModel::forceDisplacementLaw(ContactState& state, double timestep)
     r.effective_radius = 2.0 * contact.equivalent_radius;  // in Eq 13's scale: R for equal spheres
     r.hertz_force = contact.force;
     r.eccentricity_squared = contact.eccentricity_squared;
+    elliptic_stiffnesses(k, r);
   } else {
     circular_hertz(k, curvature_sum(k.end[0], 0, state.end1), curvature_sum(k.end[1], 1, state.end2), r);
   }

@@ -21,6 +21,7 @@ std::string key_of(const plugin::LawCoefficients& k) {
   key.reserve(24 * sizeof(double));
   append(key, static_cast<double>(k.convention));
   for (double v : {k.effective_modulus, k.shear_modulus, k.shear_poisson_ratio, k.shear_stiffness_prefactor,
+                   k.shear_stiffness_overlap_prefactor,
                    k.normal_timestep_factor, k.shear_timestep_factor, k.friction, k.normal_damping_ratio,
                    k.shear_damping_ratio, k.reference_gap, static_cast<double>(k.dashpot_mode)})
     append(key, v);

@@ -1,18 +1,31 @@
 #include "engine/integrator.h"
 
 #include "engine/parallel.h"
+#include "hertzmorph/rotation.h"
 
 namespace hertzmorph::engine {
 namespace {
 
-// Rotation about body axis k by omega_k * tau, with omega_k from the current orientation.
-void rotate_about_body_axis(Eigen::Quaterniond& q, const Eigen::Vector3d& angular_momentum,
+// One turn of the splitting: about body axis k by theta = omega_k tau, omega_k = L_body[k] / I_k.
+// The orientation becomes q (cos theta/2 + sin theta/2 e_k), the quaternion product written out for
+// a turn with one axis component; the world-frame L is constant during a free turn, so its body-frame
+// components turn by -theta about e_k (a plane rotation of the other two). Carrying L_body through
+// the five turns replaces five full rotations of L by q with one.
+void rotate_about_body_axis(Eigen::Quaterniond& q, Eigen::Vector3d& angular_momentum_body,
                             const Eigen::Vector3d& inertia, int k, double tau) {
-  const double omega_k = (q.conjugate() * angular_momentum)[k] / inertia[k];
-  const double half = 0.5 * omega_k * tau;
-  Eigen::Quaterniond turn(std::cos(half), 0.0, 0.0, 0.0);
-  turn.vec()[k] = std::sin(half);
-  q = q * turn;
+  const double half = 0.5 * angular_momentum_body[k] / inertia[k] * tau;
+  double co = 1.0, si = 0.0;
+  small_angle_cos_sin(half, co, si);
+  const int i = (k + 1) % 3, j = (k + 2) % 3;
+  const double w = q.w(), vk = q.vec()[k], vi = q.vec()[i], vj = q.vec()[j];
+  q.w() = co * w - si * vk;
+  q.vec()[k] = co * vk + si * w;
+  q.vec()[i] = co * vi + si * vj;
+  q.vec()[j] = co * vj - si * vi;
+  const double cos_full = co * co - si * si, sin_full = 2.0 * si * co;
+  const double li = angular_momentum_body[i], lj = angular_momentum_body[j];
+  angular_momentum_body[i] = cos_full * li + sin_full * lj;
+  angular_momentum_body[j] = cos_full * lj - sin_full * li;
 }
 
 }  // namespace
@@ -31,11 +44,12 @@ Eigen::Quaterniond free_rotation(const Eigen::Quaterniond& orientation, const Ei
     return (turn * orientation).normalized();
   }
   Eigen::Quaterniond q = orientation;
-  rotate_about_body_axis(q, angular_momentum, inertia, 0, 0.5 * step);
-  rotate_about_body_axis(q, angular_momentum, inertia, 1, 0.5 * step);
-  rotate_about_body_axis(q, angular_momentum, inertia, 2, step);
-  rotate_about_body_axis(q, angular_momentum, inertia, 1, 0.5 * step);
-  rotate_about_body_axis(q, angular_momentum, inertia, 0, 0.5 * step);
+  Eigen::Vector3d body = orientation.conjugate() * angular_momentum;  // R^T L
+  rotate_about_body_axis(q, body, inertia, 0, 0.5 * step);
+  rotate_about_body_axis(q, body, inertia, 1, 0.5 * step);
+  rotate_about_body_axis(q, body, inertia, 2, step);
+  rotate_about_body_axis(q, body, inertia, 1, 0.5 * step);
+  rotate_about_body_axis(q, body, inertia, 0, 0.5 * step);
   return q.normalized();
 }
 

@@ -22,7 +22,7 @@
 
 namespace hertzmorph::plugin {
 
-inline constexpr int kBatchLawVersion = 1;
+inline constexpr int kBatchLawVersion = 2;
 inline constexpr const char* kGetBatchLawSymbol = "getBatchLaw";
 
 // What the law of one contact needs from its model's properties, derived once when they change
@@ -34,6 +34,7 @@ struct LawCoefficients {
   double shear_modulus = 0.0;              // G_e, Eq 22 (Pa)
   double shear_poisson_ratio = 0.0;        // nu_e, Eq 22
   double shear_stiffness_prefactor = 0.0;  // Eq 21's material part
+  double shear_stiffness_overlap_prefactor = 0.0;  // Eq 21 with Eq 15 (paper, hertz): k_s / (R_m delta)^(1/2), N/m^2
   double normal_timestep_factor = 1.0, shear_timestep_factor = 1.0;  // dashpot_timestep_factor(beta)
   double friction = 0.0;
   double normal_damping_ratio = 0.0, shear_damping_ratio = 0.0;

@@ -99,6 +99,33 @@ inline double shear_stiffness_eq21(double shear_modulus, double poisson_ratio, d
                               hertz_force);
 }
 
+// Eqs 15, 18 and 21 of a circular contact (`paper`, `hertz`) from one square root. With
+// root = (R_m delta_n)^(1/2): Eq 15 is F = (4/3) E_e c root delta_n with c = (R/R_m)^(1/2) (1 under
+// `paper`, 1/sqrt(2) under `hertz`); Eq 18 is k_n = E_e sqrt(2) root; and Eq 15 put into Eq 21's
+// (R_m F)^(1/3) = ((4/3) E_e c)^(1/3) root gives k_s = Q root with Q = P ((4/3) E_e c)^(1/3), a
+// material constant (shear_stiffness_overlap_prefactor_eq21). Algebraically the functions above; it
+// saves two square roots and the cube root of every law step.
+inline double hertz_radius_factor(Convention convention) {
+  return convention == Convention::paper ? 1.0 : std::sqrt(0.5);  // (R / R_m)^(1/2)
+}
+inline double shear_stiffness_overlap_prefactor_eq21(Convention convention, double stiffness_prefactor,
+                                                     double effective_modulus) {
+  return stiffness_prefactor * std::cbrt(4.0 / 3.0 * effective_modulus * hertz_radius_factor(convention));
+}
+struct CircularHertzMindlin {
+  double hertz_force = 0.0;      // N, Eq 15
+  double normal_stiffness = 0.0; // N/m, Eq 18
+  double shear_stiffness = 0.0;  // N/m, Eq 21
+};
+inline CircularHertzMindlin circular_hertz_mindlin(Convention convention, double effective_modulus,
+                                                   double shear_overlap_prefactor, double effective_radius,
+                                                   double overlap) {
+  if (overlap <= 0.0) return {};
+  const double root = std::sqrt(effective_radius * overlap);
+  return {4.0 / 3.0 * effective_modulus * hertz_radius_factor(convention) * root * overlap,
+          effective_modulus * std::sqrt(2.0) * root, shear_overlap_prefactor * root};
+}
+
 // Eqs 20 and 23, incrementally: F_s <- F_s - k_s du_s (the force on end 2 opposes its relative
 // shear displacement), then the Coulomb cap |F_s| <= mu F^n (slip). Shear vectors are the two
 // tangential components (s, t) in the contact's local axes.
