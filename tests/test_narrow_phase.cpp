@@ -2,7 +2,9 @@
 #include <catch2/catch.hpp>
 #include <Eigen/Geometry>
 #include <cmath>
+#include <limits>
 #include <random>
+#include <vector>
 
 #include "geometry/ellipsoid_contact.h"
 
@@ -219,5 +221,59 @@ TEST_CASE("a converged contact is the same at the default tolerance and at 1e-15
     CHECK(std::abs(usual.gap - tight.gap) <= 1e-12 * axes.c);
     CHECK((usual.normal - tight.normal).norm() <= 1e-12);
     CHECK((usual.contact_point - tight.contact_point).norm() <= 1e-12 * axes.c);
+  }
+}
+
+// The lower bound of a separated pair's distance that lets the engine skip it (scene.h,
+// pair_skip_limit_): (sqrt(S) - 1)(a_min,A + a_min,B) from the contact function S.
+TEST_CASE("separated pairs: (sqrt(S) - 1)(shortest semi-axes) never exceeds their distance") {
+  const auto bound = [](const EllipsoidPose& a, const EllipsoidPose& b) {
+    const EllipsoidContact c = ellipsoid_contact(a, b);
+    REQUIRE(c.status != ContactStatus::not_converged);
+    return (std::sqrt(c.contact_function) - 1.0) * (a.axes.shortest() + b.axes.shortest());
+  };
+  // Spheres of radii 1 and 2, centres 4 apart: S = d^2 / (R_a + R_b)^2, so the bound is the
+  // distance itself, 4 - 3 = 1.
+  CHECK(bound({{0, 0, 0}, Eigen::Matrix3d::Identity(), {1, 1, 1}}, {{0, 4, 0}, Eigen::Matrix3d::Identity(), {2, 2, 2}}) ==
+        Approx(1.0).epsilon(1e-12));
+  // Prolate spheroids (1, 1, 2) side by side along x, centres 2.5 apart: distance 0.5, and the
+  // bound is exact too (they first touch at their equators, scaled by 2.5 / 2).
+  const SemiAxes prolate{1.0, 1.0, 2.0};
+  CHECK(bound({{0, 0, 0}, Eigen::Matrix3d::Identity(), prolate}, {{2.5, 0, 0}, Eigen::Matrix3d::Identity(), prolate}) ==
+        Approx(0.5).epsilon(1e-12));
+  // Tip to tip along z, centres 4.5 apart: distance 0.5; scaled by 4.5 / 4 they touch, so the
+  // bound is (4.5 / 4 - 1)(1 + 1) = 0.25, below the distance.
+  CHECK(bound({{0, 0, 0}, Eigen::Matrix3d::Identity(), prolate}, {{0, 0, 4.5}, Eigen::Matrix3d::Identity(), prolate}) ==
+        Approx(0.25).epsilon(1e-12));
+  // Random poses: below the smallest distance between 3,000 surface points of each (which is at
+  // least the true distance).
+  std::mt19937_64 rng(20261216);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const auto random_rotation = [&] {
+    return Eigen::Quaterniond(Eigen::Vector4d(unit(rng), unit(rng), unit(rng), unit(rng)).normalized()).toRotationMatrix();
+  };
+  const auto surface = [&](const EllipsoidPose& pose) {
+    std::vector<Eigen::Vector3d> points;
+    for (int i = 0; i < 3000; ++i) {
+      Eigen::Vector3d d(unit(rng), unit(rng), unit(rng));
+      if (d.squaredNorm() > 1.0 || d.squaredNorm() < 1e-6) { --i; continue; }
+      d.normalize();
+      points.push_back(pose.position + pose.rotation * Eigen::Vector3d(pose.axes.a * d.x(), pose.axes.b * d.y(), pose.axes.c * d.z()));
+    }
+    return points;
+  };
+  for (int trial = 0; trial < 6; ++trial) {
+    const EllipsoidPose a{{0, 0, 0}, random_rotation(), {0.5, 1.0, 2.5}};
+    const EllipsoidPose b{Eigen::Vector3d(unit(rng), unit(rng), unit(rng)).normalized() * (3.0 + trial), random_rotation(),
+                          {0.4, 0.8, 1.6}};
+    const std::vector<Eigen::Vector3d> pa = surface(a), pb = surface(b);
+    double sampled = std::numeric_limits<double>::infinity();
+    for (const Eigen::Vector3d& x : pa)
+      for (const Eigen::Vector3d& y : pb) sampled = std::min(sampled, (x - y).squaredNorm());
+    sampled = std::sqrt(sampled);
+    const double lower = bound(a, b);
+    INFO("trial " << trial << ": bound " << lower << ", sampled distance " << sampled);
+    if (sampled > 0.2) CHECK(lower > 0.0);  // apart: S > 1
+    CHECK(lower <= sampled);
   }
 }

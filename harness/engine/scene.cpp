@@ -421,7 +421,17 @@ void Scene::body_pairs() {
                                               existing >= 0 ? table_.records()[existing].lambda : 0.5);
     if (g.status == geometry::ContactStatus::not_converged)
       throw EngineError(fmt::format("step {}: narrow phase did not converge for bodies {} and {}", steps_ + 1, a, b));
-    if (g.status != geometry::ContactStatus::ok || g.gap >= margin) return;
+    if (g.status != geometry::ContactStatus::ok || g.gap >= margin) {
+      // Apart. Perram-Wertheim's S at any lambda is at most mu^2, mu the scale about their centres
+      // at which the two would touch; and mu E contains E + (mu - 1) a_min (unit ball) for an
+      // ellipsoid E with shortest semi-axis a_min, so (sqrt(S) - 1)(a_min,A + a_min,B) bounds their
+      // distance from below (scene.h, pair_skip_limit_).
+      if (skipping && !spheres && g.contact_function > 1.0)
+        skip_until_near(p, a, b, r,
+                        (std::sqrt(g.contact_function) - 1.0) * (bodies.axes[a].shortest() + bodies.axes[b].shortest()),
+                        margin);
+      return;
+    }
     if (existing < 0) {
       fresh_pairs_[thread_index()].push_back({p, g});
       return;

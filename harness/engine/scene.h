@@ -232,7 +232,8 @@ class Scene {
   //   cell_travel_ likewise sums |L_new - L_old|, which bounds how far an image moved with the cell.
   // - pair_skip_limit_[p] (per pair of the broad phase's list; -inf: test it) is set when pair p
   //   is found apart by a lower bound g of the bodies' distance (bounding spheres: |r| - r_a - r_b;
-  //   the separating axis: |r| - h_a(d) - h_b(d), the projections along d = r/|r|), to
+  //   the separating axis: |r| - h_a(d) - h_b(d), the projections along d = r/|r|; the narrow
+  //   phase: (sqrt(S) - 1)(a_min,a + a_min,b) from Perram-Wertheim's S), to
   //   travel_a + travel_b + cell_travel_ + g. While the sum of travels stays below the limit minus
   //   the detection margin (and a round-off guard), the bodies are more than the margin apart, so
   //   the narrow phase, whose gap is the distance between two surface points and never below the
