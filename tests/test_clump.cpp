@@ -58,6 +58,23 @@ TEST_CASE("bubble pack: end pebbles match the tips, error falls with the number 
   CHECK(geometry::bubble_pack(p3, static_cast<int>(fine.pebbles.size()) - 1).surface_error_max > 0.01);
 }
 
+TEST_CASE("bubble pack of a sphere: one pebble, the sphere itself, however many are asked for") {
+  // The medial axis of a sphere of radius R is its centre, so every pebble would be the sphere
+  // itself: 20 coincident pebbles would make 400 pebble contacts (400 times the force) per pair.
+  const SemiAxes sphere{3.15e-3, 3.15e-3, 3.15e-3};
+  for (int asked : {1, 2, 20}) {
+    const geometry::ClumpTemplate clump = geometry::bubble_pack(sphere, asked);
+    INFO("asked for " << asked);
+    CHECK(clump.spheres_requested == asked);
+    REQUIRE(clump.pebbles.size() == 1);
+    CHECK(clump.pebbles[0].radius == 3.15e-3);
+    CHECK(clump.pebbles[0].centre.norm() == 0.0);
+    CHECK(clump.surface_error_max < 1e-12);
+  }
+  // A spheroid only slightly prolate keeps its N pebbles (its medial axis is a segment).
+  CHECK(geometry::bubble_pack({3.0e-3, 3.0e-3, 3.3e-3}, 5).pebbles.size() == 5);
+}
+
 TEST_CASE("two-particle test with clumps: tips exact; side by side with the pebble's curvature") {
   const host::PluginLibrary library(HERTZMORPH_TEST_PLUGIN_PATH);
   const host::ModelPtr prototype = library.create_instance();

@@ -542,7 +542,7 @@ void Scene::make_clump(std::size_t i, int spheres) {
   for (std::size_t k = 0; k < clumps.size(); ++k) {
     const SemiAxes& t = clumps[k].axes;
     if (t.a == bodies.axes[i].a && t.b == bodies.axes[i].b && t.c == bodies.axes[i].c &&
-        static_cast<int>(clumps[k].pebbles.size()) == spheres) {
+        clumps[k].spheres_requested == spheres) {
       bodies.clump[i] = static_cast<std::int32_t>(k);
       return;
     }

@@ -40,6 +40,10 @@ ClumpTemplate bubble_pack(const SemiAxes& axes, int spheres) {
   const double p = lengths[(axis + 1) % 3], q = lengths[(axis + 2) % 3];
   const double tip_radius = std::min(p, q) * std::min(p, q) / length;
   const double z_max = length - tip_radius;
+  clump.spheres_requested = spheres;
+  // A sphere's medial axis is its centre: one pebble, the sphere itself, whatever was asked (N
+  // pebbles there would coincide, and two such clumps would touch at N^2 pebble contacts at once).
+  if (!(z_max > 1e-9 * length)) spheres = 1;
   for (int k = 0; k < spheres; ++k) {
     const double t = spheres == 1 ? 0.0 : -z_max + 2.0 * z_max * k / (spheres - 1);
     Eigen::Vector3d centre = Eigen::Vector3d::Zero();

@@ -5,7 +5,7 @@
 // [-z_max, z_max], each the largest sphere inscribed in the ellipsoid at its centre (closed form
 // below), with z_max = L - r_tip where r_tip = min(p, q)^2 / L is the smallest radius of curvature
 // at the tip: the end pebbles then reach the tips exactly and match the tips' sharper curvature.
-// One pebble: the centred sphere of the shortest semi-axis. Exact for spheroids' medial axis;
+// One pebble: the centred sphere of the shortest semi-axis; a sphere always gets that one pebble. Exact for spheroids' medial axis;
 // for a triaxial ellipsoid the axis chain is an approximation (its medial set is a sheet).
 #pragma once
 
@@ -23,6 +23,7 @@ struct Pebble {
 
 struct ClumpTemplate {
   SemiAxes axes{0.0, 0.0, 0.0};
+  int spheres_requested = 0;  // what bubble_pack was asked for; a sphere gets one pebble whatever it is
   std::vector<Pebble> pebbles;
   // Distance from the ellipsoid's surface in to the clump's surface, over 4,096 surface points,
   // relative to the equivalent radius (abc)^(1/3).
