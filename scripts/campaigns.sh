@@ -8,6 +8,8 @@
 #   scripts/campaigns.sh dense50 [OUT]   the large-strain subset: Shape1 and Shape3 as `dense`, to 50 %
 #                                        (Shape5 at 500 particles is too short a periodic cell at 50 %:
 #                                        its minimum image needs at least 1,022)
+#   scripts/campaigns.sh clump   [OUT]   Shape1-5 as `article` (friction 0.1), bubble-packed clumps of 20
+#                                        pebbles on the long axis (a sphere: one pebble; docs/engine.md)
 #
 # OUT defaults to campaign_<name>. A campaign continues where it stopped when run again (each run
 # resumes from its checkpoint; finished runs are kept). One run at a time on one thread
@@ -23,7 +25,8 @@ case "$name" in
   dense) friction=0 ;;
   article) friction=0.1 ;;
   dense50) friction=0; extra=(--samples Shape1,Shape3 --strain 0.5) ;;
-  *) echo "usage: scripts/campaigns.sh dense|article|dense50 [OUT]" >&2; exit 2 ;;
+  clump) friction=0.1; extra=(--samples Shape1,Shape2,Shape3,Shape4,Shape5 --geometry clump --spheres 20) ;;
+  *) echo "usage: scripts/campaigns.sh dense|article|dense50|clump [OUT]" >&2; exit 2 ;;
 esac
 out="${2:-campaign_$name}"
 [ -x "$harness" ] || { echo "campaigns.sh: harness '$harness' not found (build it, or set HARNESS)" >&2; exit 2; }
