@@ -30,6 +30,7 @@ add_library(harness_core STATIC
   engine/batch_store.cpp
   engine/contact_table.cpp
   engine/scene.cpp
+  engine/scene_clumps.cpp
   engine/timestep.cpp
   engine/scene_state.cpp
   analysis/micromechanics.cpp
