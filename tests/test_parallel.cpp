@@ -135,11 +135,11 @@ TEST_CASE("the plugin's batch law and PFC's per-contact calls give the same bits
 }
 
 TEST_CASE("culled pebble pairs give the bits of testing all pebble pairs") {
-  // 64 clumps of 20 pebbles (P3) and of 7 (a sphere's clump: 7 pebbles on a line too), and 2 threads:
-  // the pebble line's cut (Scene::clump_pair) leaves out only pairs that cannot touch, and the
-  // contacts it keeps are made in the same (pebble, pebble) order.
-  const ShapeParameters p3{0.5, 0.25, 0.0063}, p1{1.0, 1.0, 0.0063};
-  for (const auto& [shape, spheres] : {std::pair{p3, 20}, std::pair{p1, 7}}) {
+  // 64 clumps of 20 pebbles (P3), of 7 (P2) and spheres (one pebble whatever is asked), and 2
+  // threads: the bounding-sphere test and the pebble line's cut (Scene::clump_pair) leave out only
+  // pairs that cannot touch, and the contacts kept are made in the same (pebble, pebble) order.
+  const ShapeParameters p3{0.5, 0.25, 0.0063}, p2{0.67, 0.44, 0.0063}, p1{1.0, 1.0, 0.0063};
+  for (const auto& [shape, spheres] : {std::pair{p3, 20}, std::pair{p2, 7}, std::pair{p1, 7}}) {
     Run culled, all;
     culled.clump_spheres = all.clump_spheres = spheres;
     all.cull_pebbles = false;

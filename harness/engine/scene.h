@@ -259,6 +259,7 @@ class Scene {
   std::vector<Eigen::Matrix3d> rotation_;
   struct PebbleCandidate {  // a near pebble pair of two clumps, this step
     std::int32_t i, j;
+    std::int64_t existing;  // its contact's index in the table, -1: none yet
     double gap, stiffness;
     Eigen::Vector3d normal, centre_a;
   };

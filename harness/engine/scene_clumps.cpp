@@ -36,6 +36,15 @@ void Scene::clump_pair(std::uint32_t a, std::uint32_t b) {
   const geometry::ClumpTemplate& tb = clumps[bodies.clump[b]];
   const Eigen::Vector3d centre_b = image_of(b, a);  // b itself without a periodic cell
   candidates_.clear();
+  // Every pebble lies inside its body's bounding sphere (|c_i| + r_i <= the longest semi-axis), and
+  // a pebble margin is at most the margin of the larger shortest semi-axis: bounding spheres apart
+  // by more than that leave no pebble pair within reach (the 1e-9 slack: the rounding of the tests
+  // below). Exact: nothing would be found. Part of the culling (cull_pebbles off: every pebble pair
+  // is tested, the reference the culling's test compares with).
+  const double pair_reach = (bodies.bounding_radius[a] + bodies.bounding_radius[b] +
+                             detection_margin(std::max(bodies.axes[a].shortest(), bodies.axes[b].shortest()))) *
+                            (1.0 + 1e-9);
+  if (settings.cull_pebbles && (centre_b - bodies.position[a]).squaredNorm() > pair_reach * pair_reach) return;
   double stiffness_sum = 0.0;
   while (pebble_axes_.size() < clumps.size()) pebble_axes_.push_back(geometry::pebble_axis(clumps[pebble_axes_.size()]));
   const geometry::PebbleAxis& line = pebble_axes_[bodies.clump[b]];
@@ -73,7 +82,7 @@ void Scene::clump_pair(std::uint32_t a, std::uint32_t b) {
                            ? table_.timestep_stiffness(table_.records()[existing]).normal
                            : 0.0;
       stiffness_sum += k;
-      candidates_.push_back({i, j, distance - pi.radius - pj.radius, k, d / distance, ci});
+      candidates_.push_back({i, j, existing, distance - pi.radius - pj.radius, k, d / distance, ci});
     }
   }
   const std::size_t touching = static_cast<std::size_t>(std::count_if(
@@ -93,7 +102,9 @@ void Scene::clump_pair(std::uint32_t a, std::uint32_t b) {
                                                            : geometry::surface_point_along(bodies.axes[a], pi.centre, na);
       const Eigen::Vector3d sb = settings.pebble_curvature ? Eigen::Vector3d(pj.centre + pj.radius * nb)
                                                            : geometry::surface_point_along(bodies.axes[b], pj.centre, nb);
-      ContactRecord& c = find_or_create(pair_key(a, b, i, j), a, b, -1, n, i, j);
+      // Found above, or new (creation only appends, so the indices found above stay valid).
+      ContactRecord& c = candidate.existing >= 0 ? table_.records()[static_cast<std::size_t>(candidate.existing)]
+                                                 : find_or_create(pair_key(a, b, i, j), a, b, -1, n, i, j);
       stage_contact(c, gap, n, ci + (pi.radius + 0.5 * gap) * n, &sa, sb, settings.pebble_curvature ? pi.radius : 0.0,
                     settings.pebble_curvature ? pj.radius : 0.0, std::min(1.0, share));
     }
