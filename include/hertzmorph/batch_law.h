@@ -9,8 +9,10 @@
 // any of those, and read from it (load) after (creation, restore, hand-over). Both paths call the
 // same functions of the plugin for the law, so they give bit-identical results.
 //
-// Scope of version 1: models without contact moments (the host sets them to zero), whose state is
-// the results below plus three energies (strain, slip, dashpot).
+// Version 2 (version 1 lacked LawCoefficients::shear_stiffness_overlap_prefactor; a host runs the
+// per-contact path for a plugin of another version). Scope: models without contact moments (the
+// host sets them to zero), whose state is the results below plus three energies (strain, slip,
+// dashpot).
 #pragma once
 
 #include <cstddef>
