@@ -96,18 +96,16 @@ void Scene::clump_pair(std::uint32_t a, std::uint32_t b) {
     const double gap = candidate.gap;
     const double share = stiffness_sum > 0.0 ? std::max(candidate.stiffness, 1e-3 * stiffness_sum) / stiffness_sum
                                              : 1.0 / std::max<std::size_t>(1, touching);
-    {
-      const Eigen::Vector3d na = rotation_[a].transpose() * n, nb = -(rotation_[b].transpose() * n);
-      const Eigen::Vector3d sa = settings.pebble_curvature ? Eigen::Vector3d(pi.centre + pi.radius * na)
-                                                           : geometry::surface_point_along(bodies.axes[a], pi.centre, na);
-      const Eigen::Vector3d sb = settings.pebble_curvature ? Eigen::Vector3d(pj.centre + pj.radius * nb)
-                                                           : geometry::surface_point_along(bodies.axes[b], pj.centre, nb);
-      // Found above, or new (creation only appends, so the indices found above stay valid).
-      ContactRecord& c = candidate.existing >= 0 ? table_.records()[static_cast<std::size_t>(candidate.existing)]
-                                                 : find_or_create(pair_key(a, b, i, j), a, b, -1, n, i, j);
-      stage_contact(c, gap, n, ci + (pi.radius + 0.5 * gap) * n, &sa, sb, settings.pebble_curvature ? pi.radius : 0.0,
-                    settings.pebble_curvature ? pj.radius : 0.0, std::min(1.0, share));
-    }
+    const Eigen::Vector3d na = rotation_[a].transpose() * n, nb = -(rotation_[b].transpose() * n);
+    const Eigen::Vector3d sa = settings.pebble_curvature ? Eigen::Vector3d(pi.centre + pi.radius * na)
+                                                         : geometry::surface_point_along(bodies.axes[a], pi.centre, na);
+    const Eigen::Vector3d sb = settings.pebble_curvature ? Eigen::Vector3d(pj.centre + pj.radius * nb)
+                                                         : geometry::surface_point_along(bodies.axes[b], pj.centre, nb);
+    // Found above, or new (creation only appends, so the indices found above stay valid).
+    ContactRecord& c = candidate.existing >= 0 ? table_.records()[static_cast<std::size_t>(candidate.existing)]
+                                               : find_or_create(pair_key(a, b, i, j), a, b, -1, n, i, j);
+    stage_contact(c, gap, n, ci + (pi.radius + 0.5 * gap) * n, &sa, sb, settings.pebble_curvature ? pi.radius : 0.0,
+                  settings.pebble_curvature ? pj.radius : 0.0, std::min(1.0, share));
   }
 }
 

@@ -105,8 +105,8 @@ inline double shear_stiffness_eq21(double shear_modulus, double poisson_ratio, d
 // (R_m F)^(1/3) = ((4/3) E_e c)^(1/3) root gives k_s = Q root with Q = P ((4/3) E_e c)^(1/3), a
 // material constant (shear_stiffness_overlap_prefactor_eq21). Algebraically the functions above; it
 // saves two square roots and the cube root of every law step.
-inline double hertz_radius_factor(Convention convention) {
-  return convention == Convention::paper ? 1.0 : std::sqrt(0.5);  // (R / R_m)^(1/2)
+inline double hertz_radius_factor(Convention convention) {  // (R / R_m)^(1/2)
+  return std::sqrt(hertz_radius(convention, 1.0));
 }
 inline double shear_stiffness_overlap_prefactor_eq21(Convention convention, double stiffness_prefactor,
                                                      double effective_modulus) {
