@@ -36,9 +36,10 @@ struct Run {
   bool pebble_curvature = false;
   bool cull_pebbles = true;
   bool skip_separated = true;
+  double pebble_margin = engine::SceneSettings{}.pebble_margin;
   int steps = 400;
 };
-std::string run(const ShapeParameters& shape, const Run& r) {
+nlohmann::json run_state(const ShapeParameters& shape, const Run& r) {
   const host::ModelPtr prototype = library().create_checked_instance();
   engine::Scene scene(*prototype, Material{}, r.convention);
   experiments::LatticePackConfig config;
@@ -55,6 +56,7 @@ std::string run(const ShapeParameters& shape, const Run& r) {
   scene.settings.pebble_curvature = r.pebble_curvature;
   scene.settings.cull_pebbles = r.cull_pebbles;
   scene.settings.skip_separated = r.skip_separated;
+  scene.settings.pebble_margin = r.pebble_margin;
   scene.settings.energy_tracking = true;
   if (r.clump_spheres > 0)
     for (std::size_t i = 0; i < scene.bodies.size(); ++i) scene.make_clump(i, r.clump_spheres);
@@ -69,8 +71,9 @@ std::string run(const ShapeParameters& shape, const Run& r) {
   // The path asked for is the path taken (the batch law runs every convention but elliptic).
   const bool batch = r.kernel == engine::ContactKernel::batch && r.convention != Convention::elliptic;
   REQUIRE(scene.kernel() == (batch ? engine::ContactKernel::batch : engine::ContactKernel::pfc));
-  return scene.save_state().dump();
+  return scene.save_state();
 }
+std::string run(const ShapeParameters& shape, const Run& r) { return run_state(shape, r).dump(); }
 
 std::string run(const ShapeParameters& shape, int threads, bool specialise, Convention convention = Convention::paper) {
   Run r;
@@ -148,6 +151,40 @@ TEST_CASE("culled pebble pairs give the bits of testing all pebble pairs") {
     culled.threads = 2;
     CHECK(run(shape, culled) == expected);
   }
+}
+
+TEST_CASE("the pebble margin changes which inactive pebble contacts are kept, not the motion") {
+  // A pebble contact in the margin is inactive: zero force, its shear history reset (scene.h,
+  // pebble_margin). 64 clumps of 20 pebbles (P3), 400 steps, margins of 0.05 and 0.005 of the
+  // smaller pebble radius: the same contacts touch at the end, the inactive ones are fewer with the
+  // smaller margin, and the bodies move the same up to the rounding of a different contact order
+  // (positions within 1e-12 of the 6.3 mm diameter, velocities within 1e-9 of their largest).
+  const ShapeParameters p3{0.5, 0.25, 0.0063};
+  Run wide, narrow;
+  wide.clump_spheres = narrow.clump_spheres = 20;
+  wide.pebble_margin = 0.05;
+  narrow.pebble_margin = 0.005;
+  const nlohmann::json a = run_state(p3, wide), b = run_state(p3, narrow);
+  const auto count_active = [](const nlohmann::json& state) {
+    return std::count_if(state.at("contacts").begin(), state.at("contacts").end(),
+                         [](const nlohmann::json& c) { return c.at("active").get<bool>(); });
+  };
+  CHECK(count_active(a) == count_active(b));
+  CHECK(a.at("contacts").size() > b.at("contacts").size() + 100);
+  const auto& xa = a.at("bodies").at("position");
+  const auto& xb = b.at("bodies").at("position");
+  const auto& va = a.at("bodies").at("velocity");
+  const auto& vb = b.at("bodies").at("velocity");
+  REQUIRE(xa.size() == 64);
+  double position_error = 0.0, velocity_error = 0.0, speed = 0.0;
+  for (std::size_t i = 0; i < xa.size(); ++i)
+    for (int k = 0; k < 3; ++k) {
+      position_error = std::max(position_error, std::abs(xa[i][k].get<double>() - xb[i][k].get<double>()));
+      velocity_error = std::max(velocity_error, std::abs(va[i][k].get<double>() - vb[i][k].get<double>()));
+      speed = std::max(speed, std::abs(va[i][k].get<double>()));
+    }
+  CHECK(position_error < 1e-12 * 0.0063);
+  CHECK(velocity_error < 1e-9 * speed);
 }
 
 TEST_CASE("skipping separated pairs gives the bits of testing every pair every step") {

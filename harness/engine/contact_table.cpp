@@ -108,8 +108,8 @@ void ContactTable::select_kernel(ContactKernel kernel) {
 }
 
 ContactRecord* ContactTable::find(std::uint64_t key) {
-  const auto found = lookup_.find(key);
-  return found == lookup_.end() ? nullptr : &records_[found->second];
+  const std::int64_t found = lookup_.find(key);
+  return found < 0 ? nullptr : &records_[static_cast<std::size_t>(found)];
 }
 
 ContactRecord& ContactTable::create(std::uint64_t key, std::uint32_t a, std::uint32_t b, std::int32_t wall,
@@ -145,7 +145,7 @@ ContactRecord& ContactTable::create(std::uint64_t key, std::uint32_t a, std::uin
   c.needs_validate = true;  // validated with its first state (update), as PFC at creation
   records_.push_back(std::move(c));
   staged_.emplace_back();
-  lookup_[key] = records_.size() - 1;
+  lookup_.assign(key, records_.size() - 1);
   if (batch_ != nullptr) {
     store_.resize(records_.size());
     batch_load_model(records_.size() - 1);
@@ -359,7 +359,7 @@ void ContactTable::remove_stale(std::uint64_t pass, std::vector<std::int32_t>& p
       staged_[i] = staged_.back();
       if (batch_ != nullptr) store_.move(records_.size() - 1, i);
       const ContactRecord& moved = records_[i];
-      lookup_[key_of(moved)] = i;
+      lookup_.assign(key_of(moved), i);
       if (moved.pair_slot >= 0) pair_contact[moved.pair_slot] = static_cast<std::int32_t>(i);
       if (moved.wall_slot >= 0) wall_contact[moved.wall_slot] = static_cast<std::int32_t>(i);
     }
@@ -387,7 +387,7 @@ void ContactTable::rebuild_lookup() {
     records_[i].pair_slot = -1;
     records_[i].wall_slot = -1;
     records_[i].staged = false;
-    lookup_[key_of(records_[i])] = i;
+    lookup_.assign(key_of(records_[i]), i);
     if (batch_ != nullptr) {
       batch_load_model(i);
       records_[i].needs_validate = true;  // its coefficient set, at its next update

@@ -11,11 +11,11 @@
 
 #include <cstdint>
 #include <stdexcept>
-#include <unordered_map>
 #include <vector>
 
 #include "engine/batch_store.h"
 #include "engine/contact_kernel.h"
+#include "engine/key_index.h"
 #include "hertzmorph/batch_law.h"
 #include "hertzmorph/contact_model_mechanical.h"
 #include "hertzmorph/ellipsoid.h"
@@ -140,8 +140,7 @@ class ContactTable {
   // The index in records() of the contact with that key, -1 if none. Safe from many threads at once
   // while nothing is created or removed.
   std::int64_t index_of(std::uint64_t key) const {
-    const auto found = lookup_.find(key);
-    return found == lookup_.end() ? -1 : static_cast<std::int64_t>(found->second);
+    return lookup_.find(key);
   }
   // A new contact at the end of records(), its model configured and its axes set for `normal`;
   // validated with its first state at its first update (PFC validates at creation).
@@ -241,7 +240,7 @@ class ContactTable {
   ContactKernel requested_ = ContactKernel::batch;
   const plugin::BatchLaw* batch_ = nullptr;   // the plugin's batch law when the batch path runs
   mutable BatchStore store_;                  // the batch path's state (mutable: model() stores into models)
-  std::unordered_map<std::uint64_t, std::size_t> lookup_;
+  KeyIndex lookup_;
   double retired_dashpot_energy_ = 0.0, retired_slip_energy_ = 0.0;
   std::uint64_t axes_replacements_ = 0;
   std::uint64_t contact_updates_ = 0;

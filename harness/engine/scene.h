@@ -33,6 +33,13 @@ struct SceneSettings {
   double local_damping = 0.0;       // Cundall's local damping coefficient, [0, 1); off by default
   bool energy_tracking = false;
   double detection_margin = 0.05;   // a contact exists while gap < this x the smaller shortest semi-axis
+  // Pebble contacts of multi-pebble clumps exist while gap < this x the smaller pebble radius. An
+  // exact pair's margin carries the narrow phase's warm start; a pebble contact has nothing to warm
+  // start, and a contact in the margin but not touching is inactive (zero force, its shear history
+  // reset), so this margin is only the hysteresis against creating and deleting a contact at every
+  // touch. Small by default: at 0.05 nine in ten pebble contacts were inactive (docs/engine.md).
+  // One-pebble clumps (spheres) keep detection_margin, their bits those of exact spheres.
+  double pebble_margin = 0.005;
   double overlap_limit = 0.1;       // stop when an overlap exceeds this x the smaller shortest semi-axis
   // Clumps: true hands the model each pebble's curvature (PFC's default); false (the article's
   // way) the ellipsoid's curvature where the pebble's normal meets the ellipsoid.
@@ -203,6 +210,11 @@ class Scene {
   // model's activity distance (a contact must exist before its model becomes active).
   double detection_margin(double shortest) const {
     return std::max(settings.detection_margin * shortest, table_.activity_distance());
+  }
+  // A pebble pair's margin: pebble_margin for the smaller pebble radius, at least the model's activity
+  // distance; detection_margin when both pebbles are whole bodies (one-pebble clumps).
+  double pebble_detection_margin(double radius, bool whole_bodies) const {
+    return whole_bodies ? detection_margin(radius) : std::max(settings.pebble_margin * radius, table_.activity_distance());
   }
   void clump_pair(std::uint32_t a, std::uint32_t b);
   void clump_wall(std::uint32_t b, std::int32_t w);

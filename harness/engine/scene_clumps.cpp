@@ -37,12 +37,16 @@ void Scene::clump_pair(std::uint32_t a, std::uint32_t b) {
   const Eigen::Vector3d centre_b = image_of(b, a);  // b itself without a periodic cell
   candidates_.clear();
   // Every pebble lies inside its body's bounding sphere (|c_i| + r_i <= the longest semi-axis), and
-  // a pebble margin is at most the margin of the larger shortest semi-axis: bounding spheres apart
+  // a pebble margin is at most the margin of the larger shortest semi-axis (a pebble's radius is at
+  // most its body's shortest semi-axis), either kind of margin: bounding spheres apart
   // by more than that leave no pebble pair within reach (the 1e-9 slack: the rounding of the tests
   // below). Exact: nothing would be found. Part of the culling (cull_pebbles off: every pebble pair
   // is tested, the reference the culling's test compares with).
+  const bool whole_bodies = ta.pebbles.size() == 1 && tb.pebbles.size() == 1;
+  const double longest_shortest = std::max(bodies.axes[a].shortest(), bodies.axes[b].shortest());
   const double pair_reach = (bodies.bounding_radius[a] + bodies.bounding_radius[b] +
-                             detection_margin(std::max(bodies.axes[a].shortest(), bodies.axes[b].shortest()))) *
+                             std::max(detection_margin(longest_shortest),
+                                      pebble_detection_margin(longest_shortest, false))) *
                             (1.0 + 1e-9);
   if (settings.cull_pebbles && (centre_b - bodies.position[a]).squaredNorm() > pair_reach * pair_reach) return;
   double stiffness_sum = 0.0;
@@ -50,29 +54,45 @@ void Scene::clump_pair(std::uint32_t a, std::uint32_t b) {
   const geometry::PebbleAxis& line = pebble_axes_[bodies.clump[b]];
   const bool cull = settings.cull_pebbles && line.axis >= 0;
   const std::int32_t count_b = static_cast<std::int32_t>(tb.pebbles.size());
+  // a's pebbles in b's body frame: local_i = offset + turn c_i. Used only to cut pebble pairs, with a
+  // relative slack of 1e-9 against the rounding, far wider than the difference to the global-frame
+  // values below; every pair that passes is computed in the global frame, so the contacts and
+  // their bits are those of testing every pair there.
+  const Eigen::Matrix3d turn = rotation_[b].transpose() * rotation_[a];
+  const Eigen::Vector3d offset = rotation_[b].transpose() * (bodies.position[a] - centre_b);
   for (std::int32_t i = 0; i < static_cast<std::int32_t>(ta.pebbles.size()); ++i) {
     const geometry::Pebble& pi = ta.pebbles[i];
-    const Eigen::Vector3d ci = bodies.position[a] + rotation_[a] * pi.centre;
+    const Eigen::Vector3d local = offset + turn * pi.centre;
     std::int32_t first = 0, last = count_b;  // the pebbles of b to test: [first, last)
     if (cull) {
-      // Pebble j of b is within reach only if |t_j - s| <= |d| <= r_i + r_j + margin <= reach, s
-      // the coordinate of pebble i along b's pebble line (the margin grows with the radius); and
-      // the distance of pebble i from that line is at most the reach too. The 1e-9 relative slack
-      // keeps the cut wider than the rounding of the test below, so no pair it passes is cut.
-      const Eigen::Vector3d local = rotation_[b].transpose() * (ci - centre_b);
-      const double reach = (pi.radius + line.radius_max + detection_margin(line.radius_max)) * (1.0 + 1e-9);
+      // Pebble j of b (centre t_j on b's pebble line) is within reach of pebble i (at s along the
+      // line, h from it) only if (t_j - s)^2 + h^2 = |d|^2 <= (r_i + r_j + margin)^2 <= reach^2
+      // (the margin grows with the radius): h <= reach, and t_j within s +- sqrt(reach^2 - h^2).
+      const double reach = (pi.radius + line.radius_max + pebble_detection_margin(line.radius_max, whole_bodies)) * (1.0 + 1e-9);
       const double along = local[line.axis];
-      if (local.squaredNorm() - along * along > reach * reach) continue;
-      first = static_cast<std::int32_t>(std::lower_bound(line.coordinate.begin(), line.coordinate.end(), along - reach) -
+      const double h2 = local[(line.axis + 1) % 3] * local[(line.axis + 1) % 3] + local[(line.axis + 2) % 3] * local[(line.axis + 2) % 3];
+      if (h2 > reach * reach) continue;
+      const double window = std::sqrt(reach * reach - h2);
+      first = static_cast<std::int32_t>(std::lower_bound(line.coordinate.begin(), line.coordinate.end(), along - window) -
                                         line.coordinate.begin());
-      last = static_cast<std::int32_t>(std::upper_bound(line.coordinate.begin(), line.coordinate.end(), along + reach) -
+      last = static_cast<std::int32_t>(std::upper_bound(line.coordinate.begin(), line.coordinate.end(), along + window) -
                                        line.coordinate.begin());
     }
+    bool have_centre = false;
+    Eigen::Vector3d ci;  // pebble i's centre, global frame (when a pair passes the cut)
     for (std::int32_t j = first; j < last; ++j) {
       const geometry::Pebble& pj = tb.pebbles[j];
-      const Eigen::Vector3d d = centre_b + rotation_[b] * pj.centre - ci;
-      const double margin = detection_margin(std::min(pi.radius, pj.radius));
+      const double margin = pebble_detection_margin(std::min(pi.radius, pj.radius), whole_bodies);
       const double reach = pi.radius + pj.radius + margin;
+      if (settings.cull_pebbles) {
+        const double cut = reach * (1.0 + 1e-9);
+        if ((pj.centre - local).squaredNorm() > cut * cut) continue;
+      }
+      if (!have_centre) {
+        ci = bodies.position[a] + rotation_[a] * pi.centre;
+        have_centre = true;
+      }
+      const Eigen::Vector3d d = centre_b + rotation_[b] * pj.centre - ci;
       const double distance2 = d.squaredNorm();
       if (distance2 > reach * reach) continue;
       const double distance = std::sqrt(distance2);
@@ -118,7 +138,7 @@ void Scene::clump_wall(std::uint32_t b, std::int32_t w) {
     const geometry::Pebble& p = t.pebbles[j];
     const Eigen::Vector3d centre = bodies.position[b] + rotation_[b] * p.centre;
     const double gap = (centre - wall.point).dot(wall.normal) - p.radius;
-    if (gap >= detection_margin(p.radius)) continue;
+    if (gap >= pebble_detection_margin(p.radius, t.pebbles.size() == 1)) continue;
     const Eigen::Vector3d surface = settings.pebble_curvature
                                         ? Eigen::Vector3d(p.centre + p.radius * n_body)
                                         : geometry::surface_point_along(bodies.axes[b], p.centre, n_body);

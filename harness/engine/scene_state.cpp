@@ -229,6 +229,7 @@ Json Scene::save_state() const {
             {"local_damping", settings.local_damping},
             {"energy_tracking", settings.energy_tracking},
             {"detection_margin", settings.detection_margin},
+            {"pebble_margin", settings.pebble_margin},
             {"overlap_limit", settings.overlap_limit},
             {"pebble_curvature", settings.pebble_curvature}}},
           {"time", time_},
@@ -282,6 +283,10 @@ void Scene::restore_state(const Json& state) {
     restored_settings.local_damping = real(s.at("local_damping"), "settings.local_damping", closed_open(0.0, 1.0));
     restored_settings.energy_tracking = boolean(s.at("energy_tracking"), "settings.energy_tracking");
     restored_settings.detection_margin = real(s.at("detection_margin"), "settings.detection_margin", non_negative());
+    // Absent from checkpoints before it: those runs used detection_margin for pebbles too.
+    restored_settings.pebble_margin = s.contains("pebble_margin")
+                                          ? real(s.at("pebble_margin"), "settings.pebble_margin", non_negative())
+                                          : restored_settings.detection_margin;
     restored_settings.overlap_limit = real(s.at("overlap_limit"), "settings.overlap_limit", positive());
     restored_settings.pebble_curvature = boolean(s.at("pebble_curvature"), "settings.pebble_curvature");
     restored_settings.kernel = settings.kernel;  // the host's choice of path, not part of the state
