@@ -10,6 +10,10 @@
 #                                        its minimum image needs at least 1,022)
 #   scripts/campaigns.sh clump   [OUT]   Shape1-5 as `article` (friction 0.1), bubble-packed clumps of 20
 #                                        pebbles on the long axis (a sphere: one pebble; docs/engine.md)
+#   scripts/campaigns.sh clump150 [OUT]  Shape2-4 as `clump`, each shape's fewest pebbles whose neighbours
+#                                        meet at a ridge of at least 150 degrees (PFC's bubble-pack
+#                                        smoothness; Shape2 5, Shape3 8, Shape4 13; Shape5 would be 19,
+#                                        next to `clump`'s 20 at 153 degrees)
 #
 # OUT defaults to campaign_<name>. A campaign continues where it stopped when run again (each run
 # resumes from its checkpoint; finished runs are kept). One run at a time on one thread
@@ -26,7 +30,8 @@ case "$name" in
   article) friction=0.1 ;;
   dense50) friction=0; extra=(--samples Shape1,Shape3 --strain 0.5) ;;
   clump) friction=0.1; extra=(--samples Shape1,Shape2,Shape3,Shape4,Shape5 --geometry clump --spheres 20) ;;
-  *) echo "usage: scripts/campaigns.sh dense|article|dense50|clump [OUT]" >&2; exit 2 ;;
+  clump150) friction=0.1; extra=(--samples Shape2,Shape3,Shape4 --geometry clump --clump-ridge-angle 150) ;;
+  *) echo "usage: scripts/campaigns.sh dense|article|dense50|clump|clump150 [OUT]" >&2; exit 2 ;;
 esac
 out="${2:-campaign_$name}"
 [ -x "$harness" ] || { echo "campaigns.sh: harness '$harness' not found (build it, or set HARNESS)" >&2; exit 2; }

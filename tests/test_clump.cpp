@@ -58,6 +58,33 @@ TEST_CASE("bubble pack: end pebbles match the tips, error falls with the number 
   CHECK(geometry::bubble_pack(p3, static_cast<int>(fine.pebbles.size()) - 1).surface_error_max > 0.01);
 }
 
+TEST_CASE("ridge angle between pebbles, and the pebble count of a bubble pack of that smoothness") {
+  // Two equal pebbles of radius r: centres r apart meet where the normals are 60 degrees apart
+  // (an equilateral triangle), a ridge of 120; r sqrt(2) apart, 90 apart: a ridge of 90; 2r apart
+  // they only touch (0); one inside the other, no ridge (180).
+  const geometry::Pebble unit{Eigen::Vector3d::Zero(), 1.0};
+  CHECK(geometry::ridge_angle(unit, {Eigen::Vector3d(0, 0, 1.0), 1.0}) == Approx(120.0));
+  CHECK(geometry::ridge_angle(unit, {Eigen::Vector3d(0, std::sqrt(2.0), 0), 1.0}) == Approx(90.0));
+  CHECK(geometry::ridge_angle(unit, {Eigen::Vector3d(2.5, 0, 0), 1.0}) == 0.0);
+  CHECK(geometry::ridge_angle(unit, {Eigen::Vector3d(0.1, 0, 0), 0.5}) == 180.0);
+  // P3 (a = b, c = 2a; take a = 1): tip radius a^2/c = 0.5, pebbles on [-1.5, 1.5]. The sharpest
+  // ridge is between the end pebble (z 1.5, r 0.5) and its neighbour at z = 1.5 - 3/(N - 1), whose
+  // inscribed radius is r^2 = 1 - z*^2/4 + (z* - z)^2 with z* = 4z/3.
+  //   N = 7: z = 1.0, r^2 = 1 - 4/9 + 1/9 = 2/3; cos = (0.25 + 2/3 - 0.25)/(2 0.5 0.8165) = 0.8165:
+  //          normals 35.26 degrees apart, ridge 144.74.
+  //   N = 8: z = 1.07143, r^2 = 0.617347; cos = (0.25 + 0.617347 - 0.183673)/0.785714 = 0.870130:
+  //          29.53 apart, ridge 150.47.
+  const SemiAxes p3{1.0, 1.0, 2.0};
+  CHECK(geometry::bubble_pack(p3, 7).ridge_angle_min == Approx(144.74).margin(0.01));
+  CHECK(geometry::bubble_pack(p3, 8).ridge_angle_min == Approx(150.47).margin(0.01));
+  CHECK(geometry::pebbles_for_ridge_angle(p3, 150.0) == 8);
+  CHECK(geometry::pebbles_for_ridge_angle({3e-3, 3e-3, 6e-3}, 150.0) == 8);  // scale-free
+  CHECK(geometry::pebbles_for_ridge_angle({3e-3, 3e-3, 3e-3}, 179.0) == 1);  // a sphere
+  CHECK(geometry::bubble_pack(p3, 1).ridge_angle_min == 180.0);
+  CHECK_THROWS_WITH(geometry::pebbles_for_ridge_angle(p3, 180.0), Catch::Contains("clump ridge angle"));
+  CHECK_THROWS_WITH(geometry::pebbles_for_ridge_angle(p3, 179.9, 40), Catch::Contains("not reached with 40 pebbles"));
+}
+
 TEST_CASE("bubble pack of a sphere: one pebble, the sphere itself, however many are asked for") {
   // The medial axis of a sphere of radius R is its centre, so every pebble would be the sphere
   // itself: 20 coincident pebbles would make 400 pebble contacts (400 times the force) per pair.

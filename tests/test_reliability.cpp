@@ -283,6 +283,11 @@ TEST_CASE("class 3: a checkpoint copied from another run is refused in this run'
   other_plugin["hash"] = "0123456789abcdef";
   CHECK_THAT(refusal([&] { experiments::resume_triaxial(*prototype, a, nullptr, 0, false, 1, other_plugin); }),
              Catch::Contains("began with the plugin") && Catch::Contains("0123456789abcdef"));
+  // A stop step the checkpoint (at step 200) has reached is refused: it would never be reached.
+  for (std::uint64_t stop : {100u, 200u})
+    CHECK_THAT(refusal([&] { experiments::resume_triaxial(*prototype, a, nullptr, stop, false, 1, library.identity().to_json()); }),
+               Catch::Contains(fmt::format("--stop-at-step = {}", stop)) && Catch::Contains("at step 200 already") &&
+                   Catch::Contains("valid values are above 200"));
   // Its own checkpoint resumes.
   CHECK(experiments::resume_triaxial(*prototype, a, nullptr, 0, false, 1, library.identity().to_json()).completed);
 }

@@ -595,5 +595,18 @@ TEST_CASE("campaign report: the selected samples' runs, their mean and sd, and a
   CHECK_THROWS_WITH(experiments::run_campaign(config),
                     Catch::Contains("Shape1/rep1/summary.json is a run with preparation friction 0") &&
                         Catch::Contains("asks for 0.1"));
+  // A campaign of clumps by ridge angle asks each sample for its own pebble count: these runs are
+  // exact ellipsoids (clump_spheres 0), so a count of 8 for Shape1 is refused in the same way.
+  config.prep_friction = 0.0;
+  config.clump_ridge_angle = 150.0;
+  config.clump_spheres_of["Shape1"] = 8;
+  CHECK(experiments::sample_clump_spheres(config, "Shape1") == 8);
+  CHECK(experiments::sample_clump_spheres(config, "Shape2") == 0);  // not resolved: clump_spheres
+  CHECK_THROWS_WITH(experiments::run_campaign(config),
+                    Catch::Contains("is a run with pebbles per clump 0") && Catch::Contains("asks for 8"));
+  (void)experiments::campaign_report(config);
+  const auto rewritten = nlohmann::json::parse(read(config.out_dir + "/campaign.json"));
+  CHECK(rewritten.at("clump_ridge_angle") == 150.0);
+  CHECK(rewritten.at("samples").at(0).at("clump_spheres") == 8);
   std::filesystem::remove_all(config.out_dir);
 }

@@ -8,6 +8,7 @@
 
 #include "experiments/campaign.h"
 #include "experiments/triaxial.h"
+#include "geometry/clump.h"
 #include "hertzmorph/input_error.h"
 #include "host/plugin_library.h"
 #include "io/inputs.h"
@@ -331,6 +332,10 @@ CLI::App* add_campaign_command(CLI::App& app, CampaignOptions& o, Paths& paths) 
   add_convention_option(c, o.convention);
   c->add_option("--geometry", o.geometry, "exact or clump")->check(CLI::IsMember({"exact", "clump"}))->capture_default_str();
   add_field_option(c, flags, run, "clump_spheres", o.spheres, "pebbles per clump")->capture_default_str();
+  c->add_option("--clump-ridge-angle", o.clump_ridge_angle,
+                "degrees, 0 < angle < 180: each sample's clumps get the fewest pebbles whose neighbours meet at a ridge "
+                "of at least this angle (PFC's bubble-pack smoothness; replaces --spheres; 0: use --spheres)")
+      ->capture_default_str();
   add_field_option(c, flags, run, "final_axial_strain", o.final_strain, "final axial strain")->capture_default_str();
   add_field_option(c, flags, run, "particles", o.particles, "particles per sample (0: from the scale)")->capture_default_str();
   add_field_option(c, flags, run, "max_stage_steps", o.max_stage_steps, "step cap per preparation stage (0: the scale's)")
@@ -363,6 +368,11 @@ int run_campaign(const Paths& paths, const CampaignOptions& o, const char* self)
   config.out_dir = o.out_dir;
   config.convention = o.convention;
   config.clump_spheres = o.geometry == "clump" ? o.spheres : 0;
+  if (o.clump_ridge_angle != 0.0) {
+    require("--clump-ridge-angle", o.clump_ridge_angle, open_open(0.0, 180.0, "degrees"));
+    if (o.geometry != "clump") throw InputError("--clump-ridge-angle needs --geometry clump");
+    config.clump_ridge_angle = o.clump_ridge_angle;
+  }
   config.final_axial_strain = o.final_strain;
   config.max_stage_steps = o.max_stage_steps;
   config.particles = o.particles;
@@ -389,7 +399,10 @@ int run_campaign(const Paths& paths, const CampaignOptions& o, const char* self)
     run.seed = experiments::campaign_seed(config.seed, k, 0);
     run.material = material;
     run.convention = *parse_convention(config.convention);
-    run.clump_spheres = config.clump_spheres;
+    if (config.clump_ridge_angle > 0.0)  // the same count for every size of a shape: the angle is scale-free
+      config.clump_spheres_of[name] =
+          geometry::pebbles_for_ridge_angle(semi_axes_eq5(run.kinds.at(0).shape), config.clump_ridge_angle);
+    run.clump_spheres = experiments::sample_clump_spheres(config, name);
     run.final_axial_strain = config.final_axial_strain;
     run.max_stage_steps = config.max_stage_steps;
     run.boundary = config.boundary == "walls" ? experiments::TriaxialBoundary::walls : experiments::TriaxialBoundary::periodic;

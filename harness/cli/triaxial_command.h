@@ -35,6 +35,7 @@ struct CampaignOptions {
   std::vector<std::string> samples;  // empty: all ten
   double prep_friction = 0.1;
   int replicates = 3, jobs = 0, spheres = 20, threads = 0;
+  double clump_ridge_angle = 0.0;  // degrees; > 0: each sample's pebble count from it (--geometry clump)
   std::uint64_t seed = 1;
   double final_strain = 0.25;
   std::uint64_t max_stage_steps = 0;

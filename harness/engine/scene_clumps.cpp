@@ -60,6 +60,7 @@ void Scene::clump_pair(std::uint32_t a, std::uint32_t b) {
   // their bits are those of testing every pair there.
   const Eigen::Matrix3d turn = rotation_[b].transpose() * rotation_[a];
   const Eigen::Vector3d offset = rotation_[b].transpose() * (bodies.position[a] - centre_b);
+  const double line_margin = cull ? pebble_detection_margin(line.radius_max, whole_bodies) : 0.0;
   for (std::int32_t i = 0; i < static_cast<std::int32_t>(ta.pebbles.size()); ++i) {
     const geometry::Pebble& pi = ta.pebbles[i];
     const Eigen::Vector3d local = offset + turn * pi.centre;
@@ -68,7 +69,7 @@ void Scene::clump_pair(std::uint32_t a, std::uint32_t b) {
       // Pebble j of b (centre t_j on b's pebble line) is within reach of pebble i (at s along the
       // line, h from it) only if (t_j - s)^2 + h^2 = |d|^2 <= (r_i + r_j + margin)^2 <= reach^2
       // (the margin grows with the radius): h <= reach, and t_j within s +- sqrt(reach^2 - h^2).
-      const double reach = (pi.radius + line.radius_max + pebble_detection_margin(line.radius_max, whole_bodies)) * (1.0 + 1e-9);
+      const double reach = (pi.radius + line.radius_max + line_margin) * (1.0 + 1e-9);
       const double along = local[line.axis];
       const double h2 = local[(line.axis + 1) % 3] * local[(line.axis + 1) % 3] + local[(line.axis + 2) % 3] * local[(line.axis + 2) % 3];
       if (h2 > reach * reach) continue;

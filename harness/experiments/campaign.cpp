@@ -54,7 +54,8 @@ std::vector<std::string> run_arguments(const CampaignConfig& c, std::size_t s, i
                                 "--convention", c.convention, "--strain", fmt::format("{}", c.final_axial_strain),
                                 "--boundary", c.boundary, "--prep-friction", fmt::format("{}", c.prep_friction),
                                 "--no-vtu", "--no-plots", "--no-progress", "--overwrite", "--threads", threads};  // no checkpoint: a fresh run
-  if (c.clump_spheres > 0) a.insert(a.end(), {"--geometry", "clump", "--spheres", std::to_string(c.clump_spheres)});
+  const int spheres = sample_clump_spheres(c, canonical(c, sample));
+  if (spheres > 0) a.insert(a.end(), {"--geometry", "clump", "--spheres", std::to_string(spheres)});
   if (c.max_stage_steps > 0) a.insert(a.end(), {"--max-stage-steps", std::to_string(c.max_stage_steps)});
   if (c.particles > 0) a.insert(a.end(), {"--particles", std::to_string(c.particles)});
   if (!c.paths.model.empty()) a.insert(a.end(), {"--model", c.paths.model});
@@ -66,7 +67,7 @@ std::vector<std::string> run_arguments(const CampaignConfig& c, std::size_t s, i
 // A finished run in the campaign's directory must be a run of this campaign's settings: continuing
 // an old directory with other settings (a walled campaign with the periodic default, another
 // preparation friction or strain) would mix them in one table under this campaign's header.
-void check_finished_run(const CampaignConfig& c, const std::string& dir) {
+void check_finished_run(const CampaignConfig& c, const std::string& sample, const std::string& dir) {
   const std::string path = dir + "/summary.json";
   nlohmann::json inputs;
   try {
@@ -85,7 +86,7 @@ void check_finished_run(const CampaignConfig& c, const std::string& dir) {
       {"final axial strain", fmt::format("{}", inputs.value("final_axial_strain", -1.0)), fmt::format("{}", c.final_axial_strain)},
       {"scale", inputs.value("scale", std::string()), c.scale},
       {"convention", inputs.value("convention", std::string()), c.convention},
-      {"pebbles per clump", fmt::format("{}", inputs.value("clump_spheres", -1)), fmt::format("{}", c.clump_spheres)},
+      {"pebbles per clump", fmt::format("{}", inputs.value("clump_spheres", -1)), fmt::format("{}", sample_clump_spheres(c, sample))},
       {"particles", fmt::format("{}", inputs.value("particles", std::size_t{0})), fmt::format("{}", c.particles)},
   };
   for (const Setting& s : settings)
@@ -158,6 +159,11 @@ void check_campaign_samples(const std::vector<std::string>& samples) {
     }
 }
 
+int sample_clump_spheres(const CampaignConfig& config, const std::string& sample) {
+  const auto it = config.clump_spheres_of.find(sample);
+  return it != config.clump_spheres_of.end() ? it->second : config.clump_spheres;
+}
+
 bool campaign_selects(const CampaignConfig& config, const std::string& name) {
   return config.samples.empty() || std::find(config.samples.begin(), config.samples.end(), name) != config.samples.end();
 }
@@ -182,7 +188,7 @@ CampaignReport run_campaign(const CampaignConfig& config) {
     for (int r = 0; r < config.replicates; ++r) {
       const std::string dir = run_dir(config, campaign_samples()[s], r);
       if (std::filesystem::exists(dir + "/summary.json"))
-        check_finished_run(config, dir);  // before anything is launched
+        check_finished_run(config, campaign_samples()[s], dir);  // before anything is launched
       else
         todo.push_back({s, r});
     }
@@ -296,7 +302,8 @@ CampaignReport campaign_report(const CampaignConfig& config) {
                        {"stress_concentration_factor_article", kArticleKmor[s]},
                        {"strong_contact_percent", stat_json(sst)}, {"mean_contact_force", stat_json(sf)},
                        {"final_fabric_anisotropy", stat_json(sd)}, {"wall_time", stat_json(sw)},
-                       {"critical_state_levelled_runs", levelled}});
+                       {"critical_state_levelled_runs", levelled},
+                       {"clump_spheres", sample_clump_spheres(config, canonical(config, name))}});
     const bool have = !sample_info.is_null();
     const std::string shared = canonical(config, name) != name ? fmt::format(" (= {})", canonical(config, name)) : "";
     table += fmt::format("| {}{} | {} | {} | {} | {} | {} | {} | {} | {} | {:.2f} | {} | {} | {:.2f} | {} | {} | {} |\n", name, shared,
@@ -309,10 +316,18 @@ CampaignReport campaign_report(const CampaignConfig& config) {
   }
   auto ratio = [&](std::size_t a, std::size_t b) { return peak_means[a] > 0.0 ? peak_means[b] / peak_means[a] : 0.0; };
   const double shape_trend = ratio(0, 4), size_trend = ratio(5, 9);
+  std::string geometry_name = config.clump_spheres > 0 ? fmt::format("clumps of {}", config.clump_spheres) : "exact";
+  if (config.clump_ridge_angle > 0.0) {
+    geometry_name = fmt::format("clumps of ridge angle {}° (pebbles:", config.clump_ridge_angle);
+    for (const std::string& name : campaign_samples())
+      if (campaign_selects(config, name) && config.clump_spheres_of.count(name))
+        geometry_name += fmt::format(" {} {}", name, config.clump_spheres_of.at(name));
+    geometry_name += ")";
+  }
   std::string md = fmt::format("# Triaxial campaign, scale {}, {} replicate(s) per sample, convention {}, geometry {}, "
                                "boundary {}, preparation friction {}, to {} % axial strain\n\n",
                                config.scale, config.replicates, config.convention,
-                               config.clump_spheres > 0 ? fmt::format("clumps of {}", config.clump_spheres) : "exact",
+                               geometry_name,
                                config.boundary, config.prep_friction, 100.0 * config.final_axial_strain);
   md += fmt::format("{} of {} runs completed. Values are mean ± standard deviation over the replicates.\n\n", report.completed,
                     report.runs);
@@ -324,7 +339,8 @@ CampaignReport campaign_report(const CampaignConfig& config) {
                     shown(shape_trend), shown(size_trend));
   report.markdown = md;
   report.json = {{"scale", config.scale}, {"replicates", config.replicates}, {"convention", config.convention},
-                 {"clump_spheres", config.clump_spheres}, {"base_seed", config.seed},
+                 {"clump_spheres", config.clump_spheres}, {"clump_ridge_angle", config.clump_ridge_angle},
+                 {"base_seed", config.seed},
                  {"final_axial_strain", config.final_axial_strain}, {"boundary", config.boundary},
                  {"prep_friction", config.prep_friction}, {"particles", config.particles},
                  {"selected_samples", config.samples.empty() ? OrderedJson(campaign_samples()) : OrderedJson(config.samples)},

@@ -23,7 +23,12 @@ struct CampaignConfig {
   std::uint64_t seed = 1;
   std::string out_dir = "campaign";
   std::string convention = "paper";
-  int clump_spheres = 0;
+  int clump_spheres = 0;               // > 0: every sample's bodies are clumps of this many pebbles
+  // > 0 (degrees): clumps whose pebble count is each sample's fewest with this ridge angle between
+  // neighbouring pebbles (geometry::pebbles_for_ridge_angle, PFC's bubble-pack smoothness), resolved
+  // per sample into clump_spheres_of before the campaign runs; clump_spheres is then not used.
+  double clump_ridge_angle = 0.0;
+  std::map<std::string, int> clump_spheres_of;  // sample name -> pebbles (with clump_ridge_angle)
   double final_axial_strain = 0.25;
   std::uint64_t max_stage_steps = 0;
   std::size_t particles = 0;
@@ -42,6 +47,9 @@ struct CampaignConfig {
 
 // The campaign's own numbers (replicates, jobs); each run's are triaxial_config_fields().
 const ConfigFields& campaign_config_fields();
+
+// The pebbles per clump of a sample's runs (clump_spheres_of, else clump_spheres); 0: exact ellipsoids.
+int sample_clump_spheres(const CampaignConfig& config, const std::string& sample);
 
 // Shape1..Shape5, Size1..Size5.
 const std::vector<std::string>& campaign_samples();

@@ -95,6 +95,12 @@ TriaxialOutcome resume_triaxial(const plugin::ContactModelMechanical& prototype,
   } else {
     run.write_identity();  // a directory from before run.json, or a run moved on its own
   }
+  // The run stops when its step count reaches stop_at_step: one the checkpoint has passed would
+  // never be reached (the run would go on to the end instead of stopping).
+  if (stop_at_step > 0 && stop_at_step <= run.steps())
+    throw InputError(fmt::format("--stop-at-step = {}: checkpoint {}/checkpoint.hmc is at step {} already; valid "
+                                 "values are above {} (or 0: run to the end)",
+                                 stop_at_step, out_dir, run.steps(), run.steps()));
   return run.run(interrupt);
 }
 

@@ -32,6 +32,8 @@ class TriaxialRun {
   Json identity() const;
   // Writes run.json (a new run's identity) into the run directory.
   void write_identity() const;
+  // The steps the scene has taken (a restored run: the checkpoint's).
+  std::uint64_t steps() const { return scene_.steps(); }
 
  private:
   void begin_stage(int stage);

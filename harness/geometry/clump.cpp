@@ -66,6 +66,8 @@ ClumpTemplate bubble_pack(const SemiAxes& axes, int spheres) {
     }
   }
   clump.surface_error_mean = sum / (rings * around);
+  for (std::size_t k = 1; k < clump.pebbles.size(); ++k)
+    clump.ridge_angle_min = std::min(clump.ridge_angle_min, ridge_angle(clump.pebbles[k - 1], clump.pebbles[k]));
   return clump;
 }
 
@@ -92,6 +94,28 @@ Eigen::Vector3d surface_point_along(const SemiAxes& axes, const Eigen::Vector3d&
   double t = 0.0;
   if (!ray_to_surface(axes, inside, direction, t)) t = 0.0;  // cannot miss from inside; round-off guard
   return inside + t * direction;
+}
+
+double ridge_angle(const Pebble& first, const Pebble& second) {
+  const double d2 = (second.centre - first.centre).squaredNorm();
+  const double r1 = first.radius, r2 = second.radius;
+  const double cosine = std::clamp((r1 * r1 + r2 * r2 - d2) / (2.0 * r1 * r2), -1.0, 1.0);
+  return 180.0 - std::acos(cosine) * 180.0 / kPi;
+}
+
+int pebbles_for_ridge_angle(const SemiAxes& axes, double angle, int max_spheres) {
+  require("clump ridge angle", angle, open_open(0.0, 180.0));
+  double reached = 0.0;
+  // From two: one pebble has no ridge but leaves an elongated body's ends out (a sphere gets one
+  // pebble from bubble_pack whatever is asked).
+  for (int n = 2; n <= max_spheres; ++n) {
+    const ClumpTemplate clump = bubble_pack(axes, n);
+    if (clump.ridge_angle_min >= angle) return static_cast<int>(clump.pebbles.size());
+    reached = std::max(reached, clump.ridge_angle_min);
+  }
+  throw InputError("clump ridge angle " + format_number(angle) + " degrees is not reached with " +
+                   std::to_string(max_spheres) + " pebbles (reached " + format_number(reached) +
+                   " degrees); valid angles are below that");
 }
 
 ClumpTemplate bubble_pack_to_error(const SemiAxes& axes, double target, int max_spheres) {

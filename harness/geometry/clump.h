@@ -29,7 +29,17 @@ struct ClumpTemplate {
   // relative to the equivalent radius (abc)^(1/3).
   double surface_error_max = 0.0;
   double surface_error_mean = 0.0;
+  // The sharpest ridge between neighbouring pebbles (ridge_angle of each consecutive pair), degrees:
+  // 180 is a smooth surface (one pebble, or each inside its neighbour), 0 pebbles that do not touch.
+  double ridge_angle_min = 180.0;
 };
+
+// The angle of the ridge where two overlapping pebbles' surfaces meet, degrees: 180 minus the angle
+// between their outward normals on the intersection circle, cos(normals) = (r1^2 + r2^2 - d^2) /
+// (2 r1 r2) for centres d apart. 180: no ridge (one sphere inside the other); 0: they do not touch.
+// The smoothness PFC's bubble pack controls with its `distance` parameter (an angle in degrees, 0 to
+// 180, larger is smoother: Taghavi 2011), read here as this ridge angle.
+double ridge_angle(const Pebble& first, const Pebble& second);
 
 // A clump's pebbles as a sorted line, for culling pebble pairs (Scene::clump_pair): when every
 // pebble centre lies on one body axis in ascending order (bubble_pack's do), a pebble of another
@@ -52,6 +62,11 @@ ClumpTemplate bubble_pack(const SemiAxes& axes, int spheres);
 // leaves the surface: the ellipsoid's surface point "at" a pebble's contact (the article's way of
 // giving a clump the ellipsoid's curvature).
 Eigen::Vector3d surface_point_along(const SemiAxes& axes, const Eigen::Vector3d& inside, const Eigen::Vector3d& direction);
+
+// The fewest pebbles (up to max_spheres) whose ridge_angle_min is at least angle (degrees, in
+// (0, 180)): the pebble count of a bubble pack of that smoothness. Depends on the shape only, not on
+// the size (the ridge angle is scale-free). At least 2 (one pebble has no ridge, and no ends); a sphere: 1.
+int pebbles_for_ridge_angle(const SemiAxes& axes, double angle, int max_spheres = 400);
 
 // The fewest pebbles (up to max_spheres) whose surface_error_max is at most target.
 ClumpTemplate bubble_pack_to_error(const SemiAxes& axes, double target, int max_spheres = 200);
