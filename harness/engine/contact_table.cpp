@@ -165,8 +165,9 @@ void ContactTable::update_staged(double dt, bool energy_tracking, std::uint64_t 
     return;
   }
   parallel_for(count, threads, [&](std::size_t n) { stage_batch_inputs(staged_list_[n], dt); });
-  // The law in chunks of contacts, each chunk one call; the first failure (in contact order) is
-  // rethrown, as on one thread.
+  // The law in chunks of contacts, each chunk one call, handed out one chunk at a time (a grain of
+  // 64 put every chunk of a bed of up to 16,000 contacts on one thread); the first failure (in
+  // contact order) is rethrown, as on one thread.
   constexpr std::size_t kChunk = 256;
   const std::size_t chunks = (count + kChunk - 1) / kChunk;
   const plugin::BatchArrays& arrays = store_.arrays();
@@ -175,7 +176,7 @@ void ContactTable::update_staged(double dt, bool energy_tracking, std::uint64_t 
     std::size_t failed = 0;
     batch_->update(store_.sets().data(), arrays, staged_list_.data() + begin, std::min(kChunk, count - begin), dt,
                    energy_tracking, &failed);
-  });
+  }, 1);
   parallel_for(count, threads, [&](std::size_t n) { read_batch_results(staged_list_[n], step); });
 }
 

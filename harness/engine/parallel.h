@@ -3,8 +3,10 @@
 // Invariant for every use: iteration i writes only to data that belongs to item i (its own contact,
 // its own body, its own slot), so no two threads write the same memory; anything shared is summed
 // afterwards on one thread in a fixed order, which keeps results independent of the thread count.
-// Items are handed out in chunks of 64 as threads come free (dynamic schedule: touching pairs are
-// not spread evenly over the pair list), so per-thread lists must be sorted by item after joining.
+// Items are handed out in chunks of `grain` (64 unless asked) as threads come free (dynamic
+// schedule: touching pairs are not spread evenly over the pair list), so per-thread lists must be
+// sorted by item after joining. A loop over few heavy items (the batch law's chunks of 256 contacts)
+// asks for a grain of 1: with 64, a loop of up to 64 items runs on one thread.
 #pragma once
 
 #include <algorithm>
@@ -90,7 +92,7 @@ class FirstError {
 // exceptions are caught per item and the lowest item's rethrown after the loop (every item runs
 // either way, as on many threads).
 template <class Body>
-void parallel_for(std::size_t count, int threads, Body&& body) {
+void parallel_for(std::size_t count, int threads, Body&& body, int grain = 64) {
   FirstError first;
 #ifdef _OPENMP
   // One thread: the plain loop, without entering OpenMP at all. An `if (false)` parallel region
@@ -109,7 +111,7 @@ void parallel_for(std::size_t count, int threads, Body&& body) {
     return;
   }
   const long long n = static_cast<long long>(count);
-#pragma omp parallel for num_threads(threads) schedule(dynamic, 64)
+#pragma omp parallel for num_threads(threads) schedule(dynamic, grain)
   for (long long i = 0; i < n; ++i) {
     try {
       body(static_cast<std::size_t>(i));
@@ -119,6 +121,7 @@ void parallel_for(std::size_t count, int threads, Body&& body) {
   }
 #else
   (void)threads;
+  (void)grain;
   for (std::size_t i = 0; i < count; ++i) {
     try {
       body(i);
