@@ -38,6 +38,8 @@ struct Run {
   bool skip_separated = true;
   double pebble_margin = engine::SceneSettings{}.pebble_margin;
   int steps = 400;
+  bool measure_thread_times = false;
+  engine::Scene::StageSeconds* stage_seconds = nullptr;  // set: the run's stage times copied here
 };
 nlohmann::json run_state(const ShapeParameters& shape, const Run& r) {
   const host::ModelPtr prototype = library().create_checked_instance();
@@ -65,8 +67,10 @@ nlohmann::json run_state(const ShapeParameters& shape, const Run& r) {
     scene.bodies.velocity[i] = Eigen::Vector3d(0.02 * s, -0.02 * c, 0.01 * s * c);
     scene.bodies.set_angular_velocity(i, Eigen::Vector3d(5.0 * c, 3.0 * s, -4.0 * s * c));
   }
+  scene.measure_thread_times(r.measure_thread_times);
   scene.initialise(2e-7);
   for (int k = 0; k < r.steps; ++k) scene.step(2e-7);
+  if (r.stage_seconds != nullptr) *r.stage_seconds = scene.stage_seconds();
   REQUIRE(scene.active_contacts() > 50);  // the comparison covers many contacts
   // The path asked for is the path taken (the batch law runs every convention but elliptic).
   const bool batch = r.kernel == engine::ContactKernel::batch && r.convention != Convention::elliptic;
@@ -106,6 +110,37 @@ TEST_CASE("the thread count does not change a single bit: spheres") {
   const ShapeParameters p1{1.0, 1.0, 0.0063};
   const std::string one = run(p1, 1, true);
   CHECK(run(p1, 2, true) == one);
+}
+
+TEST_CASE("per-thread busy times: a slot per thread, each within its stage's wall time, the bits unchanged") {
+  const ShapeParameters p3{0.5, 0.25, 0.0063};
+  for (int threads : {1, 2}) {
+    INFO(threads << " thread(s)");
+    engine::Scene::StageSeconds timed_stages, plain_stages;
+    Run timed, plain;
+    timed.threads = plain.threads = threads;
+    timed.measure_thread_times = true;
+    timed.stage_seconds = &timed_stages;
+    plain.stage_seconds = &plain_stages;
+    CHECK(run(p3, timed) == run(p3, plain));
+    // Not measured unless asked for.
+    CHECK(plain_stages.detect_busy.empty());
+    CHECK(plain_stages.update_busy.empty());
+    CHECK(plain_stages.integrate_busy.empty());
+    // Each thread's busy time is a sum of intervals inside its stage's, so at most the stage's wall
+    // time; every thread takes part in every loop (its share may be empty, its interval is not).
+    const std::pair<const std::vector<double>*, double> stages[] = {{&timed_stages.detect_busy, timed_stages.detect},
+                                                                    {&timed_stages.update_busy, timed_stages.update},
+                                                                    {&timed_stages.integrate_busy, timed_stages.integrate}};
+    for (const auto& [busy, wall] : stages) {
+      REQUIRE(busy->size() == static_cast<std::size_t>(threads));
+      for (std::size_t t = 0; t < busy->size(); ++t) {
+        if (t > 0 && !engine::parallel_available()) continue;  // a serial build: thread 0 does it all
+        CHECK((*busy)[t] > 0.0);
+        CHECK((*busy)[t] <= wall);
+      }
+    }
+  }
 }
 
 TEST_CASE("specialised kernels give the general kernels' result bit for bit") {

@@ -151,6 +151,8 @@ int run_bed(const Paths& paths, const BedOptions& o) {
         {"contact_updates", t.contact_updates},
         {"stage_seconds", {{"detect", t.stage_seconds.detect}, {"update", t.stage_seconds.update},
                            {"accumulate", t.stage_seconds.accumulate}, {"integrate", t.stage_seconds.integrate}}},
+        {"thread_busy_seconds", {{"detect", t.stage_seconds.detect_busy}, {"update", t.stage_seconds.update_busy},
+                                 {"integrate", t.stage_seconds.integrate_busy}}},
         {"max_speed_at_end", t.max_speed},
         {"bed", {{"built_now", built}, {"fall_steps", report.fall_steps}, {"settle_steps", report.settle_steps},
                  {"unbalanced_force_ratio", report.unbalanced_force_ratio}, {"height", report.height},
@@ -179,6 +181,15 @@ int run_bed(const Paths& paths, const BedOptions& o) {
              s.detect, s.update, s.accumulate, s.integrate,
              updates / (static_cast<double>(t.particles) * static_cast<double>(o.steps)), 1e9 * s.detect / updates,
              1e9 * s.update / updates, 1e9 * s.accumulate / updates, 1e9 * s.integrate / updates);
+  // Each thread's busy time in each stage's parallel loops: a stage's wall time less its busiest
+  // thread's is its serial part and its threads' waits at the loops' ends (the accumulate stage is serial).
+  auto per_thread = [](const std::vector<double>& busy) {
+    std::string text;
+    for (double b : busy) text += fmt::format("{}{:.4f}", text.empty() ? "" : " + ", b);
+    return text.empty() ? std::string("-") : text;
+  };
+  fmt::print("  threads' busy seconds: detect {}, update {}, integrate {}\n", per_thread(s.detect_busy),
+             per_thread(s.update_busy), per_thread(s.integrate_busy));
   return 0;
 }
 

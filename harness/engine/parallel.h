@@ -10,6 +10,7 @@
 #pragma once
 
 #include <algorithm>
+#include <chrono>
 #include <cstddef>
 #include <exception>
 #include <limits>
@@ -59,6 +60,36 @@ inline bool parallel_available() {
 #endif
 }
 
+// Where parallel_for adds each thread's busy seconds (the time it spent on its share of a loop's
+// items, not the wait for the others at the loop's end): slot t for thread t, sized by whoever sets
+// it; nullptr (the default): nothing is measured. The calling thread's own (thread_local): a loop
+// reads it before it starts its team, so scenes stepped on different threads keep theirs apart.
+inline std::vector<double>*& thread_busy_sink() {
+  thread_local std::vector<double>* sink = nullptr;
+  return sink;
+}
+
+// Sets the calling thread's sink for a scope (a stage of a step) and restores the previous one.
+class ThreadBusyScope {
+ public:
+  // busy == nullptr: measure nothing in this scope. Else it is resized to at least `threads` slots.
+  ThreadBusyScope(std::vector<double>* busy, int threads) : previous_(thread_busy_sink()) {
+    if (busy != nullptr && busy->size() < static_cast<std::size_t>(std::max(1, threads)))
+      busy->resize(static_cast<std::size_t>(std::max(1, threads)), 0.0);
+    thread_busy_sink() = busy;
+  }
+  ~ThreadBusyScope() { thread_busy_sink() = previous_; }
+  ThreadBusyScope(const ThreadBusyScope&) = delete;
+  ThreadBusyScope& operator=(const ThreadBusyScope&) = delete;
+
+ private:
+  std::vector<double>* previous_;
+};
+
+inline double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
 // The first exception (lowest item index) thrown inside a parallel loop, rethrown after it: the same
 // item's error whatever the thread count.
 class FirstError {
@@ -94,12 +125,14 @@ class FirstError {
 template <class Body>
 void parallel_for(std::size_t count, int threads, Body&& body, int grain = 64) {
   FirstError first;
+  std::vector<double>* const busy = thread_busy_sink();  // the calling thread's: read before the team starts
 #ifdef _OPENMP
   // One thread: the plain loop, without entering OpenMP at all. An `if (false)` parallel region
   // still starts a team of one and hands out the dynamic schedule's chunks through libgomp: with
   // the step's several loops that was most of a small scene's step (a two-body step took 12-20 us,
   // 30 % of it in futex system calls, on a loaded 2-core machine). Same items, same order.
   if (threads <= 1) {
+    const auto start = busy != nullptr ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
     for (std::size_t i = 0; i < count; ++i) {
       try {
         body(i);
@@ -107,19 +140,27 @@ void parallel_for(std::size_t count, int threads, Body&& body, int grain = 64) {
         first.record(i, std::current_exception());
       }
     }
+    if (busy != nullptr) (*busy)[0] += seconds_since(start);
     first.rethrow();
     return;
   }
   const long long n = static_cast<long long>(count);
-#pragma omp parallel for num_threads(threads) schedule(dynamic, grain)
-  for (long long i = 0; i < n; ++i) {
-    try {
-      body(static_cast<std::size_t>(i));
-    } catch (...) {
-      first.record(static_cast<std::size_t>(i), std::current_exception());
+#pragma omp parallel num_threads(threads)
+  {
+    const auto start = busy != nullptr ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
+#pragma omp for schedule(dynamic, grain) nowait
+    for (long long i = 0; i < n; ++i) {
+      try {
+        body(static_cast<std::size_t>(i));
+      } catch (...) {
+        first.record(static_cast<std::size_t>(i), std::current_exception());
+      }
     }
+    // Each thread its own slot (the sink has one per thread), then the region's closing barrier.
+    if (busy != nullptr) (*busy)[static_cast<std::size_t>(omp_get_thread_num())] += seconds_since(start);
   }
 #else
+  const auto start = busy != nullptr ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
   (void)threads;
   (void)grain;
   for (std::size_t i = 0; i < count; ++i) {
@@ -130,6 +171,7 @@ void parallel_for(std::size_t count, int threads, Body&& body, int grain = 64) {
       break;
     }
   }
+  if (busy != nullptr) (*busy)[0] += seconds_since(start);
 #endif
   first.rethrow();
 }

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <fmt/format.h>
 
 #include "engine/integrator.h"
@@ -249,6 +250,9 @@ void Scene::compute_forces(double dt) {
   auto clock = std::chrono::steady_clock::now();
   const std::size_t n = bodies.size();
   const int threads = threads_for(settings.threads, bodies.size());
+  // The detect stage's loops (caches, pairs, walls) report their threads' busy times here.
+  std::optional<ThreadBusyScope> busy;
+  busy.emplace(measure_thread_times_ ? &stage_seconds_.detect_busy : nullptr, threads);
   if (cell) prepare_cell();
   rotation_.resize(n);
   omega_.resize(n);
@@ -316,9 +320,12 @@ void Scene::compute_forces(double dt) {
   body_pairs();
   wall_contacts();
   stage_seconds_.detect += lap(clock);
+  busy.reset();
+  busy.emplace(measure_thread_times_ ? &stage_seconds_.update_busy : nullptr, threads);
   table_.update_staged(dt, settings.energy_tracking, steps_ + 1, threads);
   check_overlaps(dt);
   stage_seconds_.update += lap(clock);
+  busy.reset();
   accumulate();
   remove_stale();
   ++passes_;
@@ -555,17 +562,22 @@ void Scene::step(double dt) {
     deformed.deform(dt);
   }
   auto clock = std::chrono::steady_clock::now();
-  kick(bodies, 0.5 * dt, threads);
-  drift(bodies, dt, threads);
-  if (cell) {  // the homogeneous deformation: lengths and centres by 1 + rate dt (wrapped in compute_forces)
-    cell->lengths = deformed.lengths;
-    affine_map(bodies, cell->step_factor(dt), threads);
+  std::vector<double>* const integrate_busy = measure_thread_times_ ? &stage_seconds_.integrate_busy : nullptr;
+  {
+    const ThreadBusyScope busy(integrate_busy, threads);
+    kick(bodies, 0.5 * dt, threads);
+    drift(bodies, dt, threads);
+    if (cell) {  // the homogeneous deformation: lengths and centres by 1 + rate dt (wrapped in compute_forces)
+      cell->lengths = deformed.lengths;
+      affine_map(bodies, cell->step_factor(dt), threads);
+    }
   }
   for (Wall& wall : walls) wall.point += wall.velocity * dt;
   stage_seconds_.integrate += lap(clock);
   compute_forces(dt);
   clock = std::chrono::steady_clock::now();
   for (Wall& wall : walls) update_servo(wall, dt);
+  const ThreadBusyScope busy(integrate_busy, threads);
   kick(bodies, 0.5 * dt, threads);
   time_ += dt;
   ++steps_;

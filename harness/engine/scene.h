@@ -144,9 +144,17 @@ class Scene {
     double update = 0.0;      // the contact table: frames, the plugin's law, results
     double accumulate = 0.0;  // sums into bodies and walls, stale contacts, local damping
     double integrate = 0.0;   // kicks, drift, walls and their servos
+    // Each thread's busy seconds in the parallel loops of a stage (slot t: thread t; engine/parallel.h,
+    // thread_busy_sink), while measure_thread_times(true); empty otherwise. A stage's wall time less
+    // the largest of its threads' is its serial part and the waits at the loops' ends. (The
+    // accumulate stage is serial.)
+    std::vector<double> detect_busy, update_busy, integrate_busy;
   };
   const StageSeconds& stage_seconds() const { return stage_seconds_; }
   void reset_stage_seconds() { stage_seconds_ = {}; }
+  // Per-thread busy times in stage_seconds() from the next step on (off by default: two clock
+  // reads per thread and loop, which a two-body step would notice).
+  void measure_thread_times(bool on) { measure_thread_times_ = on; }
   // Contacts whose axes were replaced (normal jumps past kAxesReplacementCosine) so far.
   std::uint64_t axes_replacements() const { return table_.axes_replacements(); }
   // The contact-law path in use (settings.kernel where the plugin allows it), and the table.
@@ -300,6 +308,7 @@ class Scene {
   double reach_margin_ = -1.0;    // detection_margin that reach_ was computed with
   // Unbalanced-force bookkeeping of the last force computation.
   StageSeconds stage_seconds_;
+  bool measure_thread_times_ = false;
   double body_force_sum_ = 0.0, contact_force_sum_ = 0.0;
   std::size_t free_bodies_ = 0, forced_contacts_ = 0;
 };

@@ -200,6 +200,7 @@ BedTiming time_bed(const plugin::ContactModelMechanical& prototype, const Materi
   require_field(bed_config_fields(), "repeat", repeat);
   BedTiming t;
   std::vector<double> detect, update, accumulate, integrate;
+  std::vector<engine::Scene::StageSeconds> stages;  // per repetition, with the threads' busy times
   for (int r = 0; r < repeat; ++r) {
     engine::Scene scene(prototype, material, config.convention);
     scene.restore_state(state);
@@ -209,6 +210,7 @@ BedTiming time_bed(const plugin::ContactModelMechanical& prototype, const Materi
     scene.settings.local_damping = 0.0;
     scene.initialise(config.timestep);
     scene.reset_stage_seconds();
+    scene.measure_thread_times(true);
     const std::uint64_t updates_before = scene.contact_table().contact_updates();
     const auto start = std::chrono::steady_clock::now();
     for (std::uint64_t k = 0; k < steps; ++k) scene.step(config.timestep);
@@ -218,6 +220,7 @@ BedTiming time_bed(const plugin::ContactModelMechanical& prototype, const Materi
     update.push_back(s.update);
     accumulate.push_back(s.accumulate);
     integrate.push_back(s.integrate);
+    stages.push_back(s);
     t.contact_updates = scene.contact_table().contact_updates() - updates_before;
     if (r + 1 == repeat) {
       t.particles = scene.bodies.size();
@@ -232,7 +235,14 @@ BedTiming time_bed(const plugin::ContactModelMechanical& prototype, const Materi
     }
   }
   t.median_seconds = median(t.seconds);
-  t.stage_seconds = {median(detect), median(update), median(accumulate), median(integrate)};
+  t.stage_seconds = {median(detect), median(update), median(accumulate), median(integrate), {}, {}, {}};
+  // The threads' busy times of the repetition whose wall time is nearest the median.
+  std::size_t nearest = 0;
+  for (std::size_t r = 1; r < t.seconds.size(); ++r)
+    if (std::abs(t.seconds[r] - t.median_seconds) < std::abs(t.seconds[nearest] - t.median_seconds)) nearest = r;
+  t.stage_seconds.detect_busy = stages[nearest].detect_busy;
+  t.stage_seconds.update_busy = stages[nearest].update_busy;
+  t.stage_seconds.integrate_busy = stages[nearest].integrate_busy;
   t.particle_steps_per_second = static_cast<double>(t.particles) * static_cast<double>(steps) / t.median_seconds;
   return t;
 }
