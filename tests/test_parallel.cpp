@@ -40,6 +40,8 @@ struct Run {
   int steps = 400;
   bool measure_thread_times = false;
   engine::Scene::StageSeconds* stage_seconds = nullptr;  // set: the run's stage times copied here
+  double overlap_limit = engine::SceneSettings{}.overlap_limit;
+  std::string* diagnosis = nullptr;  // set: an EngineError's message is kept here and the run ends
 };
 nlohmann::json run_state(const ShapeParameters& shape, const Run& r) {
   const host::ModelPtr prototype = library().create_checked_instance();
@@ -68,8 +70,15 @@ nlohmann::json run_state(const ShapeParameters& shape, const Run& r) {
     scene.bodies.set_angular_velocity(i, Eigen::Vector3d(5.0 * c, 3.0 * s, -4.0 * s * c));
   }
   scene.measure_thread_times(r.measure_thread_times);
-  scene.initialise(2e-7);
-  for (int k = 0; k < r.steps; ++k) scene.step(2e-7);
+  scene.settings.overlap_limit = r.overlap_limit;
+  try {
+    scene.initialise(2e-7);
+    for (int k = 0; k < r.steps; ++k) scene.step(2e-7);
+  } catch (const engine::EngineError& error) {
+    if (r.diagnosis == nullptr) throw;
+    *r.diagnosis = error.what();
+    return {};
+  }
   if (r.stage_seconds != nullptr) *r.stage_seconds = scene.stage_seconds();
   REQUIRE(scene.active_contacts() > 50);  // the comparison covers many contacts
   // The path asked for is the path taken (the batch law runs every convention but elliptic).
@@ -141,6 +150,25 @@ TEST_CASE("per-thread busy times: a slot per thread, each within its stage's wal
       }
     }
   }
+}
+
+TEST_CASE("the overlap diagnosis names the same contact on any thread count") {
+  // An overlap limit below every touching pair's overlap: the first step stops at the first such
+  // contact in contact order, checked in parallel, whatever thread finds one first.
+  const ShapeParameters p3{0.5, 0.25, 0.0063};
+  auto diagnosis = [&](int threads) {
+    std::string message;
+    Run r;
+    r.threads = threads;
+    r.overlap_limit = 1e-12;
+    r.diagnosis = &message;
+    run_state(p3, r);
+    return message;
+  };
+  const std::string one = diagnosis(1);
+  CHECK_THAT(one, Catch::Contains("overlap") && Catch::Contains("exceeds 1e-12 x the shortest semi-axis"));
+  CHECK(diagnosis(2) == one);
+  CHECK(diagnosis(3) == one);
 }
 
 TEST_CASE("specialised kernels give the general kernels' result bit for bit") {

@@ -174,10 +174,13 @@ void Scene::stage_contact(ContactRecord& c, double gap, const Eigen::Vector3d& n
 }
 
 // The update stage's contacts beyond the overlap limit, in contact order: the run stops at the first.
-void Scene::check_overlaps(double dt) const {
+void Scene::check_overlaps(double dt, int threads) const {
   const std::uint64_t pass = passes_ + 1;
-  for (const ContactRecord& c : table_.records()) {
-    if (c.seen != pass || !c.active) continue;
+  // In parallel, read only; parallel_for rethrows the lowest contact's error: the first in contact order.
+  const std::vector<ContactRecord>& records = table_.records();
+  parallel_for(records.size(), threads, [&](std::size_t i) {
+    const ContactRecord& c = records[i];
+    if (c.seen != pass || !c.active) return;
     const std::size_t b = c.b;
     const double shortest =
         c.wall >= 0 ? bodies.axes[b].shortest() : std::min(bodies.axes[b].shortest(), bodies.axes[c.a].shortest());
@@ -187,7 +190,7 @@ void Scene::check_overlaps(double dt) const {
           "({:.4g} m); the timestep {:.3g} s is too large or the bodies move too fast",
           steps_ + 1, time_ + dt, c.wall >= 0 ? fmt::format("wall {}", c.wall) : fmt::format("body {}", c.a), b, -c.gap,
           settings.overlap_limit, settings.overlap_limit * shortest, dt));
-  }
+  });
 }
 
 void Scene::accumulate() {
@@ -323,7 +326,7 @@ void Scene::compute_forces(double dt) {
   busy.reset();
   busy.emplace(measure_thread_times_ ? &stage_seconds_.update_busy : nullptr, threads);
   table_.update_staged(dt, settings.energy_tracking, steps_ + 1, threads);
-  check_overlaps(dt);
+  check_overlaps(dt, threads);
   stage_seconds_.update += lap(clock);
   busy.reset();
   accumulate();

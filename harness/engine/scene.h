@@ -205,7 +205,7 @@ class Scene {
   void accumulate();
   // Stops (EngineError) at the first contact of this pass, in contact order, whose overlap is beyond
   // settings.overlap_limit.
-  void check_overlaps(double dt) const;
+  void check_overlaps(double dt, int threads) const;
   // The contact of that key, or a new one with the properties its ends give it (PFC's inheritance).
   ContactRecord& find_or_create(std::uint64_t key, std::uint32_t a, std::uint32_t b, std::int32_t wall,
                                 const Eigen::Vector3d& normal, std::int32_t pebble_a = -1, std::int32_t pebble_b = -1);
