@@ -16,6 +16,8 @@
 #include <limits>
 #include <vector>
 
+#include "engine/clock.h"
+
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -85,10 +87,6 @@ class ThreadBusyScope {
  private:
   std::vector<double>* previous_;
 };
-
-inline double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 // The first exception (lowest item index) thrown inside a parallel loop, rethrown after it: the same
 // item's error whatever the thread count.

@@ -10,6 +10,7 @@
 #include <random>
 #include <sstream>
 
+#include "engine/clock.h"
 #include "experiments/bench_suite.h"
 #include "experiments/random_pack.h"
 #include "hertzmorph/input_error.h"
@@ -33,9 +34,7 @@ constexpr int kBedAlgorithm = 2;  // bump when build_bed changes what it builds
 constexpr double kGravity = 9.81;  // m/s^2
 constexpr std::uint64_t kSettleSteps = 20000;  // at most, at 1 g after the fall
 
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
+using engine::seconds_since;
 
 // Steps in chunks until the unbalanced-force ratio is below `ratio`. After `cap` steps it fails
 // (`required`) or returns. The progress of such a stage is not known in advance: it is shown as the
@@ -199,7 +198,6 @@ BedTiming time_bed(const plugin::ContactModelMechanical& prototype, const Materi
   require_field(bed_config_fields(), "steps", static_cast<double>(steps));
   require_field(bed_config_fields(), "repeat", repeat);
   BedTiming t;
-  std::vector<double> detect, update, accumulate, integrate;
   std::vector<engine::Scene::StageSeconds> stages;  // per repetition, with the threads' busy times
   for (int r = 0; r < repeat; ++r) {
     engine::Scene scene(prototype, material, config.convention);
@@ -215,12 +213,7 @@ BedTiming time_bed(const plugin::ContactModelMechanical& prototype, const Materi
     const auto start = std::chrono::steady_clock::now();
     for (std::uint64_t k = 0; k < steps; ++k) scene.step(config.timestep);
     t.seconds.push_back(seconds_since(start));
-    const engine::Scene::StageSeconds& s = scene.stage_seconds();
-    detect.push_back(s.detect);
-    update.push_back(s.update);
-    accumulate.push_back(s.accumulate);
-    integrate.push_back(s.integrate);
-    stages.push_back(s);
+    stages.push_back(scene.stage_seconds());
     t.contact_updates = scene.contact_table().contact_updates() - updates_before;
     if (r + 1 == repeat) {
       t.particles = scene.bodies.size();
@@ -235,14 +228,21 @@ BedTiming time_bed(const plugin::ContactModelMechanical& prototype, const Materi
     }
   }
   t.median_seconds = median(t.seconds);
-  t.stage_seconds = {median(detect), median(update), median(accumulate), median(integrate), {}, {}, {}};
-  // The threads' busy times of the repetition whose wall time is nearest the median.
+  // Each stage's median over the repetitions; the threads' busy times of the repetition whose wall
+  // time is nearest the median.
+  auto stage_median = [&](double engine::Scene::StageSeconds::*stage) {
+    std::vector<double> values;
+    for (const engine::Scene::StageSeconds& s : stages) values.push_back(s.*stage);
+    return median(values);
+  };
   std::size_t nearest = 0;
   for (std::size_t r = 1; r < t.seconds.size(); ++r)
     if (std::abs(t.seconds[r] - t.median_seconds) < std::abs(t.seconds[nearest] - t.median_seconds)) nearest = r;
-  t.stage_seconds.detect_busy = stages[nearest].detect_busy;
-  t.stage_seconds.update_busy = stages[nearest].update_busy;
-  t.stage_seconds.integrate_busy = stages[nearest].integrate_busy;
+  t.stage_seconds = stages[nearest];
+  t.stage_seconds.detect = stage_median(&engine::Scene::StageSeconds::detect);
+  t.stage_seconds.update = stage_median(&engine::Scene::StageSeconds::update);
+  t.stage_seconds.accumulate = stage_median(&engine::Scene::StageSeconds::accumulate);
+  t.stage_seconds.integrate = stage_median(&engine::Scene::StageSeconds::integrate);
   t.particle_steps_per_second = static_cast<double>(t.particles) * static_cast<double>(steps) / t.median_seconds;
   return t;
 }

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fmt/format.h>
 
+#include "engine/clock.h"
 #include "experiments/collide.h"
 #include "experiments/triaxial.h"
 #include "experiments/twoparticle.h"
@@ -19,7 +20,7 @@ namespace {
 using Json = nlohmann::ordered_json;
 using Clock = std::chrono::steady_clock;
 
-double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+using engine::seconds_since;
 
 // The median wall time of `repeat` calls of run().
 template <class Run>
