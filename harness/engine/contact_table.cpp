@@ -164,20 +164,22 @@ void ContactTable::update_staged(double dt, bool energy_tracking, std::uint64_t 
     });
     return;
   }
-  parallel_for(count, threads, [&](std::size_t n) { stage_batch_inputs(staged_list_[n], dt); });
-  // The law in chunks of contacts, each chunk one call, handed out one chunk at a time (a grain of
-  // 64 put every chunk of a bed of up to 16,000 contacts on one thread); the first failure (in
-  // contact order) is rethrown, as on one thread.
+  // In chunks of contacts, each chunk whole on one thread: its inputs staged, the law in one call,
+  // its results read back, while the chunk's records and arrays are still in cache (three loops over
+  // all contacts streamed them from memory three times). Chunks are handed out one at a time (a
+  // grain of 64 put every chunk of a bed of up to 16,000 contacts on one thread); the first failure
+  // (in contact order) is rethrown, as on one thread.
   constexpr std::size_t kChunk = 256;
   const std::size_t chunks = (count + kChunk - 1) / kChunk;
   const plugin::BatchArrays& arrays = store_.arrays();
   parallel_for(chunks, threads, [&](std::size_t chunk) {
-    const std::size_t begin = chunk * kChunk;
+    const std::size_t begin = chunk * kChunk, end = std::min(count, begin + kChunk);
+    for (std::size_t n = begin; n < end; ++n) stage_batch_inputs(staged_list_[n], dt);
     std::size_t failed = 0;
-    batch_->update(store_.sets().data(), arrays, staged_list_.data() + begin, std::min(kChunk, count - begin), dt,
-                   energy_tracking, &failed);
+    batch_->update(store_.sets().data(), arrays, staged_list_.data() + begin, end - begin, dt, energy_tracking,
+                   &failed);
+    for (std::size_t n = begin; n < end; ++n) read_batch_results(staged_list_[n], step);
   }, 1);
-  parallel_for(count, threads, [&](std::size_t n) { read_batch_results(staged_list_[n], step); });
 }
 
 void ContactTable::prepare_staged() {

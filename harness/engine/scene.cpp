@@ -174,13 +174,17 @@ void Scene::stage_contact(ContactRecord& c, double gap, const Eigen::Vector3d& n
 }
 
 // The update stage's contacts beyond the overlap limit, in contact order: the run stops at the first.
-void Scene::check_overlaps(double dt, int threads) const {
+void Scene::prepare_shares(double dt, int threads) {
   const std::uint64_t pass = passes_ + 1;
-  // In parallel, read only; parallel_for rethrows the lowest contact's error: the first in contact order.
   const std::vector<ContactRecord>& records = table_.records();
+  shares_.resize(records.size());
+  // Read only but for contact i's own share; parallel_for rethrows the lowest contact's error: the
+  // first in contact order.
   parallel_for(records.size(), threads, [&](std::size_t i) {
     const ContactRecord& c = records[i];
-    if (c.seen != pass || !c.active) return;
+    ContactShare& share = shares_[i];
+    share.applies = c.seen == pass && c.active;
+    if (!share.applies) return;
     const std::size_t b = c.b;
     const double shortest =
         c.wall >= 0 ? bodies.axes[b].shortest() : std::min(bodies.axes[b].shortest(), bodies.axes[c.a].shortest());
@@ -190,30 +194,39 @@ void Scene::check_overlaps(double dt, int threads) const {
           "({:.4g} m); the timestep {:.3g} s is too large or the bodies move too fast",
           steps_ + 1, time_ + dt, c.wall >= 0 ? fmt::format("wall {}", c.wall) : fmt::format("body {}", c.a), b, -c.gap,
           settings.overlap_limit, settings.overlap_limit * shortest, dt));
+    share.a = c.a;
+    share.b = c.b;
+    share.wall = c.wall;
+    share.force = c.force;
+    share.force_magnitude = c.force.norm();
+    // The lever arm from end 2's centre, in a periodic cell its image nearest end 1 (the one the
+    // contact was found with: the positions have not changed since).
+    const Eigen::Vector3d centre_b = c.wall < 0 ? image_of(c.b, c.a) : bodies.position[b];
+    share.torque_2 = (c.contact_point - centre_b).cross(c.force) + c.moment_2;
+    if (c.wall < 0) share.torque_1 = (c.contact_point - bodies.position[c.a]).cross(-c.force) + c.moment_1;
   });
 }
 
 void Scene::accumulate() {
-  const std::uint64_t pass = passes_ + 1;
-  for (const ContactRecord& c : table_.records()) {
-    if (c.seen != pass || !c.active) continue;
-    contact_force_sum_ += c.force.norm();
+  const std::vector<ContactRecord>& records = table_.records();
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    const ContactShare& share = shares_[i];
+    if (!share.applies) continue;
+    contact_force_sum_ += share.force_magnitude;
     ++forced_contacts_;
-    const std::size_t b = c.b;
-    bodies.force[b] += c.force;
-    // The lever arm from end 2's centre, in a periodic cell its image nearest end 1 (the one the
-    // contact was found with: the positions have not changed since).
-    const Eigen::Vector3d centre_b = c.wall < 0 ? image_of(c.b, c.a) : bodies.position[b];
-    bodies.torque[b] += (c.contact_point - centre_b).cross(c.force) + c.moment_2;
-    if (c.wall >= 0) {
-      Wall& wall = walls[c.wall];
-      wall.force -= c.force;
-      wall.elastic_force -= c.force - c.dashpot * c.axes.normal;
+    const std::size_t b = share.b;
+    bodies.force[b] += share.force;
+    bodies.torque[b] += share.torque_2;
+    if (share.wall >= 0) {
+      const ContactRecord& c = records[i];
+      Wall& wall = walls[share.wall];
+      wall.force -= share.force;
+      wall.elastic_force -= share.force - c.dashpot * c.axes.normal;
       wall.normal_stiffness += c.normal_stiffness;
     } else {
-      const std::size_t a = c.a;
-      bodies.force[a] -= c.force;
-      bodies.torque[a] += (c.contact_point - bodies.position[a]).cross(-c.force) + c.moment_1;
+      const std::size_t a = share.a;
+      bodies.force[a] -= share.force;
+      bodies.torque[a] += share.torque_1;
     }
   }
 }
@@ -326,7 +339,7 @@ void Scene::compute_forces(double dt) {
   busy.reset();
   busy.emplace(measure_thread_times_ ? &stage_seconds_.update_busy : nullptr, threads);
   table_.update_staged(dt, settings.energy_tracking, steps_ + 1, threads);
-  check_overlaps(dt, threads);
+  prepare_shares(dt, threads);
   stage_seconds_.update += lap(clock);
   busy.reset();
   accumulate();

@@ -201,11 +201,13 @@ class Scene {
   void body_pairs();  // exact (non-clump) body pairs of the neighbour list
   void wall_contacts();
   void pair_update(ContactRecord& c, const geometry::EllipsoidContact& g);
-  // Sums the contacts updated in this pass into bodies and walls, in contact order.
+  // In parallel over the contacts (each writes only its own share): stops (EngineError) at the first
+  // contact of this pass, in contact order, whose overlap is beyond settings.overlap_limit, and
+  // computes each contact's share of the sums (shares_).
+  void prepare_shares(double dt, int threads);
+  // Sums the shares of the contacts updated in this pass into bodies and walls, in contact order
+  // (serial: the same additions in the same order on any thread count).
   void accumulate();
-  // Stops (EngineError) at the first contact of this pass, in contact order, whose overlap is beyond
-  // settings.overlap_limit.
-  void check_overlaps(double dt, int threads) const;
   // The contact of that key, or a new one with the properties its ends give it (PFC's inheritance).
   ContactRecord& find_or_create(std::uint64_t key, std::uint32_t a, std::uint32_t b, std::int32_t wall,
                                 const Eigen::Vector3d& normal, std::int32_t pebble_a = -1, std::int32_t pebble_b = -1);
@@ -288,6 +290,19 @@ class Scene {
   // Templates are only appended (make_clump), so the cache is extended when clumps grows.
   std::vector<geometry::PebbleAxis> pebble_axes_;
   std::vector<Eigen::Vector3d> omega_;
+  // One contact's share of the body sums this pass, computed in parallel (prepare_shares), added
+  // serially (accumulate): everything but the additions, which must keep their order. Index = the
+  // contact's in the table; `applies` false: the contact adds nothing this pass.
+  struct ContactShare {
+    Eigen::Vector3d force;     // N, on end 2 (end 1, a body: minus it)
+    Eigen::Vector3d torque_2;  // N m on end 2: lever arm from its centre x force + the model's moment
+    Eigen::Vector3d torque_1;  // N m on end 1 (a body-body contact)
+    double force_magnitude;    // N, |force|, for the unbalanced-force ratio
+    std::uint32_t a, b;        // the contact's ends (its record's), so that the sums read only shares_
+    std::int32_t wall;
+    bool applies;
+  };
+  std::vector<ContactShare> shares_;
   // Contacts found this pass that do not exist yet, per thread (joined in thread order = item order).
   struct FreshPair {
     std::size_t pair;
