@@ -52,18 +52,4 @@ WrappedPosition wrap(const PeriodicCell& cell, const Eigen::Vector3d& x) {
   return out;
 }
 
-Eigen::Vector3i image_shift(const PeriodicCell& cell, const Eigen::Vector3d& d) {
-  Eigen::Vector3i shift = Eigen::Vector3i::Zero();
-  for (int k = 0; k < 3; ++k) {
-    const double length = cell.lengths[k];
-    if (std::abs(d[k]) <= 0.5 * length) continue;
-    shift[k] = -static_cast<int>(std::nearbyint(d[k] / length));
-  }
-  return shift;
-}
-
-Eigen::Vector3d minimum_image(const PeriodicCell& cell, const Eigen::Vector3d& d) {
-  return d + image_offset(cell, image_shift(cell, d));
-}
-
 }  // namespace hertzmorph::engine

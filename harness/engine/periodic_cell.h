@@ -14,6 +14,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 
 namespace hertzmorph::engine {
 
@@ -49,14 +50,25 @@ WrappedPosition wrap(const PeriodicCell& cell, const Eigen::Vector3d& x);
 
 // The whole number of cell lengths k (per axis) that makes d + k o L the shortest image of the
 // separation d: |d_k + k_k L_k| <= L_k / 2. Zero for every component with |d_k| <= L_k / 2.
-Eigen::Vector3i image_shift(const PeriodicCell& cell, const Eigen::Vector3d& d);
-// d + image_shift(d) o L: the minimum-image separation vector. Unique whenever |d_k + k L_k| <
-// L_k / 2, which holds for every pair within reach of each other (the broad phase refuses a cell
-// shorter than twice the longest reach).
-Eigen::Vector3d minimum_image(const PeriodicCell& cell, const Eigen::Vector3d& d);
+// (Inline: every near pair and every contact asks it each step.)
+inline Eigen::Vector3i image_shift(const PeriodicCell& cell, const Eigen::Vector3d& d) {
+  Eigen::Vector3i shift = Eigen::Vector3i::Zero();
+  for (int k = 0; k < 3; ++k) {
+    const double length = cell.lengths[k];
+    if (std::abs(d[k]) <= 0.5 * length) continue;
+    shift[k] = -static_cast<int>(std::nearbyint(d[k] / length));
+  }
+  return shift;
+}
 // shift o L as a vector, m.
 inline Eigen::Vector3d image_offset(const PeriodicCell& cell, const Eigen::Vector3i& shift) {
   return shift.cast<double>().cwiseProduct(cell.lengths);
+}
+// d + image_shift(d) o L: the minimum-image separation vector. Unique whenever |d_k + k L_k| <
+// L_k / 2, which holds for every pair within reach of each other (the broad phase refuses a cell
+// shorter than twice the longest reach).
+inline Eigen::Vector3d minimum_image(const PeriodicCell& cell, const Eigen::Vector3d& d) {
+  return d + image_offset(cell, image_shift(cell, d));
 }
 
 }  // namespace hertzmorph::engine

@@ -170,6 +170,8 @@ class Scene {
   const Material& material() const { return materials_.front(); }
   // Every active contact, in the scene's contact order.
   std::vector<ContactSample> contact_samples() const;
+  // The same into `samples` (cleared first), whose storage a caller that measures every step reuses.
+  void contact_samples(std::vector<ContactSample>& samples) const;
   // PFC's mean unbalanced-force ratio of the last force computation: the mean over free bodies of
   // |sum of forces| (contacts + gravity, before local damping) over the mean |force| of the active
   // contacts. 0 when nothing touches.

@@ -125,6 +125,12 @@ constexpr std::int64_t kMaxPebbleIndex = (std::int64_t(1) << 12) - 3;
 
 std::vector<ContactSample> Scene::contact_samples() const {
   std::vector<ContactSample> samples;
+  contact_samples(samples);
+  return samples;
+}
+
+void Scene::contact_samples(std::vector<ContactSample>& samples) const {
+  samples.clear();
   samples.reserve(table_.records().size());
   for (const ContactRecord& c : table_.records()) {
     if (!c.active) continue;
@@ -145,7 +151,6 @@ std::vector<ContactSample> Scene::contact_samples() const {
                            : Eigen::Vector3d(image_of(c.b, c.a) - bodies.position[c.a]);
     samples.push_back(s);
   }
-  return samples;
 }
 
 double Scene::unbalanced_force_ratio() const {

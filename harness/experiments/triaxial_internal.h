@@ -12,11 +12,13 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "experiments/triaxial.h"
 
 namespace hertzmorph::engine {
 class Scene;
+struct ContactSample;
 }
 
 namespace hertzmorph::experiments {
@@ -75,6 +77,8 @@ struct CellStress {
   Eigen::Vector3d stiffness = Eigen::Vector3d::Zero();    // Pa, M_k
 };
 CellStress cell_stress(const engine::Scene& scene);
+// The same with the contact samples in `samples` (its storage reused from step to step).
+CellStress cell_stress(const engine::Scene& scene, std::vector<engine::ContactSample>& samples);
 
 // The porosity away from the walls: of the region one particle length (the largest bounding
 // diameter of the bodies) inside every wall, sampled on a grid of a quarter of the smallest

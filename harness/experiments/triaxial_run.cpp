@@ -34,9 +34,14 @@ void update_wall_areas(engine::Scene& scene) {
 }
 
 CellStress cell_stress(const engine::Scene& scene) {
+  std::vector<engine::ContactSample> samples;
+  return cell_stress(scene, samples);
+}
+
+CellStress cell_stress(const engine::Scene& scene, std::vector<engine::ContactSample>& samples) {
   CellStress out;
   const double volume = scene.cell->volume();
-  const std::vector<engine::ContactSample> samples = scene.contact_samples();
+  scene.contact_samples(samples);
   out.stress = analysis::love_weber_stress(samples, volume);
   for (const engine::ContactSample& c : samples) {
     if (!(c.overlap > 0.0 && c.normal_force > 0.0)) continue;
@@ -309,7 +314,10 @@ TriaxialOutcome TriaxialRun::run(const std::atomic<bool>* interrupt) {
     // saved with the cell in the scene state: a resumed run reads them rather than measuring a
     // restored scene (whose contact samples are not those of the live run before the next force
     // computation: Scene::contact_samples right after restore_state gives other forces).
-    if (scene_.cell) update_cell_servo();
+    if (scene_.cell) {
+      step_stress_ = cell_stress(scene_, samples_);  // once per step: the servo and the shearing checks
+      update_cell_servo(step_stress_);
+    }
     if (driver_.stage == kShearing) {
       after_shearing_step();
       continue;
@@ -336,14 +344,15 @@ TriaxialOutcome TriaxialRun::run(const std::atomic<bool>* interrupt) {
   return outcome;
 }
 
-void TriaxialRun::update_cell_servo() {
+void TriaxialRun::update_cell_servo() { update_cell_servo(cell_stress(scene_, samples_)); }
+
+void TriaxialRun::update_cell_servo(const CellStress& m) {
   engine::PeriodicCell& cell = *scene_.cell;
   const double dt = driver_.timestep;
   const bool shearing = driver_.stage == kShearing;
   // The largest rate: what the walls' largest speed (each of two opposite walls) gives the box.
   const double max_rate = shearing ? 2.0 * std::max(10.0 * driver_.closing_speed, 1e-3) / driver_.box_initial
                                    : 2.0 * 0.1 / (1.0e4 * dt);
-  const CellStress m = cell_stress(scene_);
   for (int k = 0; k < 3; ++k) {
     if (shearing && k == 2) {  // the axial axis closes at the loading speed, as the platens do
       cell.strain_rate[k] = -driver_.closing_speed / cell.lengths[k];
@@ -358,8 +367,9 @@ void TriaxialRun::update_cell_servo() {
 void TriaxialRun::after_shearing_step() {
   const double strain = axial_strain();
   if (scene_.cell) {
-    // The cell: sigma_11 and sigma_22 of the contacts, each against the confining stress.
-    const Eigen::Vector3d stress = cell_stress(scene_).stress.diagonal();
+    // The cell: sigma_11 and sigma_22 of the contacts (this step's, measured after it), each against
+    // the confining stress.
+    const Eigen::Vector3d stress = step_stress_.stress.diagonal();
     for (int k = 0; k < 2; ++k)
       driver_.lateral_error_max =
           std::max(driver_.lateral_error_max, std::abs(stress[k] / config_.confining_pressure - 1.0));

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "engine/scene.h"
+#include "experiments/triaxial_internal.h"
 #include "experiments/triaxial_state.h"
 #include "io/progress.h"
 
@@ -46,6 +47,7 @@ class TriaxialRun {
   // last one (CellStress in triaxial_internal.h: the servoed axes from the stress error, the axial
   // one while shearing at the loading speed). Called after each step and at a stage's start.
   void update_cell_servo();
+  void update_cell_servo(const CellStress& stress);  // with the stress already measured
   void record_row();
   double inertial_number() const;
   double axial_strain() const { return (driver_.height0 - box_size(scene_).z()) / driver_.height0; }
@@ -63,6 +65,9 @@ class TriaxialRun {
   DriverState driver_;
   io::Progress progress_;
   std::vector<std::size_t> kind_of_;
+  // The cell's contact stress measured after the last step (run), and the samples' storage.
+  CellStress step_stress_;
+  std::vector<engine::ContactSample> samples_;
 };
 
 }  // namespace hertzmorph::experiments::triaxial_detail
