@@ -114,8 +114,11 @@ struct ContactMotion {
   Eigen::Vector3d spin = Eigen::Vector3d::Zero();
 };
 
-// What the detect stage hands the update stage for one contact (ContactTable::stage).
-struct ContactGeometry {
+// What the detect stage hands the update stage for one contact (ContactTable::stage). Cache-line
+// aligned for the reason ContactRecord is: threads write the slots of contacts that neighbour in
+// the table (a pair's contact sits anywhere in it), and slots sharing a line made the detect stage
+// on two threads pass lines back and forth.
+struct alignas(64) ContactGeometry {
   ContactMotion motion;
   EndInput end_1, end_2;
   bool has_end_1 = false;  // false: end 1 is a wall (no geometry of its own)

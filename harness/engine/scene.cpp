@@ -173,7 +173,8 @@ void Scene::stage_contact(ContactRecord& c, double gap, const Eigen::Vector3d& n
   g.end_2.pebble_radius = pebble_radius_b;
 }
 
-// The update stage's contacts beyond the overlap limit, in contact order: the run stops at the first.
+// After the table's update: the overlap limit (the run stops at the first contact beyond it, in
+// contact order) and each contact's share of the sums, in parallel.
 void Scene::prepare_shares(double dt, int threads) {
   const std::uint64_t pass = passes_ + 1;
   const std::vector<ContactRecord>& records = table_.records();
@@ -393,8 +394,7 @@ void Scene::body_pairs() {
   const bool skipping = travel_valid_;
   if (skipping && pair_skip_limit_.size() != pairs.size())
     pair_skip_limit_.assign(pairs.size(), -std::numeric_limits<double>::infinity());
-  for (std::uint64_t& count : skipped_per_thread_) count = 0;
-  skipped_per_thread_.resize(static_cast<std::size_t>(threads), 0);
+  skipped_per_thread_.assign(static_cast<std::size_t>(threads), SkipCount{});
   // A pair found apart with a lower bound `clearance` of its bodies' distance: skipped until the
   // bodies could have travelled that far (scene.h, pair_skip_limit_).
   const auto skip_until_near = [&](std::size_t p, std::uint32_t a, std::uint32_t b, const Eigen::Vector3d& r,
@@ -413,7 +413,7 @@ void Scene::body_pairs() {
     const double bounding = bodies.bounding_radius[a] + bodies.bounding_radius[b];
     // Still too far to have come within the margin since found apart (the guard: round-off).
     if (skipping && travel_[a] + travel_[b] + cell_travel_ < pair_skip_limit_[p] - margin - 1e-6 * bounding) {
-      ++skipped_per_thread_[static_cast<std::size_t>(thread_index())];
+      ++skipped_per_thread_[static_cast<std::size_t>(thread_index())].count;
       return;
     }
     const double reach = bounding + margin;
@@ -461,7 +461,7 @@ void Scene::body_pairs() {
     }
     pair_update(table_.records()[existing], g);
   });
-  for (const std::uint64_t count : skipped_per_thread_) skipped_pair_tests_ += count;
+  for (const SkipCount& skips : skipped_per_thread_) skipped_pair_tests_ += skips.count;
   // New contacts in pair order, whichever thread found them.
   std::vector<FreshPair>& fresh_pairs = fresh_pairs_.front();
   for (std::size_t t = 1; t < fresh_pairs_.size(); ++t)

@@ -141,8 +141,9 @@ class Scene {
   // Wall-clock seconds spent in each stage of the steps so far (bench bed reports them).
   struct StageSeconds {
     double detect = 0.0;      // caches, broad and narrow phase, staging (bodies and walls)
-    double update = 0.0;      // the contact table: frames, the plugin's law, results
-    double accumulate = 0.0;  // sums into bodies and walls, stale contacts, local damping
+    double update = 0.0;      // the contact table (frames, the plugin's law, results), the overlap
+                              // check and each contact's share of the sums
+    double accumulate = 0.0;  // the shares summed into bodies and walls, stale contacts, local damping
     double integrate = 0.0;   // kicks, drift, walls and their servos
     // Each thread's busy seconds in the parallel loops of a stage (slot t: thread t; engine/parallel.h,
     // thread_busy_sink), while measure_thread_times(true); empty otherwise. A stage's wall time less
@@ -275,7 +276,12 @@ class Scene {
   Eigen::Vector3d travel_lengths_ = Eigen::Vector3d::Zero();
   bool travel_valid_ = false;
   std::vector<double> pair_skip_limit_;
-  std::vector<std::uint64_t> skipped_per_thread_;  // this pass's skips, per thread (no shared counter)
+  // This pass's skips, per thread (no shared counter), each on its own cache line: two counters on
+  // one line made every skip a cache miss for the other thread (false sharing).
+  struct alignas(64) SkipCount {
+    std::uint64_t count = 0;
+  };
+  std::vector<SkipCount> skipped_per_thread_;
   std::uint64_t skipped_pair_tests_ = 0;
   // Advances travel_ (rotation_ still holds the last step's matrices); called in compute_forces.
   void advance_travel(std::size_t i, const Eigen::Matrix3d& rotation);
