@@ -1,5 +1,10 @@
 include(Catch)
 
+# Waiting OpenMP threads sleep instead of spinning in every test. ctest -j runs tests side by side,
+# and two tests of two or three threads each on two cores spun against each other: the
+# thread-count tests took 30-40 s each instead of 1 s (the bits do not depend on the policy).
+set(HERTZMORPH_TEST_ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE" CACHE INTERNAL "environment of every test")
+
 add_library(test_main OBJECT test_main.cpp)
 target_link_libraries(test_main PUBLIC Catch2::Catch2)
 
@@ -21,7 +26,7 @@ function(hertzmorph_test name)
     HERTZMORPH_TEST_NOT_A_PLUGIN_PATH="$<TARGET_FILE:not_a_plugin>"
     HERTZMORPH_TEST_RECORDING_PLUGIN_PATH="$<TARGET_FILE:recording_plugin>")
   add_dependencies(${name} contactmodelmechanical3dhertzmorph not_a_plugin recording_plugin)
-  catch_discover_tests(${name} TEST_PREFIX "${name}.")
+  catch_discover_tests(${name} TEST_PREFIX "${name}." PROPERTIES ENVIRONMENT "${HERTZMORPH_TEST_ENVIRONMENT}")
 endfunction()
 
 hertzmorph_test(test_ellipsoid)
@@ -153,7 +158,7 @@ if(TARGET contactmodelmechanical3dhertzmorph_pfc)
     HERTZMORPH_TEST_PFC_PLUGIN_PATH="$<TARGET_FILE:contactmodelmechanical3dhertzmorph_pfc>"
     HERTZMORPH_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
   add_dependencies(test_pfc_adapter contactmodelmechanical3dhertzmorph contactmodelmechanical3dhertzmorph_pfc)
-  catch_discover_tests(test_pfc_adapter TEST_PREFIX "test_pfc_adapter.")
+  catch_discover_tests(test_pfc_adapter TEST_PREFIX "test_pfc_adapter." PROPERTIES ENVIRONMENT "${HERTZMORPH_TEST_ENVIRONMENT}")
 endif()
 
 # Issue 15 (docs/reliability.md, "Failure classes"): test_reliability (Catch2) and the command-line
@@ -213,3 +218,7 @@ add_test(NAME cli.reliability_triaxial_budget_refused
 # 6: a failed write to standard output exits 1 with the message (was: 0).
 add_test(NAME cli.reliability_stdout_full_exits_1
   COMMAND sh -c "out=$(\"$0\" twoparticle --json 2>&1 >/dev/full); rc=$?; echo \"$out\"; test $rc -eq 1 && echo \"$out\" | grep -q 'writing standard output failed'" ${HARNESS})
+
+# The same environment for the tests added here by add_test (the command-line tests).
+get_property(hertzmorph_cli_tests DIRECTORY PROPERTY TESTS)
+set_property(TEST ${hertzmorph_cli_tests} APPEND PROPERTY ENVIRONMENT "${HERTZMORPH_TEST_ENVIRONMENT}")
