@@ -105,6 +105,12 @@ if(HERTZMORPH_LAMMPS)
     find_package(LAMMPS QUIET)
   endif()
 endif()
+# The environment of every test (tests/, lammps/tests/): waiting OpenMP threads sleep instead of
+# spinning. ctest -j runs tests side by side, and two tests of two or three threads each on two
+# cores spun against each other: the thread-count tests took 30-40 s each instead of 1 s (the bits
+# do not depend on the policy).
+set(HERTZMORPH_TEST_ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
+
 if(NOT HERTZMORPH_LAMMPS)
   message(STATUS "HERTZMORPH_LAMMPS is OFF: lammps/ (hertzmorph-lmp) is not built")
 elseif(LAMMPS_FOUND AND MPI_CXX_FOUND)

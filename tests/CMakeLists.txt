@@ -1,9 +1,6 @@
 include(Catch)
 
-# Waiting OpenMP threads sleep instead of spinning in every test. ctest -j runs tests side by side,
-# and two tests of two or three threads each on two cores spun against each other: the
-# thread-count tests took 30-40 s each instead of 1 s (the bits do not depend on the policy).
-set(HERTZMORPH_TEST_ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE" CACHE INTERNAL "environment of every test")
+# Every test runs with HERTZMORPH_TEST_ENVIRONMENT (the top-level CMakeLists.txt says why).
 
 add_library(test_main OBJECT test_main.cpp)
 target_link_libraries(test_main PUBLIC Catch2::Catch2)

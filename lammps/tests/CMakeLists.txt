@@ -53,7 +53,6 @@ add_test(NAME lammps_bed10k_dump_np2
                  --steps 1000 --mpirun "${MPIEXEC_EXECUTABLE};--allow-run-as-root;--oversubscribe;-np;2")
 set_tests_properties(lammps_bed10k_dump_np2 PROPERTIES TIMEOUT 300)
 
-# Waiting OpenMP threads sleep (tests/CMakeLists.txt, HERTZMORPH_TEST_ENVIRONMENT): these tests run
-# beside others under ctest -j.
+# Every test runs with HERTZMORPH_TEST_ENVIRONMENT (the top-level CMakeLists.txt says why).
 get_property(hertzmorph_lammps_tests DIRECTORY PROPERTY TESTS)
-set_property(TEST ${hertzmorph_lammps_tests} APPEND PROPERTY ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
+set_property(TEST ${hertzmorph_lammps_tests} APPEND PROPERTY ENVIRONMENT "${HERTZMORPH_TEST_ENVIRONMENT}")
