@@ -118,10 +118,8 @@ void Scene::clump_pair(std::uint32_t a, std::uint32_t b) {
     const double share = stiffness_sum > 0.0 ? std::max(candidate.stiffness, 1e-3 * stiffness_sum) / stiffness_sum
                                              : 1.0 / std::max<std::size_t>(1, touching);
     const Eigen::Vector3d na = rotation_[a].transpose() * n, nb = -(rotation_[b].transpose() * n);
-    const Eigen::Vector3d sa = settings.pebble_curvature ? Eigen::Vector3d(pi.centre + pi.radius * na)
-                                                         : geometry::surface_point_along(bodies.axes[a], pi.centre, na);
-    const Eigen::Vector3d sb = settings.pebble_curvature ? Eigen::Vector3d(pj.centre + pj.radius * nb)
-                                                         : geometry::surface_point_along(bodies.axes[b], pj.centre, nb);
+    const Eigen::Vector3d sa = geometry::pebble_surface_point(bodies.axes[a], pi, na, settings.pebble_curvature);
+    const Eigen::Vector3d sb = geometry::pebble_surface_point(bodies.axes[b], pj, nb, settings.pebble_curvature);
     // Found above, or new (creation only appends, so the indices found above stay valid).
     ContactRecord& c = candidate.existing >= 0 ? table_.records()[static_cast<std::size_t>(candidate.existing)]
                                                : find_or_create(pair_key(a, b, i, j), a, b, -1, n, i, j);
@@ -140,9 +138,7 @@ void Scene::clump_wall(std::uint32_t b, std::int32_t w) {
     const Eigen::Vector3d centre = bodies.position[b] + rotation_[b] * p.centre;
     const double gap = (centre - wall.point).dot(wall.normal) - p.radius;
     if (gap >= pebble_detection_margin(p.radius, t.pebbles.size() == 1)) continue;
-    const Eigen::Vector3d surface = settings.pebble_curvature
-                                        ? Eigen::Vector3d(p.centre + p.radius * n_body)
-                                        : geometry::surface_point_along(bodies.axes[b], p.centre, n_body);
+    const Eigen::Vector3d surface = geometry::pebble_surface_point(bodies.axes[b], p, n_body, settings.pebble_curvature);
     ContactRecord& c = find_or_create(wall_key(w, b, j), b, b, w, wall.normal, -1, j);
     stage_contact(c, gap, wall.normal, centre - (p.radius + 0.5 * gap) * wall.normal, nullptr, surface, 0.0,
                   settings.pebble_curvature ? p.radius : 0.0);

@@ -309,11 +309,9 @@ TwoParticleResult run_twoparticle(const plugin::ContactModelMechanical& prototyp
           if (gap >= detection_margin && table.index_of(engine::pair_key(0, 1, i, j)) < 0) continue;
           const Eigen::Vector3d n = d / distance;
           const Eigen::Vector3d n_lower = lower.rotation.transpose() * n, n_upper = -(upper.rotation.transpose() * n);
-          PairGeometry g{gap, n, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), pi.radius, pj.radius};
-          g.point_lower = config.pebble_curvature ? Eigen::Vector3d(pi.centre + pi.radius * n_lower)
-                                                  : geometry::surface_point_along(axes, pi.centre, n_lower);
-          g.point_upper = config.pebble_curvature ? Eigen::Vector3d(pj.centre + pj.radius * n_upper)
-                                                  : geometry::surface_point_along(axes, pj.centre, n_upper);
+          const PairGeometry g{gap, n, geometry::pebble_surface_point(axes, pi, n_lower, config.pebble_curvature),
+                               geometry::pebble_surface_point(axes, pj, n_upper, config.pebble_curvature), pi.radius,
+                               pj.radius};
           advance(i, j, g, relative_velocity);
         }
       }

@@ -63,6 +63,17 @@ ClumpTemplate bubble_pack(const SemiAxes& axes, int spheres);
 // giving a clump the ellipsoid's curvature).
 Eigen::Vector3d surface_point_along(const SemiAxes& axes, const Eigen::Vector3d& inside, const Eigen::Vector3d& direction);
 
+// The body-frame surface point handed to the contact model for a pebble touching along unit
+// `outward` (body frame, from the pebble's centre toward the other end): on the pebble itself when
+// the pebbles' own curvature is used (`pebble_curvature`), else the clumped ellipsoid's surface point
+// along the same ray (surface_point_along). The one choice of the clump-pair, clump-wall and
+// two-particle pebble contacts.
+inline Eigen::Vector3d pebble_surface_point(const SemiAxes& axes, const Pebble& pebble, const Eigen::Vector3d& outward,
+                                            bool pebble_curvature) {
+  if (pebble_curvature) return pebble.centre + pebble.radius * outward;
+  return surface_point_along(axes, pebble.centre, outward);
+}
+
 // The fewest pebbles (up to max_spheres) whose ridge_angle_min is at least angle (degrees, in
 // (0, 180)): the pebble count of a bubble pack of that smoothness. Depends on the shape only, not on
 // the size (the ridge angle is scale-free). At least 2 (one pebble has no ridge, and no ends); a sphere: 1.
