@@ -102,6 +102,27 @@ TEST_CASE("bubble pack of a sphere: one pebble, the sphere itself, however many 
   CHECK(geometry::bubble_pack({3.0e-3, 3.0e-3, 3.3e-3}, 5).pebbles.size() == 5);
 }
 
+TEST_CASE("a pebble contact's surface point: on the pebble, or on the ellipsoid along the same ray") {
+  // P3-like prolate spheroid, semi-axes 2.5 x 2.5 x 5 mm; a pebble at z = 2 mm of radius 1.5 mm.
+  const SemiAxes axes{2.5e-3, 2.5e-3, 5.0e-3};
+  const geometry::Pebble pebble{Eigen::Vector3d(0.0, 0.0, 2.0e-3), 1.5e-3};
+  // Along +x: the pebble's own point is its centre + r x = (1.5, 0, 2) mm. The ellipsoid's point
+  // on the ray (t, 0, 2 mm): t^2 / 2.5^2 + 2^2 / 5^2 = 1, t = 2.5 sqrt(1 - 0.16) = 2.2913 mm.
+  const Eigen::Vector3d x = Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d on_pebble = geometry::pebble_surface_point(axes, pebble, x, true);
+  CHECK(on_pebble.x() == Approx(1.5e-3).epsilon(1e-14));
+  CHECK(on_pebble.y() == 0.0);
+  CHECK(on_pebble.z() == Approx(2.0e-3).epsilon(1e-14));
+  const Eigen::Vector3d on_ellipsoid = geometry::pebble_surface_point(axes, pebble, x, false);
+  CHECK(on_ellipsoid.x() == Approx(2.5e-3 * std::sqrt(0.84)).epsilon(1e-12));
+  CHECK(on_ellipsoid.y() == Approx(0.0).margin(1e-15));
+  CHECK(on_ellipsoid.z() == Approx(2.0e-3).epsilon(1e-12));
+  // Along +z the ray leaves through the tip, (0, 0, 5) mm; the pebble's point is at z = 3.5 mm.
+  const Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
+  CHECK(geometry::pebble_surface_point(axes, pebble, z, false).z() == Approx(5.0e-3).epsilon(1e-12));
+  CHECK(geometry::pebble_surface_point(axes, pebble, z, true).z() == Approx(3.5e-3).epsilon(1e-14));
+}
+
 TEST_CASE("two-particle test with clumps: tips exact; side by side with the pebble's curvature") {
   const host::PluginLibrary library(HERTZMORPH_TEST_PLUGIN_PATH);
   const host::ModelPtr prototype = library.create_instance();
