@@ -103,6 +103,13 @@ add_test(NAME cli.collide_mixed_pair
           ${HARNESS} ${PROJECT_SOURCE_DIR}/data/material_glass.json)
 add_test(NAME cli.bench_bed_zero_particles_exits_2
   COMMAND sh ${EXPECT} 2 "--particles: '0' is out of range" ${HARNESS} bench bed --particles 0)
+# The peer scripts (bench/peers/common.sh): bad arguments exit 2 naming the value and the range,
+# before any peer binary is looked for.
+set(PEERS ${PROJECT_SOURCE_DIR}/bench/peers)
+add_test(NAME cli.peer_script_bad_reps_exits_2
+  COMMAND sh ${EXPECT} 2 "run_peer.sh: reps = '0'; valid: an integer >= 1 [(]3 or more" bash ${PEERS}/run_peer.sh --reps 0)
+add_test(NAME cli.liggghts_script_missing_value_exits_2
+  COMMAND sh ${EXPECT} 2 "run_liggghts.sh: --steps needs a value" bash ${PEERS}/run_liggghts.sh --steps)
 add_test(NAME cli.bench_bed_nan_dt_exits_2
   COMMAND sh ${EXPECT} 2 "--dt: 'nan' is not a finite number" ${HARNESS} bench bed --dt nan)
 add_test(NAME cli.bench_suite_unknown_section_exits_2

@@ -34,24 +34,24 @@ steps=5000
 reps=3
 out=/tmp/hertzmorph-liggghts
 
-usage() { sed -n '2,/^set -euo/p' "${BASH_SOURCE[0]}" | grep -v '^set -euo' | sed 's/^# \{0,1\}//'; }
-die() { echo "run_liggghts.sh: $*" >&2; exit 2; }
-fail() { echo "run_liggghts.sh: $*" >&2; exit 1; }
+script=run_liggghts.sh
+# shellcheck source=common.sh
+. "$here/common.sh"
 
 while [ $# -gt 0 ]; do
   case "$1" in
-    --lmp) [ $# -ge 2 ] || die "--lmp needs a value"; lmp="$2"; shift 2 ;;
-    --harness) [ $# -ge 2 ] || die "--harness needs a value"; harness="$2"; shift 2 ;;
-    --peers) [ $# -ge 2 ] || die "--peers needs a value"; peers="$2"; shift 2 ;;
-    --steps) [ $# -ge 2 ] || die "--steps needs a value"; steps="$2"; shift 2 ;;
-    --reps) [ $# -ge 2 ] || die "--reps needs a value"; reps="$2"; shift 2 ;;
-    --out) [ $# -ge 2 ] || die "--out needs a value"; out="$2"; shift 2 ;;
+    --lmp) need_value --lmp $#; lmp="$2"; shift 2 ;;
+    --harness) need_value --harness $#; harness="$2"; shift 2 ;;
+    --peers) need_value --peers $#; peers="$2"; shift 2 ;;
+    --steps) need_value --steps $#; steps="$2"; shift 2 ;;
+    --reps) need_value --reps $#; reps="$2"; shift 2 ;;
+    --out) need_value --out $#; out="$2"; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) die "unknown argument '$1' (see --help)" ;;
   esac
 done
-[[ "$steps" =~ ^[1-9][0-9]*$ ]] || die "steps = '$steps'; valid: an integer >= 1"
-[[ "$reps" =~ ^[1-9][0-9]*$ ]] || die "reps = '$reps'; valid: an integer >= 1 (3 or more for a meaningful median)"
+need_count steps "$steps"
+need_count reps "$reps" "3 or more for a meaningful median"
 [ -n "$lmp" ] || die "the LIGGGHTS binary is needed: --lmp PATH (or LMP); building it: $peers/README.md"
 [ -x "$lmp" ] || die "LIGGGHTS binary not found or not executable: '$lmp'"
 [ -x "$harness" ] || die "harness not found or not executable: '$harness' (build it, or set HARNESS / --harness)"

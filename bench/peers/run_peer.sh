@@ -36,20 +36,20 @@ shape=P1
 convention=hertz   # the classical Hertz-Mindlin that LAMMPS's hertz/material + mindlin implement
 deck="$here/bed.lmp"
 
-usage() { sed -n '2,/^set -euo/p' "${BASH_SOURCE[0]}" | grep -v '^set -euo' | sed 's/^# \{0,1\}//'; }
-die() { echo "run_peer.sh: $*" >&2; exit 2; }
-fail() { echo "run_peer.sh: $*" >&2; exit 1; }
+script=run_peer.sh
+# shellcheck source=common.sh
+. "$here/common.sh"
 
 positional=()
 while [ $# -gt 0 ]; do
   case "$1" in
-    --harness) [ $# -ge 2 ] || die "--harness needs a value"; harness="$2"; shift 2 ;;
-    --lmp) [ $# -ge 2 ] || die "--lmp needs a value"; lmp="$2"; shift 2 ;;
-    --particles) [ $# -ge 2 ] || die "--particles needs a value"; particles="$2"; shift 2 ;;
-    --steps) [ $# -ge 2 ] || die "--steps needs a value"; steps="$2"; shift 2 ;;
-    --out) [ $# -ge 2 ] || die "--out needs a value"; out="$2"; shift 2 ;;
-    --reps) [ $# -ge 2 ] || die "--reps needs a value"; reps="$2"; shift 2 ;;
-    --thermo) [ $# -ge 2 ] || die "--thermo needs a value"; thermo="$2"; shift 2 ;;
+    --harness) need_value --harness $#; harness="$2"; shift 2 ;;
+    --lmp) need_value --lmp $#; lmp="$2"; shift 2 ;;
+    --particles) need_value --particles $#; particles="$2"; shift 2 ;;
+    --steps) need_value --steps $#; steps="$2"; shift 2 ;;
+    --out) need_value --out $#; out="$2"; shift 2 ;;
+    --reps) need_value --reps $#; reps="$2"; shift 2 ;;
+    --thermo) need_value --thermo $#; thermo="$2"; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     --) shift; positional+=("$@"); break ;;
     -*) die "unknown option '$1' (see --help)" ;;
@@ -61,11 +61,10 @@ done
 [ ${#positional[@]} -ge 2 ] && steps="${positional[1]}"
 [ ${#positional[@]} -ge 3 ] && out="${positional[2]}"
 
-is_count() { [[ "$1" =~ ^[1-9][0-9]*$ ]]; }
-is_count "$particles" || die "particles = '$particles'; valid: an integer >= 1"
-is_count "$steps" || die "steps = '$steps'; valid: an integer >= 1"
-is_count "$reps" || die "reps = '$reps'; valid: an integer >= 1 (3 or more for a meaningful median)"
-is_count "$thermo" || die "thermo = '$thermo'; valid: an integer >= 1"
+need_count particles "$particles"
+need_count steps "$steps"
+need_count reps "$reps" "3 or more for a meaningful median"
+need_count thermo "$thermo"
 
 # The default is taken from the repository root; a path given by --harness / $HARNESS from the
 # current directory.
@@ -298,9 +297,11 @@ result = {
                 "kernel": platform.release(), "loadavg_start": load_start, "loadavg_end": load_end,
                 "date_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())},
 }
-with open(os.path.join(out, "peer.json"), "w") as f:
+tmp = os.path.join(out, "peer.json.tmp")  # then renamed: no half-written peer.json
+with open(tmp, "w") as f:
     json.dump(result, f, indent=2)
     f.write("\n")
+os.replace(tmp, os.path.join(out, "peer.json"))
 
 print()
 print(f"{'code':<10} {'particles':>9} {'steps':>7} {'median wall s':>14} {'particle-steps/s':>17} {'contacts/particle':>18}")
