@@ -50,11 +50,11 @@ void carry_axes(ContactRecord& c, const ContactMotion& motion, double dt) {
 }
 
 // One end's geometry for the model, its shear axes from the contact's local axes.
-void describe_end(plugin::EndGeometry& end, const EndInput& in, const plugin::LocalAxes& local) {
+void describe_end(plugin::EndGeometry& end, const EndInput& in, bool has_point, const plugin::LocalAxes& local) {
   const PrincipalCurvatures k = host_curvatures(in);
   end.principal_curvature[0] = k.major;
   end.principal_curvature[1] = k.minor;
-  if (in.has_point_body) {
+  if (has_point) {
     end.surface_point_body = in.point_body;
     end.has_surface_point = true;
   }
@@ -202,21 +202,19 @@ void ContactTable::prepare_staged() {
 void ContactTable::update_pfc(ContactRecord& c, const ContactGeometry& g, double dt, bool energy_tracking,
                               std::uint64_t step) {
   const ContactMotion& motion = g.motion;
-  c.gap = motion.gap;
-  c.contact_point = motion.point;
   carry_axes(c, motion, dt);
   plugin::ContactState state;
-  state.gap = motion.gap;
+  state.gap = c.gap;
   state.relative_translation_increment = c.axes.to_local(motion.relative_velocity * dt);
   state.effective_mass = motion.effective_mass;
   state.energy_tracking = energy_tracking;
-  if (g.has_end_1) describe_end(state.end1, g.end_1, c.axes);
-  describe_end(state.end2, g.end_2, c.axes);
+  if (g.has_end_1) describe_end(state.end1, g.end_1, g.has_point_1, c.axes);
+  describe_end(state.end2, g.end_2, g.has_point_2, c.axes);
   if (c.needs_validate) {
     c.model->validate(state, dt);
     c.needs_validate = false;
   }
-  const bool active = c.model->checkActivity(motion.gap);
+  const bool active = c.model->checkActivity(c.gap);
   state.activated = active && !c.active;
   if (active) {
     c.model->forceDisplacementLaw(state, dt);
@@ -246,10 +244,8 @@ void ContactTable::stage_batch_inputs(std::size_t i, double dt) {
   ContactRecord& c = records_[i];
   const ContactGeometry& g = staged_[i];
   const ContactMotion& motion = g.motion;
-  c.gap = motion.gap;
-  c.contact_point = motion.point;
   carry_axes(c, motion, dt);
-  store_.gap()[i] = motion.gap;
+  store_.gap()[i] = c.gap;
   const Eigen::Vector3d increment = c.axes.to_local(motion.relative_velocity * dt);
   for (int k = 0; k < 3; ++k) store_.increment()[3 * i + k] = increment[k];
   store_.effective_mass()[i] = motion.effective_mass;
@@ -262,7 +258,7 @@ void ContactTable::stage_batch_inputs(std::size_t i, double dt) {
                                                                                : PrincipalCurvatures{0.0, 0.0};
     store_.host_curvature(end)[2 * i] = k.major;
     store_.host_curvature(end)[2 * i + 1] = k.minor;
-    const bool has_point = present && in.has_point_body;
+    const bool has_point = present && (end == 0 ? g.has_point_1 : g.has_point_2);
     store_.has_surface_point(end)[i] = has_point ? 1 : 0;
     if (has_point)
       for (int k3 = 0; k3 < 3; ++k3) store_.surface_point(end)[3 * i + k3] = in.point_body[k3];

@@ -43,8 +43,9 @@ struct alignas(64) ContactRecord {
   host::ModelPtr model;
   plugin::LocalAxes axes;
   double lambda = 0.5;  // Perram-Wertheim warm start
-  double gap = 0.0;
-  Eigen::Vector3d contact_point = Eigen::Vector3d::Zero();
+  // This step's geometry once staged (ContactTable::staging), else its last update's.
+  double gap = 0.0;                                         // m, < 0: overlap
+  Eigen::Vector3d contact_point = Eigen::Vector3d::Zero();  // m, global axes
   bool active = false;
   // PFC's lifecycle: the model is validated (with this step's state) before its next law call when
   // the contact is new, after a property change that asked for it, and at each begin_cycles().
@@ -93,20 +94,18 @@ struct ContactProperties {
 // One end as the law sees it this step (values: staged from the detect stage to the update stage).
 struct EndInput {
   const SemiAxes* axes = nullptr;  // the body's semi-axes
-  // The contact point on its surface, body frame; absent for a sphere in a spheres-only scene (no
-  // model needs it).
+  // The contact point on its surface, body frame, where ContactGeometry says the end has one (a
+  // sphere in a spheres-only scene has none: no model needs it).
   Eigen::Vector3d point_body = Eigen::Vector3d::Zero();
-  bool has_point_body = false;
   const Eigen::Matrix3d* rotation = nullptr;  // the body's rotation when the model needs the shear
                                               // axes in the body frame (`elliptic`), else nullptr
   double pebble_radius = 0.0;                 // > 0: the host hands this pebble's curvature 1/r
 };
 
-// One contact's geometry and motion this step, in global axes.
+// One contact's motion this step, in global axes. (Its gap and point go straight into its record:
+// ContactTable::staging.)
 struct ContactMotion {
-  double gap = 0.0;                                          // m, < 0: overlap
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();         // unit, from end 1 to end 2
-  Eigen::Vector3d point = Eigen::Vector3d::Zero();           // m
   Eigen::Vector3d relative_velocity = Eigen::Vector3d::Zero();  // end 2's material point against end 1's, m/s
   double effective_mass = 0.0;                               // kg (Eq 18)
   // rad/s: the pair's mean spin, whose part about the normal twists the shear axes (PFC's second
@@ -118,11 +117,15 @@ struct ContactMotion {
 // aligned for the reason ContactRecord is: threads write the slots of contacts that neighbour in
 // the table (a pair's contact sits anywhere in it), and slots sharing a line made the detect stage
 // on two threads pass lines back and forth.
+// Three cache lines (was four, with the gap, the point and a flag per end inside): every contact's
+// slot is written and read back each step, and on a bed of 10^5 bodies those lines come from memory.
 struct alignas(64) ContactGeometry {
   ContactMotion motion;
   EndInput end_1, end_2;
   bool has_end_1 = false;  // false: end 1 is a wall (no geometry of its own)
+  bool has_point_1 = false, has_point_2 = false;  // end_1's, end_2's point_body is set
 };
+static_assert(sizeof(ContactGeometry) == 192, "ContactGeometry: three cache lines");
 
 class ContactTable {
  public:
@@ -150,12 +153,18 @@ class ContactTable {
   ContactRecord& create(std::uint64_t key, std::uint32_t a, std::uint32_t b, std::int32_t wall, std::int32_t pebble_a,
                         std::int32_t pebble_b, const ContactProperties& properties, const Eigen::Vector3d& normal);
 
-  // The update stage's input for contact `index` (records() order). Safe from many threads at once
-  // for different contacts.
-  void stage(std::size_t index, const ContactGeometry& geometry) { staging(index) = geometry; }
+  // The update stage's input for contact `index` (records() order): its gap (m, < 0: overlap) and
+  // contact point (m, global axes), which go into its record at once, and the rest of its geometry.
+  // Safe from many threads at once for different contacts.
+  void stage(std::size_t index, double gap, const Eigen::Vector3d& point, const ContactGeometry& geometry) {
+    staging(index, gap, point) = geometry;
+  }
   // The same, filled in place: contact `index`'s input, reset, to be written by the caller.
-  ContactGeometry& staging(std::size_t index) {
-    records_[index].staged = true;
+  ContactGeometry& staging(std::size_t index, double gap, const Eigen::Vector3d& point) {
+    ContactRecord& c = records_[index];
+    c.staged = true;
+    c.gap = gap;
+    c.contact_point = point;
     return staged_[index] = ContactGeometry{};
   }
   // The update stage: every staged contact's axes carried to its new normal and twisted (or

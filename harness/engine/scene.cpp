@@ -121,11 +121,9 @@ void Scene::stage_contact(ContactRecord& c, double gap, const Eigen::Vector3d& n
                           double pebble_radius_b, double mass_share) {
   c.seen = passes_ + 1;
   const std::size_t b = c.b;
-  ContactGeometry& g = table_.staging(static_cast<std::size_t>(&c - table_.records().data()));
+  ContactGeometry& g = table_.staging(static_cast<std::size_t>(&c - table_.records().data()), gap, point);
   ContactMotion& motion = g.motion;
-  motion.gap = gap;
   motion.normal = normal;
-  motion.point = point;
   // The pair's mean spin about the normal twists the shear axes (PFC's second turn of the frame).
   const Eigen::Vector3d spin = c.wall >= 0 ? omega_[b] : Eigen::Vector3d(0.5 * (omega_[b] + omega_[c.a]));
   // Relative velocity of end 2's material point at the contact against end 1's (in a periodic cell
@@ -159,7 +157,7 @@ void Scene::stage_contact(ContactRecord& c, double gap, const Eigen::Vector3d& n
     g.end_1.axes = &bodies.axes[c.a];
     if (surface_a != nullptr) {
       g.end_1.point_body = *surface_a;
-      g.end_1.has_point_body = true;
+      g.has_point_1 = true;
     }
     g.end_1.rotation = shear_axes ? &rotation_[c.a] : nullptr;
     g.end_1.pebble_radius = pebble_radius_a;
@@ -167,7 +165,7 @@ void Scene::stage_contact(ContactRecord& c, double gap, const Eigen::Vector3d& n
   g.end_2.axes = &bodies.axes[b];
   if (!spheres_only_) {
     g.end_2.point_body = surface_b;
-    g.end_2.has_point_body = true;
+    g.has_point_2 = true;
   }
   g.end_2.rotation = shear_axes ? &rotation_[b] : nullptr;
   g.end_2.pebble_radius = pebble_radius_b;

@@ -230,15 +230,15 @@ TwoParticleResult run_twoparticle(const plugin::ContactModelMechanical& prototyp
     }
     if (g.gap < detection_margin) c->seen = pass;  // else it is deleted at the end of the step
     engine::ContactGeometry staged;
-    staged.motion.gap = g.gap;
     staged.motion.normal = g.normal;
     staged.motion.relative_velocity = relative_velocity;
     staged.motion.effective_mass = effective_mass;
     const bool pebble_curvature = clump && config.pebble_curvature;
-    staged.has_end_1 = true;
-    staged.end_1 = {&axes, g.point_lower, true, &lower.rotation, pebble_curvature ? g.pebble_lower : 0.0};
-    staged.end_2 = {&axes, g.point_upper, true, &upper.rotation, pebble_curvature ? g.pebble_upper : 0.0};
-    table.stage(static_cast<std::size_t>(c - table.records().data()), staged);
+    staged.has_end_1 = staged.has_point_1 = staged.has_point_2 = true;
+    staged.end_1 = {&axes, g.point_lower, &lower.rotation, pebble_curvature ? g.pebble_lower : 0.0};
+    staged.end_2 = {&axes, g.point_upper, &upper.rotation, pebble_curvature ? g.pebble_upper : 0.0};
+    // The contact point is not tracked here (nothing reads it: no torques on prescribed poses).
+    table.stage(static_cast<std::size_t>(c - table.records().data()), g.gap, Eigen::Vector3d::Zero(), staged);
   };
 
   // The contacts in key order (the order of the pebble pairs), whatever order they were made in.
