@@ -166,9 +166,8 @@ void ContactTable::update_staged(double dt, bool energy_tracking, std::uint64_t 
   }
   // In chunks of contacts, each chunk whole on one thread: its inputs staged, the law in one call,
   // its results read back, while the chunk's records and arrays are still in cache (three loops over
-  // all contacts streamed them from memory three times). Chunks are handed out one at a time (a
-  // grain of 64 put every chunk of a bed of up to 16,000 contacts on one thread); the first failure
-  // (in contact order) is rethrown, as on one thread.
+  // all contacts streamed them from memory three times). Each thread takes a contiguous block of
+  // chunks (parallel_for); the first failure (in contact order) is rethrown, as on one thread.
   constexpr std::size_t kChunk = 256;
   const std::size_t chunks = (count + kChunk - 1) / kChunk;
   const plugin::BatchArrays& arrays = store_.arrays();
@@ -179,7 +178,7 @@ void ContactTable::update_staged(double dt, bool energy_tracking, std::uint64_t 
     batch_->update(store_.sets().data(), arrays, staged_list_.data() + begin, end - begin, dt, energy_tracking,
                    &failed);
     for (std::size_t n = begin; n < end; ++n) read_batch_results(staged_list_[n], step);
-  }, 1);
+  });
 }
 
 void ContactTable::prepare_staged() {

@@ -3,10 +3,8 @@
 // Invariant for every use: iteration i writes only to data that belongs to item i (its own contact,
 // its own body, its own slot), so no two threads write the same memory; anything shared is summed
 // afterwards on one thread in a fixed order, which keeps results independent of the thread count.
-// Items are handed out in chunks of `grain` (64 unless asked) as threads come free (dynamic
-// schedule: touching pairs are not spread evenly over the pair list), so per-thread lists must be
-// sorted by item after joining. A loop over few heavy items (the batch law's chunks of 256 contacts)
-// asks for a grain of 1: with 64, a loop of up to 64 items runs on one thread.
+// Each thread takes one contiguous block of the items (parallel_for); per-thread lists are sorted
+// by item after joining, so nothing depends on which thread ran what.
 #pragma once
 
 #include <algorithm>
@@ -120,8 +118,17 @@ class FirstError {
 // for (i = 0; i < count; ++i) body(i), on `threads` threads (serial when 1 or without OpenMP);
 // exceptions are caught per item and the lowest item's rethrown after the loop (every item runs
 // either way, as on many threads).
+//
+// Each thread takes one contiguous block of the items, the same block every call (OpenMP's static
+// schedule). So a body, a pair or a contact is handled by the same thread step after step, and its
+// cache lines stay in that core's cache; and as the step's loops run over orders that go together
+// (contacts created in pair order, pairs in body order), the blocks of one loop mostly meet those
+// of the next. The dynamic schedule (chunks of 64 to whichever thread asked first) balanced the
+// load better but moved every line between the cores from one step to the next: on the 2-vCPU VM,
+// P1 bed, two threads ran at 0.63 x one thread with it, 0.78-0.85 x with this. Which thread runs
+// an item never changes a result (each item writes only its own slots).
 template <class Body>
-void parallel_for(std::size_t count, int threads, Body&& body, int grain = 64) {
+void parallel_for(std::size_t count, int threads, Body&& body) {
   FirstError first;
   std::vector<double>* const busy = thread_busy_sink();  // the calling thread's: read before the team starts
 #ifdef _OPENMP
@@ -146,7 +153,7 @@ void parallel_for(std::size_t count, int threads, Body&& body, int grain = 64) {
 #pragma omp parallel num_threads(threads)
   {
     const auto start = busy != nullptr ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
-#pragma omp for schedule(dynamic, grain) nowait
+#pragma omp for schedule(static) nowait
     for (long long i = 0; i < n; ++i) {
       try {
         body(static_cast<std::size_t>(i));
@@ -160,7 +167,6 @@ void parallel_for(std::size_t count, int threads, Body&& body, int grain = 64) {
 #else
   const auto start = busy != nullptr ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
   (void)threads;
-  (void)grain;
   for (std::size_t i = 0; i < count; ++i) {
     try {
       body(i);
