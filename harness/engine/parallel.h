@@ -119,14 +119,15 @@ class FirstError {
 // exceptions are caught per item and the lowest item's rethrown after the loop (every item runs
 // either way, as on many threads).
 //
-// Each thread takes one contiguous block of the items, the same block every call (OpenMP's static
-// schedule). So a body, a pair or a contact is handled by the same thread step after step, and its
-// cache lines stay in that core's cache; and as the step's loops run over orders that go together
-// (contacts created in pair order, pairs in body order), the blocks of one loop mostly meet those
-// of the next. The dynamic schedule (chunks of 64 to whichever thread asked first) balanced the
-// load better but moved every line between the cores from one step to the next: on the 2-vCPU VM,
-// P1 bed, two threads ran at 0.63 x one thread with it, 0.78-0.85 x with this. Which thread runs
-// an item never changes a result (each item writes only its own slots).
+// Each thread takes one contiguous block of the items, the same block while the count stays
+// (OpenMP's static schedule). So a body, a pair or a contact is handled by the same thread step
+// after step, and its cache lines stay in that core's cache; and as the step's loops run over
+// orders that go together (contacts created in pair order, pairs in body order), the blocks of
+// one loop mostly meet those of the next. The dynamic schedule (chunks of 64 to whichever thread
+// asked first) balanced the load better but moved every line between the cores from one step to
+// the next: on the 2-vCPU VM, P1 bed, two threads ran at 0.62 x one thread with it, 0.78 x with
+// this (docs/performance.md). Which thread runs an item never changes a result (each item writes
+// only its own slots).
 template <class Body>
 void parallel_for(std::size_t count, int threads, Body&& body) {
   FirstError first;
