@@ -113,12 +113,12 @@ struct ContactMotion {
   Eigen::Vector3d spin = Eigen::Vector3d::Zero();
 };
 
-// What the detect stage hands the update stage for one contact (ContactTable::stage). Cache-line
-// aligned for the reason ContactRecord is: threads write the slots of contacts that neighbour in
-// the table (a pair's contact sits anywhere in it), and slots sharing a line made the detect stage
-// on two threads pass lines back and forth.
-// Three cache lines (was four, with the gap, the point and a flag per end inside): every contact's
-// slot is written and read back each step, and on a bed of 10^5 bodies those lines come from memory.
+// What the detect stage hands the update stage for one contact (ContactTable::staging), in three
+// cache lines: every slot is written and read back each step (on a bed of 10^5 bodies, from
+// memory), so the gap and point go into the record instead. Cache-line aligned for the reason
+// ContactRecord is: threads write the slots of contacts that neighbour in the table (a pair's
+// contact sits anywhere in it), and slots sharing a line made the detect stage on two threads pass
+// lines back and forth.
 struct alignas(64) ContactGeometry {
   ContactMotion motion;
   EndInput end_1, end_2;
