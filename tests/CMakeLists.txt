@@ -179,19 +179,23 @@ add_dependencies(test_reliability hostile_plugin)
 set(HOSTILE $<TARGET_FILE:hostile_plugin>)
 set(PLUGIN $<TARGET_FILE:contactmodelmechanical3dhertzmorph>)
 set(REL ${CMAKE_CURRENT_BINARY_DIR}/reliability)
-# 1: a device as a checkpoint is refused at once (was: read without limit).
+# 1: a device as a checkpoint is refused at once.
 add_test(NAME cli.reliability_device_checkpoint_refused
-  COMMAND sh -c "rm -rf \"$1\" && mkdir -p \"$1\" && ln -s /dev/zero \"$1/checkpoint.hmc\" && timeout 20 sh \"$2\" 2 \"checkpoint .* is a character device\" \"$0\" triaxial --resume \"$1\""
+  COMMAND sh -c "rm -rf \"$1\" && mkdir -p \"$1\" && ln -s /dev/zero \"$1/checkpoint.hmc\" && sh \"$2\" 2 \"checkpoint .* is a character device\" \"$0\" triaxial --resume \"$1\""
           ${HARNESS} ${REL}/device ${EXPECT})
-# 2: INT, TERM and HUP stop a run with its checkpoint, early (generation, compaction) or later.
-foreach(sig INT TERM HUP)
-  add_test(NAME cli.reliability_sig${sig}_checkpoints COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/reliability_signal.sh ${HARNESS} ${REL}/sig${sig} ${sig} 1)
-endforeach()
-add_test(NAME cli.reliability_sigHUP_at_start_checkpoints COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/reliability_signal.sh ${HARNESS} ${REL}/sig_start HUP start)
+# The refusal is immediate; a regression that reads the device without end is stopped by ctest.
+set_tests_properties(cli.reliability_device_checkpoint_refused PROPERTIES TIMEOUT 300)
+# 2: INT, TERM and HUP stop a run with its checkpoint, before the sample is made, in a preparation
+# stage or while shearing: each signal is sent when the run's log shows the stage's line, never
+# after a fixed time (tests/reliability_signal.sh).
+set(SIGNAL_TEST ${CMAKE_CURRENT_SOURCE_DIR}/reliability_signal.sh)
+add_test(NAME cli.reliability_sigINT_checkpoints COMMAND sh ${SIGNAL_TEST} ${HARNESS} ${REL}/sigINT INT "^compaction .* 10[.]0%")
+add_test(NAME cli.reliability_sigTERM_checkpoints COMMAND sh ${SIGNAL_TEST} ${HARNESS} ${REL}/sigTERM TERM "^isotropic .* 50[.]0%")
+add_test(NAME cli.reliability_sigHUP_checkpoints COMMAND sh ${SIGNAL_TEST} ${HARNESS} ${REL}/sigHUP HUP "^shearing .* 10[.]0%")
+add_test(NAME cli.reliability_sigHUP_at_start_checkpoints COMMAND sh ${SIGNAL_TEST} ${HARNESS} ${REL}/sig_start HUP start)
 # 2: a command without a checkpoint stops on a signal with a message and an exit status, not by the signal.
 add_test(NAME cli.reliability_sigterm_twoparticle_exits_143
-  COMMAND sh -c "mkdir -p \"$1\"; \"$0\" twoparticle --dt 1e-13 >\"$1/log\" 2>&1 & p=$!; sleep 1; kill -TERM $p; wait $p; rc=$?; cat \"$1/log\"; test $rc -eq 143 && grep -q 'interrupted by SIGTERM' \"$1/log\""
-          ${HARNESS} ${REL}/twoparticle_term)
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/reliability_signal_twoparticle.sh ${HARNESS} ${REL}/twoparticle_term)
 # 2: a closed pipe never loses a run: the run finishes and writes its summary.
 add_test(NAME cli.reliability_closed_pipe_keeps_run
   COMMAND sh -c "rm -rf \"$1\"; \"$0\" triaxial --boundary walls --particles 30 --strain 0.004 --max-stage-steps 2000 --no-plots --checkpoint-interval 0 --out \"$1\" 2>&1 | head -c 20 >/dev/null; test -s \"$1/summary.json\""

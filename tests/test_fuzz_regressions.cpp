@@ -141,7 +141,8 @@ TEST_CASE("fuzz regression: restore refuses an archive_version that wraps to a v
 // value.dump(), which recurses once per level and overflowed the stack (a segfault from 1e5
 // levels in a Release build). An array or object is now named by its type.
 TEST_CASE("fuzz regression: a deeply nested value in a material file is refused, not a stack overflow") {
-  const std::filesystem::path path = std::filesystem::temp_directory_path() / "hertzmorph_fuzz_regression_deep.json";
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() / ("hertzmorph_fuzz_regression_deep_" + std::to_string(::getpid()) + ".json");
   {
     std::ofstream out(path);
     out << "{\"friction\": " << std::string(200000, '[') << std::string(200000, ']') << "}";

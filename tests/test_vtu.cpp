@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include "engine/bodies.h"
 #include "engine/periodic_cell.h"
 #include "engine/scene.h"
@@ -26,8 +28,9 @@ namespace {
 struct TempDir {
   fs::path path;
   TempDir() {
+    // The process and the clock: unique across concurrent test processes and within one.
     const auto stamp = std::chrono::steady_clock::now().time_since_epoch().count();
-    path = fs::temp_directory_path() / ("hertzmorph_test_vtu_" + std::to_string(stamp));
+    path = fs::temp_directory_path() / ("hertzmorph_test_vtu_" + std::to_string(::getpid()) + "_" + std::to_string(stamp));
     fs::create_directories(path);
   }
   ~TempDir() {

@@ -64,6 +64,7 @@ int run_twoparticle(const Paths& paths, const TwoParticleOptions& o) {
   config.material = load_material(paths);
   config.timestep = o.timestep;  // checked by the experiment
   config.overlap_target = o.overlap;
+  config.progress = !o.no_progress;
   const auto library = load_plugin(paths);
   const host::ModelPtr prototype = library->create_checked_instance();
   const auto result = experiments::run_twoparticle(*prototype, config);
@@ -132,6 +133,7 @@ CLI::App* add_twoparticle_command(CLI::App& app, TwoParticleOptions& o, Paths& p
       ->capture_default_str();
   two->add_option("--out", o.out_dir, "directory for the history CSV and summary JSON");
   two->add_flag("--json", o.json, "print the summary as JSON");
+  two->add_flag("--no-progress", o.no_progress, "no progress line on stderr (shown for runs of a million steps or more)");
   add_field_option(two, flags, fields, "timestep", o.timestep, "largest timestep")->capture_default_str();
   add_field_option(two, flags, fields, "overlap", o.overlap,
                    "overlap at the end of the approach (the article: 5 um; a 400 kPa triaxial: 12 um median)")

@@ -17,7 +17,7 @@ struct TwoParticleOptions {
   std::vector<std::string> rotate_lower, rotate_upper;
   int spheres = 10;
   double timestep = 1e-8, overlap = 5e-6;
-  bool json = false;
+  bool json = false, no_progress = false;
   CLI::Option* shape_option = nullptr;
 };
 

@@ -18,6 +18,7 @@
 #include "hertzmorph/material.h"
 #include "host/contact_axes.h"
 #include "host/plugin_library.h"
+#include "io/progress.h"
 #include "revision.h"
 #include "version.h"
 
@@ -33,6 +34,8 @@ const ConfigFields& twoparticle_config_fields() {
 namespace {
 
 constexpr double kMaxTwoParticleSteps = 1e8;  // both stages together; far below INT_MAX
+constexpr int kProgressMinSteps = 1000000;      // about a second and more: shown
+constexpr int kProgressEvery = 4096;            // steps between progress updates
 
 double get_number(const plugin::ContactModelMechanical& model, const char* name) {
   const unsigned index = model.getPropertyIndex(name);
@@ -333,10 +336,19 @@ TwoParticleResult run_twoparticle(const plugin::ContactModelMechanical& prototyp
     }
   };
 
+  // Progress every kProgressEvery steps (a clock read each time): on a log, a line per 10 %.
+  io::Progress progress(config.progress && result.normal_steps + result.shear_steps >= kProgressMinSteps);
+  const auto show = [&](const char* stage, int k, int steps) {
+    if (k % kProgressEvery == 0 || k == steps)
+      progress.update(stage, static_cast<double>(k) / steps, fmt::format("step {} of {}", k, steps));
+  };
+
   // Stage 0: approach along the normal at normal_velocity until the overlap is overlap_target.
+  show("approach", 0, result.normal_steps);
   step(0, Eigen::Vector3d::Zero(), dt_normal);
   const Eigen::Vector3d approach_velocity(0.0, 0.0, -config.normal_velocity);
   for (int k = 1; k <= result.normal_steps; ++k) {
+    show("approach", k, result.normal_steps);
     time = k * dt_normal;
     upper.position.z() = k == result.normal_steps ? start_height - approach : start_height - config.normal_velocity * time;
     step(0, approach_velocity, dt_normal);
@@ -358,11 +370,13 @@ TwoParticleResult run_twoparticle(const plugin::ContactModelMechanical& prototyp
   const Eigen::Vector3d shear_velocity(config.shear_velocity, 0.0, 0.0);
   const double stage_start = time;
   for (int k = 1; k <= result.shear_steps; ++k) {
+    show("shear", k, result.shear_steps);
     time = stage_start + k * dt_shear;
     upper.position.x() =
         start_x + (k == result.shear_steps ? config.shear_displacement : config.shear_velocity * k * dt_shear);
     step(1, shear_velocity, dt_shear);
   }
+  progress.finish();
   const Totals at_end = totals();
   if (at_end.active == 0) throw RunError("two-particle test: the contact opened during the tangential stage");
   const double shear_elastic_dem = at_end.shear.norm();

@@ -40,6 +40,9 @@ struct TwoParticleConfig {
   double initial_gap = 1e-6;             // m, the gap before the approach starts
   double timestep = 1e-8;                // s, upper bound; reduced so each stage has whole steps
   bool record_history = true;
+  // A progress line on stderr (io/progress.h) for a run of kProgressMinSteps steps or more; a
+  // shorter run (the default one takes 700) says nothing until its result.
+  bool progress = false;
   // Turns applied (about global axes) to each body after its long axis is put along z; the
   // approach stays along z. Identity: tip to tip.
   Eigen::Quaterniond rotation_lower = Eigen::Quaterniond::Identity();

@@ -8,27 +8,33 @@ must not be refused for that option (the run is made to fail later, on a missing
 an unknown bench section, so nothing is computed). Usage: help_ranges.py HARNESS
 """
 import math
+import os
 import re
 import subprocess
 import sys
+import tempfile
 
 harness = sys.argv[1]
+# The --out directories of this run only (never shared with another run of the test); no run
+# reaches its output, but the directory may be checked or created before the failure.
+scratch = tempfile.mkdtemp(prefix="hertzmorph-help-ranges-")
 # subcommand -> arguments that make it fail after the options are checked, without naming them
 COMMANDS = {
     ("twoparticle",): ["--shapes", "/nonexistent/shapes.json"],
-    ("validate",): ["--shapes", "/nonexistent/shapes.json", "--out", "/tmp/hertzmorph-help-ranges-validate"],
+    ("validate",): ["--shapes", "/nonexistent/shapes.json", "--out", os.path.join(scratch, "validate")],
     ("collide",): ["--shapes", "/nonexistent/shapes.json"],
-    ("triaxial",): ["--shapes", "/nonexistent/shapes.json", "--out", "/tmp/hertzmorph-help-ranges-triaxial"],
-    ("campaign",): ["--shapes", "/nonexistent/shapes.json", "--out", "/tmp/hertzmorph-help-ranges-campaign"],
+    ("triaxial",): ["--shapes", "/nonexistent/shapes.json", "--out", os.path.join(scratch, "triaxial")],
+    ("campaign",): ["--shapes", "/nonexistent/shapes.json", "--out", os.path.join(scratch, "campaign")],
     ("bench", "bed"): ["--shapes", "/nonexistent/shapes.json"],
-    ("bench", "suite"): ["--sections", "no-such-section", "--out", "/tmp/hertzmorph-help-ranges-suite"],
+    ("bench", "suite"): ["--sections", "no-such-section", "--out", os.path.join(scratch, "suite")],
 }
 LINE = re.compile(r"^\s+(--[\w-]+) (FLOAT|INT|UINT)\b")
 RANGE = re.compile(r"valid range ([\[(])(\S+), (\S+?)([\])])")
 
 
 def run(args):
-    p = subprocess.run([harness, *args], capture_output=True, text=True, timeout=60)
+    # No time limit here: each call is refused or fails at once; ctest's TIMEOUT bounds a hang.
+    p = subprocess.run([harness, *args], capture_output=True, text=True)
     return p.returncode, p.stdout + p.stderr
 
 
@@ -81,6 +87,7 @@ for command, tail in COMMANDS.items():
             if not refused and (code == 0 or named):
                 failures.append(f"{' '.join(command)} {flag} {fmt(value, integer)} (inside the range its help shows) was "
                                 f"refused or ran: exit {code}: {text.strip()[:200]}")
+subprocess.run(["rm", "-rf", scratch], check=False)
 print(f"help_ranges: {checked} values checked against the ranges in --help")
 for f in failures:
     print("FAIL:", f)
