@@ -226,6 +226,11 @@ add_test(NAME cli.reliability_triaxial_budget_refused
 # 6: a failed write to standard output exits 1 with the message (was: 0).
 add_test(NAME cli.reliability_stdout_full_exits_1
   COMMAND sh -c "out=$(\"$0\" twoparticle --json 2>&1 >/dev/full); rc=$?; echo \"$out\"; test $rc -eq 1 && echo \"$out\" | grep -q 'writing standard output failed'" ${HARNESS})
+# 6 (issue 33, class 3): a file-size limit makes a write fail with a message naming the file and
+# exit 1 (it killed every command by SIGXFSZ, exit 153), and leaves no half-written file.
+add_test(NAME cli.reliability_file_size_limit_exits_1
+  COMMAND sh -c "rm -rf \"$1\"; out=$(ulimit -f 1; \"$0\" twoparticle --out \"$1\" 2>&1); rc=$?; echo \"$out\"; test $rc -eq 1 && echo \"$out\" | grep -q 'cannot write .*twoparticle_P3_paper_history.csv.*File too large' && test -z \"$(ls -A \"$1\")\""
+          ${HARNESS} ${REL}/file_size_limit)
 
 # The same environment for the tests added here by add_test (the command-line tests).
 get_property(hertzmorph_cli_tests DIRECTORY PROPERTY TESTS)

@@ -1,8 +1,8 @@
 // One stop mechanism for every command: SIGINT, SIGTERM and SIGHUP, at any stage.
 //
-// install_stop_handlers() (main, first thing) handles the three signals and ignores SIGPIPE, so
-// that a closed pipe makes a write fail (EPIPE, reported at exit: io::standard_output_error)
-// instead of killing the process. What a stop signal does depends on the command:
+// install_stop_handlers() (main, first thing) handles the three signals and ignores SIGPIPE and
+// SIGXFSZ, so that a closed pipe or a file-size limit makes a write fail (EPIPE, EFBIG: reported
+// as errors, exit 1) instead of killing the process. What a stop signal does depends on the command:
 //   - a command with a checkpoint (triaxial, campaign) calls enable_cooperative_stop() before it
 //     does any work: the signal only sets stop_requested(); the run checks it before generation,
 //     at every step, and writes its checkpoint, then exits 130. A second signal while the first is
@@ -73,6 +73,9 @@ inline void install_stop_handlers() {
   ignore.sa_handler = SIG_IGN;
   sigemptyset(&ignore.sa_mask);
   ::sigaction(SIGPIPE, &ignore, nullptr);
+  // A file-size limit (ulimit -f): the write fails with EFBIG and takes the ordinary error path
+  // (a message naming the file, exit 1) instead of the process dying by SIGXFSZ (exit 153).
+  ::sigaction(SIGXFSZ, &ignore, nullptr);
 #else
   std::signal(SIGINT, detail::on_stop_signal);
   std::signal(SIGTERM, detail::on_stop_signal);
