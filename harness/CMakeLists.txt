@@ -60,7 +60,7 @@ if(OpenMP_CXX_FOUND)
   target_link_libraries(harness_core PUBLIC OpenMP::OpenMP_CXX)
 endif()
 
-add_executable(harness main.cpp cli/common.cpp cli/plugin_info_command.cpp cli/twoparticle_command.cpp cli/collide_command.cpp
+add_executable(harness main.cpp cli/common.cpp cli/number.cpp cli/plugin_info_command.cpp cli/twoparticle_command.cpp cli/collide_command.cpp
   cli/triaxial_command.cpp cli/bench_command.cpp)
 add_dependencies(harness hertzmorph_revision)
 target_compile_definitions(harness PRIVATE HERTZMORPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

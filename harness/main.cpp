@@ -8,6 +8,7 @@
 #include "cli/bench_command.h"
 #include "cli/collide_command.h"
 #include "cli/common.h"
+#include "cli/number.h"
 #include "cli/plugin_info_command.h"
 #include "cli/triaxial_command.h"
 #include "cli/twoparticle_command.h"
@@ -22,21 +23,37 @@ namespace hm = hertzmorph;
 
 namespace {
 
-// Reliability class 7, for every option at once: an unsigned option refuses a negative value (CLI11
-// would wrap -1 to 2^64 - 1, so `--seed -1` ran with seed 18446744073709551615) and a text option an
-// empty string (`--material ''` ran with Table 1); CLI11 names the option in the error (exit 2).
+// Every option at once, by its CLI11 type. A number is read by the one parser (cli/number.h):
+// decimal only, the whole string, no whitespace, no overflow; its checked text is replaced by a
+// canonical one that CLI11's conversion reads as exactly that value (a transform: it runs before
+// the option's range check, which so reads the canonical text too) (CLI11 alone read "0100" as
+// octal 64, "0x40" as 64, "\n-1" as 2^64 - 1 for an unsigned option, and saturated past 2^64).
+// A text option refuses an empty string (`--material ''` ran with Table 1). CLI11 names the option
+// in the error (exit 2).
 void guard_options(CLI::App& app) {
   for (CLI::Option* option : app.get_options()) {
     const std::string type = option->get_type_name();
-    if (type == "UINT") {
-      option->check(CLI::Validator(
-          [](std::string& value) {
-            const auto first = value.find_first_not_of(" \t");
-            return first != std::string::npos && value[first] == '-'
-                       ? "'" + value + "' is negative; valid values are integers >= 0"
-                       : std::string();
+    if (type == "INT" || type == "UINT") {
+      const bool is_signed = type == "INT";
+      option->transform(CLI::Validator(
+          [is_signed](std::string& value) {
+            std::int64_t signed_value = 0;
+            std::uint64_t unsigned_value = 0;
+            if (auto why = hm::cli::parse_integer(value, is_signed, signed_value, unsigned_value))
+              return hm::cli::quote_text(value) + " " + *why;
+            value = hm::cli::canonical_integer(value);
+            return std::string();
           },
-          "", "non-negative"));
+          "", "decimal integer"));
+    } else if (type == "FLOAT") {
+      option->transform(CLI::Validator(
+          [](std::string& value) {
+            double parsed = 0.0;
+            if (auto why = hm::cli::parse_real(value, parsed)) return hm::cli::quote_text(value) + " " + *why;
+            value = hm::cli::canonical_real(value, parsed);
+            return std::string();
+          },
+          "", "decimal number"));
     } else if (type == "TEXT") {
       option->check(CLI::Validator(
           [](std::string& value) { return value.empty() ? std::string("an empty string is not a valid value") : std::string(); },

@@ -12,7 +12,7 @@ cd "$(dirname "$0")/.."
 seconds="${1:-60}"
 build="${2:-build-fuzz}"
 jobs="${JOBS:-$(nproc)}"
-targets="${FUZZ_TARGETS:-fuzz_plugin_properties fuzz_archive_restore fuzz_json_inputs fuzz_narrow_phase}"
+targets="${FUZZ_TARGETS:-fuzz_plugin_properties fuzz_archive_restore fuzz_json_inputs fuzz_narrow_phase fuzz_number_parser}"
 
 cmake -S . -B "$build" -DCMAKE_CXX_COMPILER="${CXX_FUZZ:-clang++}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DHERTZMORPH_FUZZ=ON -DHERTZMORPH_BUILD_TESTS=OFF -DHERTZMORPH_BUILD_BENCH=OFF -DHERTZMORPH_LAMMPS=OFF >/dev/null

@@ -231,6 +231,10 @@ add_test(NAME cli.reliability_stdout_full_exits_1
 add_test(NAME cli.reliability_file_size_limit_exits_1
   COMMAND sh -c "rm -rf \"$1\"; out=$(ulimit -f 1; \"$0\" twoparticle --out \"$1\" 2>&1); rc=$?; echo \"$out\"; test $rc -eq 1 && echo \"$out\" | grep -q 'cannot write .*twoparticle_P3_paper_history.csv.*File too large' && test -z \"$(ls -A \"$1\")\""
           ${HARNESS} ${REL}/file_size_limit)
+# Issue 33, class 2: every number as typed (harness/cli/number.h): whitespace, prefixes, overflow,
+# underflow and angles refused naming the option; leading zeros decimal.
+add_test(NAME cli.reliability_numbers_as_typed
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/numbers_as_typed.sh ${HARNESS} ${REL}/numbers_as_typed)
 
 # The same environment for the tests added here by add_test (the command-line tests).
 get_property(hertzmorph_cli_tests DIRECTORY PROPERTY TESTS)

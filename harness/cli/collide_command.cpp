@@ -4,6 +4,7 @@
 #include <iostream>
 #include <optional>
 
+#include "cli/number.h"
 #include "experiments/collide.h"
 #include "hertzmorph/ellipsoid.h"
 #include "io/run_directory.h"
@@ -29,9 +30,7 @@ std::optional<ShapeParameters> parse_body_spec(const std::string& option, const 
     const std::string piece = spec.substr(start, end == std::string::npos ? std::string::npos : end - start);
     if ((k < 2 && end == std::string::npos) || (k == 2 && end != std::string::npos))
       throw InputError(option + " = '" + spec + "' must be OMEGA,S,DE (three numbers)");
-    char* used = nullptr;
-    values[k] = std::strtod(piece.c_str(), &used);  // subnormals are numbers
-    if (piece.empty() || *used != '\0') throw InputError(option + " = '" + spec + "': '" + piece + "' is not a number");
+    values[k] = real_in_option(option, spec, piece);
     start = end + 1;
   }
   return ShapeParameters{require(option + " aspect ratio", values[0], aspect_ratio_range()),
@@ -106,7 +105,7 @@ CLI::App* add_collide_command(CLI::App& app, CollideOptions& o, Paths& paths) {
   collide->add_option("--b", o.b, "body at rest: P1-P5, S1-S5, OMEGA,S,DE or wall")->capture_default_str();
   add_field_option(collide, flags, fields, "speed", o.speed, "relative approach speed")->capture_default_str();
   add_field_option(collide, flags, fields, "angle", o.angle, "impact angle from the normal")->capture_default_str();
-  collide->add_option("--rotate-a", o.rotate_a, "turn body a: AXIS:DEG about global x|y|z (repeatable)");
+  collide->add_option("--rotate-a", o.rotate_a, "turn body a: AXIS:DEG about global x|y|z, DEG in [-360, 360] (repeatable)");
   collide->add_option("--rotate-b", o.rotate_b, "turn body b: AXIS:DEG (repeatable)");
   collide->add_option("--spin-a", o.spin_a, "angular velocity of a, X,Y,Z rad/s")->delimiter(',');
   collide->add_option("--spin-b", o.spin_b, "angular velocity of b, X,Y,Z rad/s")->delimiter(',');

@@ -1,5 +1,7 @@
 #include "cli/common.h"
 
+#include "cli/number.h"
+
 #include <cctype>
 #include <cstdlib>
 
@@ -54,15 +56,10 @@ Eigen::Quaterniond parse_rotations(const std::string& option, const std::vector<
     const std::string axis = spec.substr(0, colon);
     if (colon == std::string::npos || (axis != "x" && axis != "y" && axis != "z"))
       throw InputError(option + " = '" + spec + "' must be AXIS:DEG with AXIS one of x, y, z (e.g. y:90)");
-    double degrees = 0.0;
-    try {
-      std::size_t used = 0;
-      degrees = std::stod(spec.substr(colon + 1), &used);
-      if (used != spec.size() - colon - 1) throw std::invalid_argument(spec);
-    } catch (const std::logic_error&) {
-      throw InputError(option + " = '" + spec + "': the angle is not a number");
-    }
-    require(option + " angle", degrees, any_finite("degrees"));
+    // A turn of at most one revolution either way: the range is checked on the degrees, which then
+    // convert to a finite angle in radians (1e308 degrees passed a finite check and became inf).
+    const double degrees = real_in_option(option, spec, spec.substr(colon + 1));
+    require(option + " angle", degrees, closed_closed(-360.0, 360.0, "degrees"));
     const Eigen::Vector3d unit = axis == "x" ? Eigen::Vector3d::UnitX() : axis == "y" ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ();
     q = Eigen::Quaterniond(Eigen::AngleAxisd(degrees * kPi / 180.0, unit)) * q;
   }
@@ -84,11 +81,10 @@ const char* flag_of(const FlagTable& flags, std::string_view field) {
 CLI::Validator range_validator(const Range& range) {
   return CLI::Validator(
       [range](std::string& text) {
-        char* end = nullptr;
-        const double value = std::strtod(text.c_str(), &end);  // subnormals are numbers
-        if (end == text.c_str() || *end != '\0') return "'" + text + "' is not a number";
+        double value = 0.0;  // read by the one parser (cli/number.h): the value checked is the value used
+        if (auto why = parse_real(text, value)) return quote_text(text) + " " + *why;
         if (range.contains(value)) return std::string();
-        return "'" + text + "'" + experiments::out_of_range_detail(value, range);
+        return quote_text(text) + experiments::out_of_range_detail(value, range);
       },
       "", "range");
 }

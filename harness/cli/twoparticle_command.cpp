@@ -121,7 +121,7 @@ CLI::App* add_twoparticle_command(CLI::App& app, TwoParticleOptions& o, Paths& p
   add_convention_option(two, o.convention);
   add_kernel_option(two, o.kernel);
   two->add_option("--rotate-lower", o.rotate_lower,
-                  "turn the lower body: AXIS:DEG about global x|y|z (repeatable; y:90 lays it on its side)");
+                  "turn the lower body: AXIS:DEG about global x|y|z, DEG in [-360, 360] (repeatable; y:90 lays it on its side)");
   two->add_option("--rotate-upper", o.rotate_upper, "turn the upper body: AXIS:DEG (repeatable)");
   two->add_option("--geometry", o.geometry, "exact ellipsoids or bubble-packed clumps")
       ->check(CLI::IsMember({"exact", "clump"}))

@@ -53,7 +53,7 @@ target_link_libraries(fuzz_harness_core PUBLIC hertzmorph_physics fmt::fmt nlohm
 add_dependencies(fuzz_harness_core hertzmorph_revision)  # generated/revision.h
 hertzmorph_fuzz_instrument(fuzz_harness_core)
 
-set(HERTZMORPH_FUZZ_TARGETS fuzz_plugin_properties fuzz_archive_restore fuzz_json_inputs fuzz_narrow_phase)
+set(HERTZMORPH_FUZZ_TARGETS fuzz_plugin_properties fuzz_archive_restore fuzz_json_inputs fuzz_narrow_phase fuzz_number_parser)
 foreach(name ${HERTZMORPH_FUZZ_TARGETS})
   add_executable(${name} ${name}.cpp)
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer,${HERTZMORPH_FUZZ_SANITIZERS} ${HERTZMORPH_FUZZ_COMMON_FLAGS})
@@ -64,5 +64,9 @@ target_link_libraries(fuzz_plugin_properties PRIVATE fuzz_model)
 target_link_libraries(fuzz_archive_restore PRIVATE fuzz_model)
 target_link_libraries(fuzz_json_inputs PRIVATE fuzz_harness_core fuzz_model)  # loader 7 restores model archives
 target_link_libraries(fuzz_narrow_phase PRIVATE fuzz_harness_core)
+# The command line's number parser (harness/cli/number.cpp, part of the harness executable).
+target_sources(fuzz_number_parser PRIVATE ${PROJECT_SOURCE_DIR}/harness/cli/number.cpp)
+target_include_directories(fuzz_number_parser PRIVATE ${PROJECT_SOURCE_DIR}/harness)
+target_link_libraries(fuzz_number_parser PRIVATE hertzmorph_physics fmt::fmt)
 
 add_custom_target(fuzz_targets DEPENDS ${HERTZMORPH_FUZZ_TARGETS})

@@ -78,6 +78,16 @@ write("fuzz_plugin_properties", "bad_values",
       + bytes([GET, 0, 0, GET, 27, 27, INDEX, 8]) + b"friction" + preset(0, False)
       + set_double(10, 1e300) + bytes([VALIDATE, FORCE, ROUND_TRIP]))
 
+# --- fuzz_number_parser ----------------------------------------------------------------------
+# The texts of numeric options: decimal, leading zeros, prefixes, whitespace, signs, overflow,
+# underflow, subnormals, non-finite names (harness/cli/number.h).
+for index, text in enumerate(["100", "0100", "010", "0x40", "-1", "+7", "-0", "18446744073709551615",
+                              "18446744073709551616", "9223372036854775807", "-9223372036854775808",
+                              "1e-3", "-.5", "2.", "1e400", "1e-400", "1e-310", "0.9", "1e", "nan", "inf",
+                              "\n-1", " 5", "5\t", "\v1"]):
+    write("fuzz_number_parser", f"seed_{index:02d}", text.encode())
+
+
 # --- fuzz_narrow_phase ------------------------------------------------------------------------
 def axes(longest_exponent, ratio_1, ratio_2, long_axis=0, spheroid=False):
     """Longest semi-axis 10^e (e in [-6, 0]); the others longest * 10^(-2 r), r in [0, 1]."""
