@@ -12,9 +12,9 @@ endif()
 
 set(HERTZMORPH_PFC_STANDIN_DIR ${CMAKE_CURRENT_SOURCE_DIR}/sdk_standin)
 
-add_library(pfc_sdk_standin SHARED sdk_standin/contactmodel/src/contactmodel_standin.cpp)
+add_library(pfc_sdk_standin SHARED sdk_standin/sdk_standin.cpp)
 target_include_directories(pfc_sdk_standin PUBLIC ${HERTZMORPH_PFC_STANDIN_DIR})
-target_compile_definitions(pfc_sdk_standin PRIVATE CONTACTMODEL_LIB PUBLIC DIM=3 QT_NO_KEYWORDS)
+target_compile_definitions(pfc_sdk_standin PRIVATE CONTACTMODEL_LIB PUBLIC DIM=3 QT_NO_KEYWORDS $<$<NOT:$<PLATFORM_ID:Windows>>:__LINUX>)
 target_link_libraries(pfc_sdk_standin PUBLIC Qt5::Core)
 
 # Sources of the DLL: the adapter, its exports, and the native model (the same file the native

@@ -4,18 +4,24 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdint>
+#include <cstring>
 #include <cmath>
 #include <exception>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "hertzmorph/contact_model_mechanical.h"
 #include "hertzmorph/ellipsoid.h"
 #include "hertzmorph/input_error.h"
 #include "hertzmorph_model.h"
+#include "fish/src/parameter.h"
+#include "kernel/interface/iprogram.h"
 #include "module/interface/ibody.h"
 #include "module/interface/icontact.h"
 #include "module/interface/icontactmechanical.h"
+#include "module/interface/ifishcalllist.h"
 #include "module/interface/ipiece.h"
 #include "module/interface/ipiecemechanical.h"
 #include "version.txt"
@@ -81,7 +87,7 @@ const PropertyEntry& entry(uint i) {
 
 QString name_of(uint i) { return QString(entry(i).pfc); }
 
-// Runs a native call; the native model's errors become itasca::Exception with its message.
+// Runs a native call; the native model's errors become ::Exception with its message.
 // The context is a function returning the text, so that the hot path builds no string.
 template <class C, class F>
 auto forward_with(C&& context, F&& call) -> decltype(call()) {
@@ -201,17 +207,126 @@ PropertyValue from_qvariant(const QString& name, const QVariant& v, const Proper
   return PropertyValue{};  // not reached
 }
 
-// Body-frame components of a global vector: the inverse rotation of the body's orientation.
-// (Itasca's Quat is read through its four components only: the one place of this file that
-// depends on that class's member names.)
+double quat_norm(const Quat& q) { return std::sqrt(q.w() * q.w() + q.i() * q.i() + q.j() * q.j() + q.k() * q.k()); }
+
+// Body-frame components of a global vector: the inverse rotation of the body's orientation
+// (a non-zero, finite quaternion, checked by the caller). Itasca's Quat is read through its
+// four components only.
 DVect into_body_frame(const Quat& q, const DVect& v) {
-  const double norm = std::sqrt(q.w() * q.w() + q.i() * q.i() + q.j() * q.j() + q.k() * q.k());
-  if (!(norm > 0.0) || !std::isfinite(norm)) throw Exception("hertzmorph: a body's orientation quaternion is not finite and non-zero");
+  const double norm = quat_norm(q);
   const double w = q.w() / norm;
   const DVect u = DVect(-q.i(), -q.j(), -q.k()) / norm;  // the conjugate: global -> body
   const DVect t = (u & v) * 2.0;
   return v + t * w + (u & t);
 }
+
+// The archive's payload, little-endian whatever the machine, so that a save file reads back on
+// any host: fixed-width integers, doubles by their IEEE-754 bits, byte strings length-prefixed.
+class PayloadWriter {
+ public:
+  void u8(std::uint8_t v) { bytes_.push_back(static_cast<char>(v)); }
+  void u32(std::uint32_t v) {
+    for (int i = 0; i < 4; ++i) u8(static_cast<std::uint8_t>(v >> (8 * i)));
+  }
+  void u64(std::uint64_t v) {
+    for (int i = 0; i < 8; ++i) u8(static_cast<std::uint8_t>(v >> (8 * i)));
+  }
+  void f64(double d) {
+    std::uint64_t bits = 0;
+    std::memcpy(&bits, &d, sizeof bits);
+    u64(bits);
+  }
+  void bytes(const std::string& b) {
+    u64(b.size());
+    bytes_ += b;
+  }
+  const std::string& data() const { return bytes_; }
+
+ private:
+  std::string bytes_;
+};
+
+// Reads what PayloadWriter wrote; every read is bounded by the payload's length and a short
+// payload is refused by name, never read past.
+class PayloadReader {
+ public:
+  explicit PayloadReader(const std::string& b) : bytes_(b) {}
+  std::uint8_t u8(const char* what) {
+    need(1, what);
+    return static_cast<std::uint8_t>(bytes_[at_++]);
+  }
+  std::uint32_t u32(const char* what) {
+    need(4, what);
+    std::uint32_t v = 0;
+    for (int i = 0; i < 4; ++i) v |= std::uint32_t(static_cast<std::uint8_t>(bytes_[at_++])) << (8 * i);
+    return v;
+  }
+  std::uint64_t u64(const char* what) {
+    need(8, what);
+    std::uint64_t v = 0;
+    for (int i = 0; i < 8; ++i) v |= std::uint64_t(static_cast<std::uint8_t>(bytes_[at_++])) << (8 * i);
+    return v;
+  }
+  double f64(const char* what) {
+    const std::uint64_t bits = u64(what);
+    double d = 0.0;
+    std::memcpy(&d, &bits, sizeof d);
+    return d;
+  }
+  std::string bytes(const char* what) {
+    const std::uint64_t n = u64(what);
+    need(n, what);
+    std::string b = bytes_.substr(at_, static_cast<std::size_t>(n));
+    at_ += static_cast<std::size_t>(n);
+    return b;
+  }
+  std::size_t left() const { return bytes_.size() - at_; }
+
+ private:
+  void need(std::uint64_t n, const char* what) const {
+    if (n > bytes_.size() - at_)
+      throw Exception("hertzmorph: damaged archive: %1 needs %2 bytes, %3 are left in the payload", what,
+                      static_cast<qulonglong>(n), static_cast<qulonglong>(bytes_.size() - at_));
+  }
+  const std::string& bytes_;
+  std::size_t at_ = 0;
+};
+
+// FNV-1a, 64 bits: the payload's checksum.
+std::uint64_t checksum(const std::string& b) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (const char c : b) {
+    h ^= static_cast<std::uint8_t>(c);
+    h *= 0x100000001b3ull;
+  }
+  return h;
+}
+
+std::uint64_t little_endian(const char* p, int n) {
+  std::uint64_t v = 0;
+  for (int i = 0; i < n; ++i) v |= std::uint64_t(static_cast<std::uint8_t>(p[i])) << (8 * i);
+  return v;
+}
+
+// Bytes from the stream, at most n, in bounded chunks (a damaged length cannot make a huge
+// allocation before the data is there); fewer than n: the archive is refused.
+std::string read_exactly(ArchiveStream& stream, std::uint64_t n, const char* what) {
+  std::string out;
+  char chunk[4096];
+  while (out.size() < n) {
+    const std::streamsize want = static_cast<std::streamsize>(std::min<std::uint64_t>(sizeof chunk, n - out.size()));
+    stream.read(chunk, want);
+    const std::streamsize got = stream.gcount();
+    out.append(chunk, static_cast<std::size_t>(std::max<std::streamsize>(got, 0)));
+    if (got < want)
+      throw Exception("hertzmorph: damaged archive: it ends inside the %1 (%2 of %3 bytes)", what,
+                      static_cast<qulonglong>(out.size()), static_cast<qulonglong>(n));
+  }
+  return out;
+}
+
+// The largest payload a restore accepts (a contact's is a few kB).
+constexpr std::uint64_t kMaxArchivePayload = 16ull << 20;
 
 }  // namespace
 
@@ -237,18 +352,68 @@ void ContactModelHertzMorph::copy(const ContactModel* cm) {
   stiffnessCurrent_ = false;
 }
 
+// The save file's record of a contact: tag, format version, payload length (u32, u32, u64),
+// the payload, its FNV-1a checksum (u64), all little-endian, written as bytes (never through
+// ArchiveStream's raw-bytes operator&, which would store machine words and pointers). The
+// payload: the inheritance bits, the energy and stiffness flags, the area, the effective
+// stiffness (k_n, k_s), and the native model's archive (its JSON text: properties, shear
+// history, energies). Restore checks tag, version, length and checksum before it changes
+// anything, and refuses a damaged or foreign record with ::Exception.
 void ContactModelHertzMorph::archive(ArchiveStream& stream) {
-  QString state;
-  if (stream.getArchiveState() == ArchiveStream::Save) state = QString::fromStdString(native_->archive());
-  stream & state;
-  stream & inheritanceField_;
-  stream & energyActivated_;
-  stream & userArea_;
-  stream & effectiveTranslationalStiffness_;
-  if (stream.getArchiveState() == ArchiveStream::Restore) {
-    forward("restore", [&] { native_->restore(state.toStdString()); });
-    stiffnessCurrent_ = false;
+  if (stream.getArchiveState() == ArchiveStream::Save) {
+    PayloadWriter payload;
+    payload.u32(inheritanceField_);
+    payload.u8(energyActivated_ ? 1 : 0);
+    payload.u8(stiffnessCurrent_ ? 1 : 0);
+    payload.f64(userArea_);
+    payload.f64(effectiveTranslationalStiffness_.x());
+    payload.f64(effectiveTranslationalStiffness_.y());
+    payload.bytes(forward("archive", [&] { return native_->archive(); }));
+    PayloadWriter record;
+    record.u32(kArchiveTag);
+    record.u32(kArchiveFormat);
+    record.bytes(payload.data());
+    record.u64(checksum(payload.data()));
+    stream.write(record.data().data(), static_cast<std::streamsize>(record.data().size()));
+    if (stream.fail()) throw Exception("hertzmorph: the archive stream refused %1 bytes", static_cast<qulonglong>(record.data().size()));
+    stream.setCount(stream.getCount() + 1);
+    return;
   }
+  const std::string header = read_exactly(stream, 16, "hertzmorph record's header");
+  const std::uint64_t tag = little_endian(header.data(), 4);
+  const std::uint64_t format = little_endian(header.data() + 4, 4);
+  const std::uint64_t length = little_endian(header.data() + 8, 8);
+  if (tag != kArchiveTag)
+    throw Exception("hertzmorph: the archive holds no hertzmorph contact here (tag 0x%1, expected 0x%2): "
+                    "saved by another model or damaged",
+                    QString::number(static_cast<qulonglong>(tag), 16), QString::number(kArchiveTag, 16));
+  if (format != kArchiveFormat)
+    throw Exception("hertzmorph: archive format %1 is unknown; this build reads format %2", static_cast<qulonglong>(format),
+                    kArchiveFormat);
+  if (length > kMaxArchivePayload)
+    throw Exception("hertzmorph: damaged archive: payload length %1 bytes is out of range; valid range is [0, %2]",
+                    static_cast<qulonglong>(length), static_cast<qulonglong>(kMaxArchivePayload));
+  const std::string payload = read_exactly(stream, length, "hertzmorph payload");
+  const std::string sum = read_exactly(stream, 8, "hertzmorph checksum");
+  if (little_endian(sum.data(), 8) != checksum(payload))
+    throw Exception("hertzmorph: damaged archive: the payload's checksum does not match");
+  PayloadReader in(payload);
+  const quint32 inheritance = in.u32("the inheritance bits");
+  const bool energy = in.u8("the energy flag") != 0;
+  const bool stiffness = in.u8("the stiffness flag") != 0;
+  const double area = in.f64("the area");
+  const double kn = in.f64("the normal stiffness");
+  const double ks = in.f64("the shear stiffness");
+  const std::string native = in.bytes("the native model's archive");
+  if (in.left() != 0)
+    throw Exception("hertzmorph: damaged archive: %1 bytes after the native model's archive", static_cast<qulonglong>(in.left()));
+  forward("restore", [&] { native_->restore(native); });
+  inheritanceField_ = inheritance;
+  energyActivated_ = energy;
+  stiffnessCurrent_ = stiffness;
+  userArea_ = area;
+  effectiveTranslationalStiffness_ = DVect2(kn, ks);
+  stream.setCount(stream.getCount() + 1);
 }
 
 QString ContactModelHertzMorph::getProperties() const {
@@ -393,10 +558,19 @@ hertzmorph::plugin::ContactState ContactModelHertzMorph::nativeState(const Conta
     const IPiece* piece = end == 1 ? c->getEnd1() : c->getEnd2();
     const IBody* body = piece->getIBody();
     DVect centre(0.0);
-    Quat orientation;
+    Quat orientation = Quat::identity();  // an end without a body: its frame is the global one
     if (body != nullptr) {
       centre = body->getPosition();
       orientation = body->getOrient();
+      const double norm = quat_norm(orientation);
+      if (norm == 0.0)
+        throw Exception("hertzmorph: end %1 has a shape (hm_de = %2 m) but its body's orientation is not tracked "
+                        "(IBody::getOrient() is the zero quaternion): give the command "
+                        "'model orientation-tracking on' before cycling",
+                        end, diameter);
+      if (!std::isfinite(norm))
+        throw Exception("hertzmorph: end %1: its body's orientation quaternion (%2, %3, %4, %5) is not finite", end,
+                        orientation.w(), orientation.i(), orientation.j(), orientation.k());
     } else {
       const IPieceMechanical* mechanical = end == 1 ? c->getEnd1Mechanical() : c->getEnd2Mechanical();
       if (mechanical == nullptr) throw Exception("hertzmorph: end " + QString::number(end) + " has neither a body nor a position");
@@ -464,11 +638,35 @@ bool ContactModelHertzMorph::validate(ContactModelMechanicalState* state, const 
 bool ContactModelHertzMorph::forceDisplacementLaw(ContactModelMechanicalState* state, const double& timestep) {
   if (state == nullptr) throw Exception("hertzmorph: forceDisplacementLaw without a contact state");
   hertzmorph::plugin::ContactState s = nativeState(state);
+  const bool wasSliding = native_->isSliding();
   const bool active = forward("forceDisplacementLaw", [&] { return native_->forceDisplacementLaw(s, timestep); });
   const hertzmorph::plugin::EffectiveStiffness k = native_->getEffectiveTranslationalStiffness();
   effectiveTranslationalStiffness_ = DVect2(k.normal, k.shear);
   stiffnessCurrent_ = true;
+  if (state->activated()) fireEvent(fActivated, state, false);
+  const bool sliding = native_->isSliding();
+  if (sliding != wasSliding) fireEvent(fSlipChange, state, sliding);
   return active;
+}
+
+// A FISH callback event, as Itasca's models fire it: nothing unless the host gave the event a
+// slot (setEventVal: slot >= 0); else the contact (and for slip_change 0 when slip starts, 1
+// when it ends) handed to the program's FISH callback list with the slot.
+void ContactModelHertzMorph::fireEvent(FishCallEvents event, const ContactModelMechanicalState* state,
+                                       bool slipStarted) const {
+  const auto slotIndex = static_cast<decltype(cmEvents_.size())>(event);
+  if (slotIndex >= cmEvents_.size() || cmEvents_[slotIndex] < 0) return;
+  const char* name = event == fActivated ? "contact_activated" : "slip_change";
+  const IContact* contact = state->getContact();
+  const IProgram* program = state->getProgram();
+  if (contact == nullptr || program == nullptr)
+    throw Exception("hertzmorph: FISH event %1 has a callback but the state gives no %2", name,
+                    contact == nullptr ? "contact" : "program");
+  auto* list = const_cast<IFishCallList*>(program->findInterface<IFishCallList>());
+  if (list == nullptr) throw Exception("hertzmorph: FISH event %1 has a callback but the program has no FISH callback list", name);
+  std::vector<fish::Parameter> arguments = {fish::Parameter(contact->getIThing())};
+  if (event == fSlipChange) arguments.push_back(fish::Parameter(static_cast<qint64>(slipStarted ? 0 : 1)));
+  list->setCMFishCallArguments(contact, arguments, cmEvents_[slotIndex]);
 }
 
 double ContactModelHertzMorph::getActivityDistance() const { return native_->getActivityDistance(); }

@@ -6,7 +6,7 @@
 // (hertzmorph::plugin::HertzMorphModel, contactmodel/hertzmorph_model.cpp, compiled into the
 // same DLL) and forwards every call to it, translating Itasca's types and conventions (QVariant
 // properties with PFC names, DVect/CAxes, ContactModelMechanicalState, surface-property
-// inheritance, ArchiveStream, itasca::Exception). The force law itself is only in the native
+// inheritance, ArchiveStream, ::Exception, FISH callback events). The force law itself is only in the native
 // model, so PFC and the project's own host compute with the same pure functions.
 //
 // Shape inside PFC: PFC has no ellipsoids; the article's bodies are bubble-packed clumps. Each
@@ -15,6 +15,14 @@
 // (clump centroid and orientation) and projects it along the body-frame ray onto that end's
 // ellipsoid before the native model evaluates the curvature there, because pebble contact
 // points are not exactly on the ellipsoid.
+
+// 3D only. Checked before any SDK header, so that a 2D build (DIM=2) stops here with this
+// message instead of a cascade of errors in 3D code; the missing include makes GCC and clang
+// stop at once (MSVC stops at #error).
+#if !defined(DIM) || DIM != 3
+#error "hertzmorph: the PFC adapter is for PFC3D only: compile it with DIM=3 (the preprocessor definition of Itasca's 3D plug-in project)"
+#include "hertzmorph-pfc-adapter-requires-DIM-3"
+#endif
 
 #include "contactmodel/src/contactmodelmechanical.h"
 
@@ -70,6 +78,12 @@ class ContactModelHertzMorph : public ContactModelMechanical {
     kwPropertyCount = kwGForce
   };
   enum EnergyKeys { kwEStrain = 1, kwESlip, kwEDashpot };
+  // FISH callback events, in getFishCallEvents()'s order (the slots of cmEvents_).
+  enum FishCallEvents { fActivated = 0, fSlipChange };
+  // The archive's format (archive()): a tag, this version, the payload's length, the payload,
+  // its checksum.
+  static constexpr quint32 kArchiveTag = 0x464d4d48u;  // "HMMF" in little-endian bytes
+  static constexpr quint32 kArchiveFormat = 1;
 
   HERTZMORPH_EXPORT ContactModelHertzMorph();
   HERTZMORPH_EXPORT ~ContactModelHertzMorph() override;
@@ -91,6 +105,10 @@ class ContactModelHertzMorph : public ContactModelMechanical {
   bool supportsInheritance(uint i) const override;
   bool getInheritance(uint i) const override;
   void setInheritance(uint i, bool b) override;
+
+  // As Itasca's example model: contact_activated (argument: the contact) and slip_change
+  // (arguments: the contact, 0 when slip starts, 1 when it ends).
+  QString getFishCallEvents() const override { return "contact_activated,slip_change"; }
 
   QString getEnergies() const override { return "energy-strain,energy-slip,energy-dashpot"; }
   double getEnergy(uint i) const override;
@@ -133,6 +151,7 @@ class ContactModelHertzMorph : public ContactModelMechanical {
   static int index_;
   bool updateInherited(const IContactMechanical* c, const QString& onlySurfaceName);
   hertzmorph::plugin::ContactState nativeState(const ContactModelMechanicalState* state) const;
+  void fireEvent(FishCallEvents event, const ContactModelMechanicalState* state, bool slipStarted) const;
   void updateEffectiveStiffness(const hertzmorph::plugin::ContactState& state, const double& timestep);
 
   hertzmorph::plugin::HertzMorphModel* native_;  // created with new, freed with destroy()

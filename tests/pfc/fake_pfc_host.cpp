@@ -2,9 +2,26 @@
 
 #include <dlfcn.h>
 
+#include <QtCore/QBuffer>
+#include <QtCore/QDataStream>
+
 #include <stdexcept>
+#include <typeinfo>
 
 namespace fakepfc {
+
+quint64 Contact::next_id_ = 1;
+
+void* Program::findInterface(const QString& name) {
+  if (name == typeid(IFishCallList).name()) return &fishCalls;
+  return nullptr;
+}
+const void* Program::findInterface(const QString& name) const { return const_cast<Program*>(this)->findInterface(name); }
+
+Program& program() {
+  static Program p;
+  return p;
+}
 
 bool Piece::setProperty(const QString& name, const QVariant& v) {
   properties_[name.toLower().toStdString()] = v;
@@ -44,6 +61,29 @@ void Contact::updateResultingTorqueOn1Local(const DVect& forceOn2, DAVect* ret) 
 void Contact::updateResultingTorqueOn2Local(const DVect& forceOn2, DAVect* ret) const {
   const DVect arm = position - end2_->getIBody()->getPosition();
   *ret += axes.toLocal(arm & axes.toGlobal(forceOn2));
+}
+
+QByteArray save_record(ContactModel& model) {
+  ArchiveStream stream(256, ArchiveStream::Save);
+  model.archive(stream);
+  const size_t n = stream.bufferSize();
+  QByteArray bytes;
+  QBuffer buffer(&bytes);
+  buffer.open(QIODevice::WriteOnly);
+  QDataStream out(&buffer);
+  if (stream.writeToStream(out, static_cast<std::streamsize>(n)) != static_cast<std::streamsize>(n))
+    throw std::runtime_error("save_record: short write");
+  return bytes;
+}
+
+void restore_record(ContactModel& model, const QByteArray& record) {
+  QByteArray bytes = record;
+  QBuffer buffer(&bytes);
+  buffer.open(QIODevice::ReadOnly);
+  QDataStream in(&buffer);
+  ArchiveStream stream(static_cast<size_t>(bytes.size()), ArchiveStream::Restore);
+  stream.readFromStream(in, bytes.size());
+  model.archive(stream);
 }
 
 namespace {

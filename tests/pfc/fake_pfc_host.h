@@ -8,11 +8,15 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "contactmodel/src/contactmodelmechanical.h"
+#include "fish/src/parameter.h"
+#include "kernel/interface/iprogram.h"
 #include "module/interface/ibody.h"
 #include "module/interface/icontact.h"
 #include "module/interface/icontactmechanical.h"
+#include "module/interface/ifishcalllist.h"
 #include "module/interface/ipiece.h"
 #include "module/interface/ipiecemechanical.h"
 
@@ -26,13 +30,15 @@ using cmodels3d::ContactModelMechanicalState;
 // A rigid body: a ball or a clump (centroid and orientation, body frame -> global).
 class Body : public IBody {
  public:
+  IPiece* getFirstPiece() override { return first_; }
   const IPiece* getFirstPiece() const override { return first_; }
   Quat getOrient() const override { return orientation; }
   DVect getPosition() const override { return position; }
 
   DVect position{0.0};
-  Quat orientation;
-  const IPiece* first_ = nullptr;
+  // PFC with `model orientation-tracking on`; Quat() (zero) is what an untracked body gives.
+  Quat orientation = Quat::identity();
+  IPiece* first_ = nullptr;
 };
 
 // A piece (a ball, or a clump's pebble) with its surface properties, names case-insensitive
@@ -40,8 +46,8 @@ class Body : public IBody {
 class Piece : public IPiece, public IPieceMechanical {
  public:
   explicit Piece(Body* body) : body_(body) { body->first_ = this; }
-  IBody* getIBody() override { return body_; }
-  const IBody* getIBody() const override { return body_; }
+  IBody* getIBody() override { return detached ? nullptr : body_; }
+  const IBody* getIBody() const override { return detached ? nullptr : body_; }
   bool setProperty(const QString& name, const QVariant& v) override;
   QVariant getProperty(const QString& name) const override;
   QStringList getAllProperties() const override;
@@ -53,15 +59,54 @@ class Piece : public IPiece, public IPieceMechanical {
   DAVect getAngVelocity() const override { return DAVect(0.0); }
   DVect getPosition() const override { return body_->position; }
 
+  // A piece without a body (getIBody() null), e.g. a wall facet; its position stays the body's.
+  bool detached = false;
+
  private:
   Body* body_;
   std::map<std::string, QVariant> properties_;
 };
 
+// A PFC object as FISH sees it (what a callback's pointer argument refers to).
+class Thing : public itasca::IThing {
+ public:
+  explicit Thing(quint64 id) : id_(id) {}
+  quint64 getID() const override { return id_; }
+  QString getTypeName() const override { return "contact"; }
+
+ private:
+  quint64 id_;
+};
+
+// The program's FISH callback list: records every event a model queues.
+class FishCallList : public IFishCallList {
+ public:
+  struct Call {
+    const IContact* contact;
+    std::vector<fish::Parameter> arguments;
+    int slot;
+  };
+  void setCMFishCallArguments(const IContact* c, const std::vector<fish::Parameter>& arg, int slot) override {
+    calls.push_back({c, arg, slot});
+  }
+  std::vector<Call> calls;
+};
+
+// The running program: finds its FISH callback list by type name, as PFC's IProgram does.
+class Program : public itasca::IProgram {
+ public:
+  void* findInterface(const QString& name) override;
+  const void* findInterface(const QString& name) const override;
+  FishCallList fishCalls;
+};
+
+// The program every State hands out (one per process, as PFC's).
+Program& program();
+
 // A mechanical contact between two pieces; owns its contact model (freed by destroy()).
 class Contact : public IContact, public IContactMechanical {
  public:
-  Contact(Piece* end1, Piece* end2) : end1_(end1), end2_(end2) {}
+  Contact(Piece* end1, Piece* end2) : thing_(next_id_++), end1_(end1), end2_(end2) {}
   ~Contact() override;
   Contact(const Contact&) = delete;
   Contact& operator=(const Contact&) = delete;
@@ -71,6 +116,8 @@ class Contact : public IContact, public IContactMechanical {
   ContactModelMechanical* model() const { return model_; }
 
   // IContact
+  itasca::IThing* getIThing() override { return &thing_; }
+  const itasca::IThing* getIThing() const override { return &thing_; }
   QString getTypeName() const override { return "ball-ball"; }
   IPiece* getEnd1() override { return end1_; }
   const IPiece* getEnd1() const override { return end1_; }
@@ -102,12 +149,14 @@ class Contact : public IContact, public IContactMechanical {
   DVect inGlobal(const DVect& v) const override { return axes.toGlobal(v); }
   DVect inLocal(const DVect& v) const override { return axes.toLocal(v); }
 
-  CAxes axes;
+  CAxes axes;  // uninitialised (NaN in the stand-in) until the test sets it
   DVect position{0.0};
   double gap = 0.0;
   DVect2 curvature1{0.0}, curvature2{0.0};
 
  private:
+  static quint64 next_id_;
+  Thing thing_;
   Piece* end1_;
   Piece* end2_;
   ContactModelMechanical* model_ = nullptr;
@@ -117,6 +166,7 @@ class Contact : public IContact, public IContactMechanical {
 class State : public ContactModelMechanicalState {
  public:
   explicit State(const Contact* contact) : contact_(contact) {}
+  const itasca::IProgram* getProgram() const override { return &program(); }
   const IContactMechanical* getMechanicalContact() const override { return contact_; }
   const IContact* getContact() const override { return contact_; }
   // Fills gap and curvatures from the contact, as PFC does before each call.
@@ -150,6 +200,12 @@ class PluginLibrary {
   unsigned (*minor_)() = nullptr;
   void* (*create_)() = nullptr;
 };
+
+// A model's save-file record, as PFC writes one: archive() into an ArchiveStream, then the
+// stream's bytes (bufferSize, writeToStream) into the file's QDataStream, length first.
+QByteArray save_record(ContactModel& model);
+// The reverse: the record's bytes into a fresh Restore stream (readFromStream), then archive().
+void restore_record(ContactModel& model, const QByteArray& record);
 
 // Frees a model through its own destroy().
 struct Destroy {

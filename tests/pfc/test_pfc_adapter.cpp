@@ -111,7 +111,7 @@ struct TwoParticles {
       : shape(s), axes(semi_axes(s)), rotation(q.normalized().toRotationMatrix()), piece1(&body1), piece2(&body2),
         contact(&piece1, &piece2), state(&contact) {
     body1.orientation = body2.orientation = Quat(q.w(), q.x(), q.y(), q.z());
-    contact.axes = CAxes(global({0, 0, 1}), global({1, 0, 0}), global({0, 1, 0}));
+    contact.axes = CAxes(global({0, 0, 1}), global({1, 0, 0}));  // e3 = e1 x e2 = R y
     const double pebble = 1.0 / (0.5 * axes.a);  // what PFC reports: a pebble's curvature
     contact.curvature1 = contact.curvature2 = DVect2(pebble, pebble);
     for (Piece* p : {&piece1, &piece2}) {
@@ -231,13 +231,13 @@ TEST_CASE("clone allocates through the host allocator (NEWC), copy copies proper
   CHECK(copy->getProperty(pfc_index(*copy, "hm_conv")).toString().toStdString() == "hertz");
 }
 
-TEST_CASE("bad property values throw itasca::Exception naming the property, model unchanged") {
+TEST_CASE("bad property values throw ::Exception naming the property, model unchanged") {
   ModelPtr model(pfc_prototype().clone());
   pfc_set(*model, "hm_poiss1", 0.25);
   const auto message = [&](const char* name, const QVariant& v) -> std::string {
     try {
       pfc_set(*model, name, v);
-    } catch (const itasca::Exception& e) {
+    } catch (const ::Exception& e) {
       return e.what();
     }
     return "no exception";
@@ -249,8 +249,8 @@ TEST_CASE("bad property values throw itasca::Exception naming the property, mode
   CHECK_THAT(message("hm_conv", QString("roundish")), Catch::Contains("hm_conv") && Catch::Contains("roundish"));
   CHECK_THAT(message("dp_mode", 2.5), Catch::Contains("dp_mode"));
   CHECK_THAT(message("hm_fn", 1.0), Catch::Contains("hm_fn") && Catch::Contains("read-only"));
-  CHECK_THROWS_AS(model->getProperty(99), itasca::Exception);
-  // The native model's errors during a step come through as itasca::Exception too.
+  CHECK_THROWS_AS(model->getProperty(99), ::Exception);
+  // The native model's errors during a step come through as ::Exception too.
   TwoParticles pair(ten_particles()[2]);
   ContactModelMechanical* m = pair.contact.setModelFrom(pfc_prototype());
   pair.pfc_state(DVect(0.0), true);
@@ -261,7 +261,7 @@ TEST_CASE("bad property values throw itasca::Exception naming the property, mode
   CHECK_THROWS_WITH(m->forceDisplacementLaw(&pair.state, kDt), Catch::Contains("centre of end 1"));
   pair.place(std::nan(""), 0.0);
   pair.pfc_state(DVect(0.0), false);
-  CHECK_THROWS_AS(m->forceDisplacementLaw(&pair.state, kDt), itasca::Exception);
+  CHECK_THROWS_AS(m->forceDisplacementLaw(&pair.state, kDt), ::Exception);
 }
 
 TEST_CASE("inheritance from the pieces' surface properties") {
@@ -453,7 +453,7 @@ TEST_CASE("propagateStateInformation: old shear turned into the new axes, added,
   const CAxes old_axes = old.pair.contact.axes;  // e1 = z, e2 = x, e3 = y
   const DVect n(std::sin(theta), 0.0, std::cos(theta));
   const DVect s(std::cos(theta), 0.0, -std::sin(theta)), t(0.0, 1.0, 0.0);  // z -> n turns x -> s, y -> y
-  const CAxes new_axes(n, s * std::cos(phi) + t * std::sin(phi), t * std::cos(phi) - s * std::sin(phi));
+  const CAxes new_axes(n, s * std::cos(phi) + t * std::sin(phi));  // e3 = n x e2 = t cos phi - s sin phi
   fresh->propagateStateInformation(old.model, old_axes, new_axes);
   // By hand: the minimal rotation z -> n takes the old shear (Fy e2 + Fz e3) to Fy s + Fz t; its
   // components on the new shear axes are (Fy cos phi + Fz sin phi, -Fy sin phi + Fz cos phi).
@@ -472,14 +472,20 @@ TEST_CASE("propagateStateInformation: old shear turned into the new axes, added,
 
 TEST_CASE("archive and restore through ArchiveStream: the same forces after") {
   ShearedContact a;
-  ArchiveStream stream;
-  a.model->archive(stream);
+  const QByteArray record = save_record(*a.model);
+  // The record: the tag "HMMF", format 1, the payload's length, the payload, its checksum.
+  REQUIRE(record.size() > 24);
+  CHECK(record.left(4) == QByteArray("HMMF"));
+  CHECK(record.mid(4, 4) == QByteArray("\x01\x00\x00\x00", 4));
+  quint64 length = 0;
+  for (int i = 0; i < 8; ++i) length |= quint64(static_cast<unsigned char>(record[8 + i])) << (8 * i);
+  CHECK(length + 24 == static_cast<quint64>(record.size()));
   ModelPtr restored(pfc_prototype().clone());
-  stream.setArchiveState(ArchiveStream::Restore);
-  restored->archive(stream);
+  restore_record(*restored, record);
   CHECK(restored->getEnergyActivated());
   for (const char* name : {"hm_emod1", "hm_poiss2", "fric", "dp_nratio", "hm_de1", "hm_omega2"})
     CHECK(pfc_number(*restored, name) == pfc_number(*a.model, name));
+  CHECK(restored->getEffectiveTranslationalStiffness() == a.model->getEffectiveTranslationalStiffness());
   // One more step of both from the same state: identical forces (the shear history came back).
   const DVect du(-0.1 * kDt, 0.3 * kDt, -0.1 * kDt);
   a.pair.place(a.gap - 0.1 * kDt, a.x + 0.3 * kDt);
@@ -489,13 +495,164 @@ TEST_CASE("archive and restore through ArchiveStream: the same forces after") {
   const DVect f1 = a.model->getForce(&a.pair.contact), f2 = restored->getForce(&a.pair.contact);
   CHECK(f1 == f2);
   CHECK(std::abs(f1.y()) > 0.0);
-  // A damaged archive is refused as itasca::Exception.
-  ArchiveStream bad;
-  QString junk("{not json");
-  bad & junk;
-  bad.setArchiveState(ArchiveStream::Restore);
-  ModelPtr victim(pfc_prototype().clone());
-  CHECK_THROWS_AS(victim->archive(bad), itasca::Exception);
+}
+
+TEST_CASE("a damaged or foreign archive is refused with ::Exception, the model unchanged") {
+  ShearedContact a;
+  const QByteArray record = save_record(*a.model);
+  const auto refusal = [](const QByteArray& bytes) -> std::string {
+    ModelPtr victim(pfc_prototype().clone());
+    pfc_set(*victim, "hm_emod1", 1.25e9);
+    try {
+      restore_record(*victim, bytes);
+    } catch (const ::Exception& e) {
+      // Refused before anything changed.
+      CHECK(pfc_number(*victim, "hm_emod1") == 1.25e9);
+      CHECK_FALSE(victim->getEnergyActivated());
+      return e.what();
+    } catch (const std::exception& e) {
+      return std::string("not ::Exception: ") + e.what();
+    }
+    return "accepted";
+  };
+  // Cut anywhere: in the header, the payload, the checksum.
+  for (int cut : {0, 3, 15, 16, 40, record.size() / 2, record.size() - 9, record.size() - 1}) {
+    INFO("cut at " << cut << " of " << record.size());
+    CHECK_THAT(refusal(record.left(cut)), Catch::Contains("hertzmorph: damaged archive: it ends inside"));
+  }
+  // A byte of the payload changed: the checksum.
+  QByteArray flipped = record;
+  flipped[30] = static_cast<char>(flipped[30] ^ 0x10);
+  CHECK_THAT(refusal(flipped), Catch::Contains("checksum"));
+  // Another model's record (raw doubles, as the SDK's operator& writes them).
+  QByteArray foreign;
+  for (double d : {1.0e10, 0.3, 0.25, 2.5e-6}) foreign.append(reinterpret_cast<const char*>(&d), sizeof d);
+  CHECK_THAT(refusal(foreign), Catch::Contains("no hertzmorph contact here"));
+  // A later format; a length beyond the range (never allocated, never read).
+  QByteArray later = record;
+  later[4] = 2;
+  CHECK_THAT(refusal(later), Catch::Contains("archive format 2 is unknown") && Catch::Contains("reads format 1"));
+  QByteArray huge = record;
+  huge[15] = 0x40;
+  CHECK_THAT(refusal(huge), Catch::Contains("payload length") && Catch::Contains("out of range"));
+  // The intact record is accepted.
+  CHECK(refusal(record) == "accepted");
+}
+
+TEST_CASE("ArchiveStream's raw-bytes operator& is never used on a class: the adapter writes bytes") {
+  // Two saves of the same contact in two models give the same bytes (no pointer inside).
+  ShearedContact a;
+  ModelPtr copy(pfc_prototype().clone());
+  restore_record(*copy, save_record(*a.model));
+  CHECK(save_record(*copy) == save_record(*a.model));
+  // And a String through the stream throws, as the SDK's overload does.
+  ArchiveStream stream(16, ArchiveStream::Save);
+  String text = L"x";
+  CHECK_THROWS_AS(stream & text, ::Exception);
+}
+
+namespace {
+// The arguments of a queued FISH call: the contact's IThing, then the integers.
+void check_call(const FishCallList::Call& call, const Contact& contact, int slot, int flag) {
+  CHECK(call.slot == slot);
+  CHECK(call.contact == &contact);
+  REQUIRE(call.arguments.size() == (flag < 0 ? 1u : 2u));
+  CHECK(call.arguments[0].toPoint() == contact.getIThing());
+  if (flag >= 0) {
+    CHECK(call.arguments[1].isInt());
+    CHECK(call.arguments[1].toInt() == flag);
+  }
+}
+}  // namespace
+
+TEST_CASE("FISH callback events: contact_activated and slip_change through the slots setEventVal sets") {
+  ModelPtr prototype(pfc_prototype().clone());
+  prototype->copy(&pfc_prototype());
+  CHECK(prototype->getFishCallEvents().toStdString() == "contact_activated,slip_change");
+  FishCallList& calls = program().fishCalls;
+  calls.calls.clear();
+  {  // No callback registered: nothing queued.
+    ShearedContact quiet;
+    CHECK(calls.calls.empty());
+  }
+  // The host registers callbacks: slot 0 (contact_activated) -> 7, slot 1 (slip_change) -> 3;
+  // a contact's model is a clone + copy() of the prototype, which copies the slots.
+  prototype->setEventVal(0, 7);
+  prototype->setEventVal(1, 3);
+  TwoParticles pair(ten_particles()[2]);
+  pair.piece1.setProperty("fric", kFriction);
+  pair.piece2.setProperty("fric", kFriction);
+  ContactModelMechanical* m = pair.contact.setModelFrom(*prototype);
+  pair.pfc_state(DVect(0.0), false);
+  m->validate(&pair.state, kDt);
+  double gap = 0.0;
+  for (int i = 1; i <= 200; ++i) {
+    pair.place(gap -= kDt, 0.0);
+    pair.pfc_state(DVect(-kDt, 0, 0), i == 1);
+    REQUIRE(m->forceDisplacementLaw(&pair.state, kDt));
+    if (i == 1) {
+      REQUIRE(calls.calls.size() == 1);
+      check_call(calls.calls[0], pair.contact, 7, -1);
+    }
+  }
+  CHECK(calls.calls.size() == 1);  // activated once
+  // Shear until it slips: one slip_change with 0 (slip starts), none while it keeps slipping.
+  double x = 0.0;
+  int steps = 0;
+  while (!m->isSliding() && steps < 10000) {
+    pair.place(gap, x += 2 * kDt);
+    pair.pfc_state(DVect(0, 2 * kDt, 0), false);
+    REQUIRE(m->forceDisplacementLaw(&pair.state, kDt));
+    ++steps;
+  }
+  REQUIRE(m->isSliding());
+  REQUIRE(calls.calls.size() == 2);
+  check_call(calls.calls[1], pair.contact, 3, 0);
+  for (int i = 0; i < 5; ++i) {
+    pair.place(gap, x += 2 * kDt);
+    pair.pfc_state(DVect(0, 2 * kDt, 0), false);
+    REQUIRE(m->forceDisplacementLaw(&pair.state, kDt));
+  }
+  CHECK(m->isSliding());
+  CHECK(calls.calls.size() == 2);
+  // Back the other way: the shear force falls below the limit, slip ends: slip_change with 1.
+  pair.place(gap, x -= 2 * kDt);
+  pair.pfc_state(DVect(0, -2 * kDt, 0), false);
+  REQUIRE(m->forceDisplacementLaw(&pair.state, kDt));
+  CHECK_FALSE(m->isSliding());
+  REQUIRE(calls.calls.size() == 3);
+  check_call(calls.calls[2], pair.contact, 3, 1);
+  calls.calls.clear();
+}
+
+TEST_CASE("an end without a body is in global axes (the identity), an untracked orientation is refused") {
+  // The same contact twice: end 1 a body at the origin with the identity orientation, and end 1
+  // a piece without a body at the same place: the same forces, bit for bit.
+  const Shape p3 = ten_particles()[2];
+  TwoParticles with_body(p3), without_body(p3);
+  without_body.piece1.detached = true;
+  ContactModelMechanical* a = with_body.contact.setModelFrom(pfc_prototype());
+  ContactModelMechanical* b = without_body.contact.setModelFrom(pfc_prototype());
+  for (TwoParticles* pair : {&with_body, &without_body}) {
+    pair->pfc_state(DVect(0.0), false);
+    pair->contact.model()->validate(&pair->state, kDt);
+  }
+  double gap = 0.0;
+  for (int i = 1; i <= 100; ++i) {
+    gap -= kDt;
+    for (TwoParticles* pair : {&with_body, &without_body}) {
+      pair->place(gap, 0.0);
+      pair->pfc_state(DVect(-kDt, 0, 0), i == 1);
+      REQUIRE_NOTHROW(pair->contact.model()->forceDisplacementLaw(&pair->state, kDt));
+    }
+    REQUIRE(a->getForce(&with_body.contact) == b->getForce(&without_body.contact));
+  }
+  CHECK(a->getForce(&with_body.contact).x() > 0.0);
+  // A body whose orientation PFC does not track (the zero quaternion): the command that fixes it.
+  with_body.body1.orientation = Quat();
+  with_body.pfc_state(DVect(-kDt, 0, 0), false);
+  CHECK_THROWS_WITH(a->forceDisplacementLaw(&with_body.state, kDt),
+                    Catch::Contains("end 1") && Catch::Contains("model orientation-tracking on"));
 }
 
 TEST_CASE("getMomentOn1/2: the lever arm of the force through the contact's helpers (r x F)") {
@@ -561,7 +718,9 @@ TEST_CASE("energies only once tracking is on, activity distance, setNonForceProp
   m->setEnergy(2, 1.5);
   CHECK(m->getEnergy(2) == 1.5);
   pfc_set(*m, "rgap", 2e-6);
-  CHECK(m->getActivityDistance() == 2e-6);
+  // Through either interface (the name is in both, as in the SDK).
+  CHECK(static_cast<const IContactModelMechanical&>(*m).getActivityDistance() == 2e-6);
+  CHECK(static_cast<const IContactModel&>(*m).getActivityDistance() == 2e-6);
   CHECK(m->checkActivity(1e-6));
   CHECK_FALSE(m->checkActivity(3e-6));
   ShearedContact c;

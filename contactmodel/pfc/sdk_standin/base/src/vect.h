@@ -1,21 +1,25 @@
 // STAND-IN, not Itasca's code: written for hertzmorph (contactmodel/pfc/) from the published
-// signatures of Itasca's PFC 7 3D plug-in SDK header "base/src/vect.h". It declares only what the
-// hertzmorph adapter and its contract test use, so that the adapter compiles and runs here
-// without a PFC licence. In Itasca's plug-in project the SDK's real header at this same include
-// path is used instead and this file is not compiled. See docs/pfc.md.
+// signatures of Itasca's PFC 7 plug-in SDK header "base/src/vect.h". It declares what the hertzmorph adapter
+// and its contract test reach, with the SDK's signatures and the SDK's behaviour where that can
+// bite (see docs/pfc.md, "The stand-in SDK"). In Itasca's plug-in project the SDK's real header
+// at this same include path is used instead and this file is not compiled.
 #pragma once
+
 
 #include <cmath>
 #include <algorithm>
 
-#include "base/src/baseqt.h"
+#include <QtCore/QMetaType>
+#include <QtCore/QtNumeric>
 
 // Itasca's fixed-size vectors: x()/y()/z() read, rx()/ry()/rz() write, dof(i)/rdof(i) by index,
-// operator| is the dot product and operator& the cross product (3D).
+// operator| is the dot product and operator& the cross product (3D). The SDK's default
+// constructor leaves the components uninitialised; the stand-in fills them with NaN so that a
+// use shows.
 template <class T>
 class Vector2 {
  public:
-  Vector2() : v_{T(0), T(0)} {}
+  Vector2() : v_{T(qQNaN()), T(qQNaN())} {}
   explicit Vector2(const T& fill) : v_{fill, fill} {}
   Vector2(const T& x, const T& y) : v_{x, y} {}
   const T& x() const { return v_[0]; }
@@ -42,7 +46,7 @@ class Vector2 {
 template <class T>
 class Vector3 {
  public:
-  Vector3() : v_{T(0), T(0), T(0)} {}
+  Vector3() : v_{T(qQNaN()), T(qQNaN()), T(qQNaN())} {}
   explicit Vector3(const T& fill) : v_{fill, fill, fill} {}
   Vector3(const T& x, const T& y, const T& z) : v_{x, y, z} {}
   const T& x() const { return v_[0]; }
@@ -62,7 +66,7 @@ class Vector3 {
   // The unit vector; the zero vector stays zero.
   Vector3 unit() const {
     const T m = mag();
-    return m > T(0) ? *this / m : Vector3();
+    return m > T(0) ? *this / m : Vector3(T(0));
   }
   bool operator==(const Vector3& o) const { return v_[0] == o.v_[0] && v_[1] == o.v_[1] && v_[2] == o.v_[2]; }
   bool operator!=(const Vector3& o) const { return !(*this == o); }

@@ -1,34 +1,38 @@
 // STAND-IN, not Itasca's code: written for hertzmorph (contactmodel/pfc/) from the published
-// signatures of Itasca's PFC 7 3D plug-in SDK header "module/interface/dim.h". It declares only what the
-// hertzmorph adapter and its contract test use, so that the adapter compiles and runs here
-// without a PFC licence. In Itasca's plug-in project the SDK's real header at this same include
-// path is used instead and this file is not compiled. See docs/pfc.md.
+// signatures of Itasca's PFC 7 plug-in SDK header "module/interface/dim.h". It declares what the hertzmorph adapter
+// and its contract test reach, with the SDK's signatures and the SDK's behaviour where that can
+// bite (see docs/pfc.md, "The stand-in SDK"). In Itasca's plug-in project the SDK's real header
+// at this same include path is used instead and this file is not compiled.
 #pragma once
 
-// This adapter is written for the 3D code only (PFC3D).
+#include "base/src/base.h"
+
+// As in the SDK: DIM must be given; nothing here stops DIM=2 (the 2D branch declares the 2D
+// names, so 3D code fails wherever it uses a 3D member). The adapter's own header has the guard.
 #ifndef DIM
-#define DIM 3
+#error DIM must be defined as 2 or 3 to compile this module.
 #endif
-#if DIM != 3
-#error "hertzmorph's PFC adapter is 3D only (DIM 3)"
+
+#if DIM == 2
+using DVect = DVect2;
+using DAVect = double;
+#ifndef TWOD
+#define TWOD
 #endif
+#define DIMSTR "2d"
+#undef itascaxd
+#define itascaxd itasca2d
+#else
+using DVect = DVect3;
+using DAVect = DAVect3;
+using CAxes = CAxes3D;
+using Quat = Quat3;
 #ifndef THREED
 #define THREED
 #endif
+#define DIMSTR "3d"
+#undef itascaxd
+#define itascaxd itasca3d
+#endif
 
-#include "base/src/axes.h"
-#include "base/src/baseexception.h"
-#include "base/src/baseqt.h"
-#include "base/src/quat.h"
-#include "base/src/vect.h"
-#include "utility/src/convert_getcast.h"
-
-using TType = quint32;  // Itasca's interface type id
-
-namespace itascaxd {
-using namespace itasca;
-static const unsigned dim = 3;
-using DVect = DVect3;
-using DAVect = DAVect3;
-using CAxes = Axes3D;
-}  // namespace itascaxd
+static constexpr unsigned int dim = DIM;

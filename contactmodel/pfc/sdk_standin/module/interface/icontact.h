@@ -1,13 +1,15 @@
 // STAND-IN, not Itasca's code: written for hertzmorph (contactmodel/pfc/) from the published
-// signatures of Itasca's PFC 7 3D plug-in SDK header "module/interface/icontact.h". It declares only what the
-// hertzmorph adapter and its contract test use, so that the adapter compiles and runs here
-// without a PFC licence. In Itasca's plug-in project the SDK's real header at this same include
-// path is used instead and this file is not compiled. See docs/pfc.md.
+// signatures of Itasca's PFC 7 plug-in SDK header "module/interface/icontact.h". It declares the members the
+// hertzmorph adapter and its contract test reach (a subset of the interface), with the SDK's
+// signatures (see docs/pfc.md, "The stand-in SDK"). In Itasca's plug-in project the SDK's real
+// header at this same include path is used instead and this file is not compiled.
 #pragma once
 
 #include "dim.h"
+#include "utility/interface/ithing.h"
 
 namespace itascaxd {
+using namespace itasca;
 class IPiece;
 class IContactModel;
 
@@ -15,6 +17,8 @@ class IContactModel;
 // end 1 to end 2; e2, e3 span the contact plane.
 class IContact {
  public:
+  virtual IThing* getIThing() = 0;
+  virtual const IThing* getIThing() const = 0;
   virtual QString getTypeName() const = 0;
   virtual IPiece* getEnd1() = 0;
   virtual const IPiece* getEnd1() const = 0;

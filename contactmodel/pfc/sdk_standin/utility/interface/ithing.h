@@ -1,0 +1,22 @@
+// STAND-IN, not Itasca's code: written for hertzmorph (contactmodel/pfc/) from the published
+// signatures of Itasca's PFC 7 plug-in SDK header "utility/interface/ithing.h". It declares what the hertzmorph adapter
+// and its contract test reach, with the SDK's signatures and the SDK's behaviour where that can
+// bite (see docs/pfc.md, "The stand-in SDK"). In Itasca's plug-in project the SDK's real header
+// at this same include path is used instead and this file is not compiled.
+#pragma once
+
+#include <QtCore/QString>
+
+#include "base/src/basedef.h"
+
+namespace itasca {
+// Any PFC object (ball, contact, ...): what a FISH callback receives as its pointer argument.
+class IThing {
+ public:
+  virtual quint64 getID() const = 0;
+  virtual QString getTypeName() const = 0;
+
+ protected:
+  virtual ~IThing() = default;
+};
+}  // namespace itasca
