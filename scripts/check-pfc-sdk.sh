@@ -107,7 +107,7 @@ if command -v clang++ > /dev/null 2>&1 && [ -n "$mingw" ] && [ -d /usr/x86_64-w6
       -c "$repo/contactmodel/pfc/$f" -o "$work/win-${f%.cpp}.o"
   done
   echo "check-pfc-sdk: $(clang++ --version | head -n 1), --target=x86_64-w64-mingw32 -fms-extensions: both files compile"
-  nm_win=nm
+  nm_win="nm"
   command -v llvm-nm > /dev/null 2>&1 && nm_win=llvm-nm
   no_raw_archive "$nm_win" "$work/win-contactmodelhertzmorph.o"
 else

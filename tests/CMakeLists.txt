@@ -163,6 +163,24 @@ if(TARGET contactmodelmechanical3dhertzmorph_pfc)
     HERTZMORPH_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
   add_dependencies(test_pfc_adapter contactmodelmechanical3dhertzmorph contactmodelmechanical3dhertzmorph_pfc)
   catch_discover_tests(test_pfc_adapter TEST_PREFIX "test_pfc_adapter." PROPERTIES ENVIRONMENT "${HERTZMORPH_TEST_ENVIRONMENT}")
+  # Save in one process, restore and continue in another, against an uninterrupted run: bit
+  # for bit (tests/pfc/pfc_archive_process.cpp). Its own temporary folder, removed after.
+  add_executable(pfc_archive_process pfc/pfc_archive_process.cpp pfc/fake_pfc_host.cpp)
+  target_include_directories(pfc_archive_process PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/pfc)
+  target_link_libraries(pfc_archive_process PRIVATE harness_core pfc_sdk_standin ${CMAKE_DL_LIBS})
+  target_compile_definitions(pfc_archive_process PRIVATE
+    HERTZMORPH_TEST_PFC_PLUGIN_PATH="$<TARGET_FILE:contactmodelmechanical3dhertzmorph_pfc>"
+    HERTZMORPH_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+  add_dependencies(pfc_archive_process contactmodelmechanical3dhertzmorph_pfc)
+  add_dependencies(test_pfc_adapter pfc_archive_process)
+  add_test(NAME pfc.archive_save_restore_across_processes
+    COMMAND sh -c "d=$(mktemp -d \"\${TMPDIR:-/tmp}/pfc_archive.XXXXXX\") || exit 1; trap 'rm -rf \"$d\"' EXIT; \
+      \"$0\" uninterrupted \"$d/uninterrupted.txt\" && \"$0\" save \"$d/model.sav\" && \
+      \"$0\" restore \"$d/model.sav\" \"$d/restored.txt\" && \
+      test \"$(wc -l < \"$d/restored.txt\")\" -eq 100 && grep -q ' slip 1' \"$d/restored.txt\" && \
+      cmp \"$d/uninterrupted.txt\" \"$d/restored.txt\""
+      $<TARGET_FILE:pfc_archive_process>)
+  set_tests_properties(pfc.archive_save_restore_across_processes PROPERTIES ENVIRONMENT "${HERTZMORPH_TEST_ENVIRONMENT}")
 endif()
 
 # Issue 15 (docs/reliability.md, "Failure classes"): test_reliability (Catch2) and the command-line
