@@ -10,7 +10,11 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
 #include <string>
+
+#include "hertzmorph/input_error.h"
 
 #include "lammps_headers.h"
 
@@ -49,6 +53,33 @@ inline BodyArrays body_arrays(LAMMPS_NS::LAMMPS* lmp, const std::string& who) {
     *w.slot = atom->darray[index];
   }
   return b;
+}
+
+// Atom i's orientation normalised in place, or an ERROR naming the style, the atom, the value and
+// what is valid: zero (never set: atom_style sphere's custom array starts at 0), not finite, or a
+// norm so far from 1 (outside [1e-3, 1e3]) that it is no orientation (a norm of 1e-320 is not "0").
+// The norm is computed scaled by the largest component, so no square underflows or overflows.
+inline void normalise_orientation(LAMMPS_NS::LAMMPS* lmp, double* q, int i, const std::string& who) {
+  const std::string value = "d2_hm_quat = (" + format_number(q[0]) + ", " + format_number(q[1]) + ", " +
+                            format_number(q[2]) + ", " + format_number(q[3]) + ")";
+  const std::string atom = who + ": atom " + std::to_string(lmp->atom->tag[i]) + ": ";
+  double largest = 0.0;
+  for (int k = 0; k < 4; ++k) {
+    if (!std::isfinite(q[k])) lmp->error->one(FLERR, atom + value + " is not finite; valid is a unit quaternion (w, x, y, z)");
+    largest = std::max(largest, std::abs(q[k]));
+  }
+  if (largest == 0.0)
+    lmp->error->one(FLERR, atom + value + " was never set; give every atom an orientation (w, x, y, z), e.g. "
+                                          "`set group all d2_hm_quat[1] 1.0` for the identity, or the d2_hm_quat "
+                                          "columns of read_data");
+  double sum = 0.0;
+  for (int k = 0; k < 4; ++k) sum += (q[k] / largest) * (q[k] / largest);
+  const double norm = largest * std::sqrt(sum);
+  if (!(norm >= 1e-3 && norm <= 1e3))
+    lmp->error->one(FLERR, atom + value + " has norm " + format_number(norm) +
+                               ": not an orientation; valid is a unit quaternion (w, x, y, z); norms in [0.001, 1000] "
+                               "are normalised at set-up");
+  for (int k = 0; k < 4; ++k) q[k] /= norm;
 }
 
 inline Eigen::Quaterniond quaternion(const double* q) { return Eigen::Quaterniond(q[0], q[1], q[2], q[3]); }

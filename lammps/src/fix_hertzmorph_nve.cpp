@@ -51,8 +51,13 @@ void FixHertzmorphNVE::update_omega(int i) {
 
 void FixHertzmorphNVE::setup(int) {
   arrays_ = body_arrays(lmp, "fix hertzmorph/nve");
-  for (int i = 0; i < atom->nlocal; ++i)
-    if (atom->mask[i] & groupbit) update_omega(i);
+  // Checked here too: under another pair style nothing else looks at the orientations, and a zero
+  // quaternion (never set) would turn no body and give omega = 0 whatever its angular momentum.
+  for (int i = 0; i < atom->nlocal; ++i) {
+    if (!(atom->mask[i] & groupbit)) continue;
+    normalise_orientation(lmp, arrays_.quat[i], i, "fix hertzmorph/nve");
+    update_omega(i);
+  }
 }
 
 namespace {

@@ -24,6 +24,9 @@ FixHertzmorphWall::FixHertzmorphWall(LAMMPS_NS::LAMMPS* lmp, int narg, char** ar
     error->all(FLERR, "fix hertzmorph/wall: normal = (" + std::string(arg[6]) + ", " + arg[7] + ", " + arg[8] +
                           ") has no direction; valid is any finite non-zero vector");
   normal_ /= length;
+  if (!point_.allFinite())
+    error->all(FLERR, "fix hertzmorph/wall: point = (" + std::string(arg[3]) + ", " + arg[4] + ", " + arg[5] +
+                          ") is not finite; valid is any finite point (m)");
   for (int k = 9; k < narg; ++k) {
     const std::string key = arg[k];
     auto need = [&](int count) {
@@ -42,6 +45,9 @@ FixHertzmorphWall::FixHertzmorphWall(LAMMPS_NS::LAMMPS* lmp, int narg, char** ar
       } else if (key == "velocity") {
         need(3);
         velocity_ = Eigen::Vector3d(num(k + 1), num(k + 2), num(k + 3));
+        if (!velocity_.allFinite())
+          error->all(FLERR, "fix hertzmorph/wall: velocity = (" + std::string(arg[k + 1]) + ", " + arg[k + 2] + ", " +
+                                arg[k + 3] + ") is not finite; valid is any finite velocity (m/s)");
         k += 3;
       } else {
         error->all(FLERR, "fix hertzmorph/wall: unknown keyword '" + key + "'; usage: " + usage);

@@ -185,13 +185,7 @@ void PairHertzmorph::init_style() {
   for (int i = 0; i < atom->nlocal; ++i) {
     ShapeParameters shape;
     longest = std::max(longest, semi_axes(i, shape).longest());
-    double* q = arrays_.quat[i];
-    const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-    if (!(norm > 0.0) || !std::isfinite(norm))
-      error->one(FLERR, "hertzmorph: atom " + std::to_string(atom->tag[i]) + ": d2_hm_quat = (" + number(q[0]) +
-                            ", " + number(q[1]) + ", " + number(q[2]) + ", " + number(q[3]) +
-                            ") is not an orientation; valid is any finite non-zero quaternion (w, x, y, z)");
-    for (int k = 0; k < 4; ++k) q[k] /= norm;
+    normalise_orientation(lmp, arrays_.quat[i], i, "pair_style hertzmorph");
     if (!(atom->rmass[i] > 0.0))
       error->one(FLERR, "hertzmorph: atom " + std::to_string(atom->tag[i]) + ": mass = " + number(atom->rmass[i]) +
                             " kg; valid range is (0, inf) kg (set the diameter, then the density)");

@@ -53,6 +53,12 @@ add_test(NAME lammps_bed10k_dump_np2
                  --steps 1000 --mpirun "${MPIEXEC_EXECUTABLE};--allow-run-as-root;--oversubscribe;-np;2")
 set_tests_properties(lammps_bed10k_dump_np2 PROPERTIES TIMEOUT 300)
 
+# Decks that would run silently wrong stop with an ERROR that says why (a never-set orientation
+# under another pair style, a wall at -inf, a quaternion of norm 1e-320); each mended deck runs.
+add_test(NAME lammps_refusals
+         COMMAND Python3::Interpreter ${HM_DIR}/refusals.py --lmp ${HM_LMP} --out ${CMAKE_CURRENT_BINARY_DIR}/refusals)
+set_tests_properties(lammps_refusals PROPERTIES TIMEOUT 120)
+
 # Every test runs with HERTZMORPH_TEST_ENVIRONMENT (the top-level CMakeLists.txt says why).
 get_property(hertzmorph_lammps_tests DIRECTORY PROPERTY TESTS)
 set_property(TEST ${hertzmorph_lammps_tests} APPEND PROPERTY ENVIRONMENT "${HERTZMORPH_TEST_ENVIRONMENT}")
