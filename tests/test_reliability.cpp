@@ -345,3 +345,62 @@ TEST_CASE("class 9: a hand-made checkpoint with a recomputed checksum is validat
   io::write_checkpoint(c.out_dir + "/checkpoint.hmc", good);
   CHECK(experiments::resume_triaxial(*prototype, c.out_dir, nullptr, 0, false).completed);
 }
+
+// ---- inputs: no key both accepted and ignored, no name twice, names safe as path parts ----
+
+namespace {
+std::string write_file(const std::string& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
+}
+}  // namespace
+
+TEST_CASE("inputs: a key given twice, an unknown key, an ignored key or an unsafe name is refused by name") {
+  const std::string dir = temp_dir("input_keys");
+  const std::string particle = R"({"aspect_ratio": 0.5, "sphericity": 0.25, "equivalent_diameter": 0.0063})";
+  // A shape library defining P3 twice (the second won) and a sample twice.
+  const std::string twice = write_file(dir + "/twice.json", R"({"particles": {"P3": )" + particle + R"(, "P3": )" +
+                                                                particle + "}}");
+  CHECK_THAT(refusal([&] { io::load_shapes(twice); }),
+             Catch::Contains("shape file " + twice) && Catch::Contains("the key 'P3' is given twice in 'particles'"));
+  const std::string top_twice = write_file(dir + "/top_twice.json", R"({"particles": {}, "particles": {}})");
+  CHECK_THAT(refusal([&] { io::load_shapes(top_twice); }), Catch::Contains("the key 'particles' is given twice at the top level"));
+  // A material key twice: {"friction": 0.3, "friction": 0.9} ran with 0.9.
+  const std::string material_twice = write_file(dir + "/material_twice.json", R"({"friction": 0.3, "friction": 0.9})");
+  CHECK_THAT(refusal([&] { io::load_material(material_twice); }), Catch::Contains("the key 'friction' is given twice"));
+  // Unknown keys in a shape library's particle and sample, and in a mix file's entry.
+  const std::string typo = write_file(dir + "/typo.json", R"({"particles": {"P3": {"aspect_ratio": 0.5, "sphericity": 0.25,
+      "equivalent_diameter": 0.0063, "aspect": 2}}})");
+  CHECK_THAT(refusal([&] { io::load_shapes(typo); }), Catch::Contains("particle P3: unknown key 'aspect'"));
+  const std::string sample_typo = write_file(dir + "/sample_typo.json", R"({"particles": {"P3": )" + particle +
+                                                                            R"(}, "samples": {"S": {"particle": "P3", "porosity": 0.3}}})");
+  CHECK_THAT(refusal([&] { io::load_shapes(sample_typo); }), Catch::Contains("sample S: unknown key 'porosity'"));
+  const io::ShapeLibrary library = io::load_shapes(write_file(dir + "/good.json", R"({"particles": {"P3": )" + particle + "}}"));
+  std::string name;
+  const std::string mix_typo = write_file(dir + "/mix_typo.json", R"({"particles": [{"shape": "P3", "fraction": 1.0}]})");
+  CHECK_THAT(refusal([&] { experiments::load_mix(mix_typo, library, name); }),
+             Catch::Contains("particles[0]: unknown key 'fraction'"));
+  // The Section 4.1 conditions in a material file were checked and ignored: now refused, naming the option.
+  const std::string conditions = write_file(dir + "/conditions.json", R"({"friction": 0.3, "confining_pressure": 1e5})");
+  CHECK_THAT(refusal([&] { io::load_material(conditions); }),
+             Catch::Contains("'confining_pressure' is a condition of the triaxial test") && Catch::Contains("--confining-pressure"));
+  const std::string prep = write_file(dir + "/prep.json", R"({"generation_friction": 0.2})");
+  CHECK_THAT(refusal([&] { io::load_material(prep); }), Catch::Contains("--prep-friction"));
+  // Names that become path components: a sample "/../../x" wrote above the working directory.
+  const std::string escape = write_file(dir + "/escape.json", R"({"particles": {"P3": )" + particle +
+                                                                  R"(}, "samples": {"/../../x": {"particle": "P3"}}})");
+  CHECK_THAT(refusal([&] { io::load_shapes(escape); }),
+             Catch::Contains("the name '/../../x' is not a safe name for files"));
+  const std::string dotted = write_file(dir + "/dotted.json", R"({"particles": {"..": )" + particle + "}}");
+  CHECK_THAT(refusal([&] { io::load_shapes(dotted); }), Catch::Contains("the name '..' is not a safe name"));
+  const std::string mix_name = write_file(dir + "/mix_name.json", R"({"name": "a/b", "particles": [{"shape": "P3", "number_fraction": 1.0}]})");
+  CHECK_THAT(refusal([&] { experiments::load_mix(mix_name, library, name); }), Catch::Contains("the name 'a/b' is not a safe name"));
+  // The shipped files pass every check.
+  CHECK_NOTHROW(io::load_shapes(io::default_data_directory() + "/shapes.json"));
+  CHECK_NOTHROW(io::load_material(io::default_data_directory() + "/material_table1.json"));
+  CHECK_NOTHROW(experiments::load_mix(io::default_data_directory() + "/mix_p1_p5_glass.json",
+                                      io::load_shapes(io::default_data_directory() + "/shapes.json"), name));
+  CHECK_NOTHROW(experiments::load_mix(io::default_data_directory() + "/mix_spheres_polydisperse.json",
+                                      io::load_shapes(io::default_data_directory() + "/shapes.json"), name));
+  std::filesystem::remove_all(dir);
+}

@@ -301,23 +301,25 @@ TriaxialConfig triaxial_config_from_json(const nlohmann::json& j) {
 }
 
 std::vector<ParticleKind> load_mix(const std::string& path, const io::ShapeLibrary& shapes, std::string& name) {
-  const std::string text = io::read_input_file(path, "mix file", io::kMaxJsonInputBytes);
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError("mix file " + path + " is not valid JSON: " + e.what());
-  }
+  const nlohmann::json j =
+      io::parse_input_json(io::read_input_file(path, "mix file", io::kMaxJsonInputBytes), "mix file " + path);
   if (!j.is_object() || !j.contains("particles") || !j["particles"].is_array() || j["particles"].empty())
     throw InputError("mix file " + path + " must hold an object with a non-empty 'particles' array");
+  io::require_known_keys(j, {"name", "description", "particles"}, "mix file " + path);
   if (j.contains("name") && !j["name"].is_string()) throw InputError("mix file " + path + ": 'name' must be a string");
-  name = j.contains("name") ? j["name"].get<std::string>() : std::filesystem::path(path).stem().string();
+  if (j.contains("description") && !j["description"].is_string())
+    throw InputError("mix file " + path + ": 'description' must be a string");
+  // The name becomes the sample's name and so part of the default output directory.
+  name = io::require_safe_name(j.contains("name") ? j["name"].get<std::string>() : std::filesystem::path(path).stem().string(),
+                               "mix file " + path + (j.contains("name") ? ", 'name'" : " (its file name, the sample's name)"));
   std::vector<ParticleKind> kinds;
   double total = 0.0;
   for (std::size_t i = 0; i < j["particles"].size(); ++i) {
     const nlohmann::json& p = j["particles"][i];
     const std::string where = fmt::format("mix file {}: particles[{}]", path, i);
     if (!p.is_object()) throw InputError(where + " must be an object");
+    io::require_known_keys(p, {"shape", "aspect_ratio", "sphericity", "equivalent_diameter", "number_fraction", "material"},
+                           where);
     auto number = [&](const char* key) {
       if (!p.contains(key) || !p[key].is_number())
         throw InputError(where + ": '" + key + "' must be a number");

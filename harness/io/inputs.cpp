@@ -5,7 +5,9 @@
 #include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
+#include <vector>
 
 #include "hertzmorph/input_error.h"
 #include "hertzmorph/material.h"
@@ -26,13 +28,14 @@
 namespace hertzmorph::io {
 namespace {
 
+// A key given twice in one object: JSON parsers keep one of the two silently (nlohmann the last),
+// so a shape library defining P3 twice ran with the second. Thrown out of the parser's callback.
+struct DuplicateKey {
+  std::string key, object;  // object: the key path to the object ("" for the top level)
+};
+
 nlohmann::json read_json(const std::string& path, const std::string& what) {
-  const std::string text = read_input_file(path, what, kMaxJsonInputBytes);
-  try {
-    return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& error) {
-    throw InputError(what + " " + path + " is not valid JSON: " + error.what());
-  }
+  return parse_input_json(read_input_file(path, what, kMaxJsonInputBytes), what + " " + path);
 }
 
 std::string human_bytes(std::uint64_t bytes) {
@@ -167,10 +170,13 @@ ShapeLibrary load_shapes(const std::string& path) {
   ShapeLibrary library;
   if (!in.is_object() || !in.contains("particles") || !in.at("particles").is_object())
     throw InputError("shape file " + path + " must hold an object with a 'particles' object");
+  require_known_keys(in, {"description", "particles", "samples"}, "shape file " + path);
   for (auto it = in.at("particles").begin(); it != in.at("particles").end(); ++it) {
     const std::string where = "shape file " + path + ", particle " + it.key();
     const nlohmann::json& p = it.value();
     if (!p.is_object()) throw InputError(where + " must be an object");
+    require_safe_name(it.key(), "shape file " + path + ", particles");
+    require_known_keys(p, {"aspect_ratio", "sphericity", "equivalent_diameter", "description"}, where);
     try {
       ShapeParameters shape{json_number(p, "aspect_ratio", where, aspect_ratio_range()),
                             json_number(p, "sphericity", where, sphericity_index_range()),
@@ -189,6 +195,8 @@ ShapeLibrary load_shapes(const std::string& path) {
       const nlohmann::json& p = it.value();
       if (!p.is_object() || !p.contains("particle") || !p.at("particle").is_string())
         throw InputError(where + " must be an object with a 'particle' name");
+      require_safe_name(it.key(), "shape file " + path + ", samples");
+      require_known_keys(p, {"particle", "box", "porosity_target", "description"}, where);
       SampleDefinition sample;
       sample.particle = p.at("particle").get<std::string>();
       if (library.particles.count(sample.particle) == 0)
@@ -211,6 +219,64 @@ const SampleDefinition* ShapeLibrary::find_sample(const std::string& name) const
 std::string default_data_directory() {
   if (const char* env = std::getenv("HERTZMORPH_DATA"); env != nullptr && env[0] != '\0') return env;
   return HERTZMORPH_SOURCE_DATA_DIR;
+}
+
+nlohmann::json parse_input_json(const std::string& text, const std::string& what_path) {
+  // One entry per open object or array: the keys seen in it (objects) and the key that opened it.
+  struct Open {
+    bool object;
+    std::string name;
+    std::set<std::string> keys;
+  };
+  std::vector<Open> open;
+  std::string last_key;
+  const auto callback = [&](int, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+    using Event = nlohmann::json::parse_event_t;
+    if (event == Event::object_start || event == Event::array_start) {
+      open.push_back({event == Event::object_start, open.empty() ? std::string() : last_key, {}});
+    } else if (event == Event::object_end || event == Event::array_end) {
+      if (!open.empty()) open.pop_back();
+    } else if (event == Event::key && !open.empty()) {
+      last_key = parsed.get<std::string>();
+      if (!open.back().keys.insert(last_key).second) {
+        std::string object;
+        for (const Open& o : open)
+          if (!o.name.empty()) object += (object.empty() ? "" : ".") + o.name;
+        throw DuplicateKey{last_key, object};
+      }
+    }
+    return true;
+  };
+  try {
+    return nlohmann::json::parse(text, callback);
+  } catch (const nlohmann::json::exception& error) {
+    throw InputError(what_path + " is not valid JSON: " + error.what());
+  } catch (const DuplicateKey& twice) {
+    throw InputError(what_path + ": the key '" + twice.key + "' is given twice" +
+                     (twice.object.empty() ? std::string(" at the top level") : " in '" + twice.object + "'") +
+                     "; each name may appear once (a JSON reader would keep one of the two silently)");
+  }
+}
+
+void require_known_keys(const nlohmann::json& object, std::initializer_list<const char*> known, const std::string& where) {
+  for (auto it = object.begin(); it != object.end(); ++it) {
+    bool ok = false;
+    for (const char* k : known) ok = ok || it.key() == k;
+    if (ok) continue;
+    std::string list;
+    for (const char* k : known) list += (list.empty() ? "" : ", ") + std::string(k);
+    throw InputError(where + ": unknown key '" + it.key() + "'; valid keys are " + list);
+  }
+}
+
+const std::string& require_safe_name(const std::string& name, const std::string& where) {
+  bool safe = !name.empty() && name.size() <= 64 && name[0] != '.';
+  for (char c : name)
+    safe = safe && ((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' || c == '.');
+  if (!safe)
+    throw InputError(where + ": the name '" + name + "' is not a safe name for files; valid names are 1 to 64 letters, " +
+                     "digits, '_', '-' and '.', not starting with '.'");
+  return name;
 }
 
 }  // namespace hertzmorph::io

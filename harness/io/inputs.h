@@ -3,6 +3,7 @@
 // the value and what is valid.
 #pragma once
 
+#include <initializer_list>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -34,6 +35,18 @@ struct ShapeLibrary {
 };
 
 ShapeLibrary load_shapes(const std::string& path);
+
+// A JSON input's text parsed, refusing a key given twice in one object (a parser keeps one of the
+// two silently); `what_path` names the file in messages ("shape file data/shapes.json").
+nlohmann::json parse_input_json(const std::string& text, const std::string& what_path);
+
+// Every key of `object` is one of `known` (which the message lists), else an InputError naming it.
+void require_known_keys(const nlohmann::json& object, std::initializer_list<const char*> known, const std::string& where);
+
+// A name that becomes part of a file or directory name (a sample, a particle, a mix): 1 to 64 of
+// the letters, digits, '_', '-' and '.', not starting with '.', else an InputError (a sample named
+// "/../../x" wrote its default output above the working directory).
+const std::string& require_safe_name(const std::string& name, const std::string& where);
 
 // Where the shipped data/ folder is: $HERTZMORPH_DATA, else the source tree's data/.
 std::string default_data_directory();

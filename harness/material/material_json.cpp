@@ -16,14 +16,21 @@ double json_number(const nlohmann::json& object, const std::string& key, const s
 Material material_from_object(const nlohmann::json& in, const std::string& where) {
   if (!in.is_object()) throw InputError(where + " must hold a JSON object");
   static const char* known[] = {"young_modulus", "poisson_ratio", "density", "friction", "normal_damping_ratio",
-                                "shear_damping_ratio", "generation_friction", "confining_pressure", "description"};
+                                "shear_damping_ratio", "description"};
   for (auto it = in.begin(); it != in.end(); ++it) {
     bool ok = false;
     for (const char* k : known) ok = ok || it.key() == k;
+    // The article's Section 4.1 conditions are a test's, not the material's: they are options of
+    // the command that uses them (a material file that carried them had them checked and ignored).
+    if (it.key() == "confining_pressure" || it.key() == "generation_friction")
+      throw InputError(where + ": '" + it.key() + "' is a condition of the triaxial test, not a property of the material; " +
+                       "give it to `harness triaxial` as " +
+                       (it.key() == "confining_pressure" ? "--confining-pressure PA" : "--prep-friction MU") +
+                       " (default: the article's Section 4.1 value) and remove it from the material file");
     if (!ok)
       throw InputError(where + ": unknown key '" + it.key() +
                        "'; valid keys are young_modulus, poisson_ratio, density, friction, normal_damping_ratio, "
-                       "shear_damping_ratio, generation_friction, confining_pressure, description");
+                       "shear_damping_ratio, description");
   }
   Material m;
   if (in.contains("young_modulus")) m.young_modulus = json_number(in, "young_modulus", where, young_modulus_range());
@@ -34,9 +41,6 @@ Material material_from_object(const nlohmann::json& in, const std::string& where
     m.normal_damping_ratio = json_number(in, "normal_damping_ratio", where, damping_ratio_range());
   if (in.contains("shear_damping_ratio"))
     m.shear_damping_ratio = json_number(in, "shear_damping_ratio", where, damping_ratio_range());
-  // Used by later experiments; checked here so that a bad file fails at once.
-  if (in.contains("generation_friction")) json_number(in, "generation_friction", where, friction_range());
-  if (in.contains("confining_pressure")) json_number(in, "confining_pressure", where, positive("Pa"));
   if (in.contains("description") && !in.at("description").is_string())
     throw InputError(where + ": description must be a string");
   return m;
