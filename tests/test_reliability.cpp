@@ -237,7 +237,7 @@ TEST_CASE("class 3: a directory belongs to one run") {
   { std::ofstream(dir + "/fresh/checkpoint.hmc") << "x"; }
   { std::ofstream(dir + "/fresh/history.csv") << "x"; }
   { std::ofstream(dir + "/fresh/notes.txt") << "mine"; }
-  CHECK_THAT(refusal([&] { io::claim_run_directory(dir + "/fresh", "--out", false, files); }),
+  CHECK_THAT(refusal([&] { (void)io::claim_run_directory(dir + "/fresh", "--out", false, files); }),
              Catch::Contains("already holds a run") && Catch::Contains("--resume") && Catch::Contains("--overwrite"));
   CHECK_NOTHROW(io::claim_run_directory(dir + "/fresh", "--out", true, files));
   CHECK_FALSE(std::filesystem::exists(dir + "/fresh/checkpoint.hmc"));

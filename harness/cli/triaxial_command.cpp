@@ -96,8 +96,8 @@ void print_summary(const nlohmann::ordered_json& s, const std::string& out_dir) 
 io::RunFiles triaxial_run_files() {
   io::RunFiles run;
   run.markers = {"run.json", "checkpoint.hmc", "summary.json"};
-  run.files = {"run.json", "checkpoint.hmc", "checkpoint.hmc.tmp", "summary.json", "history.csv", "contacts_start.csv",
-               "contacts_end.csv", "fig8_stress_strain.png", "fig9_force_chains.png", "fig10_force_cdf.png",
+  run.files = {"run.json", "checkpoint.hmc", "summary.json", "history.csv", "contacts_start.csv",
+               "contacts_end.csv", "shearing_start.data", "fig8_stress_strain.png", "fig9_force_chains.png", "fig10_force_cdf.png",
                "fig11_contact_forces.png", "fig12_fabric.png", "stress_check.png"};
   run.subdirectories = {"vtu"};
   return run;
@@ -220,9 +220,13 @@ int run_triaxial(const Paths& paths, const TriaxialOptions& o) {
   if (resuming && o.resume.empty()) throw InputError("--resume: the directory name is empty; give the run's output directory");
   if (o.out_option != nullptr && o.out_option->count() > 0 && o.out_dir.empty())
     throw InputError("--out: the directory name is empty; give a directory");
+  io::RunLock lock;  // the run directory's, held until the run ends (io/run_directory.h)
   if (resuming) {
     std::error_code ec;
-    if (std::filesystem::is_directory(o.resume, ec)) io::check_writable_directory(o.resume, "--resume");
+    if (std::filesystem::is_directory(o.resume, ec)) {
+      io::check_writable_directory(o.resume, "--resume");
+      lock = io::lock_run_directory(o.resume, "--resume", "a run");  // two processes must not step one run
+    }
     outcome = experiments::resume_triaxial(*prototype, o.resume, io::stop_flag(), o.stop_at_step, !o.no_progress,
                                            threads, library->identity().to_json(), *engine::parse_kernel(o.kernel));
     config.out_dir = o.resume;
@@ -277,7 +281,7 @@ int run_triaxial(const Paths& paths, const TriaxialOptions& o) {
     config.plots = !o.no_plots;
     config.progress = !o.no_progress;
     experiments::check_triaxial_config(config);
-    io::claim_run_directory(config.out_dir, o.out_dir.empty() ? "the output directory (default of --out)" : "--out",
+    lock = io::claim_run_directory(config.out_dir, o.out_dir.empty() ? "the output directory (default of --out)" : "--out",
                             o.overwrite, triaxial_run_files());
     fmt::print("triaxial {}: scale {}, seed {}, convention {}, geometry {}; output in {}\n", config.sample, o.scale,
                config.seed, o.convention, o.geometry, config.out_dir);
@@ -421,6 +425,10 @@ int run_campaign(const Paths& paths, const CampaignOptions& o, const char* self)
       }
     }
   }
+  // The campaign's directory belongs to one live campaign (io/run_directory.h): a second one into it
+  // is refused before it writes anything; the lock is held until the report is written.
+  io::check_writable_directory(config.out_dir, "campaign --out");
+  const io::RunLock lock = io::lock_run_directory(config.out_dir, "campaign --out", "a campaign");
   const experiments::CampaignReport report =
       o.report_only ? experiments::campaign_report(config) : experiments::run_campaign(config);
   if (report.interrupted) {

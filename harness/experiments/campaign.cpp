@@ -12,12 +12,16 @@
 #include <map>
 #include <stdexcept>
 #include <sys/wait.h>
+#if defined(__linux__)
+#include <sys/prctl.h>
+#endif
 #include <thread>
 #include <unistd.h>
 
 #include "hertzmorph/input_error.h"
 #include "io/atomic_file.h"
 #include "io/input_file.h"
+#include "io/run_directory.h"
 #include "io/stop.h"
 #include "revision.h"
 #include "version.h"
@@ -96,11 +100,21 @@ void check_finished_run(const CampaignConfig& c, const std::string& sample, cons
                                    path, s.name, s.run, s.campaign));
 }
 
-// Starts a child with stdout and stderr in log_path; returns its pid.
+// Starts a child with stdout and stderr in log_path; returns its pid. The child dies with the
+// campaign however the campaign ends, SIGKILL included: the kernel sends it SIGTERM when the
+// campaign exits (PR_SET_PDEATHSIG, kept across exec), and the run writes its checkpoint and stops,
+// as on a campaign's own SIGTERM; a campaign that died before that was set is seen by the child
+// (its parent changed) and the child does not start.
 pid_t spawn(const std::vector<std::string>& arguments, const std::string& log_path) {
+  const pid_t campaign = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) throw std::runtime_error("campaign: fork failed");
   if (pid == 0) {
+#if defined(__linux__)
+    if (::prctl(PR_SET_PDEATHSIG, SIGTERM) != 0 || ::getppid() != campaign) ::_exit(127);
+#else
+#error "campaign: a run must die with its campaign; this needs PR_SET_PDEATHSIG (Linux)"
+#endif
     const int fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
     if (fd >= 0) {
       ::dup2(fd, STDOUT_FILENO);
@@ -187,6 +201,13 @@ CampaignReport run_campaign(const CampaignConfig& config) {
     if (canonical(config, campaign_samples()[s]) != campaign_samples()[s]) continue;  // shares another's runs
     for (int r = 0; r < config.replicates; ++r) {
       const std::string dir = run_dir(config, campaign_samples()[s], r);
+      // A replicate whose run is running (a run started by hand, or left by another campaign) is
+      // not started a second time beside it: the campaign refuses before it launches anything.
+      if (const long holder = io::running_process(dir); holder != 0)
+        throw InputError(fmt::format("campaign: {} replicate {} ({}) is running ({}); a campaign starts no run beside a "
+                                     "running one: wait for it to end or stop it, then run the campaign again",
+                                     campaign_samples()[s], r + 1, dir,
+                                     holder > 0 ? fmt::format("process {}", holder) : std::string("its process id not yet written")));
       if (std::filesystem::exists(dir + "/summary.json"))
         check_finished_run(config, campaign_samples()[s], dir);  // before anything is launched
       else
