@@ -3,7 +3,6 @@
 // pair against a hand calculation); the hand-over of a contact's state when its axes are replaced.
 #include <catch2/catch.hpp>
 #include <cmath>
-#include <dlfcn.h>
 #include <string>
 #include <vector>
 
@@ -38,9 +37,9 @@ double property(const engine::ContactRecord& c, const char* name) {
 }
 
 // The recording plugin's log, runs of the same call collapsed into one ("clone,copy,setProperty,...").
-std::vector<std::string> collapsed_calls(void* handle) {
+std::vector<std::string> collapsed_calls(const host::PluginLibrary& library) {
   using Recorded = const char* (*)();
-  const auto recorded = reinterpret_cast<Recorded>(dlsym(handle, "recordedCalls"));
+  const auto recorded = reinterpret_cast<Recorded>(library.symbol("recordedCalls"));
   REQUIRE(recorded != nullptr);
   std::vector<std::string> calls;
   for (const std::string& call : plugin::split_names(recorded()))
@@ -52,10 +51,9 @@ std::vector<std::string> collapsed_calls(void* handle) {
 
 TEST_CASE("the host calls the model in PFC's order: creation, property change, new cycles, deletion") {
   const host::PluginLibrary recording(HERTZMORPH_TEST_RECORDING_PLUGIN_PATH);
-  // The same library again, for its extra entry points (dlopen counts references: same handle).
-  void* handle = dlopen(HERTZMORPH_TEST_RECORDING_PLUGIN_PATH, RTLD_NOW | RTLD_LOCAL);
-  REQUIRE(handle != nullptr);
-  const auto clear = reinterpret_cast<void (*)()>(dlsym(handle, "clearRecordedCalls"));
+  // Its extra entry points, from the loaded library itself (the host loads a private copy, so a
+  // second dlopen of the file would be another library with another record).
+  const auto clear = reinterpret_cast<void (*)()>(recording.symbol("clearRecordedCalls"));
   REQUIRE(clear != nullptr);
   {
     const host::ModelPtr prototype = recording.create_instance();
@@ -92,9 +90,8 @@ TEST_CASE("the host calls the model in PFC's order: creation, property change, n
         "resetForcesAndMoments",                   // inactive (apart, inside the margin)
         "isOKToDelete", "resetForcesAndMoments",   // deletion: asked, retired, freed
         "destroy"};
-    CHECK(collapsed_calls(handle) == expected);
+    CHECK(collapsed_calls(recording) == expected);
   }
-  dlclose(handle);
 }
 
 TEST_CASE("a mixed pair: each end's material and shape, the force against a hand calculation") {

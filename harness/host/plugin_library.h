@@ -30,9 +30,12 @@ class PluginLibrary {
  public:
   // Throws PluginError with the path and the reason when the library cannot be used. A relative
   // path is taken relative to the current directory (never searched on the system's library
-  // path). Before dlopen the file must be a regular file holding a complete shared object (for
-  // ELF: the header, the program and section header tables and every loaded segment lie within
-  // the file): a truncated library would otherwise be mapped and fault (SIGBUS) when touched.
+  // path). The file is read once (a regular file, at most 1 GiB) and checked before dlopen: for
+  // ELF, a complete shared object of this machine whose header, program headers and dynamic section
+  // are well-formed (check_shared_object). Those bytes are hashed (identity().hash) and written to a
+  // private temporary file ($TMPDIR, else /tmp) that is dlopen'ed and removed at once: the library
+  // runs from what was checked and hashed, and a plugin file rewritten or truncated on disk while it
+  // is in use (`cp new.so` during a campaign) cannot fault the run.
   explicit PluginLibrary(const std::string& path);
   ~PluginLibrary();
   PluginLibrary(const PluginLibrary&) = delete;
@@ -45,6 +48,9 @@ class PluginLibrary {
 
   // Path (absolute), name, version and the file's hash, for summaries and the resume check.
   const PluginIdentity& identity() const { return identity_; }
+
+  // An exported symbol of the loaded library (its private copy), nullptr when it has none.
+  void* symbol(const char* name) const;
 
   // A new model from createInstance() (the prototype of a contact type), as the plugin made it.
   ModelPtr create_instance() const;
@@ -67,7 +73,9 @@ class PluginLibrary {
 };
 
 // Refuses (PluginError naming the path and what is wrong) a file that cannot be a complete shared
-// object: missing, not a regular file, too small, not ELF (on Linux), or truncated.
+// object: missing, not a regular file, too small, not ELF (on Linux), another machine's, truncated,
+// or damaged where the dynamic loader would read it (program headers, PT_DYNAMIC and its entries,
+// the tables they name, relocation targets).
 void check_shared_object(const std::string& path);
 
 // Where the harness looks for the plugin when no --model is given: $HERTZMORPH_MODEL, then
