@@ -16,6 +16,8 @@ namespace hertzmorph::experiments {
 
 using triaxial_detail::Json;
 using triaxial_detail::TriaxialRun;
+using triaxial_detail::write_final_files;
+using OrderedJson = nlohmann::ordered_json;
 
 TriaxialOutcome run_triaxial(const plugin::ContactModelMechanical& prototype, const TriaxialConfig& config,
                              const std::atomic<bool>* interrupt) {
@@ -27,6 +29,49 @@ TriaxialOutcome run_triaxial(const plugin::ContactModelMechanical& prototype, co
   return run.run(interrupt);
 }
 
+namespace {
+
+// A finished run whose last files could not be written (triaxial_output.cpp, write_outputs): its
+// checkpoint holds their text. Written out here, checked first against the directory's run.json;
+// then the checkpoint is removed, as at the end of any run.
+TriaxialOutcome finish_final_checkpoint(const std::string& out_dir, const Json& checkpoint) {
+  const std::string file = out_dir + "/checkpoint.hmc";
+  const Json& final = checkpoint.at("final");
+  if (!final.is_object() || !final.contains("summary") || !final.at("summary").is_string() ||
+      !final.contains("history") || !final.at("history").is_string())
+    throw InputError("checkpoint " + file + ": 'final' must hold the run's summary and history as text");
+  if (!checkpoint.contains("identity") || !checkpoint.at("identity").is_object())
+    throw InputError("checkpoint " + file + ": a final checkpoint must hold its run's identity");
+  TriaxialOutcome outcome;
+  try {
+    outcome.summary = OrderedJson::parse(final.at("summary").get<std::string>());
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(fmt::format("checkpoint {}: its final summary is not JSON ({})", file, e.what()));
+  }
+  if (!outcome.summary.is_object()) throw InputError("checkpoint " + file + ": its final summary is not a JSON object");
+  const std::string run_file = out_dir + "/run.json";
+  std::error_code missing;
+  if (std::filesystem::exists(run_file, missing)) {
+    Json recorded;
+    try {
+      recorded = Json::parse(io::read_input_file(run_file, "run identity", io::kMaxJsonInputBytes)).at("identity");
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError(fmt::format("run identity {}: not a run.json of hertzmorph ({})", run_file, e.what()));
+    }
+    if (recorded != checkpoint.at("identity"))
+      throw InputError(fmt::format("checkpoint {} belongs to another run than the directory's {}; a checkpoint resumes "
+                                   "only in its own run's directory", file, run_file));
+  }
+  write_final_files(out_dir, final.at("history").get<std::string>(), final.at("summary").get<std::string>());
+  std::error_code ignored;
+  std::filesystem::remove(file, ignored);
+  outcome.out_dir = out_dir;
+  outcome.completed = true;
+  return outcome;
+}
+
+}  // namespace
+
 TriaxialOutcome resume_triaxial(const plugin::ContactModelMechanical& prototype, const std::string& out_dir,
                                 const std::atomic<bool>* interrupt, std::uint64_t stop_at_step, bool progress,
                                 int threads, const nlohmann::json& plugin, engine::ContactKernel kernel) {
@@ -35,6 +80,7 @@ TriaxialOutcome resume_triaxial(const plugin::ContactModelMechanical& prototype,
   const bool triaxial = checkpoint.is_object() && checkpoint.contains("kind") && checkpoint.at("kind").is_string() &&
                         checkpoint.at("kind").get<std::string>() == "triaxial";
   if (!triaxial) throw InputError("checkpoint " + out_dir + "/checkpoint.hmc is not a triaxial run's");
+  if (checkpoint.contains("final")) return finish_final_checkpoint(out_dir, checkpoint);
   for (const char* part : {"config", "driver", "scene"})
     if (!checkpoint.contains(part) || !checkpoint.at(part).is_object())
       throw InputError(fmt::format("checkpoint {}/checkpoint.hmc: '{}' is missing or not an object", out_dir, part));

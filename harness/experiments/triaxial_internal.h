@@ -104,5 +104,8 @@ std::uint64_t stage_cap(const TriaxialConfig& c);
 // The first line of every CSV the run writes: what made it (all inputs are in summary.json).
 std::string provenance(const TriaxialConfig& c);
 
+// A finished run's last files: history.csv, then summary.json (whose presence says "finished").
+void write_final_files(const std::string& out_dir, const std::string& history, const std::string& summary);
+
 }  // namespace triaxial_detail
 }  // namespace hertzmorph::experiments

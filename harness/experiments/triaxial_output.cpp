@@ -2,7 +2,10 @@
 // snapshots and their .pvd, history.csv, checkpoint.hmc, summary.json and, for exact geometry,
 // shearing_start.data (the sample at the start of shearing as a LAMMPS data file).
 #include <cmath>
+#include <filesystem>
 #include <fmt/format.h>
+#include <stdexcept>
+#include <system_error>
 #include <numeric>
 #include <optional>
 
@@ -99,9 +102,40 @@ void TriaxialRun::write_checkpoint() {
   io::write_file_atomically(path("history.csv"), history_csv(driver_.rows, provenance(config_)));
 }
 
+void write_final_files(const std::string& out_dir, const std::string& history, const std::string& summary) {
+  io::write_file_atomically(out_dir + "/history.csv", history);
+  io::write_file_atomically(out_dir + "/summary.json", summary);
+}
+
+// A final write that fails (a full disk, a quota) must not lose a finished run, however short:
+// the outputs' text is kept in a final checkpoint ("final": the summary and the history, with the
+// run's config and identity), which `--resume` writes out. If even that cannot be written, the
+// previous checkpoint (if any) is left as it was, and the message says which it is.
 void TriaxialRun::write_outputs(const OrderedJson& summary) {
-  io::write_file_atomically(path("history.csv"), history_csv(driver_.rows, provenance(config_)));
-  io::write_file_atomically(path("summary.json"), summary.dump(2) + "\n");
+  const std::string history = history_csv(driver_.rows, provenance(config_));
+  const std::string text = summary.dump(2) + "\n";
+  try {
+    write_final_files(config_.out_dir, history, text);
+  } catch (const std::exception& failed) {
+    const Json payload = {{"kind", "triaxial"},
+                          {"config", triaxial_config_json(config_)},
+                          {"identity", identity()},
+                          {"final", {{"summary", text}, {"history", history}}}};
+    try {
+      io::write_checkpoint(path("checkpoint.hmc"), payload);
+    } catch (const std::exception& also) {
+      std::error_code ec;
+      const bool older = std::filesystem::exists(path("checkpoint.hmc"), ec);
+      throw std::runtime_error(fmt::format(
+          "{}; the run finished, but its final checkpoint could not be written either ({}){}", failed.what(), also.what(),
+          older ? fmt::format("; its last checkpoint is kept: 'harness triaxial --resume {}' runs it again from there",
+                              config_.out_dir)
+                : std::string("; the run's results are lost")));
+    }
+    throw std::runtime_error(fmt::format("{}; the run finished and its summary and history are kept in {}: once the "
+                                         "cause is fixed, 'harness triaxial --resume {}' writes them",
+                                         failed.what(), path("checkpoint.hmc"), config_.out_dir));
+  }
 }
 
 // summary.json: the sample, the peak and critical state, the micromechanics at the end, the run's
