@@ -227,6 +227,30 @@ add_test(NAME cli.reliability_triaxial_budget_refused
 add_test(NAME cli.reliability_stdout_full_exits_1
   COMMAND sh -c "out=$(\"$0\" twoparticle --json 2>&1 >/dev/full); rc=$?; echo \"$out\"; test $rc -eq 1 && echo \"$out\" | grep -q 'writing standard output failed'" ${HARNESS})
 
+# Issue 33: a run directory belongs to one live run (hertzmorph.lock), a campaign's runs die with it,
+# a failed last write keeps the finished run, a damaged or replaced plugin file cannot crash the host.
+# Each test acts when a run's log shows an event (tests/wait_for_log.sh); TIMEOUT bounds a hang.
+set(RUN_DIRECTORY_TEST ${CMAKE_CURRENT_SOURCE_DIR}/reliability_run_directory.sh)
+set(CAMPAIGN_TEST ${CMAKE_CURRENT_SOURCE_DIR}/reliability_campaign.sh)
+add_test(NAME cli.reliability_second_run_into_running_one_refused COMMAND sh ${RUN_DIRECTORY_TEST} ${HARNESS} ${REL}/busy_out out)
+add_test(NAME cli.reliability_resume_of_running_run_refused COMMAND sh ${RUN_DIRECTORY_TEST} ${HARNESS} ${REL}/busy_resume resume)
+add_test(NAME cli.reliability_failed_final_write_keeps_run COMMAND sh ${RUN_DIRECTORY_TEST} ${HARNESS} ${REL}/final_write final_write)
+add_test(NAME cli.reliability_plugin_rewritten_during_run COMMAND sh ${RUN_DIRECTORY_TEST} ${HARNESS} ${REL}/plugin_swap plugin_swap ${PLUGIN})
+add_test(NAME cli.reliability_second_campaign_into_running_one_refused COMMAND sh ${CAMPAIGN_TEST} ${HARNESS} ${REL}/campaign_two two)
+add_test(NAME cli.reliability_sigkill_campaign_leaves_no_run COMMAND sh ${CAMPAIGN_TEST} ${HARNESS} ${REL}/campaign_sigkill sigkill)
+add_test(NAME cli.reliability_campaign_refuses_running_replicate COMMAND sh ${CAMPAIGN_TEST} ${HARNESS} ${REL}/campaign_replicate replicate)
+set_tests_properties(cli.reliability_second_run_into_running_one_refused cli.reliability_resume_of_running_run_refused
+  cli.reliability_failed_final_write_keeps_run cli.reliability_plugin_rewritten_during_run
+  cli.reliability_second_campaign_into_running_one_refused cli.reliability_sigkill_campaign_leaves_no_run
+  cli.reliability_campaign_refuses_running_replicate PROPERTIES TIMEOUT 600)
+# A plugin whose dynamic section is zeroed, filled with 0xff, or whose PT_DYNAMIC header is zeroed
+# (each crashed dlopen, or was refused only by it): exit 2 naming the file and what is wrong.
+foreach(damage zeroed filled header-zeroed)
+  add_test(NAME cli.reliability_plugin_dynamic_${damage}_refused
+    COMMAND sh -c "mkdir -p \"$1\" && python3 \"$2\" $3 \"$4\" \"$1/$3.so\" && sh \"$5\" 2 \"contact-model plugin $1/$3.so is damaged: .*dynamic section\" \"$0\" --model \"$1/$3.so\" plugin-info"
+            ${HARNESS} ${REL}/damaged_plugin ${CMAKE_CURRENT_SOURCE_DIR}/cli/damage_elf.py ${damage} ${PLUGIN} ${EXPECT})
+endforeach()
+
 # The same environment for the tests added here by add_test (the command-line tests).
 get_property(hertzmorph_cli_tests DIRECTORY PROPERTY TESTS)
 set_property(TEST ${hertzmorph_cli_tests} APPEND PROPERTY ENVIRONMENT "${HERTZMORPH_TEST_ENVIRONMENT}")

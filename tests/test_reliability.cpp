@@ -8,7 +8,13 @@
 // tests in tests/CMakeLists.txt. docs/reliability.md lists them all.
 #include <catch2/catch.hpp>
 
+#include <atomic>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
+#include <elf.h>
+#include <optional>
+#include <thread>
 #include <functional>
 #include <filesystem>
 #include <fmt/format.h>
@@ -23,6 +29,7 @@
 #include "hertzmorph/input_error.h"
 #include "host/checked_model.h"
 #include "host/plugin_library.h"
+#include "io/atomic_file.h"
 #include "io/checkpoint.h"
 #include "io/input_file.h"
 #include "io/inputs.h"
@@ -344,4 +351,216 @@ TEST_CASE("class 9: a hand-made checkpoint with a recomputed checksum is validat
   // The untouched checkpoint still resumes.
   io::write_checkpoint(c.out_dir + "/checkpoint.hmc", good);
   CHECK(experiments::resume_triaxial(*prototype, c.out_dir, nullptr, 0, false).completed);
+}
+
+// ---- live runs: a run directory belongs to one live process (io/run_directory.h) ----
+
+TEST_CASE("live runs: a directory's lock is held by one live run, and a refusal says whether its run is running, "
+          "interrupted, finished or stopped") {
+  const std::string dir = temp_dir("live");
+  io::RunFiles files;
+  files.markers = {"run.json", "checkpoint.hmc", "summary.json"};
+  files.files = {"run.json", "checkpoint.hmc", "summary.json", "history.csv"};
+  const std::string run = dir + "/run";
+  CHECK(io::running_process(run) == 0);  // no directory, no lock file
+  {
+    const io::RunLock lock = io::claim_run_directory(run, "--out", false, files);
+    REQUIRE(lock.held());
+    CHECK(io::running_process(run) == static_cast<long>(::getpid()));
+    // A second claim (another open of the lock file: flock locks conflict within one process too)
+    // is refused while the first holds it, with or without --overwrite, and so is a --resume.
+    for (const bool overwrite : {false, true})
+      CHECK_THAT(refusal([&] { (void)io::claim_run_directory(run, "--out", overwrite, files); }),
+                 Catch::Contains("--out " + run + ": a run is running in it (process " + std::to_string(::getpid()) + ")"));
+    CHECK_THAT(refusal([&] { (void)io::lock_run_directory(run, "--resume", "a run"); }),
+               Catch::Contains("--resume " + run + ": a run is running in it"));
+    { std::ofstream(run + "/run.json") << "{}"; }
+  }
+  CHECK(io::running_process(run) == 0);  // released with the lock
+  CHECK(std::filesystem::exists(run + "/" + io::kLockFileName));  // never removed (see run_directory.h)
+  // No process runs it now: what the directory holds is said as it is.
+  CHECK_THAT(refusal([&] { (void)io::claim_run_directory(run, "--out", false, files); }),
+             Catch::Contains("no process is running it") && Catch::Contains("stopped before it wrote a checkpoint or a summary"));
+  { std::ofstream(run + "/summary.json") << "{}"; }
+  CHECK_THAT(refusal([&] { (void)io::claim_run_directory(run, "--out", false, files); }), Catch::Contains("it finished (summary.json)"));
+  { std::ofstream(run + "/checkpoint.hmc") << "x"; }
+  CHECK_THAT(refusal([&] { (void)io::claim_run_directory(run, "--out", false, files); }),
+             Catch::Contains("it was interrupted (checkpoint.hmc): continue it with --resume " + run));
+  // --overwrite removes the run's files and the temporary files a killed run's writes left.
+  { std::ofstream(run + "/summary.json.tmp-12345-0") << "half"; }
+  { std::ofstream(run + "/notes.txt") << "mine"; }
+  {
+    const io::RunLock lock = io::claim_run_directory(run, "--out", true, files);
+    CHECK(lock.held());
+  }
+  for (const char* gone : {"run.json", "summary.json", "checkpoint.hmc", "summary.json.tmp-12345-0"})
+    CHECK_FALSE(std::filesystem::exists(run + "/" + gone));
+  CHECK(std::filesystem::exists(run + "/notes.txt"));
+}
+
+TEST_CASE("live runs: a write's temporary file is its own, never another writer's") {
+  const std::string dir = temp_dir("temporaries");
+  const std::string target = dir + "/summary.json";
+  // Another process's write in progress (the one fixed name every process used): left alone.
+  { std::ofstream(target + ".tmp") << "another writer's"; }
+  io::write_file_atomically(target, "mine\n");
+  CHECK(read(target) == "mine\n");
+  CHECK(read(target + ".tmp") == "another writer's");
+  // Two writers of one target at once (two runs in one directory used to fail "cannot rename
+  // summary.json.tmp"): every write succeeds and the file is always one writer's whole text.
+  std::atomic<int> failures{0};
+  auto writer = [&](char c) {
+    const std::string text(4096, c);
+    for (int k = 0; k < 300; ++k) try {
+        io::write_file_atomically(target, text);
+      } catch (const std::exception&) {
+        ++failures;
+      }
+  };
+  std::thread a(writer, 'a'), b(writer, 'b');
+  a.join();
+  b.join();
+  CHECK(failures.load() == 0);
+  const std::string last = read(target);
+  CHECK((last == std::string(4096, 'a') || last == std::string(4096, 'b')));
+  std::size_t left = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir))
+    if (entry.path().filename().string().rfind("summary.json.tmp-", 0) == 0) ++left;
+  CHECK(left == 0);
+}
+
+// ---- damaged plugins: checked before dlopen, loaded from a private copy (host/plugin_library.h) ----
+
+namespace {
+
+// The plugin's bytes with its dynamic section (the PT_DYNAMIC segment) changed by `damage`, which
+// gets the bytes, the section's file offset and its size; or its PT_DYNAMIC header zeroed.
+std::string damaged_plugin(const std::string& dir, const std::string& name,
+                           const std::function<void(std::string&, std::size_t, std::size_t)>& damage) {
+  std::string bytes = read(HERTZMORPH_TEST_PLUGIN_PATH);
+  Elf64_Ehdr header;
+  std::memcpy(&header, bytes.data(), sizeof header);
+  for (unsigned k = 0; k < header.e_phnum; ++k) {
+    Elf64_Phdr segment;
+    const std::size_t at = header.e_phoff + std::size_t{k} * header.e_phentsize;
+    std::memcpy(&segment, bytes.data() + at, sizeof segment);
+    if (segment.p_type != PT_DYNAMIC) continue;
+    if (name == "header_zeroed")
+      std::memset(bytes.data() + at, 0, sizeof segment);
+    else
+      damage(bytes, segment.p_offset, segment.p_filesz);
+    const std::string path = dir + "/" + name + ".so";
+    std::ofstream(path, std::ios::binary) << bytes;
+    return path;
+  }
+  FAIL("the plugin has no PT_DYNAMIC");
+  return {};
+}
+
+// Sets the value of the first dynamic entry with `tag`.
+void set_dynamic(std::string& bytes, std::size_t offset, std::size_t size, std::int64_t tag, std::uint64_t value) {
+  for (std::size_t at = offset; at + sizeof(Elf64_Dyn) <= offset + size; at += sizeof(Elf64_Dyn)) {
+    Elf64_Dyn entry;
+    std::memcpy(&entry, bytes.data() + at, sizeof entry);
+    if (entry.d_tag != tag) continue;
+    entry.d_un.d_val = value;
+    std::memcpy(bytes.data() + at, &entry, sizeof entry);
+    return;
+  }
+  FAIL("no dynamic entry with tag " << tag);
+}
+
+// Sets an environment variable for a scope, then puts back what was there.
+struct ScopedEnvironment {
+  ScopedEnvironment(const char* name, const std::string& value) : name_(name) {
+    if (const char* old = std::getenv(name)) old_ = old;
+    ::setenv(name, value.c_str(), 1);
+  }
+  ~ScopedEnvironment() {
+    if (old_) ::setenv(name_, old_->c_str(), 1);
+    else ::unsetenv(name_);
+  }
+  const char* name_;
+  std::optional<std::string> old_;
+};
+
+}  // namespace
+
+TEST_CASE("damaged plugins: what the dynamic loader would trust is checked before dlopen, naming the file and the fault") {
+  // Each of these crashed inside dlopen (SIGSEGV) or was refused only by it.
+  const std::string dir = temp_dir("damaged");
+  const auto fill = [](char c) {
+    return [c](std::string& b, std::size_t offset, std::size_t size) { std::memset(b.data() + offset, c, size); };
+  };
+  const auto set = [](std::int64_t tag, std::uint64_t value) {
+    return [tag, value](std::string& b, std::size_t offset, std::size_t size) { set_dynamic(b, offset, size, tag, value); };
+  };
+  // The DT_NULL terminator overwritten: the last entry of the section becomes a DT_FLAGS.
+  const auto unterminated = [](std::string& b, std::size_t offset, std::size_t size) {
+    for (std::size_t at = offset; at + sizeof(Elf64_Dyn) <= offset + size; at += sizeof(Elf64_Dyn)) {
+      Elf64_Dyn entry{};
+      entry.d_tag = DT_FLAGS;
+      Elf64_Dyn old;
+      std::memcpy(&old, b.data() + at, sizeof old);
+      if (old.d_tag == DT_NULL) std::memcpy(b.data() + at, &entry, sizeof entry);
+    }
+  };
+  const struct {
+    const char* name;
+    std::function<void(std::string&, std::size_t, std::size_t)> damage;
+    const char* fault;
+  } cases[] = {
+      {"header_zeroed", nullptr, "no dynamic section (no PT_DYNAMIC program header)"},
+      {"zeroed", fill('\0'), "has no DT_STRSZ"},
+      {"filled", fill('\xff'), "entry 0 has the tag -1, which is not a dynamic tag"},
+      {"unterminated", unterminated, "is DT_NULL: the section does not end within itself"},
+      {"strtab_outside", set(DT_STRTAB, std::uint64_t{1} << 40), "DT_STRTAB (address 0x10000000000"},
+      {"strsz_huge", set(DT_STRSZ, std::uint64_t{1} << 40), "DT_STRTAB"},
+      {"symtab_outside", set(DT_SYMTAB, std::uint64_t{1} << 40), "DT_SYMTAB"},
+      {"relasz_ragged", set(DT_RELASZ, 25), "not a whole number of relocations"},
+      {"init_array_outside", set(DT_INIT_ARRAY, std::uint64_t{1} << 40), "DT_INIT_ARRAY"},
+  };
+  for (const auto& c : cases) {
+    const std::string path = damaged_plugin(dir, c.name, c.damage);
+    INFO(c.name);
+    try {
+      host::check_shared_object(path);
+      FAIL("accepted");
+    } catch (const host::PluginError& e) {
+      CHECK_THAT(e.what(), Catch::Contains("contact-model plugin " + path + " is damaged") && Catch::Contains(c.fault) &&
+                               Catch::Contains("not loaded"));
+    }
+    CHECK_THROWS_AS(host::PluginLibrary(path), host::PluginError);
+  }
+  // The undamaged plugin passes the same checks.
+  CHECK_NOTHROW(host::check_shared_object(HERTZMORPH_TEST_PLUGIN_PATH));
+  CHECK_NOTHROW(host::check_shared_object(HERTZMORPH_TEST_HOSTILE_PLUGIN_PATH));
+}
+
+TEST_CASE("damaged plugins: the library runs from a private copy of the bytes it hashed, removed at once") {
+  const std::string dir = temp_dir("private_copy");
+  const std::string temporary = temp_dir("private_copy_tmp");
+  const ScopedEnvironment tmpdir("TMPDIR", temporary);
+  const std::string plugin = dir + "/plugin.so";
+  std::filesystem::copy_file(HERTZMORPH_TEST_PLUGIN_PATH, plugin);
+  const std::string bytes = read(plugin);
+  const host::PluginLibrary library(plugin);
+  CHECK(library.identity().path == plugin);
+  CHECK(library.identity().hash == fmt::format("{:016x}", io::fnv1a64(bytes)));
+  CHECK(std::filesystem::is_empty(temporary));  // the private copy's name is gone already
+  // The file the plugin came from is truncated, then rewritten in place (`cp new.so` over it): the
+  // loaded library is not that file, so nothing faults (the old mapping of the file gave SIGBUS).
+  { std::ofstream(plugin, std::ios::binary | std::ios::trunc) << "rewritten\n"; }
+  host::ModelPtr model = library.create_checked_instance();
+  CHECK(model->getName() == "hertzmorph");
+  host::ModelPtr copy = host::make_contact_model(*model);
+  CHECK(copy->getProperties() == model->getProperties());
+  CHECK(library.identity().hash == fmt::format("{:016x}", io::fnv1a64(bytes)));  // what was loaded
+  // A second library of the same file is its own copy, and the file as it is now is refused.
+  CHECK_THROWS_WITH(host::PluginLibrary(plugin), Catch::Contains("not a shared library"));
+  // Where the private copy cannot be made, the refusal names the place and how to change it.
+  const ScopedEnvironment nowhere("TMPDIR", dir + "/no/such/directory");
+  std::filesystem::copy_file(HERTZMORPH_TEST_PLUGIN_PATH, dir + "/again.so");
+  CHECK_THROWS_WITH(host::PluginLibrary(dir + "/again.so"),
+                    Catch::Contains("cannot create its private copy in " + dir + "/no/such/directory ($TMPDIR)"));
 }
