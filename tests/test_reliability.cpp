@@ -4,8 +4,12 @@
 //   4 the plugin boundary: complete shared objects only, everything caught, returned values
 //     checked, relative paths, the plugin's identity (host/checked_model.h)
 //   5 step budgets computed before a run (twoparticle, triaxial)
-// The command-line classes (2 signals, 6 standard output, and 3's options) are cli.reliability_*
-// tests in tests/CMakeLists.txt. docs/reliability.md lists them all.
+// And (docs/reliability.md, classes 10 and 11):
+//   live runs: a run directory's lock, truthful refusals, temporary files of one's own
+//   damaged plugins: the dynamic section checked before dlopen, the private copy loaded
+// The command-line classes (2 signals, 6 standard output, 3's options, and the races of live runs,
+// campaigns and plugin files) are cli.reliability_* tests in tests/CMakeLists.txt.
+// docs/reliability.md lists them all.
 #include <catch2/catch.hpp>
 
 #include <atomic>

@@ -2,7 +2,8 @@
 // `harness triaxial` child process (run in parallel, one per core), then a table of the results
 // (mean +- standard deviation over replicates) beside the article's Tables 2 and 3.
 // A run whose summary.json exists is not run again and one with a checkpoint is resumed, so an
-// interrupted campaign continues. Two samples with the same definition (Size3 is Shape3: P3 at
+// interrupted campaign continues. A campaign holds its directory's lock (io/run_directory.h), refuses
+// a replicate whose run is running, and its runs die with it (they checkpoint), even on SIGKILL. Two samples with the same definition (Size3 is Shape3: P3 at
 // 6.30 mm in the same box) share their runs.
 #pragma once
 
