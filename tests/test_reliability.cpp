@@ -391,13 +391,13 @@ TEST_CASE("live runs: a directory's lock is held by one live run, and a refusal 
   CHECK_THAT(refusal([&] { (void)io::claim_run_directory(run, "--out", false, files); }),
              Catch::Contains("it was interrupted (checkpoint.hmc): continue it with --resume " + run));
   // --overwrite removes the run's files and the temporary files a killed run's writes left.
-  { std::ofstream(run + "/summary.json.tmp-12345-0") << "half"; }
+  { std::ofstream(run + "/summary.json.12345-0.tmp") << "half"; }
   { std::ofstream(run + "/notes.txt") << "mine"; }
   {
     const io::RunLock lock = io::claim_run_directory(run, "--out", true, files);
     CHECK(lock.held());
   }
-  for (const char* gone : {"run.json", "summary.json", "checkpoint.hmc", "summary.json.tmp-12345-0"})
+  for (const char* gone : {"run.json", "summary.json", "checkpoint.hmc", "summary.json.12345-0.tmp"})
     CHECK_FALSE(std::filesystem::exists(run + "/" + gone));
   CHECK(std::filesystem::exists(run + "/notes.txt"));
 }
@@ -429,7 +429,7 @@ TEST_CASE("live runs: a write's temporary file is its own, never another writer'
   CHECK((last == std::string(4096, 'a') || last == std::string(4096, 'b')));
   std::size_t left = 0;
   for (const auto& entry : std::filesystem::directory_iterator(dir))
-    if (entry.path().filename().string().rfind("summary.json.tmp-", 0) == 0) ++left;
+    if (entry.path().extension() == ".tmp" && entry.path().filename() != "summary.json.tmp") ++left;
   CHECK(left == 0);
 }
 

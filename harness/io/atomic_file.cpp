@@ -23,13 +23,13 @@ namespace hertzmorph::io {
 namespace {
 
 // A temporary name beside `target` that no other process (and no other call of this one) uses:
-// <target>.tmp-<pid>-<n>, created exclusively (O_EXCL), so two runs writing the same target never
+// <target>.<pid>-<n>.tmp, created exclusively (O_EXCL), so two runs writing the same target never
 // write into or rename each other's temporary file.
 int create_unique_temporary(const std::filesystem::path& target, std::filesystem::path& temporary) {
   static std::atomic<unsigned long> counter{0};
   for (int attempt = 0; attempt < 1000; ++attempt) {
     temporary = target;
-    temporary += ".tmp-" + std::to_string(static_cast<long>(::getpid())) + "-" + std::to_string(counter.fetch_add(1));
+    temporary += "." + std::to_string(static_cast<long>(::getpid())) + "-" + std::to_string(counter.fetch_add(1)) + ".tmp";
     const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (fd >= 0 || errno != EEXIST) return fd;
   }
@@ -229,7 +229,8 @@ RunLock claim_run_directory(const std::string& dir, const std::string& option, b
        it.increment(ec)) {
     const std::string name = it->path().filename().string();
     for (const std::string& file : run.files)
-      if (name.rfind(file + ".tmp", 0) == 0) names.push_back(name);  // a write a killed run left
+      if (name.size() > file.size() + 4 && name.rfind(file + ".", 0) == 0 && name.compare(name.size() - 4, 4, ".tmp") == 0)
+        names.push_back(name);  // a write a killed run left (NAME.PID-N.tmp, or NAME.tmp)
   }
   for (const std::string& name : names) std::filesystem::remove(base / name, ec);
   for (const std::string& name : run.subdirectories) std::filesystem::remove_all(base / name, ec);

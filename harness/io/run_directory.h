@@ -55,7 +55,7 @@ void check_writable_directory(const std::string& dir, const std::string& option)
 // (the run's own, e.g. vtu/). The first of `markers` found means "a run is here".
 struct RunFiles {
   std::vector<std::string> markers;  // e.g. run.json, checkpoint.hmc, summary.json
-  std::vector<std::string> files;    // each also with the temporary names of its writes (NAME.tmp-*)
+  std::vector<std::string> files;    // each also with the temporary names of its writes (NAME.*.tmp)
   std::vector<std::string> subdirectories;
 };
 
