@@ -245,9 +245,11 @@ add_test(NAME cli.reliability_triaxial_budget_refused
 add_test(NAME cli.reliability_stdout_full_exits_1
   COMMAND sh -c "out=$(\"$0\" twoparticle --json 2>&1 >/dev/full); rc=$?; echo \"$out\"; test $rc -eq 1 && echo \"$out\" | grep -q 'writing standard output failed'" ${HARNESS})
 # 6 (issue 33, class 3): a file-size limit makes a write fail with a message naming the file and
-# exit 1 (it killed every command by SIGXFSZ, exit 153), and leaves no half-written file.
+# exit 1 (it killed every command by SIGXFSZ, exit 153), and leaves no half-written file. The limit,
+# 2048 blocks (1 or 2 MiB, as the shell counts), is above the plugin's private copy (about 0.3 MB)
+# and below the history of --dt 1e-10 (6e4 rows, about 12 MB).
 add_test(NAME cli.reliability_file_size_limit_exits_1
-  COMMAND sh -c "rm -rf \"$1\"; out=$(ulimit -f 1; \"$0\" twoparticle --out \"$1\" 2>&1); rc=$?; echo \"$out\"; test $rc -eq 1 && echo \"$out\" | grep -q 'cannot write .*twoparticle_P3_paper_history.csv.*File too large' && test -z \"$(ls -A \"$1\")\""
+  COMMAND sh -c "rm -rf \"$1\"; out=$(ulimit -f 2048; \"$0\" twoparticle --dt 1e-10 --out \"$1\" 2>&1); rc=$?; echo \"$out\"; test $rc -eq 1 && echo \"$out\" | grep -q 'cannot write .*twoparticle_P3_paper_history.csv.*File too large' && test -z \"$(ls -A \"$1\")\""
           ${HARNESS} ${REL}/file_size_limit)
 # Issue 33, class 2: every number as typed (harness/cli/number.h): whitespace, prefixes, overflow,
 # underflow and angles refused naming the option; leading zeros decimal.
