@@ -27,6 +27,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "scratch_directory.h"
 #include "experiments/collide.h"
 #include "experiments/triaxial.h"
 #include "experiments/twoparticle.h"
@@ -43,12 +44,7 @@ using namespace hertzmorph;
 
 namespace {
 
-std::string temp_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("hertzmorph_rel_" + name + "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir.string();
-}
+std::string temp_dir(const std::string& name) { return testing::scratch_directory("hertzmorph_rel_" + name); }
 
 std::string read(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

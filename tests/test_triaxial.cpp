@@ -10,6 +10,7 @@
 #include <sstream>
 #include <unistd.h>
 
+#include "scratch_directory.h"
 #include "analysis/micromechanics.h"
 #include "experiments/campaign.h"
 #include "experiments/lattice_pack.h"
@@ -40,12 +41,7 @@ engine::ContactSample pair(int a, int b, Eigen::Vector3d normal, double force, d
   return c;
 }
 
-std::string temp_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("hertzmorph_test_" + name + "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir.string();
-}
+std::string temp_dir(const std::string& name) { return testing::scratch_directory("hertzmorph_test_" + name); }
 
 std::string read(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
