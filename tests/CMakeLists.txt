@@ -251,6 +251,15 @@ add_test(NAME cli.reliability_stdout_full_exits_1
 add_test(NAME cli.reliability_file_size_limit_exits_1
   COMMAND sh -c "rm -rf \"$1\"; out=$(ulimit -f 2048; \"$0\" twoparticle --dt 1e-10 --out \"$1\" 2>&1); rc=$?; echo \"$out\"; test $rc -eq 1 && echo \"$out\" | grep -q 'cannot write .*twoparticle_P3_paper_history.csv.*File too large' && test -z \"$(ls -A \"$1\")\""
           ${HARNESS} ${REL}/file_size_limit)
+# Issue 33, class 6: bench bed's output places are checked before the bed is built (a bed of 10^5
+# bodies takes minutes): an unwritable --cache or --export-lammps is refused at once, exit 2.
+add_test(NAME cli.reliability_bench_outputs_checked_before_work
+  COMMAND sh -c "sh \"$1\" 2 '--cache /proc/hertzmorph/cache: cannot create' \"$0\" bench bed --particles 100000 --cache /proc/hertzmorph/cache && \
+                 sh \"$1\" 2 '--export-lammps /proc/hertzmorph: cannot create' \"$0\" bench bed --particles 100000 --cache \"$2\" --export-lammps /proc/hertzmorph/bed.data && \
+                 test ! -e \"$2\"/bed-*"
+          ${HARNESS} ${EXPECT} ${REL}/bench_outputs_cache)
+# A regression builds the 10^5-body bed before refusing: bounded here rather than by the default.
+set_tests_properties(cli.reliability_bench_outputs_checked_before_work PROPERTIES TIMEOUT 120)
 # Issue 33, class 2: every number as typed (harness/cli/number.h): whitespace, prefixes, overflow,
 # underflow and angles refused naming the option; leading zeros decimal.
 add_test(NAME cli.reliability_numbers_as_typed

@@ -320,6 +320,12 @@ TEST_CASE("class 9: a hand-made checkpoint with a recomputed checksum is validat
   refused([](nlohmann::json& j) { j["driver"]["stage"] = -1; }, "stage must be an integer");
   refused([](nlohmann::json& j) { j["driver"]["stage_steps"] = -5; }, "stage_steps must be an integer");
   refused([](nlohmann::json& j) { j["driver"]["timestep"] = 0.0; }, "timestep = 0 is out of range");
+  // Within (0, 1] s but no run's: 1e-300 s ran on into "contact force 1e293"; 1 s is far above the
+  // critical timestep of the 6.3 mm P3 (about 1e-6 s). Each refusal names the field and the range.
+  refused([](nlohmann::json& j) { j["driver"]["timestep"] = 1e-300; },
+          "checkpoint driver.timestep = 1e-300 s: the run would take about");
+  refused([](nlohmann::json& j) { j["driver"]["timestep"] = 1.0; },
+          "checkpoint driver.timestep = 1 s is above the critical timestep");
   refused([](nlohmann::json& j) { j["driver"]["rows"][0][2] = 9.0; }, "rows[0][stage] = 9 is out of range");  // history_csv indexed the stage names with it
   refused([](nlohmann::json& j) { j["driver"]["rows"][0] = {1.0, 2.0}; }, "rows[0] must hold");
   refused([](nlohmann::json& j) { j["driver"]["frames"] = {{{"time", 0.0}, {"file", "../../x"}, {"part", 0}}}; },

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <iostream>
 #include <sstream>
 #include <unistd.h>
 
@@ -557,6 +558,31 @@ void write_run(const std::string& dir, double peak, double m, const std::string&
 }
 
 }  // namespace
+
+TEST_CASE("campaign report: a damaged or incomplete summary is left out with a warning naming it, the rest reported") {
+  experiments::CampaignConfig config;
+  config.out_dir = temp_dir("campaign_report_damaged");
+  config.replicates = 3;
+  config.samples = {"Shape1"};
+  config.prep_friction = 0.0;
+  write_run(config.out_dir + "/Shape1/rep1", 600e3, 0.70, "periodic", 0.0);
+  write_run(config.out_dir + "/Shape1/rep2", 640e3, 0.76, "periodic", 0.0);
+  // rep3: a summary without its peak (a raw json type_error 302 ended the report before, naming no file).
+  std::filesystem::create_directories(config.out_dir + "/Shape1/rep3");
+  std::ofstream(config.out_dir + "/Shape1/rep3/summary.json") << R"({"peak": null, "critical_state_ratio": "x"})";
+  std::ostringstream warnings;
+  std::streambuf* saved = std::cerr.rdbuf(warnings.rdbuf());
+  const auto report = experiments::campaign_report(config);
+  std::cerr.rdbuf(saved);
+  CHECK(report.runs == 3);
+  CHECK(report.completed == 2);
+  CHECK_THAT(warnings.str(), Catch::Contains("run summary " + config.out_dir + "/Shape1/rep3/summary.json is damaged or incomplete") &&
+                                 Catch::Contains("left out of the report"));
+  // The report of the two good runs, as by hand: M (0.70 + 0.76) / 2 = 0.73.
+  const auto j = nlohmann::json::parse(read(config.out_dir + "/campaign.json"));
+  CHECK(j.at("samples").at(0).at("critical_state_ratio").at("mean").get<double>() == Approx(0.73));
+  CHECK(j.at("samples").at(0).at("critical_state_ratio").at("n") == 2);
+}
 
 TEST_CASE("campaign report: the selected samples' runs, their mean and sd, and a directory of other settings refused") {
   experiments::CampaignConfig config;

@@ -54,10 +54,20 @@ int run_bed(const Paths& paths, const BedOptions& o) {
   experiments::require_field(fields, "threads", o.threads);
   experiments::require_field(fields, "repeat", o.repeat);
 
+  // The outputs' places before any work (a bed of 10^5 bodies takes minutes to build): the cache
+  // directory, and the folder and name of the LAMMPS export.
+  const std::string cache = o.cache_dir.empty() ? default_cache_directory() : o.cache_dir;
+  io::check_writable_directory(cache, "--cache");
+  if (!o.export_lammps.empty()) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(o.export_lammps, ec))
+      throw InputError("--export-lammps " + o.export_lammps + ": is a directory; give the data file's name");
+    const std::string folder = std::filesystem::path(o.export_lammps).parent_path().string();
+    io::check_writable_directory(folder.empty() ? "." : folder, "--export-lammps");
+  }
   const auto plugin_library = load_plugin(paths);
   const host::PluginLibrary& plugin = *plugin_library;
   const host::ModelPtr prototype = plugin.create_checked_instance();
-  const std::string cache = o.cache_dir.empty() ? default_cache_directory() : o.cache_dir;
   bool built = false;
   experiments::BedBuildReport report;
   if (!o.json) fmt::print(stderr, "bench bed: preparing the settled bed (cached in {}) ...\n", cache);

@@ -278,38 +278,64 @@ CampaignReport campaign_report(const CampaignConfig& config) {
       const std::string path = run_dir(config, name, r) + "/summary.json";
       std::error_code missing;
       if (!std::filesystem::exists(path, missing)) continue;
-      nlohmann::json j;
+      // Every field the report uses is read before any is kept: a summary that is damaged or
+      // lacks a field (a run stopped while writing it, an edited file) is left out with a warning
+      // naming it, and the report of the other runs is still written.
+      struct Row {
+        double peak, peak_strain, m, kmor, strong, force, delta, porosity, particles, wall_time;
+        OrderedJson sample_info, run;
+        bool levelled;
+      } row;
       try {
-        j = nlohmann::json::parse(io::read_input_file(path, "run summary", io::kMaxJsonInputBytes));
-      } catch (const nlohmann::json::exception&) {
+        const nlohmann::json j = nlohmann::json::parse(io::read_input_file(path, "run summary", io::kMaxJsonInputBytes));
+        row.peak = j.at("peak").at("deviatoric_stress").get<double>() / 1e3;
+        row.peak_strain = 100.0 * j.at("peak").at("axial_strain").get<double>();
+        row.m = j.at("critical_state_ratio").get<double>();
+        row.kmor = j.at("stress_concentration_factor").get<double>();
+        row.strong = 100.0 * j.at("strong_contact_fraction").get<double>();
+        row.force = j.at("mean_contact_force").get<double>();
+        const nlohmann::json& fabric = j.at("fabric_anisotropy");
+        row.delta = fabric.empty() ? 0.0 : fabric.back().at("value").get<double>();
+        const nlohmann::json& sample = j.at("sample");
+        row.porosity = sample.at("porosity_initial").get<double>();
+        row.particles = sample.at("particles").get<double>();
+        row.wall_time = j.at("wall_time").get<double>();
+        row.sample_info = {{"aspect_ratio", sample.at("aspect_ratio").get<double>()},
+                           {"sphericity", sample.at("sphericity").get<double>()},
+                           {"equivalent_diameter", sample.at("equivalent_diameter").get<double>()}};
+        row.run = {{"replicate", r + 1}, {"seed", sample.at("seed")}, {"directory", run_dir(config, name, r)},
+                   {"peak_deviatoric_stress", j.at("peak").at("deviatoric_stress")},
+                   {"critical_state_ratio", j.at("critical_state_ratio")},
+                   {"stress_concentration_factor", j.at("stress_concentration_factor")},
+                   {"strong_contact_fraction", j.at("strong_contact_fraction")},
+                   {"final_fabric_anisotropy", row.delta}, {"wall_time", j.at("wall_time")},
+                   {"porosity_initial", sample.at("porosity_initial")},
+                   {"porosity_interior_initial", sample.value("porosity_interior_initial", nlohmann::json())},
+                   {"critical_state", j.value("critical_state", nlohmann::json())}};
+        row.levelled = j.contains("critical_state") && j.at("critical_state").is_object() &&
+                       j.at("critical_state").value("levelled", false);
+      } catch (const nlohmann::json::exception& e) {
+        std::cerr << "warning: run summary " << path << " is damaged or incomplete (" << e.what()
+                  << "); the run is left out of the report\n";
         continue;
       } catch (const InputError& e) {  // a directory, a FIFO or a huge file where summary.json should be
         std::cerr << "warning: " << e.what() << "; the run is left out of the report\n";
         continue;
       }
       if (own) ++report.completed;
-      peak.push_back(j["peak"]["deviatoric_stress"].get<double>() / 1e3);
-      peak_strain.push_back(100.0 * j["peak"]["axial_strain"].get<double>());
-      m.push_back(j["critical_state_ratio"]);
-      kmor.push_back(j["stress_concentration_factor"]);
-      strong.push_back(100.0 * j["strong_contact_fraction"].get<double>());
-      force.push_back(j["mean_contact_force"]);
-      delta.push_back(j["fabric_anisotropy"].empty() ? 0.0 : j["fabric_anisotropy"].back()["value"].get<double>());
-      porosity.push_back(j["sample"]["porosity_initial"]);
-      particles.push_back(j["sample"]["particles"]);
-      wall_time.push_back(j["wall_time"]);
-      sample_info = {{"aspect_ratio", j["sample"]["aspect_ratio"]}, {"sphericity", j["sample"]["sphericity"]},
-                     {"equivalent_diameter", j["sample"]["equivalent_diameter"]}};
-      runs.push_back({{"replicate", r + 1}, {"seed", j["sample"]["seed"]}, {"directory", run_dir(config, name, r)},
-                      {"peak_deviatoric_stress", j["peak"]["deviatoric_stress"]},
-                      {"critical_state_ratio", j["critical_state_ratio"]},
-                      {"stress_concentration_factor", j["stress_concentration_factor"]},
-                      {"strong_contact_fraction", j["strong_contact_fraction"]},
-                      {"final_fabric_anisotropy", delta.back()}, {"wall_time", j["wall_time"]},
-                      {"porosity_initial", j["sample"]["porosity_initial"]},
-                      {"porosity_interior_initial", j["sample"].value("porosity_interior_initial", nlohmann::json())},
-                      {"critical_state", j.value("critical_state", nlohmann::json())}});
-      if (j.contains("critical_state") && j["critical_state"].value("levelled", false)) ++levelled;
+      peak.push_back(row.peak);
+      peak_strain.push_back(row.peak_strain);
+      m.push_back(row.m);
+      kmor.push_back(row.kmor);
+      strong.push_back(row.strong);
+      force.push_back(row.force);
+      delta.push_back(row.delta);
+      porosity.push_back(row.porosity);
+      particles.push_back(row.particles);
+      wall_time.push_back(row.wall_time);
+      sample_info = row.sample_info;
+      runs.push_back(row.run);
+      if (row.levelled) ++levelled;
     }
     const Stats sp = stats(peak), ss = stats(peak_strain), sm = stats(m), sk = stats(kmor), sst = stats(strong),
                 sf = stats(force), sd = stats(delta), spo = stats(porosity), sn = stats(particles), sw = stats(wall_time);

@@ -101,6 +101,12 @@ const ConfigFields& triaxial_config_fields();
 // its particles, check_periodic_size); a configuration read back from a checkpoint is not held to
 // rules added after it was written.
 void check_triaxial_config(const TriaxialConfig& config, bool new_run = true);
+
+// A timestep read from a checkpoint (`field` names it in messages), checked as a run's own would
+// be: at most the critical timestep of every particle kind (the Rayleigh estimate), and small
+// enough steps that the run fits its step budget. InputError naming the field otherwise (a
+// checkpoint with 1e-300 s ran on into "contact force 1e293").
+void check_restored_timestep(const TriaxialConfig& config, double timestep, const std::string& field);
 // The number of bodies a new run of this configuration generates: `particles` when set, else 500
 // (quick) or what fills paper_box^3 once jammed at porosity 0.36 (paper).
 std::size_t triaxial_particle_count(const TriaxialConfig& config);

@@ -184,6 +184,25 @@ void check_triaxial_config(const TriaxialConfig& c, bool new_run) {
                     format_number(c.final_axial_strain), shearing, dt, height, kMaxTriaxialSteps));
 }
 
+void check_restored_timestep(const TriaxialConfig& c, double timestep, const std::string& field) {
+  for (const ParticleKind& k : c.kinds) {
+    const double critical = engine::estimate_timestep(semi_axes_eq5(k.shape), k.material ? *k.material : c.material, 1.0).critical;
+    if (!(timestep <= critical))
+      throw InputError(fmt::format("{} = {} s is above the critical timestep {:.4g} s of the particle {} (the Rayleigh "
+                                   "estimate); valid range is (0, {:.4g}] s",
+                                   field, format_number(timestep), critical, k.name, critical));
+  }
+  TriaxialConfig at_this_step = c;
+  at_this_step.timestep = timestep;
+  double dt = 0.0, height = 0.0;
+  const double steps = shearing_steps_estimate(at_this_step, dt, height) + 2.0 * static_cast<double>(stage_cap(c));
+  if (!(steps <= kMaxTriaxialSteps))
+    throw InputError(fmt::format("{} = {} s: the run would take about {:.3g} steps, beyond its budget of {:.0e} steps; "
+                                 "valid is a timestep of at least {:.3g} s",
+                                 field, format_number(timestep), steps, kMaxTriaxialSteps,
+                                 timestep * steps / kMaxTriaxialSteps));
+}
+
 // The keys in this order (ordered_json: summary.json's "inputs"), and triaxial_config_from_json
 // reads them back. Both hand-written rather than NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE (which in this
 // nlohmann version serves only nlohmann::json, not ordered_json): "geometry" is derived, the

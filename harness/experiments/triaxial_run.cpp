@@ -146,6 +146,7 @@ void TriaxialRun::generate() {
 
 void TriaxialRun::restore(const Json& checkpoint) {
   driver_ = checkpoint.at("driver").get<DriverState>();
+  check_restored_timestep(config_, driver_.timestep, "checkpoint driver.timestep");
   scene_.restore_state(checkpoint.at("scene"));
   scene_.settings.threads = engine::resolve_threads(config_.threads);
   scene_.settings.kernel = config_.kernel;
