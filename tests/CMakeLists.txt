@@ -245,12 +245,13 @@ add_test(NAME cli.reliability_triaxial_budget_refused
 add_test(NAME cli.reliability_stdout_full_exits_1
   COMMAND sh -c "out=$(\"$0\" twoparticle --json 2>&1 >/dev/full); rc=$?; echo \"$out\"; test $rc -eq 1 && echo \"$out\" | grep -q 'writing standard output failed'" ${HARNESS})
 # 6 (issue 33, class 3): a file-size limit makes a write fail with a message naming the file and
-# exit 1 (it killed every command by SIGXFSZ, exit 153), and leaves no half-written file. The limit,
-# 2048 blocks (1 or 2 MiB, as the shell counts), is above the plugin's private copy (about 0.3 MB)
-# and below the history of --dt 1e-10 (6e4 rows, about 12 MB).
+# exit 1 (it killed every command by SIGXFSZ, exit 153), and leaves no half-written file. The limit
+# is the plugin's size (its private copy must be written: 0.3 MB in Release, 15 MB under the
+# sanitizers) plus 16 MiB, in the shell's 512-byte blocks; the history of --dt 2e-11 is larger
+# (3.5e5 rows, about 76 MB).
 add_test(NAME cli.reliability_file_size_limit_exits_1
-  COMMAND sh -c "rm -rf \"$1\"; out=$(ulimit -f 2048; \"$0\" twoparticle --dt 1e-10 --out \"$1\" 2>&1); rc=$?; echo \"$out\"; test $rc -eq 1 && echo \"$out\" | grep -q 'cannot write .*twoparticle_P3_paper_history.csv.*File too large' && test -z \"$(ls -A \"$1\")\""
-          ${HARNESS} ${REL}/file_size_limit)
+  COMMAND sh -c "rm -rf \"$1\"; blocks=$(( ($(wc -c < \"$2\") + 16777216) / 512 )); out=$(ulimit -f $blocks; \"$0\" twoparticle --dt 2e-11 --out \"$1\" 2>&1); rc=$?; echo \"$out\"; test $rc -eq 1 && echo \"$out\" | grep -q 'cannot write .*twoparticle_P3_paper_history.csv.*File too large' && test -z \"$(ls -A \"$1\")\""
+          ${HARNESS} ${REL}/file_size_limit ${PLUGIN})
 # Issue 33, class 6: bench bed's output places are checked before the bed is built (a bed of 10^5
 # bodies takes minutes): an unwritable --cache or --export-lammps is refused at once, exit 2.
 add_test(NAME cli.reliability_bench_outputs_checked_before_work

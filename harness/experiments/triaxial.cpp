@@ -4,6 +4,7 @@
 #include "experiments/triaxial.h"
 
 #include <filesystem>
+#include <optional>
 #include <fmt/format.h>
 
 #include "experiments/triaxial_run.h"
@@ -31,6 +32,19 @@ TriaxialOutcome run_triaxial(const plugin::ContactModelMechanical& prototype, co
 
 namespace {
 
+// The run identity recorded in `out_dir`/run.json, or nullopt when there is none; an InputError
+// naming the file when it is not a run.json of hertzmorph.
+std::optional<Json> recorded_identity(const std::string& out_dir) {
+  const std::string run_file = out_dir + "/run.json";
+  std::error_code missing;
+  if (!std::filesystem::exists(run_file, missing)) return std::nullopt;
+  try {
+    return Json::parse(io::read_input_file(run_file, "run identity", io::kMaxJsonInputBytes)).at("identity");
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(fmt::format("run identity {}: not a run.json of hertzmorph ({})", run_file, e.what()));
+  }
+}
+
 // A finished run whose last files could not be written (triaxial_output.cpp, write_outputs): its
 // checkpoint holds their text. Written out here, checked first against the directory's run.json;
 // then the checkpoint is removed, as at the end of any run.
@@ -49,19 +63,9 @@ TriaxialOutcome finish_final_checkpoint(const std::string& out_dir, const Json& 
     throw InputError(fmt::format("checkpoint {}: its final summary is not JSON ({})", file, e.what()));
   }
   if (!outcome.summary.is_object()) throw InputError("checkpoint " + file + ": its final summary is not a JSON object");
-  const std::string run_file = out_dir + "/run.json";
-  std::error_code missing;
-  if (std::filesystem::exists(run_file, missing)) {
-    Json recorded;
-    try {
-      recorded = Json::parse(io::read_input_file(run_file, "run identity", io::kMaxJsonInputBytes)).at("identity");
-    } catch (const nlohmann::json::exception& e) {
-      throw InputError(fmt::format("run identity {}: not a run.json of hertzmorph ({})", run_file, e.what()));
-    }
-    if (recorded != checkpoint.at("identity"))
-      throw InputError(fmt::format("checkpoint {} belongs to another run than the directory's {}; a checkpoint resumes "
-                                   "only in its own run's directory", file, run_file));
-  }
+  if (const auto recorded = recorded_identity(out_dir); recorded && *recorded != checkpoint.at("identity"))
+    throw InputError(fmt::format("checkpoint {} belongs to another run than the directory's {}/run.json; a checkpoint "
+                                 "resumes only in its own run's directory", file, out_dir));
   write_final_files(out_dir, final.at("history").get<std::string>(), final.at("summary").get<std::string>());
   std::error_code ignored;
   std::filesystem::remove(file, ignored);
@@ -124,20 +128,12 @@ TriaxialOutcome resume_triaxial(const plugin::ContactModelMechanical& prototype,
       throw InputError(fmt::format("checkpoint {}/checkpoint.hmc: its state does not match its own run identity ({}); "
                                    "the file was edited", out_dir, keys));
   }
-  const std::string run_file = out_dir + "/run.json";
-  std::error_code missing;
-  if (std::filesystem::exists(run_file, missing)) {
-    Json recorded;
-    try {
-      recorded = Json::parse(io::read_input_file(run_file, "run identity", io::kMaxJsonInputBytes)).at("identity");
-    } catch (const nlohmann::json::exception& e) {
-      throw InputError(fmt::format("run identity {}: not a run.json of hertzmorph ({})", run_file, e.what()));
-    }
-    const std::string keys = differences(recorded);
+  if (const auto recorded = recorded_identity(out_dir)) {
+    const std::string keys = differences(*recorded);
     if (!keys.empty())
-      throw InputError(fmt::format("checkpoint {}/checkpoint.hmc belongs to another run than the directory's {} (they "
-                                   "differ in: {}); a checkpoint resumes only in its own run's directory",
-                                   out_dir, run_file, keys));
+      throw InputError(fmt::format("checkpoint {}/checkpoint.hmc belongs to another run than the directory's {}/run.json "
+                                   "(they differ in: {}); a checkpoint resumes only in its own run's directory",
+                                   out_dir, out_dir, keys));
   } else {
     run.write_identity();  // a directory from before run.json, or a run moved on its own
   }

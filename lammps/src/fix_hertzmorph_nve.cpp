@@ -30,8 +30,9 @@ Eigen::Vector3d angular_velocity(const Eigen::Quaterniond& q, const Eigen::Vecto
 FixHertzmorphNVE::FixHertzmorphNVE(LAMMPS_NS::LAMMPS* lmp, int narg, char** arg) : Fix(lmp, narg, arg) {
   if (narg != 3) error->all(FLERR, std::string("fix hertzmorph/nve takes no arguments: fix ID group hertzmorph/nve"));
   time_integrate = 1;
-  ensure_body_arrays(lmp);
 }
+
+void FixHertzmorphNVE::post_constructor() { ensure_body_arrays(lmp); }
 
 int FixHertzmorphNVE::setmask() { return LAMMPS_NS::FixConst::INITIAL_INTEGRATE | LAMMPS_NS::FixConst::FINAL_INTEGRATE; }
 

@@ -16,6 +16,9 @@ class FixHertzmorphNVE : public LAMMPS_NS::Fix {
   static LAMMPS_NS::Fix* creator(LAMMPS_NS::LAMMPS* lmp, int narg, char** arg) {
     return new FixHertzmorphNVE(lmp, narg, arg);
   }
+  // Makes the per-atom arrays (fix HERTZMORPH_ATOM) when no fix has: here, not in the constructor,
+  // which LAMMPS runs inside its add_fix, where a nested add_fix corrupts the fix list (exit 139).
+  void post_constructor() override;
   int setmask() override;
   void init() override;
   void setup(int) override;

@@ -65,8 +65,9 @@ FixHertzmorphWall::FixHertzmorphWall(LAMMPS_NS::LAMMPS* lmp, int narg, char** ar
   size_vector = 4;
   global_freq = 1;
   extvector = 1;
-  ensure_body_arrays(lmp);
 }
+
+void FixHertzmorphWall::post_constructor() { ensure_body_arrays(lmp); }
 
 int FixHertzmorphWall::setmask() { return LAMMPS_NS::FixConst::POST_INTEGRATE | LAMMPS_NS::FixConst::POST_FORCE; }
 

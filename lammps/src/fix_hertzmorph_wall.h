@@ -20,6 +20,9 @@ class PairHertzmorph;
 class FixHertzmorphWall : public LAMMPS_NS::Fix {
  public:
   FixHertzmorphWall(LAMMPS_NS::LAMMPS* lmp, int narg, char** arg);
+  // Makes the per-atom arrays (fix HERTZMORPH_ATOM) when no fix has: here, not in the constructor,
+  // which LAMMPS runs inside its add_fix, where a nested add_fix corrupts the fix list (exit 139).
+  void post_constructor() override;
   int setmask() override;
   void init() override;
   void setup(int) override;

@@ -59,6 +59,13 @@ add_test(NAME lammps_refusals
          COMMAND Python3::Interpreter ${HM_DIR}/refusals.py --lmp ${HM_LMP} --out ${CMAKE_CURRENT_BINARY_DIR}/refusals)
 set_tests_properties(lammps_refusals PROPERTIES TIMEOUT 120)
 
+# fix hertzmorph/nve and fix hertzmorph/wall before pair_style hertzmorph, with no explicit fix
+# HERTZMORPH_ATOM, fresh and after read_restart (both exited 139): each runs to the same bits as the
+# usual order's uninterrupted run.
+add_test(NAME lammps_command_order
+         COMMAND Python3::Interpreter ${HM_DIR}/command_order.py --lmp ${HM_LMP} --out ${CMAKE_CURRENT_BINARY_DIR}/command_order)
+set_tests_properties(lammps_command_order PROPERTIES TIMEOUT 120)
+
 # Every test runs with HERTZMORPH_TEST_ENVIRONMENT (the top-level CMakeLists.txt says why).
 get_property(hertzmorph_lammps_tests DIRECTORY PROPERTY TESTS)
 set_property(TEST ${hertzmorph_lammps_tests} APPEND PROPERTY ENVIRONMENT "${HERTZMORPH_TEST_ENVIRONMENT}")
