@@ -8,18 +8,11 @@ Usage: command_order.py --lmp HERTZMORPH_LMP --out DIR
 """
 import argparse
 import os
-import subprocess
 import sys
 
-HEAD = """units si
-atom_style sphere
-atom_modify map array
-boundary f f f
-newton off
-region box block -0.05 0.05 -0.05 0.05 -0.05 0.05 units box
-create_box 1 box
-"""
-ATOM_FIX = "fix HERTZMORPH_ATOM all property/atom d2_hm_shape 2 d2_hm_quat 4 d2_hm_angmom 3 ghost yes\n"
+from common import ATOM_FIX, BOX_DECK, run_deck
+
+HEAD = BOX_DECK
 ATOMS = """create_atoms 1 single 0 0 0.0055 units box
 create_atoms 1 single 0.001 0 0.0165 units box
 set group all diameter 0.0063
@@ -57,13 +50,9 @@ DECKS = {
 
 
 def run(lmp, folder, name, deck):
-    path = os.path.join(folder, name + ".lmp")
-    with open(path, "w") as f:
-        f.write(deck)
-    p = subprocess.run([lmp, "-in", path, "-log", os.path.join(folder, name + ".log"), "-echo", "none"],
-                       cwd=folder, capture_output=True, text=True)
+    code, p = run_deck(lmp, folder, name, deck)
     state = [line for line in p.stdout.splitlines() if line.startswith("HM_STATE")]
-    return p.returncode, state[-1] if state else None, p.stdout[-2000:] + p.stderr[-2000:]
+    return code, state[-1] if state else None, p.stdout[-2000:] + p.stderr[-2000:]
 
 
 def main():

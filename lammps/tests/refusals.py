@@ -12,18 +12,11 @@ Usage: refusals.py --lmp HERTZMORPH_LMP --out DIR
 import argparse
 import os
 import re
-import subprocess
 import sys
 
-BASE = """units si
-atom_style sphere
-atom_modify map array
-boundary f f f
-newton off
-region box block -0.05 0.05 -0.05 0.05 -0.05 0.05 units box
-create_box 1 box
-fix HERTZMORPH_ATOM all property/atom d2_hm_shape 2 d2_hm_quat 4 d2_hm_angmom 3 ghost yes
-create_atoms 1 single 0 0 0 units box
+from common import ATOM_FIX, BOX_DECK, run_deck
+
+BASE = BOX_DECK + ATOM_FIX + """create_atoms 1 single 0 0 0 units box
 set group all diameter 0.0063
 set group all density 2650
 set group all d2_hm_shape[1] 0.5
@@ -54,13 +47,8 @@ CASES = [
 
 
 def run(lmp, folder, name, deck):
-    os.makedirs(folder, exist_ok=True)
-    path = os.path.join(folder, name + ".lmp")
-    with open(path, "w") as f:
-        f.write(deck)
-    p = subprocess.run([lmp, "-in", path, "-log", os.path.join(folder, name + ".log"), "-echo", "none"],
-                       cwd=folder, capture_output=True, text=True)
-    return p.returncode, p.stdout + p.stderr
+    code, p = run_deck(lmp, folder, name, deck)
+    return code, p.stdout + p.stderr
 
 
 def main():
