@@ -87,7 +87,7 @@ add_test(NAME cli.triaxial_custom_particle_needs_all_three_exits_2
   COMMAND sh ${EXPECT} 2 "needs all of --omega, --sphericity and --de" ${HARNESS} triaxial --omega 0.5)
 # A tiny triaxial end to end, then the same split in two by --stop-at-step (exit 130) and --resume:
 # short enough for the sanitizer stage, which skips the two long triaxial test cases.
-set(TINY triaxial --boundary walls --particles 30 --strain 0.004 --max-stage-steps 2000 --no-plots --no-progress --checkpoint-interval 0)
+set(TINY triaxial --boundary walls --particles 30 --strain 0.004 --max-stage-steps 2000 --accept-unconfined --no-plots --no-progress --checkpoint-interval 0)
 add_test(NAME cli.triaxial_tiny_run_writes_summary
   COMMAND sh -c "d=\"$1\"; shift; rm -rf \"$d\" && \"$0\" \"$@\" --out \"$d\" && test -s \"$d/summary.json\" && test -s \"$d/vtu/triaxial.pvd\""
           ${HARNESS} ${CMAKE_CURRENT_BINARY_DIR}/tiny_triaxial ${TINY})
@@ -216,7 +216,7 @@ add_test(NAME cli.reliability_sigterm_twoparticle_exits_143
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/reliability_signal_twoparticle.sh ${HARNESS} ${REL}/twoparticle_term)
 # 2: a closed pipe never loses a run: the run finishes and writes its summary.
 add_test(NAME cli.reliability_closed_pipe_keeps_run
-  COMMAND sh -c "rm -rf \"$1\"; \"$0\" triaxial --boundary walls --particles 30 --strain 0.004 --max-stage-steps 2000 --no-plots --checkpoint-interval 0 --out \"$1\" 2>&1 | head -c 20 >/dev/null; test -s \"$1/summary.json\""
+  COMMAND sh -c "rm -rf \"$1\"; \"$0\" triaxial --boundary walls --particles 30 --strain 0.004 --max-stage-steps 2000 --accept-unconfined --no-plots --checkpoint-interval 0 --out \"$1\" 2>&1 | head -c 20 >/dev/null; test -s \"$1/summary.json\""
           ${HARNESS} ${REL}/pipe)
 # 3: a directory belongs to one run.
 add_test(NAME cli.reliability_new_run_over_interrupted_one_refused
@@ -241,6 +241,54 @@ add_test(NAME cli.reliability_twoparticle_budget_refused
   COMMAND sh ${EXPECT} 2 "--dt = 1e-16 s: .*7e[+]10 steps" ${HARNESS} twoparticle --dt 1e-16)
 add_test(NAME cli.reliability_triaxial_budget_refused
   COMMAND sh ${EXPECT} 2 "--wall-speed = 1e-308: .*budget" ${HARNESS} triaxial --wall-speed 1e-308)
+# Issue 33, class 4: budgets in work, refused at once (exit 2) with the estimate, the setting that
+# would fit and --exceed-budget. The estimates by hand: P3's automatic timestep is 1.45e-6 s
+# (docs/validation.md), so shearing to 0.25 at 1e-3/s takes 0.25 / (1e-3 x 1.45e-6) = 1.72e8 steps,
+# plus the quick scale's two preparation caps of 40,000: 1.72e8 steps, x 1e5 bodies = 1.72e13
+# body-steps, over 1e11, and 1e11 / 1.72e8 = 580 particles fit. 4,000-pebble clumps: the quick
+# default's steps (80,000 + 0.25 / (5e-4 / (6.3e-3 sqrt(2500 / 4e5))) / 1.45e-6 = 2.5e5), x 1e5 x
+# 4,000 = 1e14. The paper scale of 1 mm spheres: 0.64 x 0.07^3 / (pi / 6 x 1e-9) = 419,252 bodies,
+# past --particles' 1e5. A row a step: 1.72e8 rows. A checkpoint every 1e-300 s: 500 bodies x 5,000
+# bytes + (0.25 / 0.0025 + 1 + 80,000 / 2,000 + 3) rows x 250 bytes = 2.54e6 bytes. bench bed of
+# 1e6 bodies x 1e9 steps: 1e15 body-steps, over 1e12.
+add_test(NAME cli.reliability_budget_body_steps_refused
+  COMMAND sh ${EXPECT} 2 "--particles = 100000: the run would take about 1[.]72e13 body-steps .* at most 580 particles fit.*--exceed-budget"
+          ${HARNESS} triaxial --particles 100000 --strain-rate 1e-3)
+add_test(NAME cli.reliability_budget_pebbles_refused
+  COMMAND sh ${EXPECT} 2 "--particles = 100000: the run would take about 1[.]0.e14 body-steps [(]100000 bodies of 4000 pebbles"
+          ${HARNESS} triaxial --geometry clump --spheres 4000 --particles 100000)
+add_test(NAME cli.reliability_budget_paper_scale_count_refused
+  COMMAND sh ${EXPECT} 2 "--particles = 419252 [(]the paper scale of custom.* valid range is \\[0, 100000\\]"
+          ${HARNESS} triaxial --scale paper --omega 1 --sphericity 1 --de 0.001)
+add_test(NAME cli.reliability_budget_history_rows_refused
+  COMMAND sh ${EXPECT} 2 "--output-interval = 1e-300: the history would hold about 1[.]72e8 rows"
+          ${HARNESS} triaxial --output-interval 1e-300 --strain-rate 1e-3)
+add_test(NAME cli.reliability_budget_checkpoint_rate_refused
+  COMMAND sh ${EXPECT} 2 "--checkpoint-interval = 1e-300 s: a checkpoint of about 2[.]54e6 bytes"
+          ${HARNESS} triaxial --checkpoint-interval 1e-300)
+add_test(NAME cli.reliability_budget_bench_bed_refused
+  COMMAND sh ${EXPECT} 2 "--particles = 1000000: the bench would take about 1e15 body-steps"
+          ${HARNESS} bench bed --particles 1000000 --steps 1000000000)
+# A campaign's total: 100 replicates of the nine distinct paper-scale samples (Size3 is Shape3) are
+# 900 runs, ten times over 3e11 (27 of them take about 3e10).
+add_test(NAME cli.reliability_budget_campaign_total_refused
+  COMMAND sh ${EXPECT} 2 "campaign: 900 runs would take about [0-9.]+e11 body-steps together, beyond the budget of 3e11 .*--replicates.*--exceed-budget"
+          ${HARNESS} campaign --scale paper --replicates 100 --no-plots --out ${REL}/campaign_total)
+# ... and --exceed-budget starts the run (stopped at its first step: exit 130).
+add_test(NAME cli.reliability_budget_exceeded_on_request
+  COMMAND sh -c "rm -rf \"$1\"; \"$0\" triaxial --boundary walls --particles 30 --output-interval 1e-300 --strain-rate 1e-3 --exceed-budget --no-plots --no-progress --checkpoint-interval 0 --stop-at-step 1 --out \"$1\"; test $? -eq 130 && test -s \"$1/checkpoint.hmc\""
+          ${HARNESS} ${REL}/budget_exceeded)
+set_tests_properties(cli.reliability_budget_body_steps_refused cli.reliability_budget_pebbles_refused
+  cli.reliability_budget_paper_scale_count_refused cli.reliability_budget_history_rows_refused
+  cli.reliability_budget_checkpoint_rate_refused cli.reliability_budget_bench_bed_refused
+  cli.reliability_budget_campaign_total_refused PROPERTIES TIMEOUT 10)
+# Issue 33, class 7: results that mean nothing end with exit 1 and a diagnosis, not a table
+# (tests/reliability_confinement.sh).
+foreach(mode pressure servo)
+  add_test(NAME cli.reliability_meaningless_${mode}_exits_1
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/reliability_confinement.sh ${HARNESS} ${REL}/meaningless_${mode} ${EXPECT} ${mode})
+endforeach()
+
 # 6: a failed write to standard output exits 1 with the message (was: 0).
 add_test(NAME cli.reliability_stdout_full_exits_1
   COMMAND sh -c "out=$(\"$0\" twoparticle --json 2>&1 >/dev/full); rc=$?; echo \"$out\"; test $rc -eq 1 && echo \"$out\" | grep -q 'writing standard output failed'" ${HARNESS})

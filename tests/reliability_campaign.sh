@@ -16,7 +16,7 @@ fail() { echo "reliability_campaign ($mode): $*"; exit 1; }
 mkdir -p "$(dirname "$d")" || exit 1
 rm -rf "$d" "$d.log" "$d.second.log" "$d.run.log"
 log="$d.log"; second="$d.second.log"
-set -- campaign --samples Shape1 --boundary walls --particles 30 --max-stage-steps 2000 --no-plots --out "$d"
+set -- campaign --samples Shape1 --boundary walls --particles 30 --max-stage-steps 2000 --accept-unconfined --no-plots --out "$d"
 
 # gone PID: the process has ended (no longer in /proc, or a zombie not yet reaped by its new parent).
 gone() { [ ! -e "/proc/$1" ] || grep -q '^State:[[:space:]]*Z' "/proc/$1/status" 2>/dev/null; }
@@ -31,6 +31,7 @@ two)
   [ "$rc" -eq 2 ] || fail "a second campaign into the running one's directory exited $rc, expected 2"
   grep -q "campaign --out $d: a campaign is running in it (process $cpid)" "$second" || fail "the refusal does not say a campaign is running (process $cpid)"
   wait "$cpid" || { cat "$log"; fail "the first campaign failed (exit $?)"; }
+  grep -q "^campaign: 1 run, about [0-9.e]* body-steps in all" "$log" || fail "the campaign did not print its total estimate"
   grep -q "to 10 % axial strain" "$d/campaign.md" || fail "campaign.md is not the 10 % campaign's"
   grep -q '"final_axial_strain": 0.1,' "$d/campaign.json" || fail "campaign.json is not the 10 % campaign's"
   grep -q '"final_axial_strain": 0.1,' "$d/Shape1/rep1/summary.json" || fail "the run's summary.json is not a 10 % run's"
@@ -62,7 +63,7 @@ sigkill)
   ;;
 replicate)
   mkdir -p "$d/Shape1" || exit 1
-  "$h" triaxial --sample Shape1 --boundary walls --particles 30 --strain 0.1 --max-stage-steps 2000 --no-plots --no-vtu \
+  "$h" triaxial --sample Shape1 --boundary walls --particles 30 --strain 0.1 --max-stage-steps 2000 --accept-unconfined --no-plots --no-vtu \
     --checkpoint-interval 0 --out "$d/Shape1/rep1" >"$d.run.log" 2>&1 &
   pid=$!
   wait_for_log "$d.run.log" "$pid" "output in" || exit 1

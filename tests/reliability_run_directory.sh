@@ -19,7 +19,7 @@ fail() { echo "reliability_run_directory ($mode): $*"; exit 1; }
 mkdir -p "$(dirname "$d")" || exit 1
 rm -rf "$d" "$d.log" "$d.second.log" "$d.plugin.so"
 log="$d.log"; second="$d.second.log"
-set -- triaxial --boundary walls --particles 30 --strain 0.1 --max-stage-steps 2000 --no-plots --no-vtu --checkpoint-interval 0
+set -- triaxial --boundary walls --particles 30 --strain 0.1 --max-stage-steps 2000 --accept-unconfined --no-plots --no-vtu --checkpoint-interval 0
 
 case "$mode" in
 out)

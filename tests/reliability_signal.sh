@@ -13,7 +13,7 @@ h="$1"; d="$2"; sig="$3"; event="$4"
 log="$d.log"
 mkdir -p "$(dirname "$d")" || exit 1
 rm -rf "$d" "$log"
-"$h" triaxial --boundary walls --particles 30 --strain 0.1 --max-stage-steps 2000 --no-plots --no-vtu \
+"$h" triaxial --boundary walls --particles 30 --strain 0.1 --max-stage-steps 2000 --accept-unconfined --no-plots --no-vtu \
   --checkpoint-interval 0 --out "$d" >"$log" 2>&1 &
 pid=$!
 if [ "$event" = start ]; then pattern="output in"; else pattern="$event"; fi

@@ -83,6 +83,7 @@ experiments::TriaxialConfig tiny_config(const std::string& out) {
   c.progress = false;
   c.checkpoint_interval = 0.0;
   c.boundary = experiments::TriaxialBoundary::walls;  // the walled box (the periodic cases say so)
+  c.check_confinement = false;  // 30 bodies in 2,000 steps a stage never reach 400 kPa: these runs test the machinery
   return c;
 }
 
@@ -230,6 +231,56 @@ TEST_CASE("class 5: a run that cannot finish is refused before it starts, with t
   CHECK_NOTHROW(experiments::check_triaxial_config(tri));
   tri.max_stage_steps = 1000000000000ULL;
   CHECK_THAT(refusal([&] { experiments::check_triaxial_config(tri); }), Catch::Contains("max_stage_steps = 1000000000000"));
+}
+
+// Issue 33, class 4: budgets in work. The estimates by hand (P3 at 6.3 mm: dt = 1.45e-6 s, the
+// quick scale's preparation caps 2 x 40,000 steps): shearing 0.25 at 1 /s takes 0.25 / 1.45e-6 =
+// 172,400 steps, 252,400 with the preparation.
+TEST_CASE("class 4: budgets count the work, name the fields and yield to exceed_budget") {
+  experiments::TriaxialConfig c = tiny_config(temp_dir("work"));
+  c.max_stage_steps = 0;  // the quick scale's cap, 40,000
+  c.loading = experiments::LoadingControl::strain_rate;
+  c.loading_value = 1.0;
+  c.final_axial_strain = 0.25;
+  c.particles = 500;
+  const experiments::WorkEstimate w = experiments::triaxial_work(c);
+  CHECK(w.steps == Approx(80000.0 + 0.25 / 1.45e-6).epsilon(0.003));  // dt = 1.45e-6 s to three digits (docs/validation.md)
+  CHECK(w.body_steps() == Approx(500.0 * w.steps));
+  // Rows: 0.25 / 0.0025 + 1 while shearing, 80,000 / 2,000 while preparing, 3 stage ends.
+  CHECK(w.history_rows == Approx(144.0));
+  CHECK(w.checkpoint_bytes == Approx(500.0 * 5000.0 + 144.0 * 250.0));
+  CHECK_NOTHROW(experiments::check_triaxial_config(c));
+  c.particles = 100000;
+  c.loading_value = 1e-3;  // 1.72e8 steps x 1e5 bodies
+  CHECK_THAT(refusal([&] { experiments::check_triaxial_config(c); }),
+             Catch::StartsWith("particles = 100000: the run would take about 1.72e13 body-steps") &&
+                 Catch::Contains("at most 580 particles") && Catch::Contains("give exceed_budget"));
+  c.exceed_budget = true;
+  CHECK_NOTHROW(experiments::check_triaxial_config(c));
+  // A checkpoint read back is not held to the budgets (they are checked before a new run).
+  c.exceed_budget = false;
+  CHECK_NOTHROW(experiments::check_triaxial_config(c, false));
+  c.particles = 500;
+  c.loading_value = 1.0;
+  c.checkpoint_interval = 0.1;  // 2.536e6 bytes / 0.1 s = 2.5e7 bytes per second, over 1e7
+  CHECK_THAT(refusal([&] { experiments::check_triaxial_config(c); }),
+             Catch::StartsWith("checkpoint_interval = 0.1 s: a checkpoint of about 2.54e6 bytes") &&
+                 Catch::Contains("at least 0.254 s"));
+  c.checkpoint_interval = 0.3;
+  CHECK_NOTHROW(experiments::check_triaxial_config(c));
+}
+
+// Issue 33, class 7: the confinement check is saved with the run, and read as on when a
+// configuration from before it lacks the key.
+TEST_CASE("class 7: check_confinement is saved, and on when absent") {
+  experiments::TriaxialConfig c = tiny_config(temp_dir("confine"));
+  nlohmann::json j = experiments::triaxial_config_json(c);
+  CHECK(j.at("check_confinement") == false);
+  CHECK_FALSE(experiments::triaxial_config_from_json(j).check_confinement);
+  j.erase("check_confinement");
+  CHECK(experiments::triaxial_config_from_json(j).check_confinement);
+  j["check_confinement"] = "no";
+  CHECK_THAT(refusal([&] { experiments::triaxial_config_from_json(j); }), Catch::Contains("check_confinement must be true or false"));
 }
 
 // ---- class 3 ----

@@ -34,7 +34,8 @@ std::string default_cache_directory() {
 
 const FlagTable& bed_flags() {
   static const FlagTable flags = {{"particles", "--particles"}, {"box_width", "--box"}, {"timestep", "--dt"},
-                                  {"steps", "--steps"},         {"repeat", "--repeat"},  {"threads", "--threads"}};
+                                  {"steps", "--steps"},         {"repeat", "--repeat"},  {"threads", "--threads"},
+                                  {"exceed_budget", "--exceed-budget"}};
   return flags;
 }
 
@@ -53,6 +54,7 @@ int run_bed(const Paths& paths, const BedOptions& o) {
   experiments::require_field(fields, "steps", static_cast<double>(o.steps));
   experiments::require_field(fields, "threads", o.threads);
   experiments::require_field(fields, "repeat", o.repeat);
+  experiments::check_bed_work(config, o.steps, o.repeat, !o.export_lammps.empty(), o.exceed_budget);
 
   // The outputs' places before any work (a bed of 10^5 bodies takes minutes to build): the cache
   // directory, and the folder and name of the LAMMPS export.
@@ -281,6 +283,8 @@ CLI::App* add_bench_command(CLI::App& app, BenchOptions& options, Paths& paths) 
   add_convention_option(bed, o.convention);
   add_kernel_option(bed, o.kernel);
   bed->add_option("--cache", o.cache_dir, "directory for settled beds (default $XDG_CACHE_HOME/hertzmorph or ~/.cache/hertzmorph)");
+  bed->add_flag("--exceed-budget", o.exceed_budget,
+                "run even past the work budget (bodies x steps of the build and the timing: docs/reliability.md)");
   bed->add_flag("--no-skips", o.no_skips, "run the general kernels even where the scene allows specialised ones");
   bed->add_flag("--json", o.json, "print the result as JSON");
   bed->add_option("--export-lammps", o.export_lammps,

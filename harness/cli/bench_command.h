@@ -17,7 +17,7 @@ struct BedOptions {
   std::uint64_t steps = 5000, seed = 1;
   int threads = 1, repeat = 1;
   double box = 0.100, timestep = 1.0e-6;
-  bool json = false, deterministic = false, no_skips = false;
+  bool json = false, deterministic = false, no_skips = false, exceed_budget = false;
 };
 
 struct SuiteOptions {

@@ -73,16 +73,17 @@ CLI::Option* add_field_option(CLI::App* command, const FlagTable& flags, const e
   return add_ranged_option(command, flag, value, experiments::find_field(fields, field).range, help);
 }
 
-// Runs `body`; a ConfigFieldError about a field the table maps is thrown again as an InputError
-// naming the option ("--dt = 1e-16: ..."), others pass unchanged.
+// Runs `body`; a FieldMessageError (a ConfigFieldError among them) is thrown again as an InputError
+// naming the options the table maps ("--dt = 1e-16: ..."; a field without an option by its name).
 template <typename Body>
 auto with_flag_names(const FlagTable& flags, Body&& body) -> decltype(body()) {
   try {
     return body();
-  } catch (const experiments::ConfigFieldError& error) {
-    const char* flag = flag_of(flags, error.field());
-    if (flag == nullptr) throw;
-    throw InputError(std::string(flag) + " = " + format_number(error.value()) + error.detail());
+  } catch (const experiments::FieldMessageError& error) {
+    throw InputError(error.rendered([&](std::string_view field) {
+      const char* flag = flag_of(flags, field);
+      return std::string(flag == nullptr ? "" : flag);
+    }));
   }
 }
 

@@ -39,6 +39,8 @@ const FlagTable& triaxial_flags() {
       {"checkpoint_interval", "--checkpoint-interval"},
       {"max_stage_steps", "--max-stage-steps"},
       {"threads", "--threads"},
+      {"exceed_budget", "--exceed-budget"},
+      {"check_confinement", "--accept-unconfined"},
   };
   return flags;
 }
@@ -90,6 +92,16 @@ void print_summary(const nlohmann::ordered_json& s, const std::string& out_dir) 
   fmt::print("  dt {:.4g} s, {} steps, {:.4g} s simulated, wall time {:.1f} s\n", s["timestep"].get<double>(),
              s["steps"].get<std::uint64_t>(), s["simulated_time"].get<double>(), s["wall_time"].get<double>());
   fmt::print("wrote {}/summary.json, history.csv, contacts_start.csv, contacts_end.csv\n", out_dir);
+}
+
+// The two flags of a triaxial run that go past a refusal, on `triaxial` and on `campaign` (which
+// passes them to its runs).
+void add_budget_flags(CLI::App* command, bool& exceed_budget, bool& accept_unconfined) {
+  command->add_flag("--exceed-budget", exceed_budget,
+                    "run even past the work budgets (bodies x steps, history rows, checkpoint bytes: docs/reliability.md)");
+  command->add_flag("--accept-unconfined", accept_unconfined,
+                    "finish with warnings when the sample does not reach the confining pressure or the servo error "
+                    "passes its bound (else exit 1 with a diagnosis)");
 }
 
 // What a triaxial run writes into its directory (experiments/triaxial_output.cpp, scripts/plot_triaxial.py).
@@ -168,6 +180,7 @@ CLI::App* add_triaxial_command(CLI::App& app, TriaxialOptions& o, Paths& paths) 
       ->capture_default_str();
   o.resume_option =
       t->add_option("--resume", o.resume, "continue the run in this directory from its checkpoint (other options ignored)");
+  add_budget_flags(t, o.exceed_budget, o.accept_unconfined);
   t->add_flag("--no-vtu", o.no_vtu, "skip the VTU snapshots");
   t->add_flag("--no-plots", o.no_plots, "skip the PNG figures");
   t->add_flag("--no-progress", o.no_progress, "no progress line on stderr");
@@ -280,6 +293,8 @@ int run_triaxial(const Paths& paths, const TriaxialOptions& o) {
     config.vtu = !o.no_vtu;
     config.plots = !o.no_plots;
     config.progress = !o.no_progress;
+    config.exceed_budget = o.exceed_budget;
+    config.check_confinement = !o.accept_unconfined;
     experiments::check_triaxial_config(config);
     lock = io::claim_run_directory(config.out_dir, o.out_dir.empty() ? "the output directory (default of --out)" : "--out",
                             o.overwrite, triaxial_run_files());
@@ -301,6 +316,11 @@ int run_triaxial(const Paths& paths, const TriaxialOptions& o) {
                                "raise --max-stage-steps\n",
                                stage["name"].get<std::string>(), p / 1e3, target / 1e3);
   }
+  const double lateral = outcome.summary["lateral_stress_error_max"].get<double>();
+  if (lateral > experiments::kServoErrorBound)  // only with --accept-unconfined: else the run stopped
+    std::cerr << fmt::format("warning: the lateral stress strayed {:.3g} % from the confining pressure while shearing "
+                             "(bound {:.0f} %): q, p and M are not those of a confined sample\n",
+                             100.0 * lateral, 100.0 * experiments::kServoErrorBound);
   const double inertial = outcome.summary["inertial_number_max"].get<double>();
   if (inertial > 1e-3)
     std::cerr << fmt::format("warning: the inertial number reached {:.3g} > 1e-3: the shearing was not quasi-static\n",
@@ -318,7 +338,8 @@ const FlagTable& campaign_flags() {
   static const FlagTable flags = {{"replicates", "--replicates"},     {"jobs", "--jobs"},
                                   {"particles", "--particles"},       {"final_axial_strain", "--strain"},
                                   {"clump_spheres", "--spheres"},     {"max_stage_steps", "--max-stage-steps"},
-                                  {"generation_friction", "--prep-friction"}, {"threads", "--threads"}};
+                                  {"generation_friction", "--prep-friction"}, {"threads", "--threads"},
+                                  {"exceed_budget", "--exceed-budget"},       {"check_confinement", "--accept-unconfined"}};
   return flags;
 }
 
@@ -354,6 +375,7 @@ CLI::App* add_campaign_command(CLI::App& app, CampaignOptions& o, Paths& paths) 
       ->capture_default_str();
   c->add_option("--samples", o.samples, "run only these samples (comma-separated, e.g. Shape1,Shape5; default all ten)")
       ->delimiter(',');
+  add_budget_flags(c, o.exceed_budget, o.accept_unconfined);
   c->add_flag("--no-plots", o.no_plots, "skip the PNG figures");
   c->add_flag("--report-only", o.report_only, "run nothing: the table and figures from the runs already in --out");
   add_input_options(c, paths);
@@ -383,6 +405,8 @@ int run_campaign(const Paths& paths, const CampaignOptions& o, const char* self)
   config.threads = o.threads;
   config.boundary = o.boundary;
   config.prep_friction = o.prep_friction;
+  config.exceed_budget = o.exceed_budget;
+  config.accept_unconfined = o.accept_unconfined;
   experiments::check_campaign_samples(o.samples);
   config.samples = o.samples;
   config.harness = self;
@@ -392,6 +416,10 @@ int run_campaign(const Paths& paths, const CampaignOptions& o, const char* self)
   const io::ShapeLibrary shapes = load_library(paths);
   const Material material = load_material(paths);
   if (!o.report_only) (void)load_plugin(paths)->create_checked_instance();
+  struct {
+    int runs = 0;
+    double body_steps = 0.0, checkpoint_bytes = 0.0;
+  } total;
   for (std::size_t k = 0; k < experiments::campaign_samples().size(); ++k) {
     const std::string& name = experiments::campaign_samples()[k];
     if (!experiments::campaign_selects(config, name)) continue;  // not run: not checked
@@ -411,7 +439,10 @@ int run_campaign(const Paths& paths, const CampaignOptions& o, const char* self)
     run.max_stage_steps = config.max_stage_steps;
     run.boundary = config.boundary == "walls" ? experiments::TriaxialBoundary::walls : experiments::TriaxialBoundary::periodic;
     run.generation_friction = config.prep_friction;
+    run.exceed_budget = config.exceed_budget;
+    run.check_confinement = !config.accept_unconfined;
     experiments::check_triaxial_config(run);
+    const experiments::WorkEstimate work = experiments::triaxial_work(run);
     // A sample defined exactly as an earlier one (Size3 = Shape3) shares its runs.
     for (std::size_t j = 0; j < k; ++j) {
       if (!experiments::campaign_selects(config, experiments::campaign_samples()[j])) continue;  // not run
@@ -424,6 +455,23 @@ int run_campaign(const Paths& paths, const CampaignOptions& o, const char* self)
         break;
       }
     }
+    if (config.same_as.count(name) > 0) continue;  // its runs are the earlier sample's
+    total.runs += config.replicates;
+    total.body_steps += config.replicates * work.body_steps();
+    total.checkpoint_bytes += config.replicates * work.checkpoint_bytes;
+  }
+  // The campaign's total work (experiments/work_budget.h), printed before anything runs.
+  if (!o.report_only) {
+    fmt::print("campaign: {} run{}, about {} body-steps in all (the budget of a campaign: {}); a checkpoint of each about {} bytes together\n",
+               total.runs, total.runs == 1 ? "" : "s", experiments::format_amount(total.body_steps), experiments::format_amount(experiments::kMaxTotalBodySteps),
+               experiments::format_amount(total.checkpoint_bytes));
+    std::fflush(stdout);
+    if (!(total.body_steps <= experiments::kMaxTotalBodySteps) && !config.exceed_budget)
+      throw experiments::FieldMessageError(fmt::format(
+          "campaign: {} runs would take about {} body-steps together, beyond the budget of {} for a campaign "
+          "(docs/reliability.md); run fewer (@{{replicates}}, --samples) or smaller ones (@{{particles}}, --scale quick), "
+          "or give @{{exceed_budget}} to run it anyway",
+          total.runs, experiments::format_amount(total.body_steps), experiments::format_amount(experiments::kMaxTotalBodySteps)));
   }
   // The campaign's directory belongs to one live campaign (io/run_directory.h): a second one into it
   // is refused before it writes anything; the lock is held until the report is written.

@@ -23,7 +23,7 @@ struct TriaxialOptions {
   double prep_friction = 0.1, confining_pressure = 4.0e5, target_porosity = 0.25, final_strain = 0.25, output_interval = 0.0025;
   double equilibrium_ratio = 1.0e-5, timestep = 0.0, checkpoint_interval = 300.0, shearing_local_damping = 0.0;
   std::uint64_t max_stage_steps = 0, stop_at_step = 0;
-  bool no_vtu = false, no_plots = false, no_progress = false, overwrite = false;
+  bool no_vtu = false, no_plots = false, no_progress = false, overwrite = false, exceed_budget = false, accept_unconfined = false;
   CLI::Option* sample_option = nullptr;
   CLI::Option* resume_option = nullptr;
   CLI::Option* out_option = nullptr;
@@ -40,7 +40,7 @@ struct CampaignOptions {
   double final_strain = 0.25;
   std::uint64_t max_stage_steps = 0;
   std::size_t particles = 0;
-  bool no_plots = false, report_only = false;
+  bool no_plots = false, report_only = false, exceed_budget = false, accept_unconfined = false;
 };
 
 CLI::App* add_triaxial_command(CLI::App& app, TriaxialOptions& options, Paths& paths);

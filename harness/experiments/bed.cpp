@@ -29,10 +29,36 @@ const ConfigFields& bed_config_fields() {
 }
 
 namespace {
+constexpr std::uint64_t kSettleSteps = 20000;  // at most, at 1 g after the fall
+}  // namespace
+
+WorkEstimate bed_work(const BedConfig& c, std::uint64_t steps, int repeat, bool export_after) {
+  WorkEstimate w;
+  w.bodies = static_cast<double>(c.particles);
+  w.steps = static_cast<double>(c.max_settle_steps + kSettleSteps) +
+            static_cast<double>(steps) * (static_cast<double>(repeat) + (export_after ? 1.0 : 0.0));
+  return w;
+}
+
+void check_bed_work(const BedConfig& c, std::uint64_t steps, int repeat, bool export_after, bool exceed_budget) {
+  const WorkEstimate w = bed_work(c, steps, repeat, export_after);
+  if (exceed_budget || w.body_steps() <= kMaxTotalBodySteps) return;
+  const double build = static_cast<double>(c.max_settle_steps + kSettleSteps);
+  const double fit = std::floor((kMaxTotalBodySteps / w.bodies - build) / (repeat + (export_after ? 1.0 : 0.0)));
+  throw ConfigFieldError(
+      "particles", w.bodies,
+      fmt::format(": the bench would take about {} body-steps (a build of at most {} steps, then {} timed run{} of {} "
+                  "steps), beyond the budget of {} (docs/reliability.md); {}, fewer @{{repeat}} or fewer bodies; or "
+                  "give @{{exceed_budget}} to run it anyway",
+                  format_amount(w.body_steps()), format_amount(build), repeat + (export_after ? 1 : 0), repeat + (export_after ? 1 : 0) == 1 ? "" : "s", format_amount(static_cast<double>(steps)),
+                  format_amount(kMaxTotalBodySteps),
+                  fit >= 1.0 ? fmt::format("at most {} @{{steps}} fit", format_amount(fit)) : std::string("no step count fits")));
+}
+
+namespace {
 
 constexpr int kBedAlgorithm = 2;  // bump when build_bed changes what it builds
 constexpr double kGravity = 9.81;  // m/s^2
-constexpr std::uint64_t kSettleSteps = 20000;  // at most, at 1 g after the fall
 
 using engine::seconds_since;
 

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "experiments/config_fields.h"
+#include "experiments/work_budget.h"
 #include "engine/scene.h"
 
 namespace hertzmorph::experiments {
@@ -70,6 +71,13 @@ struct BedTiming {
   engine::Scene::StageSeconds stage_seconds;
   std::uint64_t contact_updates = 0;
 };
+
+// The work of `bench bed` (experiments/work_budget.h): the build's fall and settling at their caps
+// (a cached bed costs less) and `repeat` timings of `steps` steps, plus one more run of them for a
+// LAMMPS export's after-state. Past kMaxTotalBodySteps it is refused unless `exceed_budget`, with the
+// estimate and the step count that would fit (a FieldMessageError naming particles and steps).
+WorkEstimate bed_work(const BedConfig& config, std::uint64_t steps, int repeat, bool export_after);
+void check_bed_work(const BedConfig& config, std::uint64_t steps, int repeat, bool export_after, bool exceed_budget);
 
 // Restores `state` into a fresh scene `repeat` times and times `steps` steps of each.
 BedTiming time_bed(const plugin::ContactModelMechanical& prototype, const Material& material,

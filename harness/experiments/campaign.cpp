@@ -61,6 +61,8 @@ std::vector<std::string> run_arguments(const CampaignConfig& c, std::size_t s, i
   const int spheres = sample_clump_spheres(c, canonical(c, sample));
   if (spheres > 0) a.insert(a.end(), {"--geometry", "clump", "--spheres", std::to_string(spheres)});
   if (c.max_stage_steps > 0) a.insert(a.end(), {"--max-stage-steps", std::to_string(c.max_stage_steps)});
+  if (c.exceed_budget) a.push_back("--exceed-budget");
+  if (c.accept_unconfined) a.push_back("--accept-unconfined");
   if (c.particles > 0) a.insert(a.end(), {"--particles", std::to_string(c.particles)});
   if (!c.paths.model.empty()) a.insert(a.end(), {"--model", c.paths.model});
   if (!c.paths.shapes.empty()) a.insert(a.end(), {"--shapes", c.paths.shapes});
@@ -92,6 +94,8 @@ void check_finished_run(const CampaignConfig& c, const std::string& sample, cons
       {"convention", inputs.value("convention", std::string()), c.convention},
       {"pebbles per clump", fmt::format("{}", inputs.value("clump_spheres", -1)), fmt::format("{}", sample_clump_spheres(c, sample))},
       {"particles", fmt::format("{}", inputs.value("particles", std::size_t{0})), fmt::format("{}", c.particles)},
+      {"confinement check", inputs.value("check_confinement", true) ? "on" : "off (--accept-unconfined)",
+       c.accept_unconfined ? "off (--accept-unconfined)" : "on"},
   };
   for (const Setting& s : settings)
     if (s.run != s.campaign)

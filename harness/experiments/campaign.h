@@ -36,6 +36,8 @@ struct CampaignConfig {
   int threads = 0;                    // each run's --threads; 0: the cores shared among the runs at once
   std::string boundary = "periodic";  // each run's --boundary
   double prep_friction = 0.1;         // each run's --prep-friction (the article's generation friction)
+  bool exceed_budget = false;         // each run's --exceed-budget (and the campaign's total budget lifted)
+  bool accept_unconfined = false;     // each run's --accept-unconfined
   // The samples to run, a subset of campaign_samples() (check_campaign_samples); empty: all ten.
   std::vector<std::string> samples;
   std::string harness;  // the harness executable to run

@@ -22,12 +22,42 @@ struct ConfigField {
 };
 using ConfigFields = std::vector<ConfigField>;
 
+// A refusal whose text names configuration fields as @{field} tokens, so that one message serves
+// both callers: what() spells each token as the field ("particles"), the command line as the
+// option the user typed ("--particles", cli::with_flag_names). A token whose field has no option
+// stays the field's name.
+class FieldMessageError : public InputError {
+ public:
+  explicit FieldMessageError(const std::string& text) : InputError(render([](std::string_view) { return ""; }, text)), text_(text) {}
+  // The text with each @{field} replaced by name_of(field), or the field where that is empty.
+  template <class NameOf>
+  std::string rendered(NameOf&& name_of) const { return render(name_of, text_); }
+
+ private:
+  template <class NameOf>
+  static std::string render(NameOf&& name_of, const std::string& text) {
+    std::string out;
+    std::size_t at = 0;
+    while (true) {
+      const std::size_t open = text.find("@{", at);
+      const std::size_t close = open == std::string::npos ? open : text.find('}', open);
+      if (close == std::string::npos) return out + text.substr(at);
+      const std::string field = text.substr(open + 2, close - open - 2);
+      const std::string name = name_of(std::string_view(field));
+      out += text.substr(at, open - at) + (name.empty() ? field : name);
+      at = close + 1;
+    }
+  }
+  std::string text_;
+};
+
 // One field of a configuration refused. `detail` follows the value in the message (empty: out of
-// the field's range), so that the command line can say the same thing with the option's name.
-class ConfigFieldError : public InputError {
+// the field's range; it may name other fields as @{field}), so that the command line can say the
+// same thing with the options' names.
+class ConfigFieldError : public FieldMessageError {
  public:
   ConfigFieldError(std::string field, double value, std::string detail)
-      : InputError(field + " = " + format_number(value) + detail),
+      : FieldMessageError("@{" + field + "} = " + format_number(value) + detail),
         field_(std::move(field)),
         value_(value),
         detail_(std::move(detail)) {}

@@ -23,6 +23,7 @@
 #include "engine/contact_kernel.h"
 #include "experiments/config_fields.h"
 #include "experiments/random_pack.h"
+#include "experiments/work_budget.h"
 #include "hertzmorph/contact_model_mechanical.h"
 #include "hertzmorph/force_law.h"
 #include "io/inputs.h"
@@ -87,10 +88,26 @@ struct TriaxialConfig {
   int threads = 0;
   // The contact-law path (engine/contact_kernel.h; results do not depend on it). Not saved either.
   engine::ContactKernel kernel = engine::ContactKernel::batch;
+  // Past the work budgets (experiments/work_budget.h: body-steps, history rows, checkpoint bytes),
+  // asked for explicitly (--exceed-budget). Not saved: the budgets are checked before a new run.
+  bool exceed_budget = false;
+  // A sample that did not reach the confining pressure, or whose servo let the lateral stress stray
+  // past its bound while shearing, ends the run with exit 1 (RunError) and a diagnosis instead of
+  // results; false (--accept-unconfined) finishes it with warnings. Saved as "check_confinement"
+  // (a configuration without it, from before the check, reads as true).
+  bool check_confinement = true;
   // The loaded plugin's identity (host::PluginIdentity::to_json: path, name, version, hash), or
   // null. Recorded in the checkpoint and the summary; a resume with another plugin is refused.
   nlohmann::json plugin;
 };
+
+// Results that mean nothing end the run (RunError) unless TriaxialConfig::check_confinement is off:
+// the mean stress at the end of the isotropic stage further than this from the confining pressure
+// (a sample that never reached it: --confining-pressure 1 Pa gave p = -2.4e-5 kPa and M = -0.111),
+inline constexpr double kConfinementTolerance = 0.05;
+// and the lateral stress straying further than this from it while shearing (lateral_stress_error_max;
+// every documented run stays within 2 %: docs/validation.md).
+inline constexpr double kServoErrorBound = 0.10;
 
 // The sample definitions the article uses (shapes.json names) and a mix file's contents become
 // kinds; these check the numbers and name the parameter on error (hertzmorph::InputError; a number
@@ -110,6 +127,8 @@ void check_restored_timestep(const TriaxialConfig& config, double timestep, cons
 // The number of bodies a new run of this configuration generates: `particles` when set, else 500
 // (quick) or what fills paper_box^3 once jammed at porosity 0.36 (paper).
 std::size_t triaxial_particle_count(const TriaxialConfig& config);
+// What a new run of this configuration will cost (experiments/work_budget.h), before any work.
+WorkEstimate triaxial_work(const TriaxialConfig& config);
 nlohmann::ordered_json triaxial_config_json(const TriaxialConfig& config);
 TriaxialConfig triaxial_config_from_json(const nlohmann::json& j);
 

@@ -7,6 +7,7 @@
 
 #include "engine/timestep.h"
 #include "experiments/triaxial_internal.h"
+#include "experiments/work_budget.h"
 #include "hertzmorph/input_error.h"
 #include "io/input_file.h"
 
@@ -87,6 +88,58 @@ void check_periodic_size(const TriaxialConfig& c) {
                   format_number(count), smallest, format_number(c.final_axial_strain), needed, fewest));
 }
 
+// The work budgets of a new run (experiments/work_budget.h), each refused with its estimate, the
+// setting that would fit and the option that goes past it. The body count first: the paper scale's
+// goes through the range of `particles`, as a count typed would.
+const char* loading_field(LoadingControl loading);
+
+void check_triaxial_work(const TriaxialConfig& c) {
+  const WorkEstimate w = triaxial_work(c);
+  const Range& particles = find_field(triaxial_config_fields(), "particles").range;
+  if (c.particles == 0 && !particles.contains(w.bodies))
+    throw ConfigFieldError(
+        "particles", w.bodies,
+        fmt::format(" (the {} scale of {}: what fills its {} m cell once jammed) is out of range; valid range is {}; "
+                    "give @{{particles}} {} or fewer (a smaller cell of the same sample)",
+                    c.scale == TriaxialScale::paper ? "paper" : "quick", c.sample, format_number(c.paper_box),
+                    particles.to_string(), format_number(particles.high)));
+  if (c.exceed_budget) return;
+  const std::string past = "; or give @{exceed_budget} to run it anyway";
+  if (!(w.body_steps() <= kMaxRunBodySteps)) {
+    const double fit = std::floor(kMaxRunBodySteps / (w.elements_per_body * w.steps));
+    throw ConfigFieldError(
+        "particles", w.bodies,
+        fmt::format(": the run would take about {} body-steps ({} bodies{} x about {} steps), beyond the budget of {} "
+                    "for one run (docs/reliability.md); {} fit at these settings, or fewer steps do (a faster "
+                    "@{{{}}}, a smaller @{{final_axial_strain}} or @{{max_stage_steps}}){}",
+                    format_amount(w.body_steps()), format_amount(w.bodies),
+                    w.elements_per_body > 1.0 ? fmt::format(" of {} pebbles", w.elements_per_body) : "",
+                    format_amount(w.steps), format_amount(kMaxRunBodySteps),
+                    fit >= 1.0 ? fmt::format("at most {} particles", format_amount(fit)) : std::string("no sample"),
+                    loading_field(c.loading), past));
+  }
+  if (!(w.history_rows <= kMaxHistoryRows))
+    throw ConfigFieldError(
+        "output_interval", c.output_interval,
+        fmt::format(": the history would hold about {} rows (one per {} of axial strain to {}, and each rewritten with "
+                    "every checkpoint), beyond the budget of {} rows; valid is an interval of at least {:.3g}{}",
+                    format_amount(w.history_rows), format_number(c.output_interval), format_number(c.final_axial_strain),
+                    format_amount(kMaxHistoryRows), c.final_axial_strain / (0.5 * kMaxHistoryRows), past));
+  if (!(w.checkpoint_bytes <= kMaxCheckpointBytes))
+    throw ConfigFieldError("particles", w.bodies,
+                           fmt::format(": a checkpoint would be about {} bytes, beyond the budget of {} bytes{}",
+                                       format_amount(w.checkpoint_bytes), format_amount(kMaxCheckpointBytes), past));
+  if (c.checkpoint_interval > 0.0 && !(w.checkpoint_bytes <= kMaxCheckpointBytesPerSecond * c.checkpoint_interval))
+    throw ConfigFieldError(
+        "checkpoint_interval", c.checkpoint_interval,
+        fmt::format(" s: a checkpoint of about {} bytes every {} s of wall time is {} bytes per second, beyond the budget "
+                    "of {} per second; valid is an interval of at least {:.3g} s, or 0 (a checkpoint only when "
+                    "interrupted){}",
+                    format_amount(w.checkpoint_bytes), format_number(c.checkpoint_interval),
+                    format_amount(w.checkpoint_bytes / c.checkpoint_interval), format_amount(kMaxCheckpointBytesPerSecond),
+                    w.checkpoint_bytes / kMaxCheckpointBytesPerSecond, past));
+}
+
 // An enum of the configuration by its name in the NLOHMANN_JSON_SERIALIZE_ENUM table (triaxial.h).
 // The table's reader gives its first entry for a name it lacks; a name that does not read back as
 // itself is refused instead, naming the key, the value and the valid names.
@@ -145,6 +198,23 @@ std::size_t triaxial_particle_count(const TriaxialConfig& c) {
   return default_particles(c, mean_volume / total);
 }
 
+WorkEstimate triaxial_work(const TriaxialConfig& c) {
+  WorkEstimate w;
+  double dt = 0.0, height = 0.0;
+  const double shearing = shearing_steps_estimate(c, dt, height);
+  const double preparation = 2.0 * static_cast<double>(stage_cap(c));
+  w.bodies = static_cast<double>(triaxial_particle_count(c));
+  w.elements_per_body = c.clump_spheres > 0 ? static_cast<double>(c.clump_spheres) : 1.0;
+  w.steps = preparation + shearing;
+  // A row per output interval of strain while shearing (at most one a step), one per
+  // kPreparationRowEvery preparation steps, and one at the end of each stage.
+  w.history_rows = std::min(c.final_axial_strain / c.output_interval + 1.0, shearing) +
+                   preparation / static_cast<double>(kPreparationRowEvery) + 3.0;
+  w.checkpoint_bytes = w.bodies * (c.clump_spheres > 0 ? kCheckpointBytesPerClumpBody : kCheckpointBytesPerBody) +
+                       w.history_rows * kCheckpointBytesPerRow;
+  return w;
+}
+
 void check_triaxial_config(const TriaxialConfig& c, bool new_run) {
   if (c.kinds.empty()) throw InputError("triaxial: the sample has no particle kinds");
   for (const ParticleKind& k : c.kinds) {
@@ -182,6 +252,7 @@ void check_triaxial_config(const TriaxialConfig& c, bool new_run) {
         fmt::format(": shearing to an axial strain of {} would take about {:.3g} steps of {:.3g} s (a sample about {:.3g} m "
                     "high), beyond the run's budget of {:.0e} steps; raise it (or the timestep, or lower the final strain)",
                     format_number(c.final_axial_strain), shearing, dt, height, kMaxTriaxialSteps));
+  if (new_run) check_triaxial_work(c);  // then the work: bodies x steps, history rows, checkpoint bytes
 }
 
 void check_restored_timestep(const TriaxialConfig& c, double timestep, const std::string& field) {
@@ -241,6 +312,7 @@ nlohmann::ordered_json triaxial_config_json(const TriaxialConfig& c) {
           {"timestep", c.timestep},
           {"servo_gain", c.servo_gain},
           {"boundary", c.boundary},
+          {"check_confinement", c.check_confinement},
           {"out_dir", c.out_dir},
           {"vtu", c.vtu},
           {"plots", c.plots},
@@ -299,6 +371,11 @@ TriaxialConfig triaxial_config_from_json(const nlohmann::json& j) {
       c.boundary = checked_enum<TriaxialBoundary>(j, "boundary", "\"walls\" or \"periodic\"");
     } else {
       c.boundary = TriaxialBoundary::walls;
+    }
+    if (j.contains("check_confinement")) {  // absent (a run from before the check): checked
+      if (!j.at("check_confinement").is_boolean())
+        throw InputError("triaxial configuration: check_confinement must be true or false, got " + j.at("check_confinement").dump());
+      c.check_confinement = j.at("check_confinement");
     }
     c.out_dir = j.at("out_dir");
     c.vtu = j.at("vtu");

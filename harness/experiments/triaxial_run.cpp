@@ -13,6 +13,7 @@
 #include "engine/parallel.h"
 #include "engine/timestep.h"
 #include "hertzmorph/input_error.h"
+#include "hertzmorph/run_error.h"
 #include "io/atomic_file.h"
 #include "io/checkpoint.h"
 
@@ -261,6 +262,42 @@ bool TriaxialRun::preparation_done(std::string& why) {
   return true;
 }
 
+void TriaxialRun::stop_meaningless(const std::string& diagnosis) {
+  progress_.finish();
+  // What the run did is kept for the diagnosis (history.csv beside run.json), no summary; and no
+  // checkpoint, which --resume would run into the same stop.
+  io::write_file_atomically(path("history.csv"), history_csv(driver_.rows, provenance(config_)));
+  std::error_code ignored;
+  std::filesystem::remove(path("checkpoint.hmc"), ignored);
+  throw RunError(diagnosis + fmt::format(". The run stops: {} keeps what it wrote (run.json, history.csv), no "
+                                         "summary.json (--overwrite starts it again)",
+                                         config_.out_dir));
+}
+
+void TriaxialRun::check_confinement_reached() {
+  const StageRecord& stage = driver_.stages.back();
+  const double error = stage.mean_stress / config_.confining_pressure - 1.0;
+  if (!config_.check_confinement || std::abs(error) <= kConfinementTolerance) return;
+  stop_meaningless(fmt::format(
+      "triaxial: the sample did not reach the confining pressure: the isotropic stage ended by {} after {} steps at a mean "
+      "stress of {:.4g} kPa, {:+.1f} % from the confining {:.4g} kPa (the bound is {:.0f} %), with unbalanced-force ratio "
+      "{:.3g}; shearing it would give numbers that mean nothing. More preparation steps (--max-stage-steps), more "
+      "particles, or a confining pressure this sample can carry may reach it; --accept-unconfined finishes the run "
+      "anyway, with warnings",
+      stage.ended_by == "cap" ? "its step cap" : stage.ended_by, stage.steps, stage.mean_stress / 1e3, 100.0 * error,
+      config_.confining_pressure / 1e3, 100.0 * kConfinementTolerance, stage.unbalanced_force_ratio));
+}
+
+void TriaxialRun::check_servo_error() {
+  if (!config_.check_confinement || driver_.lateral_error_max <= kServoErrorBound) return;
+  stop_meaningless(fmt::format(
+      "triaxial: the lateral stress strayed {:.3g} % from the confining {:.4g} kPa while shearing (the servo's bound is "
+      "{:.0f} %): the sample was not held at its confining pressure and its q, p and M mean nothing. A slower loading "
+      "(--inertial-number), more particles or more preparation (--max-stage-steps) may hold it; --accept-unconfined "
+      "writes the results anyway, with warnings",
+      100.0 * driver_.lateral_error_max, config_.confining_pressure / 1e3, 100.0 * kServoErrorBound));
+}
+
 double TriaxialRun::inertial_number() const {
   if (driver_.stage != kShearing) return 0.0;
   const double p = std::max(analysis::mean_stress_eq30(wall_stresses(scene_).z(), config_.confining_pressure), 1.0);
@@ -276,6 +313,8 @@ Json TriaxialRun::identity() const {
   // The boundary only when periodic: a walls run's identity stays what it was before the key (so
   // its run.json and checkpoints from before issue 13 still match).
   if (config_.boundary == TriaxialBoundary::walls) id.erase("boundary");
+  // The confinement check only when turned off, for the same reason (run.json from before it).
+  if (config_.check_confinement) id.erase("check_confinement");
   id["bodies"] = scene_.bodies.size();
   return id;
 }
@@ -331,10 +370,12 @@ TriaxialOutcome TriaxialRun::run(const std::atomic<bool>* interrupt) {
                                    wall_stresses(scene_).mean() / 1e3));
     if (preparation_done(why)) {
       end_stage(why);
+      if (driver_.stage == kIsotropic) check_confinement_reached();
       begin_stage(driver_.stage + 1);
     }
   }
   progress_.finish();
+  check_servo_error();
   driver_.wall_time = wall_time_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - session_start).count();
   // The summary once (it samples the interior porosity and hashes the whole state): written, then returned.
   outcome.summary = summary();

@@ -40,6 +40,11 @@ class TriaxialRun {
   void begin_stage(int stage);
   void end_stage(const std::string& ended_by);
   bool preparation_done(std::string& why);
+  // RunError with a diagnosis when the isotropic stage ended away from the confining pressure, or
+  // the servo let the lateral stress stray past kServoErrorBound while shearing (check_confinement).
+  void check_confinement_reached();
+  void check_servo_error();
+  [[noreturn]] void stop_meaningless(const std::string& diagnosis);
   // One shearing step's bookkeeping after the step: the lateral stress errors, a history row when
   // due, the snapshots; ends the run at the final strain.
   void after_shearing_step();
