@@ -1,5 +1,7 @@
 #include "fix_hertzmorph_nve.h"
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "engine/integrator.h"
@@ -57,7 +59,30 @@ void FixHertzmorphNVE::setup(int) {
   for (int i = 0; i < atom->nlocal; ++i) {
     if (!(atom->mask[i] & groupbit)) continue;
     normalise_orientation(lmp, arrays_.quat[i], i, "fix hertzmorph/nve");
+    const double* l = arrays_.angmom[i];
+    const std::string tag = std::to_string(atom->tag[i]);
+    auto text = [](const double* v) {
+      return "(" + format_number(v[0]) + ", " + format_number(v[1]) + ", " + format_number(v[2]) + ")";
+    };
+    if (!(std::isfinite(l[0]) && std::isfinite(l[1]) && std::isfinite(l[2])))
+      error->one(FLERR, "fix hertzmorph/nve: atom " + tag + ": d2_hm_angmom = " + text(l) +
+                            " kg m^2/s is not finite; valid is any finite angular momentum (world axes)");
+    // omega is what this fix derives from the angular momentum (omega = I^-1 L, world axes), the
+    // state it integrates. An omega that is not that one was set outside it (`set ... omega`) and
+    // would be overwritten here: refused, with the angular momentum that gives it.
+    const double before[3] = {atom->omega[i][0], atom->omega[i][1], atom->omega[i][2]};
     update_omega(i);
+    const Eigen::Vector3d set(before[0], before[1], before[2]), derived(atom->omega[i][0], atom->omega[i][1], atom->omega[i][2]);
+    if (set.squaredNorm() > 0.0 && (set - derived).norm() > 1e-9 * std::max(set.norm(), derived.norm())) {
+      const Eigen::Quaterniond q = quaternion(arrays_.quat[i]);
+      const Eigen::Matrix3d r = q.toRotationMatrix();
+      const Eigen::Vector3d wanted = r * inertia_of(lmp, arrays_, i).cwiseProduct(r.transpose() * set);
+      const double l_wanted[3] = {wanted.x(), wanted.y(), wanted.z()};
+      error->one(FLERR, "fix hertzmorph/nve: atom " + tag + ": omega = " + text(before) +
+                            " rad/s was set outside the integrator (`set ... omega`?), but fix hertzmorph/nve integrates "
+                            "the angular momentum d2_hm_angmom and derives omega from it (it would be " + text(atom->omega[i]) +
+                            "); set d2_hm_angmom[1..3] to " + text(l_wanted) + " kg m^2/s for this omega instead");
+    }
   }
 }
 

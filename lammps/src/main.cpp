@@ -1,42 +1,22 @@
 // hertzmorph-lmp: LAMMPS (Debian's liblammps) with the hertzmorph styles registered, then an
 // ordinary input script: hertzmorph-lmp -in FILE [any LAMMPS command-line switch]. docs/lammps.md.
+// The styles stay registered across `clear` (style_registry.h).
 #include <mpi.h>
 
 #include <cstdio>
 #include <exception>
 
-#include "compute_hertzmorph.h"
-#include "fix_hertzmorph_history.h"
-#include "fix_hertzmorph_nve.h"
-#include "fix_hertzmorph_wall.h"
 #include "lammps_headers.h"
-#include "pair_hertzmorph.h"
-
-namespace {
-
-template <typename T>
-LAMMPS_NS::Fix* make_fix(LAMMPS_NS::LAMMPS* lmp, int narg, char** arg) {
-  return new T(lmp, narg, arg);
-}
-template <typename T>
-LAMMPS_NS::Compute* make_compute(LAMMPS_NS::LAMMPS* lmp, int narg, char** arg) {
-  return new T(lmp, narg, arg);
-}
-
-}  // namespace
+#include "style_registry.h"
 
 int main(int argc, char** argv) {
   MPI_Init(&argc, &argv);
   int status = 0;
   try {
     auto* lmp = new LAMMPS_NS::LAMMPS(argc, argv, MPI_COMM_WORLD);
-    using namespace hertzmorph::lmp;
-    (*lmp->force->pair_map)["hertzmorph"] = &PairHertzmorph::creator;
-    (*lmp->modify->fix_map)["hertzmorph/nve"] = &make_fix<FixHertzmorphNVE>;
-    (*lmp->modify->fix_map)["hertzmorph/wall"] = &make_fix<FixHertzmorphWall>;
-    (*lmp->modify->fix_map)["hertzmorph/history"] = &make_fix<FixHertzmorphHistory>;
-    (*lmp->modify->compute_map)["hertzmorph/body"] = &make_compute<ComputeHertzmorphBody>;
-    (*lmp->modify->compute_map)["hertzmorph/contacts"] = &make_compute<ComputeHertzmorphContacts>;
+    // The constructor's post_create registered them (style_registry.cpp); should a library call it
+    // past this executable's definition, register them here, and `clear` then loses them.
+    if (hertzmorph::lmp::registrations() == 0) hertzmorph::lmp::register_styles(lmp);
     lmp->input->file();
     delete lmp;
   } catch (const std::exception& e) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <tuple>
 
 #include "fix_hertzmorph_history.h"
 #include "geometry/ellipsoid_contact.h"
@@ -182,9 +183,12 @@ void PairHertzmorph::init_style() {
 
   // Normalise the orientations; the cut-off from the longest semi-axis of all bodies.
   double longest = 0.0;
+  int ellipsoid = 0;
   for (int i = 0; i < atom->nlocal; ++i) {
     ShapeParameters shape;
-    longest = std::max(longest, semi_axes(i, shape).longest());
+    const SemiAxes axes = semi_axes(i, shape);
+    longest = std::max(longest, axes.longest());
+    if (!axes.is_sphere()) ellipsoid = 1;
     normalise_orientation(lmp, arrays_.quat[i], i, "pair_style hertzmorph");
     if (!(atom->rmass[i] > 0.0))
       error->one(FLERR, "hertzmorph: atom " + std::to_string(atom->tag[i]) + ": mass = " + number(atom->rmass[i]) +
@@ -194,6 +198,9 @@ void PairHertzmorph::init_style() {
   MPI_Allreduce(&longest, &global, 1, MPI_DOUBLE, MPI_MAX, world);
   if (!(global > 0.0)) error->all(FLERR, who + ": no atoms with a shape: create the atoms before the run");
   cutoff_ = (2.0 + margin_) * global;
+  int ellipsoids = 0;
+  MPI_Allreduce(&ellipsoid, &ellipsoids, 1, MPI_INT, MPI_MAX, world);
+  check_stock_styles(ellipsoids != 0);
 }
 
 double PairHertzmorph::init_one(int i, int j) {
@@ -212,6 +219,18 @@ void PairHertzmorph::refresh_bodies() {
   double** v = atom->v;
   double** omega = atom->omega;
   for (int i = 0; i < nlocal; ++i) {
+    // A state that is not finite is an instability (or an input that set it): named here, before the
+    // narrow phase meets it ("did not converge") or LAMMPS's "Non-numeric atom coords".
+    const double* q = arrays_.quat[i];
+    using Field = std::tuple<const char*, const double*, int>;
+    for (const auto& [what, v, n] : {Field{"position x", x[i], 3}, Field{"velocity v", v[i], 3},
+                                      Field{"angular velocity omega", omega[i], 3}, Field{"orientation d2_hm_quat", q, 4}})
+      if (!(std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]) && (n < 4 || std::isfinite(v[3]))))
+        error->one(FLERR, "hertzmorph: step " + std::to_string(update->ntimestep) + ": atom " +
+                              std::to_string(atom->tag[i]) + ": its " + what + " = (" + number(v[0]) + ", " + number(v[1]) +
+                              ", " + number(v[2]) + (n == 4 ? ", " + number(v[3]) : std::string()) +
+                              ") is not finite: the run went unstable before this step (a timestep above the critical "
+                              "one, or a force, velocity or angular momentum set out of range), or the input set it so");
     Body& b = bodies_[i];
     b.x = Eigen::Vector3d(x[i][0], x[i][1], x[i][2]);
     b.v = Eigen::Vector3d(v[i][0], v[i][1], v[i][2]);
@@ -384,8 +403,11 @@ void PairHertzmorph::compute(int eflag, int vflag) {
         error->one(FLERR, "hertzmorph: step " + std::to_string(update->ntimestep) + ": atoms " +
                               std::to_string(tag[lo]) + " and " + std::to_string(tag[hi]) + ": overlap " +
                               number(-gap) + " m exceeds " + number(overlap_limit_) + " x the shortest semi-axis (" +
-                              number(overlap_limit_ * shortest) +
-                              " m); the timestep is too large or the bodies move too fast");
+                              number(overlap_limit_ * shortest) + " m); " +
+                              (setup ? "they overlap at the start of the run, before any step: their initial positions "
+                                       "or orientations put them inside each other (the data file, create_atoms, an "
+                                       "insertion or a `set`), not the timestep"
+                                     : "the timestep is too large or the bodies move too fast"));
       // Store (setup passes keep an existing contact's history as it was: a new `run` is no step).
       if (!(setup && !fresh)) {
         if (lo < nlocal) {

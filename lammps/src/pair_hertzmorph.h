@@ -56,6 +56,10 @@ class PairHertzmorph : public LAMMPS_NS::Pair {
  private:
   void allocate();
   void refresh_bodies();
+  // At set-up: stock styles that treat every atom as a sphere of its radius stop the run with an
+  // ERROR naming the hertzmorph command to use when any atom is an ellipsoid, and a WARNING where
+  // they are right for spheres but do not use this model (stock_styles.cpp).
+  void check_stock_styles(bool ellipsoids);
 
   std::unique_ptr<ModelCache> models_;
   Convention convention_ = Convention::paper;

@@ -66,6 +66,11 @@ add_test(NAME lammps_command_order
          COMMAND Python3::Interpreter ${HM_DIR}/command_order.py --lmp ${HM_LMP} --out ${CMAKE_CURRENT_BINARY_DIR}/command_order)
 set_tests_properties(lammps_command_order PROPERTIES TIMEOUT 120)
 
+# `clear` keeps the styles: two stages and a three-pass loop, each pass in a fresh run's bits.
+add_test(NAME lammps_clear_keeps_styles
+         COMMAND Python3::Interpreter ${HM_DIR}/clear.py --lmp ${HM_LMP} --out ${CMAKE_CURRENT_BINARY_DIR}/clear)
+set_tests_properties(lammps_clear_keeps_styles PROPERTIES TIMEOUT 120)
+
 # Every test runs with HERTZMORPH_TEST_ENVIRONMENT (the top-level CMakeLists.txt says why).
 get_property(hertzmorph_lammps_tests DIRECTORY PROPERTY TESTS)
 set_property(TEST ${hertzmorph_lammps_tests} APPEND PROPERTY ENVIRONMENT "${HERTZMORPH_TEST_ENVIRONMENT}")
