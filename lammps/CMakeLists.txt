@@ -8,6 +8,7 @@ add_executable(hertzmorph-lmp
   src/contact_kernel.cpp
   src/pair_hertzmorph.cpp
   src/stock_styles.cpp
+  src/insertion.cpp
   src/fix_hertzmorph_history.cpp
   src/fix_hertzmorph_nve.cpp
   src/fix_hertzmorph_wall.cpp

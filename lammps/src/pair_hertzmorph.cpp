@@ -46,6 +46,7 @@ void PairHertzmorph::allocate() {
     for (int j = 0; j <= n; ++j) setflag[i][j] = 0;
   materials_.assign(n + 1, Material{});
   material_set_.assign(n + 1, false);
+  type_shapes_.assign(n + 1, TypeShape{});
 }
 
 void PairHertzmorph::settings(int narg, char** arg) {
@@ -100,6 +101,7 @@ void PairHertzmorph::coeff(int narg, char** arg) {
   LAMMPS_NS::utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
   LAMMPS_NS::utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
   Material m;
+  TypeShape shape;
   bool young = false, poisson = false;
   auto check = [&](const char* name, double v, const Range& range) {
     try {
@@ -111,6 +113,10 @@ void PairHertzmorph::coeff(int narg, char** arg) {
   };
   for (int k = 2; k < narg; ++k) {
     const std::string key = arg[k];
+    if (key == "shape") {
+      k = parse_shape(narg, arg, k, shape);
+      continue;
+    }
     if (k + 1 >= narg) error->all(FLERR, "pair_coeff hertzmorph: " + key + " needs a value");
     const double v = LAMMPS_NS::utils::numeric(FLERR, arg[++k], false, lmp);
     if (key == "young_modulus") {
@@ -127,7 +133,7 @@ void PairHertzmorph::coeff(int narg, char** arg) {
       m.shear_damping_ratio = check("shear_damping", v, damping_ratio_range());
     } else {
       error->all(FLERR, "pair_coeff hertzmorph: unknown keyword '" + key +
-                            "'; valid keywords are young_modulus, poisson_ratio, friction, normal_damping, shear_damping");
+                            "'; valid keywords are young_modulus, poisson_ratio, friction, normal_damping, shear_damping, shape");
     }
   }
   if (!young || !poisson)
@@ -136,6 +142,7 @@ void PairHertzmorph::coeff(int narg, char** arg) {
   for (int t = std::max(ilo, jlo); t <= std::min(ihi, jhi); ++t) {
     materials_[t] = m;
     material_set_[t] = true;
+    type_shapes_[t] = shape;
     ++count;
   }
   if (count == 0)
@@ -158,7 +165,8 @@ SemiAxes PairHertzmorph::checked_axes(int i, const ShapeParameters& shape) {
   } catch (const InputError& e) {
     error->one(FLERR, "hertzmorph: atom " + std::to_string(atom->tag[i]) + ": " + e.what() +
                           " (aspect_ratio is d2_hm_shape[1], sphericity d2_hm_shape[2], equivalent_diameter the "
-                          "atom's diameter)");
+                          "atom's diameter; an atom made without them, by fix pour, fix deposit, create_atoms or "
+                          "read_data, gets its type's default body: pair_coeff T T ... shape OMEGA S D_E)");
   }
 }
 
@@ -185,6 +193,7 @@ void PairHertzmorph::init_style() {
   double longest = 0.0;
   int ellipsoid = 0;
   for (int i = 0; i < atom->nlocal; ++i) {
+    give_default_shape(i, false);  // an atom made without its shape (create_atoms, read_data)
     ShapeParameters shape;
     const SemiAxes axes = semi_axes(i, shape);
     longest = std::max(longest, axes.longest());
@@ -194,13 +203,30 @@ void PairHertzmorph::init_style() {
       error->one(FLERR, "hertzmorph: atom " + std::to_string(atom->tag[i]) + ": mass = " + number(atom->rmass[i]) +
                             " kg; valid range is (0, inf) kg (set the diameter, then the density)");
   }
+  note_atoms_seen();
+  // The types' default bodies too: fix pour and deposit insert them during the run.
+  for (std::size_t t = 1; t < type_shapes_.size(); ++t)
+    if (type_shapes_[t].set) {
+      const SemiAxes axes = semi_axes_eq5(type_shapes_[t].shape);
+      longest = std::max(longest, axes.longest());
+      if (!axes.is_sphere()) ellipsoid = 1;
+    }
   double global = 0.0;
   MPI_Allreduce(&longest, &global, 1, MPI_DOUBLE, MPI_MAX, world);
-  if (!(global > 0.0)) error->all(FLERR, who + ": no atoms with a shape: create the atoms before the run");
+  if (!(global > 0.0))
+    error->all(FLERR, who + ": no atoms with a shape: create the atoms before the run, or give their type a default "
+                            "body (pair_coeff T T ... shape OMEGA S D_E) for fix pour or deposit to insert");
   cutoff_ = (2.0 + margin_) * global;
   int ellipsoids = 0;
   MPI_Allreduce(&ellipsoid, &ellipsoids, 1, MPI_INT, MPI_MAX, world);
   check_stock_styles(ellipsoids != 0);
+}
+
+void PairHertzmorph::note_atoms_seen() {
+  LAMMPS_NS::tagint local = 0;
+  for (int i = 0; i < atom->nlocal; ++i) local = std::max(local, atom->tag[i]);
+  MPI_Allreduce(&local, &max_tag_seen_, 1, MPI_LMP_TAGINT, MPI_MAX, world);
+  natoms_seen_ = atom->natoms;
 }
 
 double PairHertzmorph::init_one(int i, int j) {
@@ -218,6 +244,13 @@ void PairHertzmorph::refresh_bodies() {
   double** x = atom->x;
   double** v = atom->v;
   double** omega = atom->omega;
+  // Atoms inserted since the last look (fix pour, deposit): the global count changed, and the new
+  // ones have tags past the largest seen then (LAMMPS extends tags upward); every rank knows both.
+  if (atom->natoms != natoms_seen_) {
+    for (int i = 0; i < nlocal; ++i)
+      if (atom->tag[i] > max_tag_seen_) give_default_shape(i, true);
+    note_atoms_seen();
+  }
   for (int i = 0; i < nlocal; ++i) {
     // A state that is not finite is an instability (or an input that set it): named here, before the
     // narrow phase meets it ("did not converge") or LAMMPS's "Non-numeric atom coords".

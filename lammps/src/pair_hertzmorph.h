@@ -5,10 +5,20 @@
 //   pair_style hertzmorph [convention paper|hertz|elliptic] [dashpot_mode 0-3]
 //                         [shear_combination mean|pfc] [margin M] [overlap_limit L]
 //   pair_coeff T T young_modulus E poisson_ratio NU [friction MU] [normal_damping B] [shear_damping B]
+//              [shape OMEGA S D_E [orientation random SEED | orientation W X Y Z] [density RHO]]
+//
+// `shape` is the type's default body: an atom of the type whose d2_hm_shape was never set (made by
+// fix pour, fix deposit, create_atoms or read_data without the shape columns) gets it when the pair
+// first sees it: Omega and S, the diameter D_E, the mass of that ellipsoid at RHO (or at the atom's
+// own density), and an orientation, uniformly random from SEED and the atom's tag (the same on any
+// number of ranks) unless given. An atom inserted during a run must come with a diameter at which
+// the inserting fix's overlap test holds for the ellipsoids (insertion_diameter: 4c - D_e for one
+// shape), refused otherwise with that diameter (insertion.cpp).
 //
 // Needs atom_style sphere (diameter = D_e, rmass, omega, torque), `newton off` and an orthogonal box.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -60,6 +70,29 @@ class PairHertzmorph : public LAMMPS_NS::Pair {
   // ERROR naming the hertzmorph command to use when any atom is an ellipsoid, and a WARNING where
   // they are right for spheres but do not use this model (stock_styles.cpp).
   void check_stock_styles(bool ellipsoids);
+  // Atom i (owned) gets its type's default shape if its own was never set (insertion.cpp); true
+  // when it did. `inserted`: during a run (by fix pour or deposit), held to the bounding diameter.
+  bool give_default_shape(int i, bool inserted);
+  // The diameter an inserting fix must give an atom of this type (with a default body) so that its
+  // overlap test holds for the ellipsoids: 2 c of the type plus the largest 2 c - D_e of the types.
+  double insertion_diameter(int type) const;
+  // The type's default body, from pair_coeff's `shape` keyword.
+  struct TypeShape {
+    bool set = false;
+    ShapeParameters shape{1.0, 1.0, 0.0};
+    bool random_orientation = true;
+    std::uint64_t seed = 0;
+    Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
+    double density = 0.0;  // kg/m^3; 0: the atom's own (its mass over its volume)
+  };
+  std::vector<TypeShape> type_shapes_;  // per type, 1-based
+  // The atoms the pair has seen: their global count and largest tag (note_atoms_seen, at set-up and
+  // after every insertion); an atom with a larger tag is new.
+  LAMMPS_NS::bigint natoms_seen_ = -1;
+  LAMMPS_NS::tagint max_tag_seen_ = 0;
+  void note_atoms_seen();
+  // Reads `shape ...` at arg[k] (k at the keyword) into shape; returns the index of its last word.
+  int parse_shape(int narg, char** arg, int k, TypeShape& shape);
 
   std::unique_ptr<ModelCache> models_;
   Convention convention_ = Convention::paper;

@@ -28,10 +28,10 @@ constexpr StockStyle kStockStyles[] = {
      "fix ID group hertzmorph/wall px py pz nx ny nz ...", true},
     {"wall/gran/region", true, "meets each atom as a sphere of radius D_e/2 with LAMMPS's own granular law",
      "fix ID group hertzmorph/wall (a plane per face)", true},
-    {"pour", true, "inserts atoms without a hertzmorph shape (d2_hm_shape stays 0) and tests overlaps as spheres of D_e",
-     "create_atoms or read_data, then set d2_hm_shape (insertion is not supported yet: docs/lammps.md)", true},
-    {"deposit", true, "inserts atoms without a hertzmorph shape (d2_hm_shape stays 0) and tests overlaps as spheres of D_e",
-     "create_atoms or read_data, then set d2_hm_shape (insertion is not supported yet: docs/lammps.md)", true},
+    {"pour", true, "inserts atoms without a hertzmorph shape, and no type has a default body",
+     "pair_coeff T T ... shape OMEGA S D_E for the types it inserts (docs/lammps.md, insertion)", true},
+    {"deposit", true, "inserts atoms without a hertzmorph shape, and no type has a default body",
+     "pair_coeff T T ... shape OMEGA S D_E for the types it inserts (docs/lammps.md, insertion)", true},
     {"contact/atom", false, "counts overlaps of spheres of radius D_e/2, not contacts of the ellipsoids",
      "compute ID all hertzmorph/contacts (its scalar: the number of contacts)", false},
     {"erotate/sphere", false, "sums the rotational energy with a sphere's moment of inertia",
@@ -50,11 +50,14 @@ void PairHertzmorph::check_stock_styles(bool ellipsoids) {
       const std::string style = s.fix ? modify->fix[k]->style : modify->compute[k]->style;
       const std::string id = s.fix ? modify->fix[k]->id : modify->compute[k]->id;
       if (style != s.style) continue;
+      bool defaults = false;  // a type with a default body: what pour and deposit insert gets it
+      for (const TypeShape& t : type_shapes_) defaults = defaults || t.set;
+      if ((style == "pour" || style == "deposit") && defaults) continue;
       const std::string command = std::string(s.fix ? "fix " : "compute ") + id + " " + style;
       if (ellipsoids)
         error->all(FLERR, "pair_style hertzmorph: " + command + " " + s.what +
                               ", which is wrong for the ellipsoids of this run; use " + s.instead + " instead (docs/lammps.md)");
-      else if (s.wrong_for_spheres && comm->me == 0)
+      else if (s.wrong_for_spheres && comm->me == 0 && style != "pour" && style != "deposit")
         error->warning(FLERR, "pair_style hertzmorph: " + command + " " + s.what + ", not this model; for the same law use " +
                                   s.instead);
     }

@@ -66,6 +66,15 @@ add_test(NAME lammps_command_order
          COMMAND Python3::Interpreter ${HM_DIR}/command_order.py --lmp ${HM_LMP} --out ${CMAKE_CURRENT_BINARY_DIR}/command_order)
 set_tests_properties(lammps_command_order PROPERTIES TIMEOUT 120)
 
+# Pouring: lammps/examples/pour_settle_shear.lmp at 60 P3 on 1 and 2 ranks (pour.py says what is checked).
+add_test(NAME lammps_pour_settle_shear
+         COMMAND Python3::Interpreter ${HM_DIR}/pour.py --lmp ${HM_LMP} --deck ${PROJECT_SOURCE_DIR}/lammps/examples/pour_settle_shear.lmp
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/pour)
+add_test(NAME lammps_pour_settle_shear_np2
+         COMMAND Python3::Interpreter ${HM_DIR}/pour.py --lmp ${HM_LMP} --deck ${PROJECT_SOURCE_DIR}/lammps/examples/pour_settle_shear.lmp
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/pour_np2 --mpirun "${MPIEXEC_EXECUTABLE};--allow-run-as-root;--oversubscribe;-np;2")
+set_tests_properties(lammps_pour_settle_shear lammps_pour_settle_shear_np2 PROPERTIES TIMEOUT 400)
+
 # `clear` keeps the styles: two stages and a three-pass loop, each pass in a fresh run's bits.
 add_test(NAME lammps_clear_keeps_styles
          COMMAND Python3::Interpreter ${HM_DIR}/clear.py --lmp ${HM_LMP} --out ${CMAKE_CURRENT_BINARY_DIR}/clear)

@@ -13,6 +13,8 @@ mended) must run. The defects, each accepted before:
     sphere overlaps against 1 contact), compute erotate/sphere (a sphere's inertia);
   - `set ... omega` on an atom fix hertzmorph/nve integrates: overwritten from the angular momentum
     at set-up; an angular momentum of 1e400 (inf): a NaN orientation after one step;
+  - fix pour inserting atoms with a diameter below 4 c - D_e = 13.70 mm for a P3 (D_e 6.3 mm,
+    c = D_e / 2^(1/3) = 5.0004 mm): its overlap test would let them be born inside each other;
   - two bodies inside each other at step 0: blamed on the timestep; a velocity of 1e400: reported as
     "Non-numeric atom coords" (or, in contact, "narrow phase did not converge").
 Usage: refusals.py --lmp HERTZMORPH_LMP --out DIR
@@ -41,6 +43,10 @@ PAIR_ONLY = "pair_style hertzmorph\npair_coeff 1 1 young_modulus 7e10 poisson_ra
 # Two P3 along z (c = 5 mm along the body z axis): 4 mm apart they are inside each other, 20 mm apart free.
 TWO = ORIENTED + "create_atoms 1 single 0 0 {z} units box\nset atom 2 diameter 0.0063\nset atom 2 density 2650\n" \
       "set atom 2 d2_hm_shape[1] 0.5\nset atom 2 d2_hm_shape[2] 0.25\nset atom 2 d2_hm_quat[1] 1.0\n"
+POUR = BOX_DECK.replace("atom_modify map array", "atom_modify map hash") + ATOM_FIX + \
+    "pair_style hertzmorph\npair_coeff 1 1 young_modulus 7e10 poisson_ratio 0.25 shape 0.5 0.25 0.0063 density 2500\n" \
+    "fix grav all gravity 9.81 vector 0 0 -1\nfix nve all hertzmorph/nve\ntimestep 1e-6\n" \
+    "region slab block -0.03 0.03 -0.03 0.03 0.0 0.04 units box\nfix ins all pour 20 1 7 region slab diam one {d}\nrun 10\n"
 CASES = [
     # name, deck with the defect, the same deck mended, the ERROR expected
     ("nve_orientation_never_set",
@@ -83,6 +89,11 @@ CASES = [
      ORIENTED + "set atom 1 d2_hm_angmom[3] 1e400\n" + HERTZMORPH_PAIR + "run 10\n",
      ORIENTED + "set atom 1 d2_hm_angmom[3] 1e-8\n" + HERTZMORPH_PAIR + "run 10\n",
      r"ERROR.*fix hertzmorph/nve: atom 1: d2_hm_angmom = \(0, 0, inf\) kg m\^2/s is not finite"),
+    ("pour_diameter_too_small",
+     POUR.format(d=0.0063),
+     POUR.format(d=0.0138),
+     r"ERROR.*atom 1 of type 1 was inserted with diameter 0\.0063 m, less than the 0\.01370\d* m at which the "
+     r"inserting fix's overlap test holds"),
     ("born_overlapping",
      TWO.format(z=0.004) + HERTZMORPH_PAIR + "run 10\n",
      TWO.format(z=0.02) + HERTZMORPH_PAIR + "run 10\n",
