@@ -1,8 +1,10 @@
 #include "fix_hertzmorph_wall.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "fix_hertzmorph_history.h"
 #include "hertzmorph/input_error.h"
@@ -61,6 +63,8 @@ FixHertzmorphWall::FixHertzmorphWall(LAMMPS_NS::LAMMPS* lmp, int narg, char** ar
   std::uint64_t hash = 1469598103934665603ull;
   for (const char* c = id; *c; ++c) hash = (hash ^ static_cast<unsigned char>(*c)) * 1099511628211ull;
   key_ = -1.0 - static_cast<double>(hash % (1ull << 50));
+  given_point_ = point_;
+  restart_global = 1;
   vector_flag = 1;
   size_vector = 4;
   global_freq = 1;
@@ -77,7 +81,60 @@ void FixHertzmorphWall::init() {
   arrays_ = body_arrays(lmp, "fix hertzmorph/wall");
 }
 
-void FixHertzmorphWall::setup(int) { contacts(true); }
+void FixHertzmorphWall::setup(int) {
+  // Wall contacts in the history that no hertzmorph/wall owns now (removed, or renamed: the key is
+  // the ID's hash) would silently restart their shear: named once here, and they start afresh.
+  // The first hertzmorph/wall does it for all of them.
+  std::vector<double> keys;
+  FixHertzmorphWall* first = nullptr;
+  for (int k = 0; k < modify->nfix; ++k)
+    if (auto* wall = dynamic_cast<FixHertzmorphWall*>(modify->fix[k])) {
+      keys.push_back(wall->history_key());
+      if (first == nullptr) first = wall;
+    }
+  if (first == this) {
+    long long orphans = 0, total = 0;
+    FixHertzmorphHistory* history = pair_->history();
+    for (int i = 0; i < atom->nlocal; ++i) {
+      std::vector<ContactEntry>& entries = history->contacts(i);
+      const auto orphan = [&](const ContactEntry& e) { return e.key < 0.0 && std::find(keys.begin(), keys.end(), e.key) == keys.end(); };
+      orphans += std::count_if(entries.begin(), entries.end(), orphan);
+      entries.erase(std::remove_if(entries.begin(), entries.end(), orphan), entries.end());
+    }
+    MPI_Allreduce(&orphans, &total, 1, MPI_LONG_LONG, MPI_SUM, world);
+    if (total > 0 && comm->me == 0)
+      error->warning(FLERR, "fix hertzmorph/wall: " + std::to_string(total) +
+                                " wall contacts in the history belong to no fix hertzmorph/wall now (a wall removed, "
+                                "or given again under another ID: a wall's history is kept by its ID); they start "
+                                "afresh");
+  }
+  contacts(true);
+}
+
+// The restart: a version, the command's point and where the wall is now.
+void FixHertzmorphWall::write_restart(FILE* fp) {
+  const double list[7] = {1.0, given_point_.x(), given_point_.y(), given_point_.z(), point_.x(), point_.y(), point_.z()};
+  if (comm->me == 0) {
+    const int size = static_cast<int>(sizeof(list));
+    std::fwrite(&size, sizeof(int), 1, fp);
+    std::fwrite(list, sizeof(double), 7, fp);
+  }
+}
+
+void FixHertzmorphWall::restart(char* buf) {
+  const double* list = reinterpret_cast<const double*>(buf);
+  if (list[0] != 1.0) error->all(FLERR, "fix hertzmorph/wall " + std::string(id) + ": a restart of another format (" +
+                                            format_number(list[0]) + "); valid is 1");
+  const Eigen::Vector3d given(list[1], list[2], list[3]), now(list[4], list[5], list[6]);
+  if (given == given_point_) {
+    point_ = now;  // the same wall: where it had moved to
+  } else if (comm->me == 0) {
+    error->warning(FLERR, "fix hertzmorph/wall " + std::string(id) + ": the restart's wall was given at (" +
+                              format_number(given.x()) + ", " + format_number(given.y()) + ", " + format_number(given.z()) +
+                              ") and had moved to (" + format_number(now.x()) + ", " + format_number(now.y()) + ", " +
+                              format_number(now.z()) + "); this command gives another point, taken as given");
+  }
+}
 
 void FixHertzmorphWall::post_integrate() { point_ += velocity_ * update->dt; }
 

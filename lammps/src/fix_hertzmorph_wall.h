@@ -5,10 +5,15 @@
 // E makes it rigid). The ellipsoid-plane contact in closed form (the harness's
 // ellipsoid_wall_contact), the law as for pairs, the history in fix hertzmorph/history. Its global
 // vector: f_ID[1..3] the force ON the wall, N, and f_ID[4] the number of active contacts, summed
-// over all ranks.
+// over all ranks. A restart file keeps where a moving wall was: the same fix command (same ID,
+// same point) after read_restart continues from there; a wall given at another point is taken as
+// given, with a WARNING. Its contacts' history is keyed by its ID: wall contacts in the history that
+// belong to no hertzmorph/wall (one removed, or given again under another ID) are named by a WARNING
+// at set-up and start afresh.
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdio>
 
 #include "body_data.h"
 #include "lammps_headers.h"
@@ -29,10 +34,14 @@ class FixHertzmorphWall : public LAMMPS_NS::Fix {
   void post_integrate() override;
   void post_force(int) override;
   double compute_vector(int n) override { return wall_force_[n]; }
+  void write_restart(FILE* fp) override;
+  void restart(char* buf) override;
+  double history_key() const { return key_; }
 
  private:
   void contacts(bool setup);
   Eigen::Vector3d point_, normal_, velocity_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d given_point_;  // the command's point (a restart compares it with the file's)
   double friction_ = 0.0, young_modulus_ = 0.0, poisson_ratio_ = -1.0;
   double key_ = -1.0;
   std::uint64_t pass_ = 0;

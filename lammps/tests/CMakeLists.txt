@@ -75,6 +75,12 @@ add_test(NAME lammps_pour_settle_shear_np2
                  --out ${CMAKE_CURRENT_BINARY_DIR}/pour_np2 --mpirun "${MPIEXEC_EXECUTABLE};--allow-run-as-root;--oversubscribe;-np;2")
 set_tests_properties(lammps_pour_settle_shear lammps_pour_settle_shear_np2 PROPERTIES TIMEOUT 400)
 
+# Restarts with walls: a moving wall continues where it was (the uninterrupted run's bits), a wall
+# given at another point or under another ID is named by a WARNING.
+add_test(NAME lammps_restart_walls
+         COMMAND Python3::Interpreter ${HM_DIR}/restart_wall.py --lmp ${HM_LMP} --out ${CMAKE_CURRENT_BINARY_DIR}/restart_wall)
+set_tests_properties(lammps_restart_walls PROPERTIES TIMEOUT 120)
+
 # `clear` keeps the styles: two stages and a three-pass loop, each pass in a fresh run's bits.
 add_test(NAME lammps_clear_keeps_styles
          COMMAND Python3::Interpreter ${HM_DIR}/clear.py --lmp ${HM_LMP} --out ${CMAKE_CURRENT_BINARY_DIR}/clear)
