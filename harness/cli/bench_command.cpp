@@ -92,8 +92,8 @@ int run_bed(const Paths& paths, const BedOptions& o) {
                                               fmt::format("hertzmorph {} settled bed, {}", kVersion, what), flavour));
     // The reference for a peer's run of the same steps (lammps/tests/bed.py): the exported state
     // (bodies and walls, no contact history: a data file carries none) stepped --steps steps at
-    // 1 g without local damping; its kinetic energy (translation + rotation) and active contacts
-    // in the title. The bed has one material, so every body's density is the material's.
+    // 1 g without local damping; its kinetic energy (translation + rotation), its contacts' strain
+    // energy and its active contacts in the title. The bed has one material, so every body's density is the material's.
     engine::Scene after(*prototype, material, config.convention);
     for (std::size_t i = 0; i < scene.bodies.size(); ++i) {
       const std::size_t k = after.bodies.add(scene.bodies.shape[i], material.density, scene.bodies.position[i],
@@ -106,6 +106,7 @@ int run_bed(const Paths& paths, const BedOptions& o) {
     after.settings.specialise = !o.no_skips;
     after.settings.kernel = *engine::parse_kernel(o.kernel);
     after.settings.gravity = scene.settings.gravity;
+    after.settings.energy_tracking = true;  // its contacts' strain energy, for the peer's pe
     after.initialise(config.timestep);
     for (std::uint64_t k = 0; k < o.steps; ++k) after.step(config.timestep);
     std::size_t body_contacts = 0, wall_contacts = 0;
@@ -115,9 +116,9 @@ int run_bed(const Paths& paths, const BedOptions& o) {
         o.export_lammps + ".after",
         io::lammps_data(after.bodies, Eigen::Vector3d::Zero(), box,
                         fmt::format("hertzmorph {} settled bed after {} steps of {:.17g} s, {}: kinetic_energy {:.17g} J "
-                                    "body_contacts {} wall_contacts {}",
-                                    kVersion, o.steps, config.timestep, what, after.kinetic_energy(), body_contacts,
-                                    wall_contacts),
+                                    "strain_energy {:.17g} J body_contacts {} wall_contacts {}",
+                                    kVersion, o.steps, config.timestep, what, after.kinetic_energy(),
+                                    after.strain_energy(), body_contacts, wall_contacts),
                         flavour));
     if (!o.json) fmt::print(stderr, "bench bed: wrote {} and {}.after\n", o.export_lammps, o.export_lammps);
   }

@@ -164,6 +164,7 @@ ContactOutput update_contact(ContactEntry& entry, bool fresh, double gap, const 
   out.normal_dashpot_force = r.normal_dashpot_force;
   out.effective_radius = r.effective_radius;
   out.overlap = r.overlap;
+  out.strain_energy = normal_strain_energy(r.hertz_force, r.overlap) + shear_strain_energy(r.shear_force, r.shear_stiffness);
   out.shear_elastic = r.shear_force.x() * axes.shear_s + r.shear_force.y() * axes.shear_t;
   out.shear_dashpot = r.shear_dashpot_force.x() * axes.shear_s + r.shear_dashpot_force.y() * axes.shear_t;
   return out;

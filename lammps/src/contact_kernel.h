@@ -61,6 +61,9 @@ struct ContactOutput {
   bool active = false;
   Eigen::Vector3d force = Eigen::Vector3d::Zero();  // N, on end 2, global axes
   double hertz_force = 0.0, normal_dashpot_force = 0.0, effective_radius = 0.0, overlap = 0.0;
+  // J, stored in the contact now: (2/5) F_H delta + |F_s|^2 / (2 k_s), as the law's energy tracking
+  // (contactmodel/hertzmorph_law.cpp) and the harness's Scene::strain_energy compute it.
+  double strain_energy = 0.0;
   Eigen::Vector3d shear_elastic = Eigen::Vector3d::Zero(), shear_dashpot = Eigen::Vector3d::Zero();  // global
 };
 

@@ -65,6 +65,10 @@ FixHertzmorphWall::FixHertzmorphWall(LAMMPS_NS::LAMMPS* lmp, int narg, char** ar
   key_ = -1.0 - static_cast<double>(hash % (1ull << 50));
   given_point_ = point_;
   restart_global = 1;
+  // The scalar: the strain energy of the wall's contacts (J); `fix_modify ID energy yes` adds it to pe.
+  scalar_flag = 1;
+  extscalar = 1;
+  energy_global_flag = 1;
   vector_flag = 1;
   size_vector = 4;
   global_freq = 1;
@@ -151,7 +155,7 @@ void FixHertzmorphWall::contacts(bool setup) {
   double** torque = atom->torque;
   double** omega = atom->omega;
   const double dt = update->dt;
-  double total[4] = {0.0, 0.0, 0.0, 0.0};  // force on the wall, active contacts
+  double total[5] = {0.0, 0.0, 0.0, 0.0, 0.0};  // force on the wall, active contacts, strain energy
   for (int i = 0; i < nlocal; ++i) {
     if (!(atom->mask[i] & groupbit)) continue;
     ShapeParameters shape;
@@ -212,9 +216,13 @@ void FixHertzmorphWall::contacts(bool setup) {
     }
     for (int d = 0; d < 3; ++d) total[d] -= out.force[d];
     total[3] += 1.0;
+    total[4] += out.strain_energy;
   }
   history->prune_wall(nlocal, key_, pass_);
-  MPI_Allreduce(total, wall_force_, 4, MPI_DOUBLE, MPI_SUM, world);
+  double sums[5];
+  MPI_Allreduce(total, sums, 5, MPI_DOUBLE, MPI_SUM, world);
+  for (int k = 0; k < 4; ++k) wall_force_[k] = sums[k];
+  strain_energy_ = sums[4];
 }
 
 }  // namespace hertzmorph::lmp

@@ -5,7 +5,8 @@
 // E makes it rigid). The ellipsoid-plane contact in closed form (the harness's
 // ellipsoid_wall_contact), the law as for pairs, the history in fix hertzmorph/history. Its global
 // vector: f_ID[1..3] the force ON the wall, N, and f_ID[4] the number of active contacts, summed
-// over all ranks. A restart file keeps where a moving wall was: the same fix command (same ID,
+// over all ranks; its scalar f_ID the strain energy of its contacts, J (`fix_modify ID energy yes`
+// adds it to pe). A restart file keeps where a moving wall was: the same fix command (same ID,
 // same point) after read_restart continues from there; a wall given at another point is taken as
 // given, with a WARNING. Its contacts' history is keyed by its ID: wall contacts in the history that
 // belong to no hertzmorph/wall (one removed, or given again under another ID) are named by a WARNING
@@ -34,6 +35,7 @@ class FixHertzmorphWall : public LAMMPS_NS::Fix {
   void post_integrate() override;
   void post_force(int) override;
   double compute_vector(int n) override { return wall_force_[n]; }
+  double compute_scalar() override { return strain_energy_; }
   void write_restart(FILE* fp) override;
   void restart(char* buf) override;
   double history_key() const { return key_; }
@@ -46,6 +48,7 @@ class FixHertzmorphWall : public LAMMPS_NS::Fix {
   double key_ = -1.0;
   std::uint64_t pass_ = 0;
   double wall_force_[4] = {0.0, 0.0, 0.0, 0.0};  // force on the wall (3), active contacts
+  double strain_energy_ = 0.0;                    // J, of its contacts (all ranks)
   PairHertzmorph* pair_ = nullptr;
   BodyArrays arrays_;
 };

@@ -479,7 +479,9 @@ void PairHertzmorph::compute(int eflag, int vflag) {
       }
       if (evflag) {
         const Eigen::Vector3d del = xa - xb;  // x_lo - x_hi, the force on lo is -F
-        ev_tally_xyz(lo, hi, nlocal, 0, 0.0, 0.0, -F.x(), -F.y(), -F.z(), del.x(), del.y(), del.z());
+        // The contact's elastic strain energy as the pair's energy (compute pe, thermo pe), half to each
+        // local end, as LAMMPS splits a pair's energy with newton off.
+        ev_tally_xyz(lo, hi, nlocal, 0, out.strain_energy, 0.0, -F.x(), -F.y(), -F.z(), del.x(), del.y(), del.z());
       }
     }
   }

@@ -6,13 +6,14 @@ settled bed (bodies at rest, their shapes, orientations in the data file's Hertz
 bed.data.after: the same bodies and walls (no contact history) stepped N steps by the harness at
 1 g, with its kinetic energy and active contacts in the title. LAMMPS reads bed.data
 (lammps/tests/bed_harness.lmp: the harness's five walls, material, gravity and timestep), runs N
-steps (on the ranks --mpirun gives), and this script compares: the kinetic energy (translation + rotation), the
+steps (on the ranks --mpirun gives), and this script compares: the kinetic energy (translation + rotation),
+LAMMPS's thermo pe (the pair's and the walls' strain energy) with the harness's Scene::strain_energy, the
 body-body and body-wall contact counts, and every body's position, velocity and orientation.
 
 The two codes sum each body's forces in different orders (LAMMPS: pairs in neighbour-list order,
 then gravity, then the walls; the harness: in contact order) and LAMMPS computes the mass as
 (4/3) pi r^3 rho from the file's density, so the state differs by round-off that grows over the
-run; the tolerances (relative 1e-6 on the kinetic energy, 1e-9 of D_e on positions, contact counts
+run; the tolerances (relative 1e-6 on the kinetic and strain energies, 1e-9 of D_e on positions, contact counts
 equal) are far above that growth and far below any real difference (one contact lost or doubled,
 a wrong wall, a wrong inertia)."""
 import argparse
@@ -77,10 +78,12 @@ def main():
                         str(a.steps), "--box", repr(a.box), "--seed", str(a.seed),
                         "--repeat", "1", "--json", "--cache", a.cache, "--export-lammps", data], a.out))
     title, harness_state = data_state(data + ".after")
-    m = re.search(r"after (\d+) steps .*kinetic_energy (\S+) J body_contacts (\d+) wall_contacts (\d+)$", title)
+    m = re.search(r"after (\d+) steps .*kinetic_energy (\S+) J strain_energy (\S+) J body_contacts (\d+) "
+                  r"wall_contacts (\d+)$", title)
     if not m or int(m.group(1)) != a.steps:
         sys.exit(f"bed.data.after: unexpected title {title!r}")
-    harness_ke, harness_body, harness_wall = float(m.group(2)), int(m.group(3)), int(m.group(4))
+    harness_ke, harness_strain = float(m.group(2)), float(m.group(3))
+    harness_body, harness_wall = int(m.group(4)), int(m.group(5))
     mat = h["material"]
     variables = {
         "data": data, "convention": h["convention"], "E": repr(mat["young_modulus"]),
@@ -94,11 +97,12 @@ def main():
         cmd += ["-var", k, v]
     run(cmd, a.out)
     log = open(os.path.join(a.out, "log.lammps")).read()
-    s = re.search(r"^HM_STATE (\S+) (\S+) (\S+) (\S+)$", log, re.M)
+    s = re.search(r"^HM_STATE (\S+) (\S+) (\S+) (\S+) (\S+)$", log, re.M)
     if not s:
         sys.exit("no HM_STATE line in the LAMMPS log")
     lmp_ke = float(s.group(1)) + float(s.group(2))
     lmp_body, lmp_wall = int(float(s.group(3))), int(float(s.group(4)))
+    lmp_pe = float(s.group(5))  # thermo pe: the pair's strain energy and the walls' (fix_modify energy yes)
     lmp_state = dump_state(os.path.join(a.out, "lammps_state.txt"))
     if set(lmp_state) != set(harness_state) or len(lmp_state) != a.particles:
         sys.exit(f"the runs have different bodies ({len(lmp_state)} in LAMMPS, {len(harness_state)} in the harness)")
@@ -110,14 +114,18 @@ def main():
                       max(abs(p + q) for p, q in zip(lmp_state[i][6:10], harness_state[i][6:10]))) for i in lmp_state)
     speed = max(math.sqrt(sum(x * x for x in harness_state[i][3:6])) for i in harness_state)
     rel_ke = abs(lmp_ke - harness_ke) / harness_ke
+    rel_pe = abs(lmp_pe - harness_strain) / harness_strain
     ok = True
     print(f"{a.particles} {a.shape}, {a.steps} steps of {h['timestep']:g} s; largest speed at the end {speed:.3e} m/s")
-    for label, value, tol in (("kinetic energy (rel)", rel_ke, 1e-6), ("position / D_e", worst_x, 1e-9),
+    for label, value, tol in (("kinetic energy (rel)", rel_ke, 1e-6), ("pe / strain energy", rel_pe, 1e-6),
+                              ("position / D_e", worst_x, 1e-9),
                               ("velocity m/s", worst_v, 1e-6 * max(speed, 1e-3)), ("quaternion", worst_q, 1e-9)):
         good = value <= tol
         ok &= good
         print(f"{label:22s} difference {value:.3e} (tolerance {tol:.1e}) {'ok' if good else 'FAIL'}")
     print(f"kinetic energy         lammps {lmp_ke:.15e} harness {harness_ke:.15e} J")
+    print(f"pe and strain energy   lammps {lmp_pe:.15e} harness {harness_strain:.15e} J")
+    ok &= harness_strain > 0.0  # a loaded bed stores energy
     for label, p, q in (("body-body contacts", lmp_body, harness_body), ("body-wall contacts", lmp_wall, harness_wall)):
         good = p == q
         ok &= good
