@@ -9,4 +9,4 @@ $SUDO apt-get update -qq
 $SUDO apt-get install -y -qq --no-install-recommends \
   g++ cmake make libeigen3-dev catch2 libfmt-dev nlohmann-json3-dev libcli11-dev libbenchmark-dev \
   python3 python3-matplotlib clang libclang-rt-14-dev \
-  qtbase5-dev g++-mingw-w64-x86-64 liblammps-dev lammps openmpi-bin >/dev/null
+  qtbase5-dev g++-mingw-w64-x86-64 liblammps-dev lammps python3-lammps openmpi-bin >/dev/null

@@ -1,10 +1,5 @@
 #include "style_registry.h"
 
-#include <dlfcn.h>
-
-#include <cstdio>
-#include <cstdlib>
-
 #include "compute_hertzmorph.h"
 #include "fix_hertzmorph_history.h"
 #include "fix_hertzmorph_nve.h"
@@ -38,20 +33,7 @@ void register_styles(LAMMPS_NS::LAMMPS* lmp) {
 }
 
 int registrations() { return registered; }
+void count_registration() { ++registered; }
 
 }  // namespace hertzmorph::lmp
 
-// The library's LAMMPS::post_create (its mangled name), found past this executable's definition.
-// Invariant: called only from the library's constructor and Input::clear, after create(), with
-// force and modify built.
-void LAMMPS_NS::LAMMPS::post_create() {
-  using PostCreate = void (*)(LAMMPS_NS::LAMMPS*);
-  static const auto library = reinterpret_cast<PostCreate>(::dlsym(RTLD_NEXT, "_ZN9LAMMPS_NS6LAMMPS11post_createEv"));
-  if (library == nullptr) {
-    std::fprintf(stderr, "hertzmorph-lmp: liblammps has no LAMMPS::post_create to call (%s)\n", ::dlerror());
-    std::abort();
-  }
-  library(this);
-  hertzmorph::lmp::register_styles(this);
-  ++hertzmorph::lmp::registered;
-}

@@ -4,7 +4,7 @@
 // styles compiled into the library: registered styles are gone after it (Debian's 20220106 has no
 // `plugin` command to load them again). Every construction of those objects, the first and each
 // `clear`'s, ends in LAMMPS::post_create(), which the library calls through its procedure linkage
-// table; hertzmorph-lmp defines that function (style_registry.cpp): it runs the library's own, then
+// table; hertzmorph-lmp defines that function (post_create_hook.cpp): it runs the library's own, then
 // registers the styles into the new maps. So `clear` keeps pair_style hertzmorph and the fixes and
 // computes, in multi-stage decks and loops alike.
 #pragma once
@@ -22,5 +22,6 @@ void register_styles(LAMMPS_NS::LAMMPS* lmp);
 // How many times post_create registered them in this process (the first construction and each
 // `clear`): 0 means the interposition did not take, and main registers them itself.
 int registrations();
+void count_registration();  // post_create_hook.cpp, after it registered them
 
 }  // namespace hertzmorph::lmp

@@ -81,6 +81,25 @@ add_test(NAME lammps_restart_walls
          COMMAND Python3::Interpreter ${HM_DIR}/restart_wall.py --lmp ${HM_LMP} --out ${CMAKE_CURRENT_BINARY_DIR}/restart_wall)
 set_tests_properties(lammps_restart_walls PROPERTIES TIMEOUT 120)
 
+# Scripting from Python: Debian's interpreter (not a python3 earlier on PATH) with python3-lammps
+# (scripts/install-deps.sh) runs a deck through lammps/examples/run_deck.py, on 1 and 2 ranks, to
+# the bits of hertzmorph-lmp.
+set(HM_DEBIAN_PYTHON /usr/bin/python3)
+execute_process(COMMAND ${HM_DEBIAN_PYTHON} -c "import lammps" RESULT_VARIABLE hm_python_lammps OUTPUT_QUIET ERROR_QUIET)
+if(hm_python_lammps EQUAL 0)
+  foreach(ranks 1 2)
+    add_test(NAME lammps_python_driver_np${ranks}
+             COMMAND Python3::Interpreter ${HM_DIR}/python_driver.py --lmp ${HM_LMP} --python ${HM_DEBIAN_PYTHON}
+                     --example ${PROJECT_SOURCE_DIR}/lammps/examples/run_deck.py --lib ${CMAKE_BINARY_DIR}/lib
+                     --out ${CMAKE_CURRENT_BINARY_DIR}/python_np${ranks}
+                     --mpirun "${MPIEXEC_EXECUTABLE};--allow-run-as-root;--oversubscribe;-np;${ranks}")
+    set_tests_properties(lammps_python_driver_np${ranks} PROPERTIES TIMEOUT 120)
+  endforeach()
+else()
+  message(STATUS "hertzmorph: ${HM_DEBIAN_PYTHON} cannot import lammps (apt-get install python3-lammps): "
+                 "the lammps_python_driver tests are not added")
+endif()
+
 # `clear` keeps the styles: two stages and a three-pass loop, each pass in a fresh run's bits.
 add_test(NAME lammps_clear_keeps_styles
          COMMAND Python3::Interpreter ${HM_DIR}/clear.py --lmp ${HM_LMP} --out ${CMAKE_CURRENT_BINARY_DIR}/clear)
