@@ -119,6 +119,12 @@ else()
   message(STATUS "LAMMPS not found: lammps/ (hertzmorph-lmp) is not built (apt-get install liblammps-dev lammps openmpi-bin)")
 endif()
 
+# The Python module (python/, import hertzmorph) when pybind11 is found.
+option(HERTZMORPH_PYTHON_MODULE "Build the Python module when pybind11 is found" ON)
+if(HERTZMORPH_PYTHON_MODULE)
+  add_subdirectory(python)
+endif()
+
 if(HERTZMORPH_BUILD_TESTS)
   enable_testing()
   find_package(Catch2 2 REQUIRED)

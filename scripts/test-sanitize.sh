@@ -9,8 +9,11 @@ build="${1:-build-asan}"
 # The LAMMPS front end is left to the Release stage: its tests run under mpirun, whose OpenMPI
 # allocations LeakSanitizer reports as leaks of ours; its contact kernel is the plugin's model,
 # which the sanitizer stage covers through every other test.
+# The Python module likewise: an instrumented extension cannot be imported into Debian's
+# uninstrumented interpreter (the ASan runtime must come first); its C++ is the physics headers and
+# the harness's two-particle theory, which the C++ tests cover here.
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-g -O1" -DHERTZMORPH_SANITIZE=ON \
-  -DHERTZMORPH_BUILD_TESTS=ON -DHERTZMORPH_BUILD_BENCH=OFF -DHERTZMORPH_LAMMPS=OFF
+  -DHERTZMORPH_BUILD_TESTS=ON -DHERTZMORPH_BUILD_BENCH=OFF -DHERTZMORPH_LAMMPS=OFF -DHERTZMORPH_PYTHON_MODULE=OFF
 cmake --build "$build" -j"$(nproc)"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"

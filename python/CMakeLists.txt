@@ -1,0 +1,30 @@
+# The Python module `hertzmorph` (pybind11, Debian's pybind11-dev), built for Debian's interpreter,
+# /usr/bin/python3 (with python3-dev and python3-numpy): a python3 earlier on PATH (a pyenv shim)
+# may lack Debian's numpy. Importable from the build tree: PYTHONPATH=build/python (docs/python.md).
+set(HERTZMORPH_PYTHON /usr/bin/python3 CACHE FILEPATH "the interpreter the Python module is built for")
+set(PYTHON_EXECUTABLE ${HERTZMORPH_PYTHON})  # pybind11's FindPythonLibsNew reads it
+find_package(pybind11 CONFIG QUIET)
+if(NOT pybind11_FOUND)
+  message(STATUS "pybind11 not found: python/ (import hertzmorph) is not built (apt-get install pybind11-dev python3-dev python3-numpy)")
+  return()
+endif()
+pybind11_add_module(_hertzmorph src/module.cpp src/law.cpp)
+target_link_libraries(_hertzmorph PRIVATE harness_core hertzmorph_physics)
+set_target_properties(_hertzmorph PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/hertzmorph)
+configure_file(hertzmorph/__init__.py ${CMAKE_BINARY_DIR}/python/hertzmorph/__init__.py COPYONLY)
+install(TARGETS _hertzmorph LIBRARY DESTINATION python/hertzmorph)
+install(FILES hertzmorph/__init__.py DESTINATION python/hertzmorph)
+
+if(HERTZMORPH_BUILD_TESTS)
+  enable_testing()  # this folder is added before the top level's enable_testing()
+  execute_process(COMMAND ${HERTZMORPH_PYTHON} -c "import pytest, numpy" RESULT_VARIABLE hertzmorph_no_pytest
+                  OUTPUT_QUIET ERROR_QUIET)
+  if(hertzmorph_no_pytest EQUAL 0)
+    add_test(NAME python_law
+             COMMAND ${HERTZMORPH_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_law.py)
+    set_tests_properties(python_law PROPERTIES TIMEOUT 120
+                         ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;${HERTZMORPH_TEST_ENVIRONMENT}")
+  else()
+    message(STATUS "${HERTZMORPH_PYTHON} cannot import pytest and numpy: the python tests are not added (apt-get install python3-pytest python3-numpy)")
+  endif()
+endif()

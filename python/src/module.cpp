@@ -1,0 +1,12 @@
+// The Python module hertzmorph's compiled part, _hertzmorph (python/hertzmorph/__init__.py imports
+// it). InputError is std::invalid_argument, which pybind11 raises as ValueError with its message.
+#include <pybind11/pybind11.h>
+
+#include "law.h"
+#include "version.h"
+
+PYBIND11_MODULE(_hertzmorph, m) {
+  m.doc() = "hertzmorph: shape-aware Hertz-Mindlin contact mechanics of ellipsoids (docs/python.md)";
+  m.attr("__version__") = hertzmorph::kVersion;
+  hertzmorph::python::bind_law(m);
+}
