@@ -8,7 +8,7 @@ if(NOT pybind11_FOUND)
   message(STATUS "pybind11 not found: python/ (import hertzmorph) is not built (apt-get install pybind11-dev python3-dev python3-numpy)")
   return()
 endif()
-pybind11_add_module(_hertzmorph src/module.cpp src/law.cpp)
+pybind11_add_module(_hertzmorph src/module.cpp src/law.cpp src/experiments.cpp)
 target_link_libraries(_hertzmorph PRIVATE harness_core hertzmorph_physics)
 set_target_properties(_hertzmorph PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/hertzmorph)
 configure_file(hertzmorph/__init__.py ${CMAKE_BINARY_DIR}/python/hertzmorph/__init__.py COPYONLY)
@@ -20,10 +20,12 @@ if(HERTZMORPH_BUILD_TESTS)
   execute_process(COMMAND ${HERTZMORPH_PYTHON} -c "import pytest, numpy" RESULT_VARIABLE hertzmorph_no_pytest
                   OUTPUT_QUIET ERROR_QUIET)
   if(hertzmorph_no_pytest EQUAL 0)
-    add_test(NAME python_law
-             COMMAND ${HERTZMORPH_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_law.py)
-    set_tests_properties(python_law PROPERTIES TIMEOUT 120
-                         ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;${HERTZMORPH_TEST_ENVIRONMENT}")
+    foreach(part law experiments)
+      add_test(NAME python_${part}
+               COMMAND ${HERTZMORPH_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${part}.py)
+      set_tests_properties(python_${part} PROPERTIES TIMEOUT 300
+                           ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;HERTZMORPH_HARNESS=$<TARGET_FILE:harness>;${HERTZMORPH_TEST_ENVIRONMENT}")
+    endforeach()
   else()
     message(STATUS "${HERTZMORPH_PYTHON} cannot import pytest and numpy: the python tests are not added (apt-get install python3-pytest python3-numpy)")
   endif()

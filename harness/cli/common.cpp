@@ -5,6 +5,7 @@
 #include <cctype>
 #include <cstdlib>
 
+#include "experiments/twoparticle.h"
 #include "hertzmorph/ellipsoid.h"
 #include "hertzmorph/force_law.h"
 
@@ -50,20 +51,15 @@ CLI::Option* add_convention_option(CLI::App* command, std::string& convention) {
 }
 
 Eigen::Quaterniond parse_rotations(const std::string& option, const std::vector<std::string>& specs) {
-  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+  std::vector<experiments::Turn> turns;
   for (const std::string& spec : specs) {
     const std::size_t colon = spec.find(':');
     const std::string axis = spec.substr(0, colon);
     if (colon == std::string::npos || (axis != "x" && axis != "y" && axis != "z"))
       throw InputError(option + " = '" + spec + "' must be AXIS:DEG with AXIS one of x, y, z (e.g. y:90)");
-    // A turn of at most one revolution either way: the range is checked on the degrees, which then
-    // convert to a finite angle in radians (1e308 degrees passed a finite check and became inf).
-    const double degrees = real_in_option(option, spec, spec.substr(colon + 1));
-    require(option + " angle", degrees, closed_closed(-360.0, 360.0, "degrees"));
-    const Eigen::Vector3d unit = axis == "x" ? Eigen::Vector3d::UnitX() : axis == "y" ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ();
-    q = Eigen::Quaterniond(Eigen::AngleAxisd(degrees * kPi / 180.0, unit)) * q;
+    turns.push_back({axis[0], real_in_option(option, spec, spec.substr(colon + 1))});
   }
-  return q;
+  return experiments::compose_turns(turns, option);  // the range in degrees, then radians
 }
 
 std::string file_safe(std::string name) {

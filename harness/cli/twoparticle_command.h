@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "cli/common.h"
+#include "experiments/twoparticle.h"
 
 namespace hertzmorph::cli {
 
@@ -15,15 +16,16 @@ struct TwoParticleOptions {
   std::string shape = "P3", convention = "paper", kernel = "batch", out_dir, geometry = "exact", curvature = "ellipsoid";
   std::optional<double> omega, sphericity, diameter;
   std::vector<std::string> rotate_lower, rotate_upper;
-  int spheres = 10;
-  double timestep = 1e-8, overlap = 5e-6;
+  // The experiment's defaults (experiments/twoparticle.h), the one place they are written.
+  int spheres = experiments::TwoParticleConfig{}.spheres;
+  double timestep = experiments::TwoParticleConfig{}.timestep, overlap = experiments::TwoParticleConfig{}.overlap_target;
   bool json = false, no_progress = false;
   CLI::Option* shape_option = nullptr;
 };
 
 struct ValidateOptions {
   std::string out_dir = "validation";
-  double timestep = 1e-8;
+  double timestep = experiments::TwoParticleConfig{}.timestep;
   bool json = false, no_plots = false;
 };
 

@@ -477,4 +477,17 @@ nlohmann::ordered_json summary_json(const TwoParticleResult& r) {
         {"hertzmorph_version", kVersion}, {"hertzmorph_revision", kRevision}}}};
 }
 
+Eigen::Quaterniond compose_turns(const std::vector<Turn>& turns, const std::string& option) {
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+  for (const Turn& t : turns) {
+    if (t.axis != 'x' && t.axis != 'y' && t.axis != 'z')
+      throw InputError(option + ": axis '" + std::string(1, t.axis) + "' is unknown; valid axes are x, y, z");
+    require(option + " angle", t.degrees, closed_closed(-360.0, 360.0, "degrees"));
+    const Eigen::Vector3d unit = t.axis == 'x' ? Eigen::Vector3d::UnitX() : t.axis == 'y' ? Eigen::Vector3d::UnitY()
+                                                                                          : Eigen::Vector3d::UnitZ();
+    q = Eigen::Quaterniond(Eigen::AngleAxisd(t.degrees * kPi / 180.0, unit)) * q;
+  }
+  return q;
+}
+
 }  // namespace hertzmorph::experiments

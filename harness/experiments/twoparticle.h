@@ -110,6 +110,17 @@ struct TwoParticleResult {
 
 TwoParticleTheory twoparticle_theory(const TwoParticleConfig& config);
 
+// A turn of a body about a global axis ('x', 'y' or 'z'), degrees in [-360, 360].
+struct Turn {
+  char axis;
+  double degrees;
+};
+// The turns applied in order (each about the global axes, after the ones before), as
+// TwoParticleConfig::rotation_lower / rotation_upper: the command line's --rotate-* and Python's
+// rotate_lower / rotate_upper. InputError naming `option` for an axis or an angle out of range (the
+// range is checked in degrees: 1e308 degrees was finite but inf in radians).
+Eigen::Quaterniond compose_turns(const std::vector<Turn>& turns, const std::string& option);
+
 // Runs the test with a fresh contact cloned from the plugin's prototype. Throws
 // hertzmorph::InputError on bad configuration values, std::runtime_error if the narrow phase fails.
 TwoParticleResult run_twoparticle(const plugin::ContactModelMechanical& prototype, const TwoParticleConfig& config);

@@ -8,8 +8,13 @@ Every function takes scalars or numpy arrays (broadcast together) in SI units an
 outside its range with ValueError naming the parameter, the value and the range, as the command
 line does.
 """
+import os
+
+import numpy as np
+
 from ._hertzmorph import (  # noqa: F401
     __version__,
+    _twoparticle,
     _semi_axis,
     _shape_parameter,
     volume,
@@ -37,3 +42,36 @@ def semi_axes(aspect_ratio, sphericity, equivalent_diameter):
 def shape_parameters(a, b, c):
     """Eqs 2-4 backwards: (Omega, S, D_e) of the semi-axes a <= b <= c (m)."""
     return tuple(_shape_parameter(a, b, c, k) for k in range(3))
+
+
+def default_model():
+    """The plugin the experiments load when model= is not given, as the harness finds it:
+    $HERTZMORPH_MODEL, else lib/contactmodelmechanical3dhertzmorph.so of the build (or install)
+    tree this module is in (build/python/hertzmorph -> build/lib)."""
+    env = os.environ.get("HERTZMORPH_MODEL")
+    if env:
+        return env
+    here = os.path.dirname(os.path.abspath(__file__))
+    return os.path.normpath(os.path.join(here, "..", "..", "lib", "contactmodelmechanical3dhertzmorph.so"))
+
+
+def twoparticle(shape="P3", *, aspect_ratio=None, sphericity=None, equivalent_diameter=None, convention="paper",
+                kernel="batch", timestep=None, overlap=None, geometry="exact", spheres=None, curvature="ellipsoid",
+                rotate_lower=(), rotate_upper=(), model=None, shapes=None, material=None, progress=False):
+    """The article's two-particle validation (Section 3.1), as `harness twoparticle`: the same options
+    (None: the command line's default, from the one configuration they share) and the same summary,
+    field for field and bit for bit, as a dict (`harness twoparticle --json`), with the run's plugin
+    (path, name, version, hash) under ["run"]["plugin"] and its history as a numpy structured array
+    under "history" (one row a step: time s, stage, upper_x/upper_z m, gap m, effective_radius m,
+    forces N, stiffnesses N/m). rotate_lower / rotate_upper: turns "AXIS:DEG" about the global axes,
+    in order. Bad input: ValueError naming the parameter; a plugin that cannot be loaded or a run that
+    broke: RuntimeError with the diagnosis."""
+    summary, columns = _twoparticle(model or default_model(), shapes or "", material or "", shape, aspect_ratio,
+                                    sphericity, equivalent_diameter, convention, kernel, timestep, overlap, geometry,
+                                    spheres, curvature, list(rotate_lower), list(rotate_upper), progress)
+    names = list(columns)
+    history = np.empty(len(columns["time"]), dtype=[(n, np.int32 if n == "stage" else np.float64) for n in names])
+    for n in names:
+        history[n] = columns[n]
+    summary["history"] = history
+    return summary

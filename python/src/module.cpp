@@ -2,6 +2,7 @@
 // it). InputError is std::invalid_argument, which pybind11 raises as ValueError with its message.
 #include <pybind11/pybind11.h>
 
+#include "experiments.h"
 #include "law.h"
 #include "version.h"
 
@@ -9,4 +10,7 @@ PYBIND11_MODULE(_hertzmorph, m) {
   m.doc() = "hertzmorph: shape-aware Hertz-Mindlin contact mechanics of ellipsoids (docs/python.md)";
   m.attr("__version__") = hertzmorph::kVersion;
   hertzmorph::python::bind_law(m);
+  hertzmorph::python::bind_experiments(m);
+  // The plugin's errors (host::PluginError) are runtime errors of loading; a run that broke
+  // (hertzmorph::RunError) is RuntimeError too, with the diagnosis: pybind11's default for both.
 }

@@ -1,0 +1,72 @@
+"""The experiments as calls: `hertzmorph.twoparticle` against `harness twoparticle --json`, field
+for field and bit for bit (the same configuration, the same plugin, the same summary), its history
+against the CSV the command line writes, and the refusals as ValueError naming the parameter.
+HERTZMORPH_HARNESS names the harness executable (ctest sets it)."""
+import csv
+import json
+import os
+import subprocess
+import tempfile
+
+import numpy as np
+import pytest
+
+import hertzmorph as hm
+
+HARNESS = os.environ.get("HERTZMORPH_HARNESS", "build/bin/harness")
+
+
+def harness_json(*args, out=None):
+    cmd = [HARNESS, "twoparticle", "--json", *args] + (["--out", out] if out else [])
+    p = subprocess.run(cmd, capture_output=True, text=True)
+    assert p.returncode == 0, f"{' '.join(cmd)} exited {p.returncode}:\n{p.stderr[-2000:]}"
+    return json.loads(p.stdout)
+
+
+@pytest.mark.parametrize("kwargs, args", [
+    ({}, []),
+    ({"shape": "P5", "convention": "hertz"}, ["--shape", "P5", "--convention", "hertz"]),
+    ({"rotate_upper": ["y:40", "x:10"], "kernel": "pfc"}, ["--rotate-upper", "y:40", "--rotate-upper", "x:10", "--kernel", "pfc"]),
+])
+def test_twoparticle_is_the_command_line_bit_for_bit(kwargs, args):
+    from_python = hm.twoparticle(**kwargs)
+    history = from_python.pop("history")
+    from_cli = harness_json(*args)
+    # The run's own identity: the plugin's name, version and hash are the same file's (the path too).
+    def differences(a, b, path=""):
+        if isinstance(a, dict) and isinstance(b, dict):
+            return [d for k in sorted(set(a) | set(b)) for d in differences(a.get(k), b.get(k), f"{path}.{k}")]
+        return [] if a == b else [f"{path}: python {a!r}, command line {b!r}"]
+    assert from_python == from_cli, differences(from_python, from_cli)
+    assert len(history) > 100 and history["stage"][0] == 0 and history["stage"][-1] == 1  # approach, then shear
+
+
+def test_history_is_the_csv_of_the_command_line():
+    with tempfile.TemporaryDirectory() as out:
+        harness_json(out=out)
+        lines = [l for l in open(os.path.join(out, "twoparticle_P3_paper_history.csv")) if not l.startswith("#")]
+    rows = list(csv.DictReader(lines))
+    history = hm.twoparticle()["history"]
+    assert len(history) == len(rows)
+    # The CSV's columns are the array's, its numbers the same to the 10 to 13 digits it prints.
+    for name in ("time", "hertz_force", "shear_force_s", "effective_radius"):
+        column = [k for k in rows[0] if k.startswith(name)][0]
+        assert np.allclose(history[name], np.array([float(r[column]) for r in rows]), rtol=1e-9, atol=1e-300), name
+
+
+@pytest.mark.parametrize("kwargs, name", [
+    ({"shape": "P9"}, "P9"),
+    ({"aspect_ratio": 0.5}, "aspect_ratio"),
+    ({"convention": "bogus"}, "convention"),
+    ({"rotate_upper": ["w:10"]}, "rotate_upper"),
+    ({"rotate_upper": ["y:1e308"]}, "rotate_upper angle"),
+    ({"timestep": 1e-16}, "timestep"),
+])
+def test_bad_input_is_a_value_error(kwargs, name):
+    with pytest.raises(ValueError, match=name):
+        hm.twoparticle(**kwargs)
+
+
+def test_a_missing_plugin_is_named():
+    with pytest.raises(RuntimeError, match="no_such_plugin.so"):
+        hm.twoparticle(model="/nonexistent/no_such_plugin.so")
