@@ -6,14 +6,17 @@
 #include <vector>
 
 #include "cli/common.h"
+#include "experiments/collide.h"
 
 namespace hertzmorph::cli {
 
 struct CollideOptions {
-  std::string a = "P1", b = "P1", convention = "paper";
-  double speed = 1.0, angle = 0.0, timestep = 0.0;
+  // The experiment's defaults (experiments/collide.h), the one place they are written.
+  std::string a = experiments::kCollideDefaultBody, b = experiments::kCollideDefaultBody, convention = "paper";
+  double speed = experiments::CollideConfig{}.speed, angle = experiments::CollideConfig{}.angle,
+         timestep = experiments::CollideConfig{}.timestep;
   std::string vtu_directory, geometry = "exact", curvature = "ellipsoid";
-  int spheres = 10;
+  int spheres = experiments::kCollideDefaultSpheres;
   std::vector<std::string> rotate_a, rotate_b;
   std::vector<double> spin_a, spin_b;
   std::string material_a, material_b;  // material files of each body (default: --material)

@@ -24,6 +24,11 @@ namespace hertzmorph::experiments {
 // The configuration's checked numbers by field name (experiments/config_fields.h).
 const ConfigFields& collide_config_fields();
 
+// The command line's and Python's defaults beyond CollideConfig's own: the bodies (a library
+// particle), and the pebbles per clump when the geometry is clumps.
+inline constexpr const char* kCollideDefaultBody = "P1";
+inline constexpr int kCollideDefaultSpheres = 10;
+
 struct CollideConfig {
   std::string name_a = "custom", name_b = "custom";
   ShapeParameters a{1.0, 1.0, 0.0063};

@@ -15,6 +15,8 @@ import numpy as np
 from ._hertzmorph import (  # noqa: F401
     __version__,
     _twoparticle,
+    _collide,
+    _validate,
     _semi_axis,
     _shape_parameter,
     volume,
@@ -75,3 +77,21 @@ def twoparticle(shape="P3", *, aspect_ratio=None, sphericity=None, equivalent_di
         history[n] = columns[n]
     summary["history"] = history
     return summary
+
+
+def collide(a="P1", b="P1", *, speed=None, angle=None, rotate_a=(), rotate_b=(), spin_a=None, spin_b=None,
+            convention="paper", material=None, material_a=None, material_b=None, geometry="exact", spheres=None,
+            curvature="ellipsoid", timestep=None, vtu=None, model=None, shapes=None):
+    """A two-body impact, as `harness collide`: a and b a library particle's name, (Omega, S, D_e), or
+    for b "wall"; the same options (None: the command line's default) and the same result as
+    `harness collide --json`, as a dict (the plugin under "plugin")."""
+    return _collide(model or default_model(), shapes or "", material or "", a, b, speed, angle, list(rotate_a),
+                    list(rotate_b), None if spin_a is None else list(spin_a), None if spin_b is None else list(spin_b),
+                    convention, material_a or "", material_b or "", geometry, spheres, curvature, timestep, vtu or "")
+
+
+def validate(*, timestep=None, model=None, shapes=None, material=None):
+    """The two-particle test of every particle of the shape library in both conventions, as
+    `harness validate --json`: the report as a dict (the cases, the largest error, the theory curves,
+    the plugin under "plugin")."""
+    return _validate(model or default_model(), shapes or "", material or "", timestep)

@@ -16,8 +16,8 @@ import hertzmorph as hm
 HARNESS = os.environ.get("HERTZMORPH_HARNESS", "build/bin/harness")
 
 
-def harness_json(*args, out=None):
-    cmd = [HARNESS, "twoparticle", "--json", *args] + (["--out", out] if out else [])
+def harness_json(*args, out=None, command="twoparticle"):
+    cmd = [HARNESS, command, "--json", *args] + (["--out", out] if out else [])
     p = subprocess.run(cmd, capture_output=True, text=True)
     assert p.returncode == 0, f"{' '.join(cmd)} exited {p.returncode}:\n{p.stderr[-2000:]}"
     return json.loads(p.stdout)
@@ -70,3 +70,41 @@ def test_bad_input_is_a_value_error(kwargs, name):
 def test_a_missing_plugin_is_named():
     with pytest.raises(RuntimeError, match="no_such_plugin.so"):
         hm.twoparticle(model="/nonexistent/no_such_plugin.so")
+
+
+def differences(a, b, path=""):
+    if isinstance(a, dict) and isinstance(b, dict):
+        return [d for k in sorted(set(a) | set(b)) for d in differences(a.get(k), b.get(k), f"{path}.{k}")]
+    return [] if a == b else [f"{path}: python {a!r}, command line {b!r}"]
+
+
+@pytest.mark.parametrize("kwargs, args", [
+    ({}, []),
+    ({"a": "P3", "b": "wall", "angle": 30.0, "rotate_a": ["y:40"]}, ["--a", "P3", "--b", "wall", "--angle", "30", "--rotate-a", "y:40"]),
+    ({"a": (0.5, 0.25, 0.0063), "b": "P2", "spin_a": (0, 0, 50)}, ["--a", "0.5,0.25,0.0063", "--b", "P2", "--spin-a", "0,0,50"]),
+])
+def test_collide_is_the_command_line_bit_for_bit(kwargs, args):
+    from_python = hm.collide(**kwargs)
+    from_cli = harness_json(*args, command="collide")
+    assert from_python == from_cli, differences(from_python, from_cli)
+
+
+def test_validate_is_the_command_line_bit_for_bit():
+    from_python = hm.validate()
+    with tempfile.TemporaryDirectory() as out:
+        p = subprocess.run([HARNESS, "validate", "--json", "--no-plots", "--out", out], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr[-2000:]
+    from_cli = json.loads(p.stdout)
+    for report in (from_python, from_cli):  # the wall time of the run is its own
+        report.pop("wall_time", None)
+    assert from_python == from_cli, differences(from_python, from_cli)
+    assert from_python["passed"] is True
+
+
+def test_collide_refusals():
+    with pytest.raises(ValueError, match="a aspect ratio"):
+        hm.collide(a=(0.0, 0.25, 0.0063))
+    with pytest.raises(ValueError, match="rotate_b and spin_b do not apply"):
+        hm.collide(b="wall", rotate_b=["x:10"])
+    with pytest.raises(ValueError, match="speed"):
+        hm.collide(speed=-1.0)
