@@ -226,7 +226,6 @@ void PairHertzmorph::note_atoms_seen() {
   LAMMPS_NS::tagint local = 0;
   for (int i = 0; i < atom->nlocal; ++i) local = std::max(local, atom->tag[i]);
   MPI_Allreduce(&local, &max_tag_seen_, 1, MPI_LMP_TAGINT, MPI_MAX, world);
-  natoms_seen_ = atom->natoms;
 }
 
 double PairHertzmorph::init_one(int i, int j) {
@@ -244,12 +243,16 @@ void PairHertzmorph::refresh_bodies() {
   double** x = atom->x;
   double** v = atom->v;
   double** omega = atom->omega;
-  // Atoms inserted since the last look (fix pour, deposit): the global count changed, and the new
-  // ones have tags past the largest seen then (LAMMPS extends tags upward); every rank knows both.
-  if (atom->natoms != natoms_seen_) {
+  // Atoms inserted since the last look (fix pour, deposit) have tags past the largest seen then
+  // (LAMMPS extends tags upward). The largest tag is agreed by all ranks every step (one integer
+  // reduction), so an atom is new on whichever rank owns it, and never again after it migrates.
+  LAMMPS_NS::tagint local_max = 0, global_max = 0;
+  for (int i = 0; i < nlocal; ++i) local_max = std::max(local_max, atom->tag[i]);
+  MPI_Allreduce(&local_max, &global_max, 1, MPI_LMP_TAGINT, MPI_MAX, world);
+  if (global_max > max_tag_seen_) {
     for (int i = 0; i < nlocal; ++i)
       if (atom->tag[i] > max_tag_seen_) give_default_shape(i, true);
-    note_atoms_seen();
+    max_tag_seen_ = global_max;
   }
   for (int i = 0; i < nlocal; ++i) {
     // A state that is not finite is an instability (or an input that set it): named here, before the

@@ -86,9 +86,8 @@ class PairHertzmorph : public LAMMPS_NS::Pair {
     double density = 0.0;  // kg/m^3; 0: the atom's own (its mass over its volume)
   };
   std::vector<TypeShape> type_shapes_;  // per type, 1-based
-  // The atoms the pair has seen: their global count and largest tag (note_atoms_seen, at set-up and
-  // after every insertion); an atom with a larger tag is new.
-  LAMMPS_NS::bigint natoms_seen_ = -1;
+  // The largest tag of the atoms the pair has seen (note_atoms_seen at set-up, then each force
+  // computation): an atom with a larger tag is new.
   LAMMPS_NS::tagint max_tag_seen_ = 0;
   void note_atoms_seen();
   // Reads `shape ...` at arg[k] (k at the keyword) into shape; returns the index of its last word.
