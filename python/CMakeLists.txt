@@ -8,7 +8,9 @@ if(NOT pybind11_FOUND)
   message(STATUS "pybind11 not found: python/ (import hertzmorph) is not built (apt-get install pybind11-dev python3-dev python3-numpy)")
   return()
 endif()
-pybind11_add_module(_hertzmorph src/module.cpp src/law.cpp src/experiments.cpp)
+# With the command line's number parser (harness/cli/number.cpp, part of the harness executable):
+# the numbers inside an option's text are read by one parser.
+pybind11_add_module(_hertzmorph src/module.cpp src/law.cpp src/experiments.cpp ${PROJECT_SOURCE_DIR}/harness/cli/number.cpp)
 target_link_libraries(_hertzmorph PRIVATE harness_core hertzmorph_physics)
 set_target_properties(_hertzmorph PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/hertzmorph)
 configure_file(hertzmorph/__init__.py ${CMAKE_BINARY_DIR}/python/hertzmorph/__init__.py COPYONLY)

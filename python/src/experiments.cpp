@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/number.h"
 #include "experiments/collide.h"
 #include "experiments/twoparticle.h"
 #include "experiments/validate.h"
@@ -19,21 +20,14 @@ namespace py = pybind11;
 namespace hertzmorph::python {
 namespace {
 
+// "AXIS:DEG" as the command line reads --rotate-*: the angle through its one number parser
+// (harness/cli/number.h: decimal only, the whole text, no whitespace).
 std::vector<experiments::Turn> turns_of(const std::vector<std::string>& specs, const std::string& option) {
   std::vector<experiments::Turn> turns;
   for (const std::string& spec : specs) {
     const std::size_t colon = spec.find(':');
     if (colon != 1) throw InputError(option + " = '" + spec + "' must be AXIS:DEG with AXIS one of x, y, z (e.g. y:90)");
-    std::size_t used = 0;
-    double degrees = 0.0;
-    try {
-      degrees = std::stod(spec.substr(2), &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != spec.size() - 2)
-      throw InputError(option + " = '" + spec + "': the angle must be a number of degrees");
-    turns.push_back({spec[0], degrees});
+    turns.push_back({spec[0], cli::real_in_option(option, spec, spec.substr(2))});
   }
   return turns;
 }

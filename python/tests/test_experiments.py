@@ -1,7 +1,9 @@
 """The experiments as calls: `hertzmorph.twoparticle` against `harness twoparticle --json`, field
 for field and bit for bit (the same configuration, the same plugin, the same summary), its history
 against the CSV the command line writes, and the refusals as ValueError naming the parameter.
-HERTZMORPH_HARNESS names the harness executable (ctest sets it)."""
+HERTZMORPH_HARNESS names the harness executable (ctest sets it). The harness and the module must come
+from one build of one source tree: both record its revision, which the comparison includes (build
+every target, not one of them, after a change)."""
 import csv
 import json
 import os
@@ -60,6 +62,8 @@ def test_history_is_the_csv_of_the_command_line():
     ({"convention": "bogus"}, "convention"),
     ({"rotate_upper": ["w:10"]}, "rotate_upper"),
     ({"rotate_upper": ["y:1e308"]}, "rotate_upper angle"),
+    ({"rotate_upper": ["y: 40"]}, "holds whitespace"),   # the command line's parser: no whitespace
+    ({"rotate_upper": ["y:0x10"]}, "not a decimal number"),
     ({"timestep": 1e-16}, "timestep"),
 ])
 def test_bad_input_is_a_value_error(kwargs, name):
