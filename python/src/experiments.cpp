@@ -14,6 +14,7 @@
 #include "hertzmorph/input_error.h"
 #include "host/plugin_library.h"
 #include "io/inputs.h"
+#include "law.h"
 
 namespace py = pybind11;
 
@@ -94,19 +95,15 @@ void bind_experiments(py::module_& m) {
         if (speed) c.speed = *speed;  // checked by the experiment
         if (angle) c.angle = *angle;
         if (timestep) c.timestep = *timestep;
-        const auto parsed = parse_convention(convention);
-        if (!parsed) throw InputError("convention = '" + convention + "' is unknown; valid values are " + kConventionChoices);
-        c.convention = *parsed;
+        c.convention = convention_of(convention);
         c.material = material.empty() ? Material{} : io::load_material(material);
         if (!material_a.empty()) c.material_a = io::load_material(material_a);
         if (!material_b.empty()) {
           if (!c.b) throw InputError("material_b: b = 'wall' has no body material (a wall takes body a's)");
           c.material_b = io::load_material(material_b);
         }
-        if (geometry != "exact" && geometry != "clump")
-          throw InputError("geometry = '" + geometry + "' is unknown; valid values are exact, clump");
-        if (curvature != "ellipsoid" && curvature != "pebble")
-          throw InputError("curvature = '" + curvature + "' is unknown; valid values are ellipsoid, pebble");
+        require_choice("geometry", geometry, {"exact", "clump"});
+        require_choice("curvature", curvature, {"ellipsoid", "pebble"});
         c.clump_spheres = geometry == "clump" ? spheres.value_or(experiments::kCollideDefaultSpheres) : 0;
         c.pebble_curvature = curvature == "pebble";
         c.vtu_directory = vtu;
@@ -164,18 +161,14 @@ void bind_experiments(py::module_& m) {
           c.shape_name = shape;
           c.shape = io::load_shapes(shapes.empty() ? io::default_data_directory() + "/shapes.json" : shapes).find(shape);
         }
-        const auto parsed = parse_convention(convention);
-        if (!parsed) throw InputError("convention = '" + convention + "' is unknown; valid values are " + kConventionChoices);
-        c.convention = *parsed;
+        c.convention = convention_of(convention);
         const auto path = engine::parse_kernel(kernel);
         if (!path) throw InputError("kernel = '" + kernel + "' is unknown; valid values are batch, pfc");
         c.kernel = *path;
-        if (geometry != "exact" && geometry != "clump")
-          throw InputError("geometry = '" + geometry + "' is unknown; valid values are exact, clump");
+        require_choice("geometry", geometry, {"exact", "clump"});
         c.geometry = geometry == "clump" ? experiments::TwoParticleGeometry::clump : experiments::TwoParticleGeometry::exact;
         if (spheres) c.spheres = *spheres;
-        if (curvature != "ellipsoid" && curvature != "pebble")
-          throw InputError("curvature = '" + curvature + "' is unknown; valid values are ellipsoid, pebble");
+        require_choice("curvature", curvature, {"ellipsoid", "pebble"});
         c.pebble_curvature = curvature == "pebble";
         c.rotation_lower = experiments::compose_turns(turns_of(rotate_lower, "rotate_lower"), "rotate_lower");
         c.rotation_upper = experiments::compose_turns(turns_of(rotate_upper, "rotate_upper"), "rotate_upper");

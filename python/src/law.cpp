@@ -14,13 +14,22 @@
 namespace py = pybind11;
 
 namespace hertzmorph::python {
-namespace {
-
 Convention convention_of(const std::string& name) {
   const auto parsed = parse_convention(name);
   if (!parsed) throw InputError("convention = '" + name + "' is unknown; valid values are " + kConventionChoices);
   return *parsed;
 }
+
+void require_choice(const char* parameter, const std::string& value, std::initializer_list<const char*> valid) {
+  std::string list;
+  for (const char* v : valid) {
+    if (value == v) return;
+    list += (list.empty() ? "" : ", ") + std::string(v);
+  }
+  throw InputError(std::string(parameter) + " = '" + value + "' is unknown; valid values are " + list);
+}
+
+namespace {
 
 double checked(const char* name, double value, const Range& range) { return require(name, value, range); }
 
