@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "hertzmorph/input_error.h"
 #include "hertzmorph_model.h"
@@ -22,27 +23,29 @@ namespace {
 // The named diagnosis of a step whose results' magnitudes do not sum to a finite number: throws
 // naming the first non-finite result; returns if every one is finite (only their sum overflowed).
 // Cold: off the law's hot path.
-HERTZMORPH_COLD void check_results_finite(const ContactResults& r, const ContactEnergies& e, double gap,
+template <int N>
+HERTZMORPH_COLD void check_results_finite(const BasicContactResults<N>& r, const ContactEnergies& e, double gap,
                                           const Eigen::Vector3d& du, double reference_gap, double timestep) {
-  const std::pair<const char*, double> outputs[] = {
+  // The shear components by name: (s, t) in local axes, (x, y, z) in global axes.
+  static const char* const axis[2][3] = {{"s", "t", ""}, {"x", "y", "z"}};
+  std::vector<std::pair<std::string, double>> outputs = {
       {"overlap (reference_gap - gap)", r.overlap},
       {"effective_radius", r.effective_radius},
       {"hertz_force", r.hertz_force},
       {"normal_dashpot_force", r.normal_dashpot_force},
       {"normal_force", r.hertz_force + r.normal_dashpot_force},
       {"normal_stiffness", r.normal_stiffness},
-      {"shear_stiffness", r.shear_stiffness},
-      {"shear_force s", r.shear_force.x()},
-      {"shear_force t", r.shear_force.y()},
-      {"shear_dashpot_force s", r.shear_dashpot_force.x()},
-      {"shear_dashpot_force t", r.shear_dashpot_force.y()},
-      {"force s", r.shear_force.x() + r.shear_dashpot_force.x()},
-      {"force t", r.shear_force.y() + r.shear_dashpot_force.y()},
-      {"normal timestep stiffness", r.timestep_stiffness.normal},
-      {"shear timestep stiffness", r.timestep_stiffness.shear},
-      {"strain energy", e.strain},
-      {"slip energy", e.slip},
-      {"dashpot energy", e.dashpot}};
+      {"shear_stiffness", r.shear_stiffness}};
+  for (int i = 0; i < N; ++i) outputs.emplace_back(std::string("shear_force ") + axis[N - 2][i], r.shear_force[i]);
+  for (int i = 0; i < N; ++i)
+    outputs.emplace_back(std::string("shear_dashpot_force ") + axis[N - 2][i], r.shear_dashpot_force[i]);
+  for (int i = 0; i < N; ++i)
+    outputs.emplace_back(std::string("force ") + axis[N - 2][i], r.shear_force[i] + r.shear_dashpot_force[i]);
+  outputs.insert(outputs.end(), {{"normal timestep stiffness", r.timestep_stiffness.normal},
+                                 {"shear timestep stiffness", r.timestep_stiffness.shear},
+                                 {"strain energy", e.strain},
+                                 {"slip energy", e.slip},
+                                 {"dashpot energy", e.dashpot}});
   for (const auto& [name, value] : outputs)
     if (!std::isfinite(value))
       throw InputError(std::string("forceDisplacementLaw: ") + name + " = " + format_number(value) + " from gap = " +
@@ -125,7 +128,8 @@ void check_law_motion(const LawCoefficients& k, const Eigen::Vector3d& du, doubl
   }
 }
 
-void circular_hertz(const LawCoefficients& k, double curvature_1, double curvature_2, ContactResults& r) {
+template <int N>
+void circular_hertz(const LawCoefficients& k, double curvature_1, double curvature_2, BasicContactResults<N>& r) {
   if (!(curvature_1 + curvature_2 > 0.0))
     throw InputError("contact curvature: the two ends' curvature sums add to " + format_number(curvature_1 + curvature_2) +
                      " 1/m; valid range is (0, inf) (two flat ends have no effective radius)");
@@ -145,22 +149,29 @@ void elliptic_stiffnesses(const LawCoefficients& k, ContactResults& r) {
 void mindlin_step(const LawCoefficients& k, double gap, const Eigen::Vector3d& du, double effective_mass,
                   double timestep, bool can_fail, bool energy_tracking, ContactResults& r, ContactEnergies& e) {
   const Eigen::Vector2d shear_increment = du.tail<2>();
+  mindlin_step<2>(k, gap, du.x(), shear_increment, du, effective_mass, timestep, can_fail, energy_tracking, r, e);
+}
+
+template <int N>
+void mindlin_step(const LawCoefficients& k, double gap, double normal_increment, const ShearVector<N>& shear_increment,
+                  const Eigen::Vector3d& du, double effective_mass, double timestep, bool can_fail,
+                  bool energy_tracking, BasicContactResults<N>& r, ContactEnergies& e) {
 
   // Dashpots (Eqs 19, 26) cost nothing when their ratio is zero.
   r.normal_dashpot_force = 0.0;
   if (k.normal_damping_ratio > 0.0) {
     r.normal_dashpot_force =
-        normal_dashpot_force_eq19(k.normal_damping_ratio, effective_mass, r.normal_stiffness, -du.x() / timestep);
+        normal_dashpot_force_eq19(k.normal_damping_ratio, effective_mass, r.normal_stiffness, -normal_increment / timestep);
     if ((k.dashpot_mode == 1 || k.dashpot_mode == 3) && r.hertz_force + r.normal_dashpot_force < 0.0)
       r.normal_dashpot_force = -r.hertz_force;
   }
-  const Eigen::Vector2d previous_shear = r.shear_force;
+  const ShearVector<N> previous_shear = r.shear_force;
   if (!can_fail) {
     // PFC's `model solve elastic`: the Mindlin spring without the Coulomb cap, nothing slips.
     r.shear_force -= r.shear_stiffness * shear_increment;  // Eq 20
     r.slipping = false;
   } else if (k.friction > 0.0) {
-    const ShearUpdate update = shear_force_eq23(r.shear_force, shear_increment, r.shear_stiffness, k.friction, r.hertz_force);
+    const BasicShearUpdate<N> update = shear_force_eq23<N>(r.shear_force, shear_increment, r.shear_stiffness, k.friction, r.hertz_force);
     r.shear_force = update.force;
     r.slipping = update.slipping;
   } else {
@@ -174,18 +185,18 @@ void mindlin_step(const LawCoefficients& k, double gap, const Eigen::Vector3d& d
   r.shear_dashpot_force.setZero();
   if (k.shear_damping_ratio > 0.0 && !(r.slipping && k.dashpot_mode >= 2))
     r.shear_dashpot_force =
-        shear_dashpot_force_eq26(k.shear_damping_ratio, effective_mass, r.shear_stiffness, shear_increment / timestep);
+        shear_dashpot_force_eq26<N>(k.shear_damping_ratio, effective_mass, r.shear_stiffness, shear_increment / timestep);
   const double tangent = hertz_tangent_stiffness(r.hertz_force, r.overlap);
   r.timestep_stiffness = {std::max(tangent, r.normal_stiffness) * k.normal_timestep_factor,
                           r.shear_stiffness * k.shear_timestep_factor};
 
   if (energy_tracking) {
-    e.strain = normal_strain_energy(r.hertz_force, r.overlap) + shear_strain_energy(r.shear_force, r.shear_stiffness);
-    e.dashpot -= r.normal_dashpot_force * du.x() + r.shear_dashpot_force.dot(shear_increment);
+    e.strain = normal_strain_energy(r.hertz_force, r.overlap) + shear_strain_energy<N>(r.shear_force, r.shear_stiffness);
+    e.dashpot -= r.normal_dashpot_force * normal_increment + r.shear_dashpot_force.dot(shear_increment);
     if (r.slipping && r.shear_stiffness > 0.0) {
       // Shear displacement not taken up elastically is slip; it dissipates the mean force times it.
-      const Eigen::Vector2d elastic_increment = -(r.shear_force - previous_shear) / r.shear_stiffness;
-      const Eigen::Vector2d slip_increment = shear_increment - elastic_increment;
+      const ShearVector<N> elastic_increment = -(r.shear_force - previous_shear) / r.shear_stiffness;
+      const ShearVector<N> slip_increment = shear_increment - elastic_increment;
       // Only dissipation accumulates (PFC clamps the increment the same way).
       e.slip -= std::min(0.0, 0.5 * (previous_shear + r.shear_force).dot(slip_increment));
     }
@@ -203,7 +214,8 @@ void mindlin_step(const LawCoefficients& k, double gap, const Eigen::Vector3d& d
   if (!std::isfinite(magnitude_sum)) check_results_finite(r, e, gap, du, k.reference_gap, timestep);
 }
 
-void reset_law_results(ContactResults& r, ContactEnergies* e) {
+template <int N>
+void reset_law_results(BasicContactResults<N>& r, ContactEnergies* e) {
   r.hertz_force = 0.0;
   r.normal_dashpot_force = 0.0;
   r.shear_force.setZero();
@@ -295,6 +307,86 @@ void update_one(const LawCoefficients& k, const BatchArrays& a, std::size_t i, d
   a.active[i] = 1;
 }
 
+// The fast kernel's contact: its state as the fast law holds it (global axes), and back.
+GlobalContactResults results_of(const FastContact& c) {
+  GlobalContactResults r;
+  r.overlap = c.overlap;
+  r.effective_radius = c.effective_radius;
+  r.hertz_force = c.hertz_force;
+  r.normal_dashpot_force = c.normal_dashpot_force;
+  r.normal_stiffness = c.normal_stiffness;
+  r.shear_stiffness = c.shear_stiffness;
+  r.shear_force = Eigen::Vector3d(c.shear_force[0], c.shear_force[1], c.shear_force[2]);
+  r.shear_dashpot_force = Eigen::Vector3d(c.shear_dashpot_force[0], c.shear_dashpot_force[1], c.shear_dashpot_force[2]);
+  r.slipping = c.slipping != 0;
+  r.timestep_stiffness = {c.timestep_stiffness[0], c.timestep_stiffness[1]};
+  return r;
+}
+
+void put_results(const GlobalContactResults& r, FastContact& c) {
+  c.overlap = r.overlap;
+  c.effective_radius = r.effective_radius;
+  c.hertz_force = r.hertz_force;
+  c.normal_dashpot_force = r.normal_dashpot_force;
+  c.normal_stiffness = r.normal_stiffness;
+  c.shear_stiffness = r.shear_stiffness;
+  for (int k = 0; k < 3; ++k) {
+    c.shear_force[k] = r.shear_force[k];
+    c.shear_dashpot_force[k] = r.shear_dashpot_force[k];
+  }
+  c.slipping = r.slipping ? 1 : 0;
+  c.timestep_stiffness[0] = r.timestep_stiffness.normal;
+  c.timestep_stiffness[1] = r.timestep_stiffness.shear;
+}
+
+void put_energies(const ContactEnergies& e, FastContact& c) {
+  c.strain_energy = e.strain;
+  c.slip_energy = e.slip;
+  c.dashpot_energy = e.dashpot;
+}
+
+// One contact of the fast law: update_one's steps in global axes. The increment splits into its
+// part along the normal (the local x) and its part in the contact plane (the local (s, t)).
+void update_one_global(const LawCoefficients& k, FastContact& c, double timestep, bool energy_tracking) {
+  const double gap = c.gap;
+  require("gap", gap, any_finite("m"));
+  const bool has_energies = c.has_energies != 0;
+  if (!(gap <= k.reference_gap)) {
+    if (c.active != 0) {
+      GlobalContactResults r = results_of(c);
+      ContactEnergies e{c.strain_energy, c.slip_energy, c.dashpot_energy};
+      reset_law_results(r, has_energies ? &e : nullptr);
+      put_results(r, c);
+      if (has_energies) put_energies(e, c);
+    }
+    c.active = 0;
+    return;
+  }
+  const Eigen::Vector3d du(c.increment[0], c.increment[1], c.increment[2]);
+  const double mass = c.effective_mass;
+  check_law_motion(k, du, mass, timestep);
+  const Eigen::Vector3d n(c.normal[0], c.normal[1], c.normal[2]);
+  const double normal_increment = n.dot(du);
+  const Eigen::Vector3d shear_increment = du - normal_increment * n;
+  GlobalContactResults r = results_of(c);
+  r.overlap = k.reference_gap - gap;
+  double curvature[2];
+  for (int end = 0; end < 2; ++end) {
+    const Eigen::Vector3d point(c.surface_point[end][0], c.surface_point[end][1], c.surface_point[end][2]);
+    curvature[end] =
+        end_curvature_sum(k.end[end], end, c.has_surface_point[end] != 0 ? &point : nullptr, c.host_curvature[end]);
+  }
+  circular_hertz(k, curvature[0], curvature[1], r);
+  ContactEnergies e = has_energies ? ContactEnergies{c.strain_energy, c.slip_energy, c.dashpot_energy} : ContactEnergies{};
+  mindlin_step<3>(k, gap, normal_increment, shear_increment, du, mass, timestep, true, energy_tracking, r, e);
+  put_results(r, c);
+  if (energy_tracking) {
+    put_energies(e, c);
+    c.has_energies = 1;
+  }
+  c.active = 1;
+}
+
 const HertzMorphModel& own_model(const ContactModelMechanical& model) {
   const auto* own = dynamic_cast<const HertzMorphModel*>(&model);
   if (own == nullptr)
@@ -352,11 +444,73 @@ class HertzMorphBatchLaw final : public BatchLaw {
       throw;
     }
   }
+
+  // The model's (s, t) shear vectors into global axes with its local axes, and back.
+  void load_global(const ContactModelMechanical& model, const LocalAxes& axes, FastContact& c) const override {
+    const HertzMorphModel& own = own_model(model);
+    const ContactResults& m = own.results_;
+    GlobalContactResults r;
+    r.overlap = m.overlap;
+    r.effective_radius = m.effective_radius;
+    r.hertz_force = m.hertz_force;
+    r.normal_dashpot_force = m.normal_dashpot_force;
+    r.normal_stiffness = m.normal_stiffness;
+    r.shear_stiffness = m.shear_stiffness;
+    r.shear_force = m.shear_force.x() * axes.shear_s + m.shear_force.y() * axes.shear_t;
+    r.shear_dashpot_force = m.shear_dashpot_force.x() * axes.shear_s + m.shear_dashpot_force.y() * axes.shear_t;
+    r.slipping = m.slipping;
+    r.timestep_stiffness = m.timestep_stiffness;
+    put_results(r, c);
+    c.has_energies = own.energies_ ? 1 : 0;
+    put_energies(own.energies_ ? *own.energies_ : ContactEnergies{}, c);
+  }
+
+  void store_global(const FastContact& c, const LocalAxes& axes, ContactModelMechanical& model) const override {
+    auto& own = const_cast<HertzMorphModel&>(own_model(model));
+    const GlobalContactResults r = results_of(c);
+    ContactResults& m = own.results_;
+    m.overlap = r.overlap;
+    m.effective_radius = r.effective_radius;
+    m.hertz_force = r.hertz_force;
+    m.normal_dashpot_force = r.normal_dashpot_force;
+    m.normal_stiffness = r.normal_stiffness;
+    m.shear_stiffness = r.shear_stiffness;
+    m.shear_force = {axes.shear_s.dot(r.shear_force), axes.shear_t.dot(r.shear_force)};
+    m.shear_dashpot_force = {axes.shear_s.dot(r.shear_dashpot_force), axes.shear_t.dot(r.shear_dashpot_force)};
+    m.slipping = r.slipping;
+    m.timestep_stiffness = r.timestep_stiffness;
+    if (c.has_energies != 0) {
+      if (!own.energies_) own.energies_ = std::make_unique<ContactEnergies>();
+      *own.energies_ = ContactEnergies{c.strain_energy, c.slip_energy, c.dashpot_energy};
+    } else {
+      own.energies_.reset();
+    }
+  }
+
+  void update_global(const LawCoefficients* sets, FastContact* contacts, std::size_t count, double timestep,
+                     bool energy_tracking, std::size_t* failed) const override {
+    std::size_t n = 0;
+    try {
+      for (; n < count; ++n) update_one_global(sets[contacts[n].coefficient_set], contacts[n], timestep, energy_tracking);
+    } catch (...) {
+      if (failed != nullptr) *failed = n;
+      throw;
+    }
+  }
 };
 
 const BatchLaw& hertzmorph_batch_law() {
   static const HertzMorphBatchLaw law;
   return law;
 }
+
+template void circular_hertz<2>(const LawCoefficients&, double, double, ContactResults&);
+template void circular_hertz<3>(const LawCoefficients&, double, double, GlobalContactResults&);
+template void mindlin_step<2>(const LawCoefficients&, double, double, const ShearVector<2>&, const Eigen::Vector3d&,
+                              double, double, bool, bool, ContactResults&, ContactEnergies&);
+template void mindlin_step<3>(const LawCoefficients&, double, double, const ShearVector<3>&, const Eigen::Vector3d&,
+                              double, double, bool, bool, GlobalContactResults&, ContactEnergies&);
+template void reset_law_results<2>(ContactResults&, ContactEnergies*);
+template void reset_law_results<3>(GlobalContactResults&, ContactEnergies*);
 
 }  // namespace hertzmorph::plugin

@@ -31,20 +31,25 @@ struct ModelProperties {
   ShapeParameters shape[2] = {{1.0, 1.0, 0.0}, {1.0, 1.0, 0.0}};  // D_e = 0: no shape
 };
 
-// The contact's results of the last step (read-only properties); shear_force is the history.
-struct ContactResults {
+// The contact's results of the last step (read-only properties); shear_force is the history. N = 2:
+// shear vectors in the contact's local axes (s, t), the model's and the batch law's; N = 3: in
+// global axes, in the contact plane, the fast law's (force_law.h, ShearVector).
+template <int N>
+struct BasicContactResults {
   double overlap = 0.0;
   double effective_radius = 0.0;  // R_m, Eq 13
   double hertz_force = 0.0;       // Eq 15
   double normal_dashpot_force = 0.0;
   double normal_stiffness = 0.0;  // Eq 18
   double shear_stiffness = 0.0;   // Eq 21
-  Eigen::Vector2d shear_force = Eigen::Vector2d::Zero();  // elastic, Eq 23: the history
-  Eigen::Vector2d shear_dashpot_force = Eigen::Vector2d::Zero();
+  ShearVector<N> shear_force = ShearVector<N>::Zero();  // elastic, Eq 23: the history
+  ShearVector<N> shear_dashpot_force = ShearVector<N>::Zero();
   bool slipping = false;
   double eccentricity_squared = -1.0;  // `elliptic`: the contact ellipse's e^2 (a warm start), else -1
   EffectiveStiffness timestep_stiffness;  // for the host's critical timestep, see force_law.h
 };
+using ContactResults = BasicContactResults<2>;
+using GlobalContactResults = BasicContactResults<3>;
 
 struct ContactEnergies {
   double strain = 0.0;   // instantaneous
@@ -71,7 +76,8 @@ void check_law_motion(const LawCoefficients& k, const Eigen::Vector3d& increment
 // Eqs 13, 15, 18 and 21 (conventions paper and hertz): R_m from the two ends' curvature sums, then
 // the Hertz force and both stiffnesses for r.overlap (set by the caller), from one square root
 // (force_law.h, circular_hertz_mindlin).
-void circular_hertz(const LawCoefficients& k, double curvature_sum_1, double curvature_sum_2, ContactResults& r);
+template <int N>
+void circular_hertz(const LawCoefficients& k, double curvature_sum_1, double curvature_sum_2, BasicContactResults<N>& r);
 
 // Eqs 18 and 21 for the `elliptic` convention, once r holds the overlap, R_m and the Hertz force.
 void elliptic_stiffnesses(const LawCoefficients& k, ContactResults& r);
@@ -79,13 +85,21 @@ void elliptic_stiffnesses(const LawCoefficients& k, ContactResults& r);
 // The rest of a step once r holds the overlap, R_m, the Hertz force and the stiffnesses (Eqs 19-26):
 // dashpots, the shear update from r's previous shear force, the timestep stiffness and, when
 // tracking, the energies e. Then the results' finiteness: throws InputError (naming the first
-// non-finite result) before anything is committed by the caller.
+// non-finite result) before anything is committed by the caller. `increment`: the relative
+// translation increment in local axes (normal, s, t).
 void mindlin_step(const LawCoefficients& k, double gap, const Eigen::Vector3d& increment, double effective_mass,
                   double timestep, bool can_fail, bool energy_tracking, ContactResults& r, ContactEnergies& e);
+// The same with the increment split: its normal part (n . du) and its shear part (in r's axes: local
+// (s, t) for N = 2, global for N = 3); `increment` (either axes) only for messages.
+template <int N>
+void mindlin_step(const LawCoefficients& k, double gap, double normal_increment, const ShearVector<N>& shear_increment,
+                  const Eigen::Vector3d& increment, double effective_mass, double timestep, bool can_fail,
+                  bool energy_tracking, BasicContactResults<N>& r, ContactEnergies& e);
 
 // resetForcesAndMoments: the forces, slip and timestep stiffness of a contact that stopped being
 // active (R_m and the stiffnesses keep their last values); the strain energy when there is storage.
-void reset_law_results(ContactResults& r, ContactEnergies* e);
+template <int N>
+void reset_law_results(BasicContactResults<N>& r, ContactEnergies* e);
 
 // The plugin's batch law (getBatchLaw).
 const BatchLaw& hertzmorph_batch_law();

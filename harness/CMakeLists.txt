@@ -29,6 +29,7 @@ add_library(harness_core STATIC
   engine/walls.cpp
   engine/batch_store.cpp
   engine/contact_table.cpp
+  engine/fast_kernel.cpp
   engine/scene.cpp
   engine/scene_clumps.cpp
   engine/timestep.cpp

@@ -61,6 +61,7 @@ int run_collide(const Paths& paths, const CollideOptions& o) {
   config.angle = o.angle;
   config.timestep = o.timestep;
   config.convention = *parse_convention(o.convention);
+  config.kernel = *engine::parse_kernel(o.kernel);
   config.material = load_material(paths);
   if (!o.material_a.empty()) config.material_a = io::load_material(o.material_a);
   if (!o.material_b.empty()) {
@@ -110,6 +111,7 @@ CLI::App* add_collide_command(CLI::App& app, CollideOptions& o, Paths& paths) {
   collide->add_option("--spin-a", o.spin_a, "angular velocity of a, X,Y,Z rad/s")->delimiter(',');
   collide->add_option("--spin-b", o.spin_b, "angular velocity of b, X,Y,Z rad/s")->delimiter(',');
   add_convention_option(collide, o.convention);
+  add_kernel_option(collide, o.kernel);
   collide->add_option("--material-a", o.material_a,
                       "body a's own material JSON (a mixed pair; missing keys take Table 1; default --material)");
   collide->add_option("--material-b", o.material_b, "body b's own material JSON (default --material)");

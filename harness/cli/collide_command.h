@@ -12,7 +12,7 @@ namespace hertzmorph::cli {
 
 struct CollideOptions {
   // The experiment's defaults (experiments/collide.h), the one place they are written.
-  std::string a = experiments::kCollideDefaultBody, b = experiments::kCollideDefaultBody, convention = "paper";
+  std::string a = experiments::kCollideDefaultBody, b = experiments::kCollideDefaultBody, convention = "paper", kernel = "batch";
   double speed = experiments::CollideConfig{}.speed, angle = experiments::CollideConfig{}.angle,
          timestep = experiments::CollideConfig{}.timestep;
   std::string vtu_directory, geometry = "exact", curvature = "ellipsoid";

@@ -31,9 +31,11 @@ void add_input_options(CLI::App* command, Paths& paths) {
 CLI::Option* add_kernel_option(CLI::App* command, std::string& kernel) {
   return command
       ->add_option("--kernel", kernel,
-                   "contact-law path: the plugin's batch law (where it has one) or PFC's per-contact calls; "
-                   "bit-identical results")
-      ->check(CLI::IsMember({"batch", "pfc"}))
+                   "contact-law kernel: fast (the plugin's fast law, shear history in global axes: the reference's "
+                   "physics to rounding), or a reference kernel, batch (the plugin's batch law) or pfc (PFC's "
+                   "per-contact calls), bit-identical to each other; one the plugin lacks falls back fast -> batch "
+                   "-> pfc; outputs name the kernel used")
+      ->check(CLI::IsMember({"batch", "fast", "pfc"}))
       ->capture_default_str();
 }
 

@@ -87,6 +87,7 @@ int run_validate(const Paths& paths, const ValidateOptions& o) {
   experiments::TwoParticleConfig base;
   base.material = load_material(paths);
   base.timestep = o.timestep;  // checked by the experiment
+  base.kernel = *engine::parse_kernel(o.kernel);
   const auto shapes = load_library(paths);
   const auto library = load_plugin(paths);
   const host::ModelPtr prototype = library->create_checked_instance();
@@ -147,6 +148,7 @@ CLI::App* add_validate_command(CLI::App& app, ValidateOptions& o, Paths& paths) 
   validate->add_option("--out", o.out_dir, "directory for validation.json and the PNG figures")->capture_default_str();
   validate->add_flag("--json", o.json, "print the report as JSON");
   validate->add_flag("--no-plots", o.no_plots, "skip the PNG figures");
+  add_kernel_option(validate, o.kernel);
   add_field_option(validate, twoparticle_flags(), experiments::twoparticle_config_fields(), "timestep", o.timestep,
                    "largest timestep")
       ->capture_default_str();

@@ -24,7 +24,7 @@ struct TwoParticleOptions {
 };
 
 struct ValidateOptions {
-  std::string out_dir = "validation";
+  std::string out_dir = "validation", kernel = "batch";
   double timestep = experiments::TwoParticleConfig{}.timestep;
   bool json = false, no_plots = false;
 };

@@ -86,23 +86,42 @@ ContactTable::ContactTable(const plugin::ContactModelMechanical& prototype, Conv
 ContactKernel ContactTable::kernel_for(const plugin::ContactModelMechanical& prototype, Convention convention,
                                        ContactKernel requested) {
   const plugin::BatchLaw* law = host::batch_law_of(prototype);
-  return requested == ContactKernel::batch && law != nullptr && law->supports(convention) ? ContactKernel::batch
-                                                                                          : ContactKernel::pfc;
+  if (requested == ContactKernel::pfc || law == nullptr || !law->supports(convention)) return ContactKernel::pfc;
+  return requested == ContactKernel::fast && law->version() >= plugin::kFastLawVersion ? ContactKernel::fast
+                                                                                     : ContactKernel::batch;
 }
 
 void ContactTable::select_kernel(ContactKernel kernel) {
   requested_ = kernel;
-  const plugin::BatchLaw* wanted = kernel_for(prototype_, convention_, kernel) == ContactKernel::batch
-                                        ? host::batch_law_of(prototype_)
-                                        : nullptr;
-  if (wanted == batch_) return;
+  const ContactKernel target = kernel_for(prototype_, convention_, kernel);
+  if (target == this->kernel()) return;
+  // The state back into the models (the fast kernel's in a frame of each contact's plane, which
+  // becomes the record's axes), then out of them into the new kernel's arrays.
   if (batch_ != nullptr)
     for (std::size_t i = 0; i < records_.size(); ++i) batch_store_model(i);
-  batch_ = wanted;
-  if (batch_ == nullptr) return;
-  store_.resize(records_.size());
+  if (fast_law_ != nullptr)
+    for (std::size_t i = 0; i < records_.size(); ++i) {
+      ContactRecord& c = records_[i];
+      fast_store_model(i);
+      c.local_force = local_force(c);
+      c.axes = axes(c);
+    }
+  batch_ = fast_law_ = nullptr;
+  fast_.clear();
+  if (target == ContactKernel::pfc) return;
+  const plugin::BatchLaw* law = host::batch_law_of(prototype_);
+  if (target == ContactKernel::batch) {
+    batch_ = law;
+    store_.resize(records_.size());
+  } else {
+    fast_law_ = law;
+    fast_.resize(records_.size());
+  }
   for (std::size_t i = 0; i < records_.size(); ++i) {
-    batch_load_model(i);
+    if (batch_ != nullptr)
+      batch_load_model(i);
+    else
+      fast_load_model(i);
     records_[i].needs_validate = true;  // its coefficient set, at its next update
   }
 }
@@ -150,6 +169,10 @@ ContactRecord& ContactTable::create(std::uint64_t key, std::uint32_t a, std::uin
     store_.resize(records_.size());
     batch_load_model(records_.size() - 1);
   }
+  if (fast_law_ != nullptr) {
+    fast_.emplace_back();
+    fast_load_model(records_.size() - 1);
+  }
   return records_.back();
 }
 
@@ -157,6 +180,10 @@ void ContactTable::update_staged(double dt, bool energy_tracking, std::uint64_t 
   prepare_staged();
   const std::size_t count = staged_list_.size();
   contact_updates_ += count;
+  if (fast_law_ != nullptr) {  // one pass per contact (engine/fast_kernel.cpp)
+    parallel_for(count, threads, [&](std::size_t n) { update_fast(staged_list_[n], dt, energy_tracking, step); });
+    return;
+  }
   if (batch_ == nullptr) {
     parallel_for(count, threads, [&](std::size_t n) {
       const std::uint32_t i = staged_list_[n];
@@ -193,6 +220,10 @@ void ContactTable::prepare_staged() {
     if (batch_ != nullptr && c.needs_validate) {
       // The batch path's validate: the coefficients of the model's properties, shared by equal sets.
       store_.coefficient_set()[i] = store_.intern(batch_->coefficients(host::unchecked(*c.model)));
+      c.needs_validate = false;
+    }
+    if (fast_law_ != nullptr && c.needs_validate) {  // the same, for the fast kernel
+      fast_[i].coefficient_set = store_.intern(fast_law_->coefficients(host::unchecked(*c.model)));
       c.needs_validate = false;
     }
   }
@@ -299,10 +330,33 @@ void ContactTable::batch_load_model(std::size_t i) {
 
 const plugin::ContactModelMechanical& ContactTable::model(const ContactRecord& c) const {
   if (batch_ != nullptr) batch_store_model(index(c));
+  if (fast_law_ != nullptr) fast_store_model(index(c));
   return *c.model;
 }
 
+plugin::LocalAxes ContactTable::axes(const ContactRecord& c) const {
+  return fast_law_ != nullptr ? host::plane_axes(c.axes.normal) : c.axes;
+}
+
+Eigen::Vector3d ContactTable::local_force(const ContactRecord& c) const {
+  return fast_law_ != nullptr ? axes(c).to_local(c.force) : c.local_force;
+}
+
+Eigen::Vector3d ContactTable::fast_shear_force(const ContactRecord& c) const {
+  const plugin::FastContact& f = fast_.at(index(c));
+  return {f.shear_force[0], f.shear_force[1], f.shear_force[2]};
+}
+
+void ContactTable::set_fast_shear_force(const ContactRecord& c, const Eigen::Vector3d& shear_force) {
+  plugin::FastContact& f = fast_.at(index(c));
+  for (int k = 0; k < 3; ++k) f.shear_force[k] = shear_force[k];
+}
+
 plugin::EffectiveStiffness ContactTable::timestep_stiffness(const ContactRecord& c) const {
+  if (fast_law_ != nullptr) {
+    const plugin::FastContact& f = fast_[index(c)];
+    return {f.timestep_stiffness[0], f.timestep_stiffness[1]};
+  }
   if (batch_ == nullptr) return c.model->getEffectiveTranslationalStiffness();
   const std::size_t i = index(c);
   return {store_.arrays().timestep_stiffness[2 * i], store_.arrays().timestep_stiffness[2 * i + 1]};
@@ -310,6 +364,12 @@ plugin::EffectiveStiffness ContactTable::timestep_stiffness(const ContactRecord&
 
 // A contact leaves (deleted, or its model handed over): its accumulated energies are kept.
 void ContactTable::retire(ContactRecord& c) {
+  if (fast_law_ != nullptr) {  // the fast kernel's hand-over keeps a contact's energies (fast_replace_axes)
+    const plugin::FastContact& f = fast_[index(c)];
+    if (energy_index_.dashpot != 0 && f.has_energies != 0) retired_dashpot_energy_ += f.dashpot_energy;
+    if (energy_index_.slip != 0 && f.has_energies != 0) retired_slip_energy_ += f.slip_energy;
+    return;
+  }
   if (batch_ != nullptr && !c.axes_replaced) {  // the arrays hold its energies (a hand-over: its model)
     const plugin::BatchArrays& a = store_.arrays();
     const std::size_t i = index(c);
@@ -327,6 +387,7 @@ void ContactTable::retire(ContactRecord& c) {
 // energies (propagateStateInformation adds them to the new model and zeroes the old one's); the old
 // model is then freed. The new model is validated before its first law call.
 void ContactTable::replace_axes(ContactRecord& c, const Eigen::Vector3d& normal) {
+  if (fast_law_ != nullptr) return fast_replace_axes(c, normal);
   if (batch_ != nullptr) batch_store_model(index(c));  // the hand-over works on the models
   host::ModelPtr fresh = host::make_contact_model(*c.model);
   const plugin::LocalAxes fresh_axes = host::initial_axes(normal);
@@ -356,6 +417,7 @@ void ContactTable::remove_stale(std::uint64_t pass, std::vector<std::int32_t>& p
       records_[i] = std::move(records_.back());
       staged_[i] = staged_.back();
       if (batch_ != nullptr) store_.move(records_.size() - 1, i);
+      if (fast_law_ != nullptr) fast_[i] = fast_.back();
       const ContactRecord& moved = records_[i];
       lookup_.assign(key_of(moved), i);
       if (moved.pair_slot >= 0) pair_contact[moved.pair_slot] = static_cast<std::int32_t>(i);
@@ -364,6 +426,7 @@ void ContactTable::remove_stale(std::uint64_t pass, std::vector<std::int32_t>& p
     records_.pop_back();
     staged_.pop_back();
     if (batch_ != nullptr) store_.resize(records_.size());
+    if (fast_law_ != nullptr) fast_.pop_back();
   }
 }
 
@@ -374,22 +437,23 @@ void ContactTable::begin_cycles() {
 void ContactTable::set_body_friction(double friction) {
   for (ContactRecord& c : records_)
     // PFC validates again where setProperty asks; the batch path's coefficients follow every change.
-    if (c.wall < 0 && (c.model->setProperty(index_.friction, friction) || batch_ != nullptr)) c.needs_validate = true;
+    if (c.wall < 0 && (c.model->setProperty(index_.friction, friction) || batch_ != nullptr || fast_law_ != nullptr))
+      c.needs_validate = true;
 }
 
 void ContactTable::rebuild_lookup() {
   lookup_.clear();
   staged_.assign(records_.size(), ContactGeometry{});
   if (batch_ != nullptr) store_.resize(records_.size());
+  if (fast_law_ != nullptr) fast_.assign(records_.size(), plugin::FastContact{});
   for (std::size_t i = 0; i < records_.size(); ++i) {
     records_[i].pair_slot = -1;
     records_[i].wall_slot = -1;
     records_[i].staged = false;
     lookup_.assign(key_of(records_[i]), i);
-    if (batch_ != nullptr) {
-      batch_load_model(i);
-      records_[i].needs_validate = true;  // its coefficient set, at its next update
-    }
+    if (batch_ != nullptr) batch_load_model(i);
+    if (fast_law_ != nullptr) fast_load_model(i);
+    if (batch_ != nullptr || fast_law_ != nullptr) records_[i].needs_validate = true;  // its coefficient set
   }
 }
 
@@ -397,12 +461,20 @@ void ContactTable::clear() {
   records_.clear();
   staged_.clear();
   store_.resize(0);
+  fast_.clear();
   lookup_.clear();
 }
 
 // The sum over the contacts of one energy, after `sum` (the retired contacts' part), in contact order.
 double ContactTable::energy_sum(double sum, unsigned energy, const double* batch_energy) const {
   if (energy == 0) return sum;
+  if (fast_law_ != nullptr) {
+    const double plugin::FastContact::*member = energy == energy_index_.strain  ? &plugin::FastContact::strain_energy
+                                                : energy == energy_index_.slip ? &plugin::FastContact::slip_energy
+                                                                                : &plugin::FastContact::dashpot_energy;
+    for (const plugin::FastContact& f : fast_) sum += f.has_energies != 0 ? f.*member : 0.0;
+    return sum;
+  }
   if (batch_ == nullptr) {
     for (const ContactRecord& c : records_) sum += c.model->getEnergy(energy);
     return sum;
@@ -424,6 +496,7 @@ double ContactTable::strain_energy() const {
 
 double ContactTable::effective_radius(const ContactRecord& c) const {
   if (index_.effective_radius == 0) return 0.0;
+  if (fast_law_ != nullptr) return fast_[index(c)].effective_radius;
   if (batch_ != nullptr) return store_.arrays().effective_radius[index(c)];
   const plugin::PropertyValue value = c.model->getProperty(index_.effective_radius);
   const auto* r = std::get_if<double>(&value);

@@ -41,6 +41,8 @@ struct alignas(64) ContactRecord {
   std::int32_t pair_slot = -1;  // exact body pairs: its index in the broad phase's pair list, else -1
   std::int32_t wall_slot = -1;  // exact body-wall contacts: its slot in the scene's wall-contact map, else -1
   host::ModelPtr model;
+  // The local axes. Under the fast kernel only `normal` is kept (the last update's); its shear axes
+  // are not carried, ContactTable::axes gives a frame of the plane.
   plugin::LocalAxes axes;
   double lambda = 0.5;  // Perram-Wertheim warm start
   // This step's geometry once staged (ContactTable::staging), else its last update's.
@@ -57,7 +59,8 @@ struct alignas(64) ContactRecord {
   Eigen::Vector3d force = Eigen::Vector3d::Zero();     // N, on end 2
   Eigen::Vector3d moment_1 = Eigen::Vector3d::Zero();  // N m, the model's moments beyond the force's lever arm
   Eigen::Vector3d moment_2 = Eigen::Vector3d::Zero();
-  Eigen::Vector3d local_force = Eigen::Vector3d::Zero();  // N, the same in local axes (normal, s, t)
+  Eigen::Vector3d local_force = Eigen::Vector3d::Zero();  // N, the same in local axes (normal, s, t);
+                                                          // not kept by the fast kernel: ContactTable::local_force
   double dashpot = 0.0;           // N, the normal dashpot force (wall contacts: the servo leaves it out)
   double normal_stiffness = 0.0;  // N/m, the timestep stiffness (wall contacts: the servo's gain)
 };
@@ -129,10 +132,12 @@ static_assert(sizeof(ContactGeometry) == 192, "ContactGeometry: three cache line
 
 class ContactTable {
  public:
-  // `kernel`: the path wanted; kernel() says the one used (batch only where the plugin has one).
+  // `kernel`: the path wanted; kernel() says the one used (batch and fast only where the plugin has them).
   ContactTable(const plugin::ContactModelMechanical& prototype, Convention convention,
                ContactKernel kernel = ContactKernel::batch);
-  ContactKernel kernel() const { return batch_ != nullptr ? ContactKernel::batch : ContactKernel::pfc; }
+  ContactKernel kernel() const {
+    return fast_law_ != nullptr ? ContactKernel::fast : batch_ != nullptr ? ContactKernel::batch : ContactKernel::pfc;
+  }
   ContactKernel requested_kernel() const { return requested_; }
   // Changes the path between updates: the state moves from the models into the arrays or back.
   void select_kernel(ContactKernel kernel);
@@ -203,6 +208,14 @@ class ContactTable {
   std::uint64_t axes_replacements() const { return axes_replacements_; }
   std::uint64_t contact_updates() const { return contact_updates_; }  // staged contacts updated so far
   void set_axes_replacements(std::uint64_t count) { axes_replacements_ = count; }
+  // c's local axes: its record's, or under the fast kernel a frame of its contact plane (fast_axes).
+  plugin::LocalAxes axes(const ContactRecord& c) const;
+  // c's force on end 2 in axes(c) (normal, s, t).
+  Eigen::Vector3d local_force(const ContactRecord& c) const;
+  // The fast kernel's exact state of contact c that its model's archive rounds (the shear history,
+  // global axes), for a checkpoint, and back after rebuild_lookup (a restore). Fast kernel only.
+  Eigen::Vector3d fast_shear_force(const ContactRecord& c) const;
+  void set_fast_shear_force(const ContactRecord& c, const Eigen::Vector3d& shear_force);
   // c's R_m (Eq 13; 0 if the model has no such property) and timestep stiffness, as of its last update.
   double effective_radius(const ContactRecord& c) const;
   plugin::EffectiveStiffness timestep_stiffness(const ContactRecord& c) const;
@@ -241,6 +254,12 @@ class ContactTable {
   void read_batch_results(std::size_t i, std::uint64_t step);
   void batch_store_model(std::size_t i) const;  // arrays -> model
   void batch_load_model(std::size_t i);         // model -> arrays
+  // The fast kernel's parts (engine/fast_kernel.cpp): contact i's whole update; its state into its
+  // model (in axes(c)) and back (in the record's axes); its hand-over of axes.
+  void update_fast(std::size_t i, double dt, bool energy_tracking, std::uint64_t step);
+  void fast_store_model(std::size_t i) const;
+  void fast_load_model(std::size_t i);
+  void fast_replace_axes(ContactRecord& c, const Eigen::Vector3d& normal);
   const plugin::ContactModelMechanical& prototype_;
   Convention convention_;
   PropertyIndices index_{};
@@ -251,6 +270,10 @@ class ContactTable {
   std::vector<std::uint32_t> staged_list_;    // the staged records of this update, in order
   ContactKernel requested_ = ContactKernel::batch;
   const plugin::BatchLaw* batch_ = nullptr;   // the plugin's batch law when the batch path runs
+  const plugin::BatchLaw* fast_law_ = nullptr;  // the plugin's batch law (version 3) when the fast kernel runs
+  // The fast kernel's state, one per record (records' order) while it runs. Invariant: a record's
+  // axes.normal is its fast contact's last normal; its shear_force lies in that plane.
+  std::vector<plugin::FastContact> fast_;
   mutable BatchStore store_;                  // the batch path's state (mutable: model() stores into models)
   KeyIndex lookup_;
   double retired_dashpot_energy_ = 0.0, retired_slip_energy_ = 0.0;

@@ -68,8 +68,9 @@ double Scene::critical_timestep() const {
     const Eigen::Vector3d arm = c.contact_point - centre;
     normal[i] += k.normal;
     shear[i] += k.shear;
-    normal_factor[i] = std::max(normal_factor[i], factor(i, arm, c.axes.normal));
-    shear_factor[i] = std::max({shear_factor[i], factor(i, arm, c.axes.shear_s), factor(i, arm, c.axes.shear_t)});
+    const plugin::LocalAxes axes = table_.axes(c);  // the fast kernel's: a frame of the plane
+    normal_factor[i] = std::max(normal_factor[i], factor(i, arm, axes.normal));
+    shear_factor[i] = std::max({shear_factor[i], factor(i, arm, axes.shear_s), factor(i, arm, axes.shear_t)});
   };
   for (const ContactRecord& c : table_.records()) {
     if (!c.active) continue;

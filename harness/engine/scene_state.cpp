@@ -140,7 +140,7 @@ void Scene::contact_samples(std::vector<ContactSample>& samples) const {
     s.wall = c.wall;
     s.normal = c.axes.normal;
     s.point = c.contact_point;
-    s.force = c.axes.to_global(c.local_force);
+    s.force = c.force;
     s.normal_force = s.force.dot(s.normal);
     s.shear_force = (s.force - s.normal_force * s.normal).norm();
     s.overlap = -c.gap;
@@ -208,21 +208,27 @@ Json Scene::save_state() const {
                  {"elastic_force", vec(wall.elastic_force)},
                  {"normal_stiffness", wall.normal_stiffness}});
 
+  // The fast kernel's contacts carry no local axes: they are saved in a frame of their plane, and
+  // their exact shear history and force (global axes) beside, which the frame would round.
+  const bool fast = table_.kernel() == ContactKernel::fast;
   Json c = Json::array();
-  for (const ContactRecord& r : table_.records())
+  for (const ContactRecord& r : table_.records()) {
+    const plugin::LocalAxes axes = table_.axes(r);
     c.push_back({{"a", r.a},
                  {"b", r.b},
                  {"wall", r.wall},
                  {"pebble_a", r.pebble_a},
                  {"pebble_b", r.pebble_b},
-                 {"axes", Json::array({vec(r.axes.normal), vec(r.axes.shear_s), vec(r.axes.shear_t)})},
+                 {"axes", Json::array({vec(axes.normal), vec(axes.shear_s), vec(axes.shear_t)})},
                  {"lambda", r.lambda},
                  {"gap", r.gap},
                  {"contact_point", vec(r.contact_point)},
-                 {"local_force", vec(r.local_force)},
+                 {"local_force", vec(table_.local_force(r))},
                  {"active", r.active},
                  {"seen", r.seen},
                  {"model", table_.model(r).archive()}});
+    if (fast) c.back()["fast"] = {{"shear_force", vec(table_.fast_shear_force(r))}, {"force", vec(r.force)}};
+  }
 
   Json materials = Json::array();
   for (const Material& material : materials_) materials.push_back(material_json(material));
@@ -247,6 +253,8 @@ Json Scene::save_state() const {
           {"bodies", b},
           {"walls", w},
           {"contacts", c}};
+  // Only under the fast kernel: a reference kernel's state is what it was (old checkpoints restore as now).
+  if (fast) state["kernel"] = {{"name", kernel_name(ContactKernel::fast)}, {"version", kFastKernelVersion}};
   // Only with a cell: a scene without one saves what it saved before (old checkpoints restore as now).
   if (cell) state["cell"] = {{"lengths", vec(cell->lengths)}, {"strain_rate", vec(cell->strain_rate)}};
   return state;
@@ -295,6 +303,28 @@ void Scene::restore_state(const Json& state) {
     restored_settings.overlap_limit = real(s.at("overlap_limit"), "settings.overlap_limit", positive());
     restored_settings.pebble_curvature = boolean(s.at("pebble_curvature"), "settings.pebble_curvature");
     restored_settings.kernel = settings.kernel;  // the host's choice of path, not part of the state
+    // A state continues only on the trajectories it was written on: the fast kernel's under it (of
+    // its version), the reference kernels' (pfc, batch: the same bits) under either of them.
+    const ContactKernel running = ContactTable::kernel_for(table_.prototype(), convention_, settings.kernel);
+    std::string written = "pfc or batch";
+    if (state.contains("kernel")) {
+      const Json& k = state.at("kernel");
+      if (!k.is_object()) throw InputError(std::string(kWhere) + "kernel must be a JSON object, got " + got(k));
+      const std::string name = text(k.at("name"), "kernel.name");
+      if (name != kernel_name(ContactKernel::fast))
+        throw InputError(fmt::format("{}kernel.name = '{}' is unknown; valid value is fast (absent: pfc or batch)",
+                                     kWhere, name));
+      const int version = integer<int>(k.at("version"), "kernel.version", 1, 1000000);
+      if (version != kFastKernelVersion)
+        throw InputError(fmt::format("{}written by the fast kernel version {}; this build's fast kernel is version {} "
+                                     "(a state continues only on the trajectories it was written on)",
+                                     kWhere, version, kFastKernelVersion));
+      written = "fast";
+    }
+    if ((written == "fast") != (running == ContactKernel::fast))
+      throw InputError(fmt::format("{}written under kernel {}, and this run's kernel is {}: a state continues only "
+                                   "under the kernel it was written with (kernel {})",
+                                   kWhere, written, kernel_name(running), written));
 
     const Json& b = state.at("bodies");
     if (!b.is_object()) throw InputError(std::string(kWhere) + "bodies must be a JSON object, got " + got(b));
@@ -437,6 +467,7 @@ void Scene::restore_state(const Json& state) {
                                                : fmt::format("pebbles 0 to {}", high)));
       return value;
     };
+    std::vector<Eigen::Vector3d> fast_history;  // per contact, under the fast kernel
     for (std::size_t k = 0; k < contact_list.size(); ++k) {
       const Json& c = contact_list[k];
       if (!c.is_object()) throw InputError(fmt::format("{}contacts[{}] must be a JSON object, got {}", kWhere, k, got(c)));
@@ -482,6 +513,11 @@ void Scene::restore_state(const Json& state) {
                           ? vector3(c.at("local_force"), "contacts[].local_force", any_finite("N"), k)
                           : r.model->getForce();
       r.force = r.axes.to_global(r.local_force);
+      if (written == "fast") {  // the exact history and force, which the frame above rounds
+        const Json& f = c.at("fast");
+        fast_history.push_back(vector3(f.at("shear_force"), "contacts[].fast.shear_force", any_finite("N"), k));
+        r.force = vector3(f.at("force"), "contacts[].fast.force", any_finite("N"), k);
+      }
       restored_contacts.push_back(std::move(r));
     }
 
@@ -503,6 +539,8 @@ void Scene::restore_state(const Json& state) {
     bodies = std::move(restored);
     walls = std::move(restored_walls);
     cell = restored_cell;
+    table_.clear();
+    table_.select_kernel(settings.kernel);
     table_.records() = std::move(restored_contacts);
     time_ = time;
     steps_ = steps;
@@ -512,10 +550,12 @@ void Scene::restore_state(const Json& state) {
     contact_force_sum_ = contact_force_sum;
     free_bodies_ = free_bodies;
     forced_contacts_ = forced_contacts;
+    rebuild_lookup();
+    for (std::size_t k = 0; k < fast_history.size(); ++k)
+      table_.set_fast_shear_force(table_.records()[k], fast_history[k]);
   } catch (const Json::exception& e) {  // a missing key
     throw InputError(fmt::format("{}malformed ({})", kWhere, e.what()));
   }
-  rebuild_lookup();
 }
 
 }  // namespace hertzmorph::engine

@@ -67,6 +67,7 @@ CollideResult run_collide(const plugin::ContactModelMechanical& prototype, const
   result.config = config;
   engine::Scene scene(prototype, config.material, config.convention);
   scene.settings.energy_tracking = config.energy_tracking;
+  scene.settings.kernel = config.kernel;
   engine::Bodies& bodies = scene.bodies;
   // Each body's material: its own (a scene material of its own) or the run's (the scene's, index 0).
   const Material material_a = config.material_a.value_or(config.material);
@@ -189,7 +190,7 @@ CollideResult run_collide(const plugin::ContactModelMechanical& prototype, const
         result.contact_normal = c.axes.normal;  // from end 1 (B or the wall) to end 2 (A)
       }
       result.max_overlap = std::max(result.max_overlap, -c.gap);
-      normal_force += c.local_force.x();
+      normal_force += scene.contact_table().local_force(c).x();
     }
     result.max_normal_force = std::max(result.max_normal_force, normal_force);
     if (touching) last_contact = scene.time();
@@ -233,6 +234,7 @@ CollideResult run_collide(const plugin::ContactModelMechanical& prototype, const
   result.energy_slip = scene.slip_energy();
   result.momentum_final = total_momentum(bodies);
   result.angular_momentum_final = total_angular_momentum(bodies);
+  result.kernel = scene.kernel();
   return result;
 }
 
@@ -268,6 +270,8 @@ nlohmann::ordered_json collide_json(const CollideResult& r) {
   out["material"] = material_json(c.material);
   out["material_a"] = material_json(c.material_a.value_or(c.material));
   out["material_b"] = material_json(c.material_b.value_or(c.material));
+  out["kernel"] = engine::kernel_name(r.kernel);
+  out["kernel_version"] = engine::kernel_version(r.kernel);
   out["hertzmorph_version"] = kVersion;
   out["hertzmorph_revision"] = kRevision;
   return out;

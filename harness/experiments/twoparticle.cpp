@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 
@@ -214,6 +215,15 @@ TwoParticleResult run_twoparticle(const plugin::ContactModelMechanical& prototyp
     double pebble_lower = 0.0, pebble_upper = 0.0;  // pebble radii (clumps)
   };
   const bool shapes_in_model = !(clump && config.pebble_curvature);
+  // The frames the results are reported in: each contact's local axes. The fast kernel carries none,
+  // so here each contact's are carried as the reference kernels carry them (from its first normal,
+  // transported with it, replaced past the table's hand-over angle; no spin here, so no twist).
+  result.kernel = table.kernel();
+  const bool carry_frames = result.kernel == engine::ContactKernel::fast;
+  std::map<std::uint64_t, plugin::LocalAxes> frames;
+  auto frame_of = [&](const engine::ContactRecord& c) -> const plugin::LocalAxes& {
+    return carry_frames ? frames.at(engine::key_of(c)) : c.axes;
+  };
 
   // Detect: the contact of a pebble pair (or the exact pair) staged for this step's update.
   auto advance = [&](int pebble_lower, int pebble_upper, const PairGeometry& g, const Eigen::Vector3d& relative_velocity) {
@@ -230,6 +240,12 @@ TwoParticleResult run_twoparticle(const plugin::ContactModelMechanical& prototyp
       if (shapes_in_model) p.shape_1 = p.shape_2 = &config.shape;
       c = &table.create(key, 0, 1, -1, pebble_lower, pebble_upper, p, g.normal);
       ++result.contacts_created;
+      if (carry_frames) frames[key] = host::initial_axes(g.normal);
+    } else if (carry_frames) {
+      plugin::LocalAxes& frame = frames.at(key);
+      frame = c->active && frame.normal.dot(g.normal) < engine::ContactTable::kAxesReplacementCosine
+                  ? host::initial_axes(g.normal)
+                  : host::transport_axes(frame, g.normal);
     }
     if (g.gap < detection_margin) c->seen = pass;  // else it is deleted at the end of the step
     engine::ContactGeometry staged;
@@ -266,7 +282,7 @@ TwoParticleResult run_twoparticle(const plugin::ContactModelMechanical& prototyp
     for (const engine::ContactRecord* c : by_key()) {
       if (!c->active) continue;
       const plugin::ContactModelMechanical& m = table.model(*c);
-      const plugin::LocalAxes& local = c->axes;
+      const plugin::LocalAxes local = table.axes(*c);  // the axes of the model's shear components
       const double hertz = get_number(m, "hertz_force");
       t.hertz += hertz;
       t.normal_dashpot += get_number(m, "normal_dashpot_force");
@@ -326,8 +342,8 @@ TwoParticleResult run_twoparticle(const plugin::ContactModelMechanical& prototyp
     if (config.record_history && !table.records().empty()) {
       const Totals t = totals();
       const engine::ContactRecord& first = *by_key().front();
-      const Eigen::Vector3d& s_axis = first.axes.shear_s;
-      const Eigen::Vector3d& t_axis = first.axes.shear_t;
+      const Eigen::Vector3d& s_axis = frame_of(first).shear_s;
+      const Eigen::Vector3d& t_axis = frame_of(first).shear_t;
       result.history.push_back({time, stage, upper.position.x(), upper.position.z(),
                                 smallest_gap, t.effective_radius,
                                 t.hertz, t.normal_dashpot, t.shear.dot(s_axis), t.shear.dot(t_axis),
@@ -474,6 +490,8 @@ nlohmann::ordered_json summary_json(const TwoParticleResult& r) {
         {"shear_steps", r.shear_steps},
         {"initial_gap", c.initial_gap},
         {"contacts_created", r.contacts_created},
+        {"kernel", engine::kernel_name(r.kernel)},
+        {"kernel_version", engine::kernel_version(r.kernel)},
         {"hertzmorph_version", kVersion}, {"hertzmorph_revision", kRevision}}}};
 }
 

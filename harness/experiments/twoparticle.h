@@ -93,6 +93,7 @@ struct TwoParticleResult {
   double mass = 0.0;                 // kg, each body
   double wadell_sphericity = 0.0;
   double timestep = 0.0;             // s, actually used
+  engine::ContactKernel kernel = engine::ContactKernel::batch;  // the kernel that ran (the plugin may lack the one asked)
   int normal_steps = 0, shear_steps = 0;
   double overlap_measured = 0.0;     // m, narrow-phase overlap at the end of the approach
   double effective_radius_dem = 0.0;     // m, R_m from the plugin at the end of the approach

@@ -79,7 +79,9 @@ nlohmann::ordered_json validation_json(const ValidationReport& report, const Two
     }
     curves[convention_name(convention)] = {{"against_aspect_ratio", by_shape}, {"against_equivalent_diameter", by_size}};
   }
+  const engine::ContactKernel kernel = report.cases.empty() ? base.kernel : report.cases.front().kernel;
   return nlohmann::ordered_json{{"hertzmorph_version", kVersion}, {"hertzmorph_revision", kRevision},
+                        {"kernel", engine::kernel_name(kernel)}, {"kernel_version", engine::kernel_version(kernel)},
                         {"cases", cases},
                         {"max_rel_error", report.max_rel_error},
                         {"tolerance", 0.05},

@@ -247,15 +247,19 @@ void write_contacts_vtu(const std::string& path, const engine::Scene& scene, dou
 
   // The force on end 2 in local axes (normal, shear_s, shear_t).
   std::vector<Eigen::Vector3d> local(n);
-  for (std::size_t i = 0; i < n; ++i) local[i] = active[i]->local_force;
+  std::vector<plugin::LocalAxes> axes(n);  // the fast kernel's: a frame of each contact's plane
+  for (std::size_t i = 0; i < n; ++i) {
+    local[i] = scene.contact_table().local_force(*active[i]);
+    axes[i] = scene.contact_table().axes(*active[i]);
+  }
 
   w.put("      <CellData Vectors=\"force\" Scalars=\"normal_force\" Normals=\"normal\">\n");
-  w.vectors("normal", n, [&](std::size_t i) { return active[i]->axes.normal; });
+  w.vectors("normal", n, [&](std::size_t i) { return axes[i].normal; });
   w.scalars("normal_force", n, [&](std::size_t i) { return local[i].x(); });
   w.vectors("shear_force", n, [&](std::size_t i) {
-    return Eigen::Vector3d(local[i].y() * active[i]->axes.shear_s + local[i].z() * active[i]->axes.shear_t);
+    return Eigen::Vector3d(local[i].y() * axes[i].shear_s + local[i].z() * axes[i].shear_t);
   });
-  w.vectors("force", n, [&](std::size_t i) { return active[i]->axes.to_global(local[i]); });
+  w.vectors("force", n, [&](std::size_t i) { return axes[i].to_global(local[i]); });
   w.scalars("overlap", n, [&](std::size_t i) { return -active[i]->gap; });
   w.vectors("contact_point", n, [&](std::size_t i) { return active[i]->contact_point; });
   w.integers("body_1", n, [&](std::size_t i) { return active[i]->wall >= 0 ? -1 : static_cast<std::int64_t>(active[i]->a); });

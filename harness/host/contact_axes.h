@@ -19,6 +19,16 @@ inline plugin::LocalAxes initial_axes(const Eigen::Vector3d& normal) {
   return axes;
 }
 
+// A frame of the plane normal to a unit `normal` (kept as given): the fast kernel's axes for a
+// model's archive (it carries no shear axes).
+inline plugin::LocalAxes plane_axes(const Eigen::Vector3d& normal) {
+  plugin::LocalAxes axes;
+  axes.normal = normal;
+  axes.shear_s = normal.unitOrthogonal();
+  axes.shear_t = normal.cross(axes.shear_s);
+  return axes;
+}
+
 // The previous axes carried to a new normal by the minimal rotation between the normals.
 inline plugin::LocalAxes transport_axes(const plugin::LocalAxes& previous, const Eigen::Vector3d& new_normal) {
   const Eigen::Vector3d n = new_normal.normalized();

@@ -434,7 +434,8 @@ PluginLibrary::PluginLibrary(const std::string& given) : path_(absolute_path(giv
             find_symbol(handle_, plugin::kGetBatchLawSymbol))) {
       try {
         const plugin::BatchLaw* law = get_batch();
-        if (law != nullptr && law->version() == plugin::kBatchLawVersion) batch_law_ = law;
+        if (law != nullptr && law->version() >= plugin::kBatchLawOldestVersion && law->version() <= plugin::kBatchLawVersion)
+          batch_law_ = law;
       } catch (...) {
         throw PluginError("contact-model plugin " + path + ": getBatchLaw() threw");
       }

@@ -9,10 +9,12 @@
 // any of those, and read from it (load) after (creation, restore, hand-over). Both paths call the
 // same functions of the plugin for the law, so they give bit-identical results.
 //
-// Version 2 (version 1 lacked LawCoefficients::shear_stiffness_overlap_prefactor; a host runs the
-// per-contact path for a plugin of another version). Scope: models without contact moments (the
-// host sets them to zero), whose state is the results below plus three energies (strain, slip,
-// dashpot).
+// Version 3 adds the fast kernel's law (update_global, load_global, store_global): the same law on
+// contacts laid out one after another (FastContact), their shear history in global axes. Version 2
+// (without it) still runs the `batch` kernel; version 1 lacked
+// LawCoefficients::shear_stiffness_overlap_prefactor; a host runs the per-contact path for a plugin
+// of any other version. Scope: models without contact moments (the host sets them to zero), whose
+// state is the results below plus three energies (strain, slip, dashpot).
 #pragma once
 
 #include <cstddef>
@@ -24,7 +26,9 @@
 
 namespace hertzmorph::plugin {
 
-inline constexpr int kBatchLawVersion = 2;
+inline constexpr int kBatchLawVersion = 3;
+inline constexpr int kBatchLawOldestVersion = 2;  // the oldest a host runs (`batch` only: no fast law)
+inline constexpr int kFastLawVersion = 3;         // the first with the fast kernel's law
 inline constexpr const char* kGetBatchLawSymbol = "getBatchLaw";
 
 // What the law of one contact needs from its model's properties, derived once when they change
@@ -80,6 +84,36 @@ struct BatchArrays {
   double* dashpot_energy = nullptr;                // J, accumulated
 };
 
+// One contact of the fast kernel (version 3): this step's inputs and the contact's state side by
+// side, in global axes. The shear vectors lie in the contact plane; the host turns the history
+// (shear_force) with the plane before each step (the minimal rotation from the last normal to this
+// one, then the pair's twist about it), which is what PFC's turn of the local axes does to it.
+struct alignas(64) FastContact {
+  // in (this step)
+  double normal[3] = {0.0, 0.0, 1.0};  // unit, from end 1 to end 2
+  double increment[3] = {0.0, 0.0, 0.0};  // m: end 2's relative translation increment against end 1
+  double gap = 0.0;             // m, < 0: overlap
+  double effective_mass = 0.0;  // kg (Eq 18)
+  double surface_point[2][3] = {{0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}};  // m: each end's point, its body frame
+  double host_curvature[2][2] = {{0.0, 0.0}, {0.0, 0.0}};           // 1/m: each end's principal curvatures
+  std::uint32_t coefficient_set = 0;
+  std::uint8_t has_surface_point[2] = {0, 0};
+  // state (the last step's results; shear_force is the history)
+  std::uint8_t active = 0;  // out: 1 when gap <= the reference gap
+  std::uint8_t slipping = 0;
+  std::uint8_t has_energies = 0;  // energy storage exists (tracking was on once)
+  double overlap = 0.0;               // m
+  double effective_radius = 0.0;      // m, R_m (Eq 13)
+  double hertz_force = 0.0;           // N (Eq 15)
+  double normal_dashpot_force = 0.0;  // N
+  double normal_stiffness = 0.0;      // N/m (Eq 18)
+  double shear_stiffness = 0.0;       // N/m (Eq 21)
+  double shear_force[3] = {0.0, 0.0, 0.0};          // N, elastic (Eq 23), global axes
+  double shear_dashpot_force[3] = {0.0, 0.0, 0.0};  // N, global axes
+  double timestep_stiffness[2] = {0.0, 0.0};        // N/m (normal, shear): for the critical timestep
+  double strain_energy = 0.0, slip_energy = 0.0, dashpot_energy = 0.0;  // J (slip, dashpot: accumulated)
+};
+
 class HERTZMORPH_INTERFACE_VISIBLE BatchLaw {
  public:
   virtual int version() const = 0;
@@ -97,6 +131,16 @@ class HERTZMORPH_INTERFACE_VISIBLE BatchLaw {
   // failed to *failed; the contacts before it are updated, it and those after are unchanged.
   virtual void update(const LawCoefficients* sets, const BatchArrays& arrays, const std::uint32_t* contacts,
                       std::size_t count, double timestep, bool energy_tracking, std::size_t* failed) const = 0;
+
+  // Version 3 (kFastLawVersion): the fast kernel. A model's state into a FastContact, its shear
+  // vectors turned from the model's local axes `axes` into global ones, and back.
+  virtual void load_global(const ContactModelMechanical& model, const LocalAxes& axes, FastContact& contact) const = 0;
+  virtual void store_global(const FastContact& contact, const LocalAxes& axes, ContactModelMechanical& model) const = 0;
+  // The law of contacts[0..count), as update() does it, in global axes: checkActivity, then the
+  // law or the reset. Throws InputError for a state the law refuses, after writing the failed
+  // contact's position to *failed (those before it updated, it and those after unchanged).
+  virtual void update_global(const LawCoefficients* sets, FastContact* contacts, std::size_t count, double timestep,
+                             bool energy_tracking, std::size_t* failed) const = 0;
 
  protected:
   BatchLaw() = default;

@@ -126,17 +126,31 @@ inline CircularHertzMindlin circular_hertz_mindlin(Convention convention, double
           effective_modulus * std::sqrt(2.0) * root, shear_overlap_prefactor * root};
 }
 
-// Eqs 20 and 23, incrementally: F_s <- F_s - k_s du_s (the force on end 2 opposes its relative
-// shear displacement), then the Coulomb cap |F_s| <= mu F^n (slip). Shear vectors are the two
-// tangential components (s, t) in the contact's local axes.
-struct ShearUpdate {
-  Eigen::Vector2d force;  // N, elastic (Mindlin) shear force after the step
-  bool slipping;          // true if the Coulomb cap was reached
+// Shear vectors: the two tangential components (s, t) in the contact's local axes (N = 2, PFC's
+// way), or the tangential vector in global axes (N = 3, the fast kernel's: the caller keeps it in
+// the contact plane). The functions below take N = 2 unless told (shear_force_eq23<3>(...)).
+template <int N>
+using ShearVector = Eigen::Matrix<double, N, 1>;
+template <class T>
+struct NonDeduced {
+  using type = T;
 };
+template <int N>
+using ShearArgument = typename NonDeduced<ShearVector<N>>::type;
 
-inline ShearUpdate shear_force_eq23(const Eigen::Vector2d& previous_force, const Eigen::Vector2d& shear_increment,
-                                    double shear_stiffness, double friction, double hertz_force) {
-  Eigen::Vector2d trial = previous_force - shear_stiffness * shear_increment;  // Eq 20
+// Eqs 20 and 23, incrementally: F_s <- F_s - k_s du_s (the force on end 2 opposes its relative
+// shear displacement), then the Coulomb cap |F_s| <= mu F^n (slip).
+template <int N>
+struct BasicShearUpdate {
+  ShearVector<N> force;  // N, elastic (Mindlin) shear force after the step
+  bool slipping;         // true if the Coulomb cap was reached
+};
+using ShearUpdate = BasicShearUpdate<2>;
+
+template <int N = 2>
+inline BasicShearUpdate<N> shear_force_eq23(const ShearArgument<N>& previous_force, const ShearArgument<N>& shear_increment,
+                                            double shear_stiffness, double friction, double hertz_force) {
+  ShearVector<N> trial = previous_force - shear_stiffness * shear_increment;  // Eq 20
   const double limit = friction * hertz_force;                                // Eq 23, mu F^n
   const double magnitude_squared = trial.squaredNorm();
   if (magnitude_squared > limit * limit) {
@@ -160,9 +174,10 @@ inline double shear_dashpot_force_eq26(double damping_ratio, double effective_ma
   return dashpot_coefficient_eq17(damping_ratio, effective_mass, shear_stiffness) * shear_rate;
 }
 
-// Eq 26 as a force vector on end 2 in the shear plane, opposing the shear rate (s, t components).
-inline Eigen::Vector2d shear_dashpot_force_eq26(double damping_ratio, double effective_mass, double shear_stiffness,
-                                                const Eigen::Vector2d& shear_rate) {
+// Eq 26 as a force vector on end 2 in the shear plane, opposing the shear rate.
+template <int N = 2>
+inline ShearVector<N> shear_dashpot_force_eq26(double damping_ratio, double effective_mass, double shear_stiffness,
+                                               const ShearArgument<N>& shear_rate) {
   return -dashpot_coefficient_eq17(damping_ratio, effective_mass, shear_stiffness) * shear_rate;
 }
 
@@ -183,7 +198,8 @@ inline double hertz_tangent_stiffness(double hertz_force, double overlap) {
 inline double normal_strain_energy(double hertz_force, double overlap) {
   return overlap > 0.0 ? 0.4 * hertz_force * overlap : 0.0;
 }
-inline double shear_strain_energy(const Eigen::Vector2d& shear_force, double shear_stiffness) {
+template <int N = 2>
+inline double shear_strain_energy(const ShearArgument<N>& shear_force, double shear_stiffness) {
   return shear_stiffness > 0.0 ? shear_force.squaredNorm() / (2.0 * shear_stiffness) : 0.0;
 }
 

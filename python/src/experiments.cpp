@@ -163,7 +163,7 @@ void bind_experiments(py::module_& m) {
         }
         c.convention = convention_of(convention);
         const auto path = engine::parse_kernel(kernel);
-        if (!path) throw InputError("kernel = '" + kernel + "' is unknown; valid values are batch, pfc");
+        if (!path) throw InputError("kernel = '" + kernel + "' is unknown; valid values are " + std::string(engine::kKernelChoices));
         c.kernel = *path;
         require_choice("geometry", geometry, {"exact", "clump"});
         c.geometry = geometry == "clump" ? experiments::TwoParticleGeometry::clump : experiments::TwoParticleGeometry::exact;

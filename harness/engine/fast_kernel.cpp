@@ -1,0 +1,133 @@
+// The fast kernel of the contact table (engine/contact_kernel.h): each staged contact in one pass,
+// its shear history kept in global axes (plugin::FastContact) and turned with its contact plane,
+// the plugin's law (batch law version 3, update_global) called on it in place, its force read back
+// in global axes. No local axes are carried: the record keeps only its last normal.
+//
+// The same physics as the reference kernels (contact_table.cpp, carry_axes and the batch law), to
+// rounding: PFC turns the local axes by the minimal rotation from the last normal to this one and
+// then by the pair's twist about it, and the shear force's local components stay; here the same two
+// rotations act on the global shear force. Invariant: a contact's shear_force lies in the plane of
+// its record's axes.normal (removed round-off out of the plane each turn).
+#include <fmt/format.h>
+
+#include "engine/contact_table.h"
+#include "hertzmorph/rotation.h"
+#include "host/checked_model.h"
+#include "host/contact_axes.h"
+
+namespace hertzmorph::engine {
+namespace {
+
+using Vector3Map = Eigen::Map<Eigen::Vector3d>;
+
+// The minimal rotation taking unit m to unit n, applied to v in m's plane, then v's round-off out of
+// n's plane removed (host::transport_axes's reduced Rodrigues form; the general one near a half turn).
+void turn_with_plane(Vector3Map v, const Eigen::Vector3d& m, const Eigen::Vector3d& n) {
+  const double cosine = m.dot(n);
+  if (cosine > -0.5)
+    v -= v.dot(n) / (1.0 + cosine) * (m + n);
+  else
+    v = rotate_between(m, n, v);
+  v -= v.dot(n) * n;
+}
+
+// The principal curvatures the host hands over for one end (contact_table.cpp, host_curvatures).
+PrincipalCurvatures host_curvatures(const EndInput& in) {
+  const SemiAxes& axes = *in.axes;
+  return in.pebble_radius > 0.0 ? PrincipalCurvatures{1.0 / in.pebble_radius, 1.0 / in.pebble_radius}
+         : axes.is_sphere()     ? PrincipalCurvatures{1.0 / axes.a, 1.0 / axes.a}
+                                : principal_curvatures(axes, in.point_body);
+}
+
+}  // namespace
+
+void ContactTable::update_fast(std::size_t i, double dt, bool energy_tracking, std::uint64_t step) {
+  ContactRecord& c = records_[i];
+  plugin::FastContact& f = fast_[i];
+  const ContactGeometry& g = staged_[i];
+  const ContactMotion& motion = g.motion;
+  const Eigen::Vector3d& n = motion.normal;
+  // The history turned with the plane (a hand-over this step turned it already), then twisted by
+  // the pair's mean spin about the normal: v -> cos v + sin n x v.
+  Vector3Map history(f.shear_force);
+  if (history.x() != 0.0 || history.y() != 0.0 || history.z() != 0.0) {
+    if (!c.axes_replaced) turn_with_plane(history, c.axes.normal, n);
+    if (const double twist = motion.spin.dot(n) * dt; twist != 0.0) {
+      double co = 1.0, si = 0.0;
+      small_angle_cos_sin(twist, co, si);
+      history = co * history + si * n.cross(history);
+    }
+  }
+  c.axes.normal = n;
+  Vector3Map(f.normal) = n;
+  f.gap = c.gap;
+  Vector3Map(f.increment) = motion.relative_velocity * dt;
+  f.effective_mass = motion.effective_mass;
+  const plugin::LawCoefficients& coefficients = store_.sets()[f.coefficient_set];
+  for (int end = 0; end < 2; ++end) {
+    const bool present = end == 1 || g.has_end_1;
+    const EndInput& in = end == 0 ? g.end_1 : g.end_2;
+    // The host's curvatures only for an end whose model has no shape (the law reads them only then).
+    if (present && !coefficients.end[end].has_shape) {
+      const PrincipalCurvatures k = host_curvatures(in);
+      f.host_curvature[end][0] = k.major;
+      f.host_curvature[end][1] = k.minor;
+    }
+    const bool has_point = present && (end == 0 ? g.has_point_1 : g.has_point_2);
+    f.has_surface_point[end] = has_point ? 1 : 0;
+    if (has_point) Vector3Map(f.surface_point[end]) = in.point_body;
+  }
+  std::size_t failed = 0;
+  fast_law_->update_global(store_.sets().data(), &f, 1, dt, energy_tracking, &failed);
+  c.active = f.active != 0;
+  if (!c.active) return;
+  // getForce in global axes: the Hertz and dashpot forces, normal and shear, as the model sums them.
+  const Eigen::Vector3d force = (f.hertz_force + f.normal_dashpot_force) * n + history +
+                                Eigen::Vector3d(f.shear_dashpot_force[0], f.shear_dashpot_force[1], f.shear_dashpot_force[2]);
+  if (!force.allFinite())
+    throw EngineError(fmt::format("step {}: contact force on body {} is not finite", step, c.b));
+  if (!(force.cwiseAbs().maxCoeff() <= host::kMaxPluginForce))
+    throw host::PluginCallError(fmt::format("{}: fast law: contact force ({:.6g}, {:.6g}, {:.6g}) N on body {} is "
+                                            "beyond the limit of {:g} N per component",
+                                            host::label_of(prototype_), force.x(), force.y(), force.z(), c.b,
+                                            host::kMaxPluginForce));
+  c.force = force;
+  c.moment_1.setZero();  // a batch law's models have no contact moments (batch_law.h)
+  c.moment_2.setZero();
+  if (c.wall >= 0) {
+    c.dashpot = f.normal_dashpot_force;
+    c.normal_stiffness = f.timestep_stiffness[0];
+  }
+}
+
+// PFC's hand-over (ContactTable::replace_axes) as the fast kernel's state sees it: a fresh model's
+// results (zero), the old shear force turned into the new plane by the minimal rotation (what
+// propagateStateInformation hands over), the energies kept.
+void ContactTable::fast_replace_axes(ContactRecord& c, const Eigen::Vector3d& normal) {
+  plugin::FastContact& f = fast_[index(c)];
+  const Eigen::Vector3d turned = rotate_between(c.axes.normal, normal, Vector3Map(f.shear_force));
+  plugin::FastContact fresh;
+  fresh.coefficient_set = f.coefficient_set;
+  fresh.has_energies = f.has_energies;
+  fresh.strain_energy = f.strain_energy;
+  fresh.slip_energy = f.slip_energy;
+  fresh.dashpot_energy = f.dashpot_energy;
+  Vector3Map history(fresh.shear_force);
+  history = turned - turned.dot(normal) * normal;
+  f = fresh;
+  c.axes.normal = normal;
+  c.needs_validate = true;
+  ++axes_replacements_;
+}
+
+void ContactTable::fast_store_model(std::size_t i) const {
+  fast_law_->store_global(fast_[i], axes(records_[i]), host::unchecked(*records_[i].model));
+}
+
+void ContactTable::fast_load_model(std::size_t i) {
+  ContactRecord& c = records_[i];
+  fast_law_->load_global(host::unchecked(*c.model), c.axes, fast_[i]);
+  fast_[i].active = c.active ? 1 : 0;
+}
+
+}  // namespace hertzmorph::engine
