@@ -21,4 +21,4 @@ export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 # same code runs here through cli.triaxial_tiny_run_writes_summary and cli.triaxial_stop_and_resume,
 # the batch law through test_parallel and test_twoparticle, the periodic cell through test_periodic;
 # the pebble culling's six 64-clump runs likewise (20 s in Release), its code through every clump test.
-ctest --test-dir "$build" --output-on-failure -j"$(nproc)" -E "small triaxial|resumed from a checkpoint|periodic triaxial|triaxial on the plugin|culled pebble pairs|skipping separated pairs"
+ctest --test-dir "$build" --output-on-failure -j"$(nproc)" -E "small triaxial|resumed from a checkpoint|periodic triaxial|triaxial on the plugin|triaxial on the fast kernel|culled pebble pairs|skipping separated pairs"

@@ -40,6 +40,7 @@ hertzmorph_test(test_triaxial)
 hertzmorph_test(test_hostile)
 hertzmorph_test(test_fuzz_regressions)
 hertzmorph_test(test_parallel)
+hertzmorph_test(test_fast_kernel)
 hertzmorph_test(test_periodic)
 hertzmorph_test(test_analysis)
 hertzmorph_test(test_lifecycle)
@@ -144,6 +145,9 @@ add_test(NAME cli.reliability_campaign_checks_before_launch
 # Class 7: every range --help shows is the range enforced, at both ends, for every command.
 add_test(NAME cli.reliability_help_ranges_enforced
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/help_ranges.py ${HARNESS})
+# Issue 30: the fast kernel's validate and collide reports against the batch kernel's, to 1e-9.
+add_test(NAME cli.fast_kernel_validate_and_collide_match_reference
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/kernel_equivalence.py ${HARNESS} ${CMAKE_CURRENT_BINARY_DIR}/kernel_equivalence)
 add_test(NAME cli.plugin_info_lists_name
   COMMAND sh -c "\"$0\" plugin-info | grep -q 'contactmodelmechanical3dhertzmorph'" ${HARNESS})
 if(CMAKE_SYSTEM_NAME STREQUAL "Linux")

@@ -160,6 +160,14 @@ class Scene {
   std::uint64_t axes_replacements() const { return table_.axes_replacements(); }
   // The contact-law path in use (settings.kernel where the plugin allows it), and the table.
   ContactKernel kernel() const { return table_.kernel(); }
+  // settings.kernel, and the contacts' state moved into its layout, now (rather than at the next
+  // force computation): to hand one state to another kernel on purpose (a reference kernel's into
+  // the fast one's, where save_state then writes a fast state). Exact but for the fast kernel's
+  // frames: its shear history in global axes is the reference's local one turned out of its axes.
+  void select_kernel(ContactKernel kernel) {
+    settings.kernel = kernel;
+    table_.select_kernel(kernel);
+  }
   const ContactTable& contact_table() const { return table_; }
   // The critical timestep of the current contacts, from the plugin's effective (timestep)
   // stiffness: min over bodies and over the normal and tangential modes of sqrt(2 m_i / (f sum k_i)),
