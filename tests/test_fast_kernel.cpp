@@ -271,6 +271,7 @@ TEST_CASE("fast kernel: handed a reference state on purpose, it continues the sa
   build(a, p);
   a.initialise(2e-7);
   for (int k = 0; k < p.steps; ++k) a.step(2e-7);
+  b.settings.kernel = engine::ContactKernel::batch;
   b.restore_state(a.save_state());
   b.select_kernel(engine::ContactKernel::fast);
   REQUIRE(b.kernel() == engine::ContactKernel::fast);
@@ -341,6 +342,7 @@ TEST_CASE("triaxial on the fast kernel: q within 1e-8 of the reference over the 
   nlohmann::json saved = io::read_checkpoint(checkpoint);
   {
     engine::Scene scene(*prototype, Material{}, Convention::paper);
+    scene.settings.kernel = engine::ContactKernel::batch;
     scene.restore_state(saved.at("scene"));
     scene.select_kernel(engine::ContactKernel::fast);
     saved["scene"] = scene.save_state();

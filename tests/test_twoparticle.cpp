@@ -184,7 +184,13 @@ TEST_CASE("two-particle test: the plugin's batch law and PFC's per-contact calls
       INFO(name << (clump ? " clump" : " exact"));
       REQUIRE(batch.history.size() > 100);
       CHECK(experiments::history_csv(batch) == experiments::history_csv(pfc));
-      CHECK(experiments::summary_json(batch).dump() == experiments::summary_json(pfc).dump());
+      // The same report but for the kernel each names.
+      auto batch_summary = experiments::summary_json(batch), pfc_summary = experiments::summary_json(pfc);
+      CHECK(batch_summary["run"]["kernel"] == "batch");
+      CHECK(pfc_summary["run"]["kernel"] == "pfc");
+      batch_summary["run"].erase("kernel");
+      pfc_summary["run"].erase("kernel");
+      CHECK(batch_summary.dump() == pfc_summary.dump());
     }
   }
 }

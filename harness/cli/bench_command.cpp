@@ -76,7 +76,7 @@ int run_bed(const Paths& paths, const BedOptions& o) {
   const nlohmann::json state = experiments::cached_bed_state(*prototype, material, config, cache, built, report);
   if (!o.export_lammps.empty()) {
     engine::Scene scene(*prototype, material, config.convention);
-    scene.restore_state(state);
+    experiments::restore_bed(scene, state);
     double top = 0.0;
     for (std::size_t i = 0; i < scene.bodies.size(); ++i)
       top = std::max(top, scene.bodies.position[i].z() + scene.bodies.bounding_radius[i]);

@@ -7,12 +7,13 @@
 #include <string>
 #include <vector>
 
+#include "engine/contact_kernel.h"
 #include "cli/common.h"
 
 namespace hertzmorph::cli {
 
 struct BedOptions {
-  std::string shape = "P3", convention = "paper", kernel = "batch", cache_dir, export_lammps;
+  std::string shape = "P3", convention = "paper", kernel = engine::kernel_name(engine::kDefaultKernel), cache_dir, export_lammps;
   std::size_t particles = 1000;
   std::uint64_t steps = 5000, seed = 1;
   int threads = 1, repeat = 1;

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/contact_kernel.h"
 #include "cli/common.h"
 #include "experiments/collide.h"
 
@@ -12,7 +13,7 @@ namespace hertzmorph::cli {
 
 struct CollideOptions {
   // The experiment's defaults (experiments/collide.h), the one place they are written.
-  std::string a = experiments::kCollideDefaultBody, b = experiments::kCollideDefaultBody, convention = "paper", kernel = "batch";
+  std::string a = experiments::kCollideDefaultBody, b = experiments::kCollideDefaultBody, convention = "paper", kernel = engine::kernel_name(engine::kDefaultKernel);
   double speed = experiments::CollideConfig{}.speed, angle = experiments::CollideConfig{}.angle,
          timestep = experiments::CollideConfig{}.timestep;
   std::string vtu_directory, geometry = "exact", curvature = "ellipsoid";

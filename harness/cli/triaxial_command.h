@@ -7,13 +7,14 @@
 #include <string>
 #include <vector>
 
+#include "engine/contact_kernel.h"
 #include "cli/common.h"
 
 namespace hertzmorph::cli {
 
 struct TriaxialOptions {
   std::string sample = "Shape3", mix, scale = "quick", out_dir, convention = "paper", geometry = "exact", resume;
-  std::string kernel = "batch";
+  std::string kernel = engine::kernel_name(engine::kDefaultKernel);
   std::string boundary = "periodic";  // periodic or walls (TriaxialConfig::boundary)
   std::optional<double> omega, sphericity, diameter;
   std::optional<double> inertial_number, strain_rate, wall_speed;

@@ -7,13 +7,14 @@
 #include <string>
 #include <vector>
 
+#include "engine/contact_kernel.h"
 #include "cli/common.h"
 #include "experiments/twoparticle.h"
 
 namespace hertzmorph::cli {
 
 struct TwoParticleOptions {
-  std::string shape = "P3", convention = "paper", kernel = "batch", out_dir, geometry = "exact", curvature = "ellipsoid";
+  std::string shape = "P3", convention = "paper", kernel = engine::kernel_name(engine::kDefaultKernel), out_dir, geometry = "exact", curvature = "ellipsoid";
   std::optional<double> omega, sphericity, diameter;
   std::vector<std::string> rotate_lower, rotate_upper;
   // The experiment's defaults (experiments/twoparticle.h), the one place they are written.
@@ -24,7 +25,7 @@ struct TwoParticleOptions {
 };
 
 struct ValidateOptions {
-  std::string out_dir = "validation", kernel = "batch";
+  std::string out_dir = "validation", kernel = engine::kernel_name(engine::kDefaultKernel);
   double timestep = experiments::TwoParticleConfig{}.timestep;
   bool json = false, no_plots = false;
 };

@@ -36,5 +36,8 @@ inline std::optional<ContactKernel> parse_kernel(std::string_view name) {
   return std::nullopt;
 }
 inline constexpr const char* kKernelChoices = "batch, fast, pfc";
+// What every command and scene runs unless told: the fast kernel. The tests that pin the reference's
+// bits name pfc or batch.
+inline constexpr ContactKernel kDefaultKernel = ContactKernel::fast;
 
 }  // namespace hertzmorph::engine

@@ -134,7 +134,7 @@ class ContactTable {
  public:
   // `kernel`: the path wanted; kernel() says the one used (batch and fast only where the plugin has them).
   ContactTable(const plugin::ContactModelMechanical& prototype, Convention convention,
-               ContactKernel kernel = ContactKernel::batch);
+               ContactKernel kernel = kDefaultKernel);
   ContactKernel kernel() const {
     return fast_law_ != nullptr ? ContactKernel::fast : batch_ != nullptr ? ContactKernel::batch : ContactKernel::pfc;
   }

@@ -62,7 +62,7 @@ struct SceneSettings {
   bool skip_separated = true;
   // The path of the contact law (engine/contact_table.h): the plugin's batch law where it has one,
   // else PFC's per-contact calls; bit-identical results.
-  ContactKernel kernel = ContactKernel::batch;
+  ContactKernel kernel = kDefaultKernel;
 };
 
 // One active contact as the analysis sees it (Scene::contact_samples), global axes.

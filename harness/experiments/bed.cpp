@@ -202,7 +202,9 @@ nlohmann::json cached_bed_state(const plugin::ContactModelMechanical& prototype,
       // A damaged or foreign cache file is rebuilt and replaced.
     }
   }
+  // Built on a reference kernel, whatever kernel is timed: every kernel is timed from the same bed.
   engine::Scene scene(prototype, material, config.convention);
+  scene.settings.kernel = engine::ContactKernel::batch;
   report = build_bed(scene, config);
   nlohmann::json state = scene.save_state();
   io::ensure_directory(cache_directory);
@@ -218,6 +220,11 @@ nlohmann::json cached_bed_state(const plugin::ContactModelMechanical& prototype,
   return state;
 }
 
+void restore_bed(engine::Scene& scene, const nlohmann::json& state) {
+  scene.settings.kernel = engine::ContactKernel::batch;
+  scene.restore_state(state);
+}
+
 BedTiming time_bed(const plugin::ContactModelMechanical& prototype, const Material& material,
                    const BedConfig& config, const nlohmann::json& state, std::uint64_t steps, int repeat,
                    const engine::SceneSettings& settings) {
@@ -227,7 +234,7 @@ BedTiming time_bed(const plugin::ContactModelMechanical& prototype, const Materi
   std::vector<engine::Scene::StageSeconds> stages;  // per repetition, with the threads' busy times
   for (int r = 0; r < repeat; ++r) {
     engine::Scene scene(prototype, material, config.convention);
-    scene.restore_state(state);
+    restore_bed(scene, state);  // on the bed's kernel; then settings below choose the one timed
     const Eigen::Vector3d gravity = scene.settings.gravity;
     scene.settings = settings;
     scene.settings.gravity = gravity;

@@ -52,6 +52,11 @@ struct BedBuildReport {
 // (named, with their valid ranges) and EngineError when the bed does not settle.
 BedBuildReport build_bed(engine::Scene& scene, const BedConfig& config);
 
+// A bed's state into `scene`: beds are built on a reference kernel (batch), so that every kernel is
+// timed from the same bed; the scene is left on that kernel (its settings.kernel), to be changed
+// after (Scene::select_kernel, or settings.kernel before the next step).
+void restore_bed(engine::Scene& scene, const nlohmann::json& state);
+
 // The bed's state from the cache directory, building and storing it (atomically) when it is absent
 // or was built from other inputs. `built` tells which happened.
 nlohmann::json cached_bed_state(const plugin::ContactModelMechanical& prototype, const Material& material,

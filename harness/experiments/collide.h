@@ -44,7 +44,7 @@ struct CollideConfig {
   // Each body's own material (a mixed pair; a contact takes its two ends'), else `material`.
   std::optional<Material> material_a, material_b;
   Convention convention = Convention::paper;
-  engine::ContactKernel kernel = engine::ContactKernel::batch;  // the contact-law kernel asked for
+  engine::ContactKernel kernel = engine::kDefaultKernel;  // the contact-law kernel asked for
   double timestep = 0.0;       // s; 0: automatic (min of 0.2 x the Rayleigh estimate, t_H / 200)
   double initial_gap = 0.0;    // m; 0: 1e-3 x the shortest semi-axis
   double wall_young_modulus = 0.0;  // Pa; 0: the wall has the particles' material (1e30: rigid)
@@ -57,7 +57,7 @@ struct CollideConfig {
 
 struct CollideResult {
   CollideConfig config;
-  engine::ContactKernel kernel = engine::ContactKernel::batch;  // the kernel that ran
+  engine::ContactKernel kernel = engine::kDefaultKernel;  // the kernel that ran
   double timestep = 0.0;
   std::uint64_t steps = 0;
   double contact_duration = 0.0;  // s, from the first to the last active step

@@ -87,7 +87,7 @@ struct TriaxialConfig {
   // Engine threads, 0: every core (results do not depend on it). Not saved: a resumed run takes its own.
   int threads = 0;
   // The contact-law path (engine/contact_kernel.h; results do not depend on it). Not saved either.
-  engine::ContactKernel kernel = engine::ContactKernel::batch;
+  engine::ContactKernel kernel = engine::kDefaultKernel;
   // Past the work budgets (experiments/work_budget.h: body-steps, history rows, checkpoint bytes),
   // asked for explicitly (--exceed-budget). Not saved: the budgets are checked before a new run.
   bool exceed_budget = false;
@@ -150,6 +150,6 @@ TriaxialOutcome run_triaxial(const plugin::ContactModelMechanical& prototype, co
 TriaxialOutcome resume_triaxial(const plugin::ContactModelMechanical& prototype, const std::string& out_dir,
                                 const std::atomic<bool>* interrupt = nullptr, std::uint64_t stop_at_step = 0,
                                 bool progress = true, int threads = 0, const nlohmann::json& plugin = nullptr,
-                                engine::ContactKernel kernel = engine::ContactKernel::batch);
+                                engine::ContactKernel kernel = engine::kDefaultKernel);
 
 }  // namespace hertzmorph::experiments

@@ -31,7 +31,7 @@ struct TwoParticleConfig {
   ShapeParameters shape{0.5, 0.25, 0.0063};
   Convention convention = Convention::paper;
   // The contact-law path (engine/contact_table.h): the plugin's batch law or PFC's per-contact calls.
-  engine::ContactKernel kernel = engine::ContactKernel::batch;
+  engine::ContactKernel kernel = engine::kDefaultKernel;
   Material material;                 // Table 1 by default
   double overlap_target = 5e-6;          // m
   double normal_velocity = 1.0;          // m/s
@@ -93,7 +93,7 @@ struct TwoParticleResult {
   double mass = 0.0;                 // kg, each body
   double wadell_sphericity = 0.0;
   double timestep = 0.0;             // s, actually used
-  engine::ContactKernel kernel = engine::ContactKernel::batch;  // the kernel that ran (the plugin may lack the one asked)
+  engine::ContactKernel kernel = engine::kDefaultKernel;  // the kernel that ran (the plugin may lack the one asked)
   int normal_steps = 0, shear_steps = 0;
   double overlap_measured = 0.0;     // m, narrow-phase overlap at the end of the approach
   double effective_radius_dem = 0.0;     // m, R_m from the plugin at the end of the approach

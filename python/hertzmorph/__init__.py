@@ -58,7 +58,7 @@ def default_model():
 
 
 def twoparticle(shape="P3", *, aspect_ratio=None, sphericity=None, equivalent_diameter=None, convention="paper",
-                kernel="batch", timestep=None, overlap=None, geometry="exact", spheres=None, curvature="ellipsoid",
+                kernel="fast", timestep=None, overlap=None, geometry="exact", spheres=None, curvature="ellipsoid",
                 rotate_lower=(), rotate_upper=(), model=None, shapes=None, material=None, progress=False):
     """The article's two-particle validation (Section 3.1), as `harness twoparticle`: the same options
     (None: the command line's default, from the one configuration they share) and the same summary,
