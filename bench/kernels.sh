@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
-# The settled-bed benchmark on both contact-law paths (and optionally a baseline binary), runs
-# alternating, one thread each, the medians and their ratios printed (docs/performance.md).
+# The settled-bed benchmark on the three contact-law kernels (fast, batch, pfc; and optionally a
+# baseline binary), runs alternating, the medians and their ratios printed (docs/performance.md).
 #
 #   bench/kernels.sh [--harness PATH] [--baseline PATH] [--shape P1] [--particles 1000]
 #                    [--steps 5000] [--reps 5] [--threads 1]
 #
-# --harness: the binary measured on --kernel batch and --kernel pfc (default REPO/build/bin/harness);
+# --harness: the binary measured on --kernel fast, batch and pfc (default REPO/build/bin/harness);
 # --baseline: another harness binary (e.g. an older commit's) run beside them with its defaults.
-# Each round runs batch, pfc (and the baseline) once; the bed is built once and cached
+# Each round runs fast, batch, pfc (and the baseline) once; the bed is built once and cached
 # (bench bed's --cache). Prints one line per run and then the medians; exit 1 if a run fails.
 set -euo pipefail
 
@@ -55,6 +55,7 @@ run() {  # NAME BINARY ARGS...: one timed run, its particle-steps per second app
 echo "bench bed $shape, $particles particles, $steps steps, $threads thread(s), $reps rounds: $(nproc) cores, $(uname -n)"
 for ((r = 1; r <= reps; ++r)); do
   echo "round $r"
+  run fast "$harness" --kernel fast
   run batch "$harness" --kernel batch
   run pfc "$harness" --kernel pfc
   [ -z "$baseline" ] || run baseline "$baseline"
@@ -64,11 +65,12 @@ python3 - "$out" <<'EOF'
 import os, statistics, sys
 out = sys.argv[1]
 medians = {name: statistics.median(float(x) for x in open(os.path.join(out, name)))
-           for name in ("batch", "pfc", "baseline") if os.path.exists(os.path.join(out, name))}
+           for name in ("fast", "batch", "pfc", "baseline") if os.path.exists(os.path.join(out, name))}
 for name, value in medians.items():
     print(f"median {name}: {value:.4g} particle-steps/s")
+print(f"fast / batch: {medians['fast'] / medians['batch']:.3f}")
 print(f"batch / pfc: {medians['batch'] / medians['pfc']:.3f}")
 if "baseline" in medians:
-    print(f"batch / baseline: {medians['batch'] / medians['baseline']:.3f}")
-    print(f"pfc / baseline: {medians['pfc'] / medians['baseline']:.3f}")
+    for name in ("fast", "batch", "pfc"):
+        print(f"{name} / baseline: {medians[name] / medians['baseline']:.3f}")
 EOF
