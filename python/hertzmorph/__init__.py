@@ -58,7 +58,7 @@ def default_model():
 
 
 def twoparticle(shape="P3", *, aspect_ratio=None, sphericity=None, equivalent_diameter=None, convention="paper",
-                kernel="fast", timestep=None, overlap=None, geometry="exact", spheres=None, curvature="ellipsoid",
+                kernel=None, timestep=None, overlap=None, geometry="exact", spheres=None, curvature="ellipsoid",
                 rotate_lower=(), rotate_upper=(), model=None, shapes=None, material=None, progress=False):
     """The article's two-particle validation (Section 3.1), as `harness twoparticle`: the same options
     (None: the command line's default, from the one configuration they share) and the same summary,
@@ -69,7 +69,7 @@ def twoparticle(shape="P3", *, aspect_ratio=None, sphericity=None, equivalent_di
     in order. Bad input: ValueError naming the parameter; a plugin that cannot be loaded or a run that
     broke: RuntimeError with the diagnosis."""
     summary, columns = _twoparticle(model or default_model(), shapes or "", material or "", shape, aspect_ratio,
-                                    sphericity, equivalent_diameter, convention, kernel, timestep, overlap, geometry,
+                                    sphericity, equivalent_diameter, convention, kernel or "", timestep, overlap, geometry,
                                     spheres, curvature, list(rotate_lower), list(rotate_upper), progress)
     names = list(columns)
     history = np.empty(len(columns["time"]), dtype=[(n, np.int32 if n == "stage" else np.float64) for n in names])
@@ -80,18 +80,18 @@ def twoparticle(shape="P3", *, aspect_ratio=None, sphericity=None, equivalent_di
 
 
 def collide(a="P1", b="P1", *, speed=None, angle=None, rotate_a=(), rotate_b=(), spin_a=None, spin_b=None,
-            convention="paper", material=None, material_a=None, material_b=None, geometry="exact", spheres=None,
+            convention="paper", kernel=None, material=None, material_a=None, material_b=None, geometry="exact", spheres=None,
             curvature="ellipsoid", timestep=None, vtu=None, model=None, shapes=None):
     """A two-body impact, as `harness collide`: a and b a library particle's name, (Omega, S, D_e), or
     for b "wall"; the same options (None: the command line's default) and the same result as
     `harness collide --json`, as a dict (the plugin under "plugin")."""
     return _collide(model or default_model(), shapes or "", material or "", a, b, speed, angle, list(rotate_a),
                     list(rotate_b), None if spin_a is None else list(spin_a), None if spin_b is None else list(spin_b),
-                    convention, material_a or "", material_b or "", geometry, spheres, curvature, timestep, vtu or "")
+                    convention, kernel or "", material_a or "", material_b or "", geometry, spheres, curvature, timestep, vtu or "")
 
 
-def validate(*, timestep=None, model=None, shapes=None, material=None):
+def validate(*, timestep=None, kernel=None, model=None, shapes=None, material=None):
     """The two-particle test of every particle of the shape library in both conventions, as
     `harness validate --json`: the report as a dict (the cases, the largest error, the theory curves,
     the plugin under "plugin")."""
-    return _validate(model or default_model(), shapes or "", material or "", timestep)
+    return _validate(model or default_model(), shapes or "", material or "", timestep, kernel or "")

@@ -21,6 +21,15 @@ namespace py = pybind11;
 namespace hertzmorph::python {
 namespace {
 
+// A kernel by name (engine/contact_kernel.h; "": the default, the command line's), ValueError naming
+// the choices otherwise.
+engine::ContactKernel kernel_of(const std::string& kernel) {
+  if (kernel.empty()) return engine::kDefaultKernel;
+  const auto path = engine::parse_kernel(kernel);
+  if (!path) throw InputError("kernel = '" + kernel + "' is unknown; valid values are " + std::string(engine::kKernelChoices));
+  return *path;
+}
+
 // "AXIS:DEG" as the command line reads --rotate-*: the angle through its one number parser
 // (harness/cli/number.h: decimal only, the whole text, no whitespace).
 std::vector<experiments::Turn> turns_of(const std::vector<std::string>& specs, const std::string& option) {
@@ -77,9 +86,9 @@ void bind_experiments(py::module_& m) {
          const py::object& b, std::optional<double> speed, std::optional<double> angle,
          const std::vector<std::string>& rotate_a, const std::vector<std::string>& rotate_b,
          std::optional<std::vector<double>> spin_a, std::optional<std::vector<double>> spin_b,
-         const std::string& convention, const std::string& material_a, const std::string& material_b,
-         const std::string& geometry, std::optional<int> spheres, const std::string& curvature,
-         std::optional<double> timestep, const std::string& vtu) {
+         const std::string& convention, const std::string& kernel, const std::string& material_a,
+         const std::string& material_b, const std::string& geometry, std::optional<int> spheres,
+         const std::string& curvature, std::optional<double> timestep, const std::string& vtu) {
         experiments::CollideConfig c;  // its defaults are the command line's
         const io::ShapeLibrary library_shapes = shapes_of(shapes);
         c.name_a = name_of(a);
@@ -96,6 +105,7 @@ void bind_experiments(py::module_& m) {
         if (angle) c.angle = *angle;
         if (timestep) c.timestep = *timestep;
         c.convention = convention_of(convention);
+        c.kernel = kernel_of(kernel);
         c.material = material.empty() ? Material{} : io::load_material(material);
         if (!material_a.empty()) c.material_a = io::load_material(material_a);
         if (!material_b.empty()) {
@@ -120,12 +130,15 @@ void bind_experiments(py::module_& m) {
       },
       py::arg("model"), py::arg("shapes"), py::arg("material"), py::arg("a"), py::arg("b"), py::arg("speed"),
       py::arg("angle"), py::arg("rotate_a"), py::arg("rotate_b"), py::arg("spin_a"), py::arg("spin_b"),
-      py::arg("convention"), py::arg("material_a"), py::arg("material_b"), py::arg("geometry"), py::arg("spheres"),
+      py::arg("convention"), py::arg("kernel"), py::arg("material_a"), py::arg("material_b"), py::arg("geometry"),
+      py::arg("spheres"),
       py::arg("curvature"), py::arg("timestep"), py::arg("vtu"));
   m.def(
       "_validate",
-      [](const std::string& model, const std::string& shapes, const std::string& material, std::optional<double> timestep) {
+      [](const std::string& model, const std::string& shapes, const std::string& material, std::optional<double> timestep,
+         const std::string& kernel) {
         experiments::TwoParticleConfig base;
+        base.kernel = kernel_of(kernel);
         base.material = material.empty() ? Material{} : io::load_material(material);
         if (timestep) base.timestep = *timestep;
         const io::ShapeLibrary library_shapes = shapes_of(shapes);
@@ -140,7 +153,7 @@ void bind_experiments(py::module_& m) {
         out["plugin"] = library.identity().to_json();
         return python_json(out);
       },
-      py::arg("model"), py::arg("shapes"), py::arg("material"), py::arg("timestep"));
+      py::arg("model"), py::arg("shapes"), py::arg("material"), py::arg("timestep"), py::arg("kernel"));
   m.def(
       "_twoparticle",
       [](const std::string& model, const std::string& shapes, const std::string& material, const std::string& shape,
@@ -162,9 +175,7 @@ void bind_experiments(py::module_& m) {
           c.shape = io::load_shapes(shapes.empty() ? io::default_data_directory() + "/shapes.json" : shapes).find(shape);
         }
         c.convention = convention_of(convention);
-        const auto path = engine::parse_kernel(kernel);
-        if (!path) throw InputError("kernel = '" + kernel + "' is unknown; valid values are " + std::string(engine::kKernelChoices));
-        c.kernel = *path;
+        c.kernel = kernel_of(kernel);
         require_choice("geometry", geometry, {"exact", "clump"});
         c.geometry = geometry == "clump" ? experiments::TwoParticleGeometry::clump : experiments::TwoParticleGeometry::exact;
         if (spheres) c.spheres = *spheres;

@@ -86,6 +86,7 @@ def differences(a, b, path=""):
     ({}, []),
     ({"a": "P3", "b": "wall", "angle": 30.0, "rotate_a": ["y:40"]}, ["--a", "P3", "--b", "wall", "--angle", "30", "--rotate-a", "y:40"]),
     ({"a": (0.5, 0.25, 0.0063), "b": "P2", "spin_a": (0, 0, 50)}, ["--a", "0.5,0.25,0.0063", "--b", "P2", "--spin-a", "0,0,50"]),
+    ({"a": "P3", "angle": 40.0, "kernel": "batch"}, ["--a", "P3", "--angle", "40", "--kernel", "batch"]),
 ])
 def test_collide_is_the_command_line_bit_for_bit(kwargs, args):
     from_python = hm.collide(**kwargs)
