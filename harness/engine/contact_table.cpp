@@ -124,6 +124,7 @@ void ContactTable::select_kernel(ContactKernel kernel) {
       fast_load_model(i);
     records_[i].needs_validate = true;  // its coefficient set, at its next update
   }
+  validations_pending_ = true;
 }
 
 ContactRecord* ContactTable::find(std::uint64_t key) {
@@ -162,6 +163,7 @@ ContactRecord& ContactTable::create(std::uint64_t key, std::uint32_t a, std::uin
   }
   c.axes = host::initial_axes(normal);
   c.needs_validate = true;  // validated with its first state (update), as PFC at creation
+  validations_pending_ = true;
   records_.push_back(std::move(c));
   staged_.emplace_back();
   lookup_.assign(key, records_.size() - 1);
@@ -177,13 +179,10 @@ ContactRecord& ContactTable::create(std::uint64_t key, std::uint32_t a, std::uin
 }
 
 void ContactTable::update_staged(double dt, bool energy_tracking, std::uint64_t step, int threads) {
+  if (fast_law_ != nullptr) return update_staged_fast(dt, energy_tracking, step, threads);
   prepare_staged();
   const std::size_t count = staged_list_.size();
   contact_updates_ += count;
-  if (fast_law_ != nullptr) {  // one pass per contact (engine/fast_kernel.cpp)
-    parallel_for(count, threads, [&](std::size_t n) { update_fast(staged_list_[n], dt, energy_tracking, step); });
-    return;
-  }
   if (batch_ == nullptr) {
     parallel_for(count, threads, [&](std::size_t n) {
       const std::uint32_t i = staged_list_[n];
@@ -220,10 +219,6 @@ void ContactTable::prepare_staged() {
     if (batch_ != nullptr && c.needs_validate) {
       // The batch path's validate: the coefficients of the model's properties, shared by equal sets.
       store_.coefficient_set()[i] = store_.intern(batch_->coefficients(host::unchecked(*c.model)));
-      c.needs_validate = false;
-    }
-    if (fast_law_ != nullptr && c.needs_validate) {  // the same, for the fast kernel
-      fast_[i].coefficient_set = store_.intern(fast_law_->coefficients(host::unchecked(*c.model)));
       c.needs_validate = false;
     }
   }
@@ -387,7 +382,6 @@ void ContactTable::retire(ContactRecord& c) {
 // energies (propagateStateInformation adds them to the new model and zeroes the old one's); the old
 // model is then freed. The new model is validated before its first law call.
 void ContactTable::replace_axes(ContactRecord& c, const Eigen::Vector3d& normal) {
-  if (fast_law_ != nullptr) return fast_replace_axes(c, normal);
   if (batch_ != nullptr) batch_store_model(index(c));  // the hand-over works on the models
   host::ModelPtr fresh = host::make_contact_model(*c.model);
   const plugin::LocalAxes fresh_axes = host::initial_axes(normal);
@@ -432,6 +426,7 @@ void ContactTable::remove_stale(std::uint64_t pass, std::vector<std::int32_t>& p
 
 void ContactTable::begin_cycles() {
   for (ContactRecord& c : records_) c.needs_validate = true;
+  validations_pending_ = true;
 }
 
 void ContactTable::set_body_friction(double friction) {
@@ -439,6 +434,7 @@ void ContactTable::set_body_friction(double friction) {
     // PFC validates again where setProperty asks; the batch path's coefficients follow every change.
     if (c.wall < 0 && (c.model->setProperty(index_.friction, friction) || batch_ != nullptr || fast_law_ != nullptr))
       c.needs_validate = true;
+  validations_pending_ = true;
 }
 
 void ContactTable::rebuild_lookup() {
@@ -455,6 +451,7 @@ void ContactTable::rebuild_lookup() {
     if (fast_law_ != nullptr) fast_load_model(i);
     if (batch_ != nullptr || fast_law_ != nullptr) records_[i].needs_validate = true;  // its coefficient set
   }
+  validations_pending_ = true;
 }
 
 void ContactTable::clear() {

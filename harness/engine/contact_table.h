@@ -256,6 +256,7 @@ class ContactTable {
   void batch_load_model(std::size_t i);         // model -> arrays
   // The fast kernel's parts (engine/fast_kernel.cpp): contact i's whole update; its state into its
   // model (in axes(c)) and back (in the record's axes); its hand-over of axes.
+  void update_staged_fast(double dt, bool energy_tracking, std::uint64_t step, int threads);
   void update_fast(std::size_t i, double dt, bool energy_tracking, std::uint64_t step);
   void fast_store_model(std::size_t i) const;
   void fast_load_model(std::size_t i);
@@ -274,6 +275,14 @@ class ContactTable {
   // The fast kernel's state, one per record (records' order) while it runs. Invariant: a record's
   // axes.normal is its fast contact's last normal; its shear_force lies in that plane.
   std::vector<plugin::FastContact> fast_;
+  // Some contact's needs_validate was set since the last update (the fast kernel validates only then,
+  // on one thread: the coefficient sets are shared).
+  bool validations_pending_ = true;
+  // The fast kernel's per-thread counts of an update (its own cache line each: no false sharing).
+  struct alignas(64) FastTally {
+    std::uint64_t updates = 0, replacements = 0;
+  };
+  std::vector<FastTally> fast_tallies_;
   mutable BatchStore store_;                  // the batch path's state (mutable: model() stores into models)
   KeyIndex lookup_;
   double retired_dashpot_energy_ = 0.0, retired_slip_energy_ = 0.0;

@@ -8,9 +8,11 @@
 // then by the pair's twist about it, and the shear force's local components stay; here the same two
 // rotations act on the global shear force. Invariant: a contact's shear_force lies in the plane of
 // its record's axes.normal (removed round-off out of the plane each turn).
+#include <algorithm>
 #include <fmt/format.h>
 
 #include "engine/contact_table.h"
+#include "engine/parallel.h"
 #include "hertzmorph/rotation.h"
 #include "host/checked_model.h"
 #include "host/contact_axes.h"
@@ -40,6 +42,40 @@ PrincipalCurvatures host_curvatures(const EndInput& in) {
 }
 
 }  // namespace
+
+// Every staged contact in one parallel pass over the table (no serial pass over it but the validation
+// of new coefficient sets, when some contact needs one), each in record order on its thread: the
+// hand-over of axes where its normal jumped, then its update. The counts per thread, summed after.
+void ContactTable::update_staged_fast(double dt, bool energy_tracking, std::uint64_t step, int threads) {
+  if (validations_pending_) {
+    for (std::size_t i = 0; i < records_.size(); ++i) {
+      ContactRecord& c = records_[i];
+      if (!c.needs_validate) continue;
+      fast_[i].coefficient_set = store_.intern(fast_law_->coefficients(host::unchecked(*c.model)));
+      c.needs_validate = false;
+    }
+    validations_pending_ = false;
+  }
+  fast_tallies_.assign(static_cast<std::size_t>(std::max(1, threads)), FastTally{});
+  parallel_for(records_.size(), threads, [&](std::size_t i) {
+    ContactRecord& c = records_[i];
+    if (!c.staged) return;
+    c.staged = false;
+    FastTally& tally = fast_tallies_[static_cast<std::size_t>(thread_index())];
+    ++tally.updates;
+    const Eigen::Vector3d& normal = staged_[i].motion.normal;
+    c.axes_replaced = c.active && c.axes.normal.dot(normal) < kAxesReplacementCosine;
+    if (c.axes_replaced) {
+      fast_replace_axes(c, normal);
+      ++tally.replacements;
+    }
+    update_fast(i, dt, energy_tracking, step);
+  });
+  for (const FastTally& tally : fast_tallies_) {
+    contact_updates_ += tally.updates;
+    axes_replacements_ += tally.replacements;
+  }
+}
 
 void ContactTable::update_fast(std::size_t i, double dt, bool energy_tracking, std::uint64_t step) {
   ContactRecord& c = records_[i];
@@ -116,8 +152,8 @@ void ContactTable::fast_replace_axes(ContactRecord& c, const Eigen::Vector3d& no
   history = turned - turned.dot(normal) * normal;
   f = fresh;
   c.axes.normal = normal;
-  c.needs_validate = true;
-  ++axes_replacements_;
+  // Its coefficient set stays: the new model's properties are the old one's (PFC validates the new
+  // model; its coefficients are these). The caller counts the replacement.
 }
 
 void ContactTable::fast_store_model(std::size_t i) const {
