@@ -178,8 +178,9 @@ ContactRecord& ContactTable::create(std::uint64_t key, std::uint32_t a, std::uin
   return records_.back();
 }
 
-void ContactTable::update_staged(double dt, bool energy_tracking, std::uint64_t step, int threads) {
-  if (fast_law_ != nullptr) return update_staged_fast(dt, energy_tracking, step, threads);
+void ContactTable::update_staged(double dt, bool energy_tracking, std::uint64_t step, int threads,
+                                 const std::function<void(std::size_t)>& after) {
+  if (fast_law_ != nullptr) return update_staged_fast(dt, energy_tracking, step, threads, after);
   prepare_staged();
   const std::size_t count = staged_list_.size();
   contact_updates_ += count;

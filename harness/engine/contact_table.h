@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <stdexcept>
 #include <vector>
 
@@ -177,7 +178,11 @@ class ContactTable {
   // the law (or the reset of a contact that stopped being active), and an active contact's results
   // read back into its record (global axes); on `threads` threads. Throws EngineError (naming
   // `step`) for a non-finite force, InputError for a state the law refuses.
-  void update_staged(double dt, bool energy_tracking, std::uint64_t step, int threads);
+  // `after` (the fast kernel only): called for every record, staged or not, in the same parallel
+  // pass, right after its update (the scene's share of the sums); a throw there counts as the
+  // contact's failure (the first in contact order is rethrown).
+  void update_staged(double dt, bool energy_tracking, std::uint64_t step, int threads,
+                     const std::function<void(std::size_t)>& after = {});
 
   // Deletes the contacts not seen since `pass` whose models agree (isOKToDelete), keeping their
   // energies; pair_contact (the broad phase's pair -> contact index) and wall_contact (the scene's
@@ -256,7 +261,8 @@ class ContactTable {
   void batch_load_model(std::size_t i);         // model -> arrays
   // The fast kernel's parts (engine/fast_kernel.cpp): contact i's whole update; its state into its
   // model (in axes(c)) and back (in the record's axes); its hand-over of axes.
-  void update_staged_fast(double dt, bool energy_tracking, std::uint64_t step, int threads);
+  void update_staged_fast(double dt, bool energy_tracking, std::uint64_t step, int threads,
+                          const std::function<void(std::size_t)>& after);
   void update_fast(std::size_t i, double dt, bool energy_tracking, std::uint64_t step);
   void fast_store_model(std::size_t i) const;
   void fast_load_model(std::size_t i);

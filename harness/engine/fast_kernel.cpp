@@ -46,7 +46,8 @@ PrincipalCurvatures host_curvatures(const EndInput& in) {
 // Every staged contact in one parallel pass over the table (no serial pass over it but the validation
 // of new coefficient sets, when some contact needs one), each in record order on its thread: the
 // hand-over of axes where its normal jumped, then its update. The counts per thread, summed after.
-void ContactTable::update_staged_fast(double dt, bool energy_tracking, std::uint64_t step, int threads) {
+void ContactTable::update_staged_fast(double dt, bool energy_tracking, std::uint64_t step, int threads,
+                                      const std::function<void(std::size_t)>& after) {
   if (validations_pending_) {
     for (std::size_t i = 0; i < records_.size(); ++i) {
       ContactRecord& c = records_[i];
@@ -59,7 +60,10 @@ void ContactTable::update_staged_fast(double dt, bool energy_tracking, std::uint
   fast_tallies_.assign(static_cast<std::size_t>(std::max(1, threads)), FastTally{});
   parallel_for(records_.size(), threads, [&](std::size_t i) {
     ContactRecord& c = records_[i];
-    if (!c.staged) return;
+    if (!c.staged) {
+      if (after) after(i);
+      return;
+    }
     c.staged = false;
     FastTally& tally = fast_tallies_[static_cast<std::size_t>(thread_index())];
     ++tally.updates;
@@ -70,6 +74,7 @@ void ContactTable::update_staged_fast(double dt, bool energy_tracking, std::uint
       ++tally.replacements;
     }
     update_fast(i, dt, energy_tracking, step);
+    if (after) after(i);
   });
   for (const FastTally& tally : fast_tallies_) {
     contact_updates_ += tally.updates;

@@ -175,36 +175,37 @@ void Scene::stage_contact(ContactRecord& c, double gap, const Eigen::Vector3d& n
 // After the table's update: the overlap limit (the run stops at the first contact beyond it, in
 // contact order) and each contact's share of the sums, in parallel.
 void Scene::prepare_shares(double dt, int threads) {
-  const std::uint64_t pass = passes_ + 1;
-  const std::vector<ContactRecord>& records = table_.records();
-  shares_.resize(records.size());
+  shares_.resize(table_.records().size());
   // Read only but for contact i's own share; parallel_for rethrows the lowest contact's error: the
   // first in contact order.
-  parallel_for(records.size(), threads, [&](std::size_t i) {
-    const ContactRecord& c = records[i];
-    ContactShare& share = shares_[i];
-    share.applies = c.seen == pass && c.active;
-    if (!share.applies) return;
-    const std::size_t b = c.b;
-    const double shortest =
-        c.wall >= 0 ? bodies.axes[b].shortest() : std::min(bodies.axes[b].shortest(), bodies.axes[c.a].shortest());
-    if (-c.gap > settings.overlap_limit * shortest)
-      throw EngineError(fmt::format(
-          "step {}, t = {:.6g} s: contact {} - body {}: overlap {:.4g} m exceeds {} x the shortest semi-axis "
-          "({:.4g} m); the timestep {:.3g} s is too large or the bodies move too fast",
-          steps_ + 1, time_ + dt, c.wall >= 0 ? fmt::format("wall {}", c.wall) : fmt::format("body {}", c.a), b, -c.gap,
-          settings.overlap_limit, settings.overlap_limit * shortest, dt));
-    share.a = c.a;
-    share.b = c.b;
-    share.wall = c.wall;
-    share.force = c.force;
-    share.force_magnitude = c.force.norm();
-    // The lever arm from end 2's centre, in a periodic cell its image nearest end 1 (the one the
-    // contact was found with: the positions have not changed since).
-    const Eigen::Vector3d centre_b = c.wall < 0 ? image_of(c.b, c.a) : bodies.position[b];
-    share.torque_2 = (c.contact_point - centre_b).cross(c.force) + c.moment_2;
-    if (c.wall < 0) share.torque_1 = (c.contact_point - bodies.position[c.a]).cross(-c.force) + c.moment_1;
-  });
+  parallel_for(table_.records().size(), threads, [&](std::size_t i) { share_of(i, dt); });
+}
+
+void Scene::share_of(std::size_t i, double dt) {
+  const std::uint64_t pass = passes_ + 1;
+  const ContactRecord& c = table_.records()[i];
+  ContactShare& share = shares_[i];
+  share.applies = c.seen == pass && c.active;
+  if (!share.applies) return;
+  const std::size_t b = c.b;
+  const double shortest =
+      c.wall >= 0 ? bodies.axes[b].shortest() : std::min(bodies.axes[b].shortest(), bodies.axes[c.a].shortest());
+  if (-c.gap > settings.overlap_limit * shortest)
+    throw EngineError(fmt::format(
+        "step {}, t = {:.6g} s: contact {} - body {}: overlap {:.4g} m exceeds {} x the shortest semi-axis "
+        "({:.4g} m); the timestep {:.3g} s is too large or the bodies move too fast",
+        steps_ + 1, time_ + dt, c.wall >= 0 ? fmt::format("wall {}", c.wall) : fmt::format("body {}", c.a), b, -c.gap,
+        settings.overlap_limit, settings.overlap_limit * shortest, dt));
+  share.a = c.a;
+  share.b = c.b;
+  share.wall = c.wall;
+  share.force = c.force;
+  share.force_magnitude = c.force.norm();
+  // The lever arm from end 2's centre, in a periodic cell its image nearest end 1 (the one the
+  // contact was found with: the positions have not changed since).
+  const Eigen::Vector3d centre_b = c.wall < 0 ? image_of(c.b, c.a) : bodies.position[b];
+  share.torque_2 = (c.contact_point - centre_b).cross(c.force) + c.moment_2;
+  if (c.wall < 0) share.torque_1 = (c.contact_point - bodies.position[c.a]).cross(-c.force) + c.moment_1;
 }
 
 void Scene::accumulate() {
@@ -338,8 +339,13 @@ void Scene::compute_forces(double dt) {
   stage_seconds_.detect += lap(clock);
   busy.reset();
   busy.emplace(measure_thread_times_ ? &stage_seconds_.update_busy : nullptr, threads);
-  table_.update_staged(dt, settings.energy_tracking, steps_ + 1, threads);
-  prepare_shares(dt, threads);
+  if (table_.kernel() == ContactKernel::fast) {  // each contact's share in its own pass (fast_kernel.cpp)
+    shares_.resize(table_.records().size());
+    table_.update_staged(dt, settings.energy_tracking, steps_ + 1, threads, [&](std::size_t i) { share_of(i, dt); });
+  } else {
+    table_.update_staged(dt, settings.energy_tracking, steps_ + 1, threads);
+    prepare_shares(dt, threads);
+  }
   stage_seconds_.update += lap(clock);
   busy.reset();
   accumulate();

@@ -216,6 +216,7 @@ class Scene {
   // contact of this pass, in contact order, whose overlap is beyond settings.overlap_limit, and
   // computes each contact's share of the sums (shares_).
   void prepare_shares(double dt, int threads);
+  void share_of(std::size_t i, double dt);  // contact i's part of prepare_shares
   // Sums the shares of the contacts updated in this pass into bodies and walls, in contact order
   // (serial: the same additions in the same order on any thread count).
   void accumulate();
