@@ -191,6 +191,10 @@ class ContactTable {
                     std::vector<std::int32_t>& wall_contact);
   // Every model is validated before its next law call (PFC's start of a run of cycles).
   void begin_cycles();
+  // The fast kernel only: the records put in the order `order` (new index k holds old order[k], a
+  // permutation), with their state and the key lookup; the caller's slot maps follow from the
+  // records' pair_slot and wall_slot. Between updates only.
+  void permute(const std::vector<std::uint32_t>& order);
   // Friction of every body-body contact's model (validated again where the model asks).
   void set_body_friction(double friction);
   // After records() were replaced (a restore): the key lookup from them, and the batch path's

@@ -171,4 +171,25 @@ void ContactTable::fast_load_model(std::size_t i) {
   fast_[i].active = c.active ? 1 : 0;
 }
 
+void ContactTable::permute(const std::vector<std::uint32_t>& order) {
+  if (fast_law_ == nullptr || order.size() != records_.size())
+    throw EngineError(fmt::format("contact table: a reorder of {} records for {} (fast kernel only)", order.size(),
+                                  records_.size()));
+  std::vector<ContactRecord> records;
+  std::vector<ContactGeometry> staged;
+  std::vector<plugin::FastContact> fast;
+  records.reserve(order.size());
+  staged.reserve(order.size());
+  fast.reserve(order.size());
+  for (const std::uint32_t from : order) {
+    records.push_back(std::move(records_[from]));
+    staged.push_back(staged_[from]);
+    fast.push_back(fast_[from]);
+  }
+  records_.swap(records);
+  staged_.swap(staged);
+  fast_.swap(fast);
+  for (std::size_t i = 0; i < records_.size(); ++i) lookup_.assign(key_of(records_[i]), i);
+}
+
 }  // namespace hertzmorph::engine

@@ -396,6 +396,8 @@ void Scene::body_pairs() {
     }
     pair_skip_limit_.clear();
   }
+  if (table_.kernel() == ContactKernel::fast && steps_ % kContactOrderInterval == 0)
+    order_contacts();
   const bool skipping = travel_valid_;
   if (skipping && pair_skip_limit_.size() != pairs.size())
     pair_skip_limit_.assign(pairs.size(), -std::numeric_limits<double>::infinity());
@@ -482,6 +484,27 @@ void Scene::body_pairs() {
   if (any_clump)
     for (const BodyPair& pair : pairs)
       if (bodies.clump[pair.a] >= 0 || bodies.clump[pair.b] >= 0) clump_pair(pair.a, pair.b);
+}
+
+// The fast kernel's records sorted by key: the body pairs in the order of the pair list (sorted by
+// (a, b) too), which the detect stage visits in that order, each thread its block; then the wall
+// contacts. On a schedule of steps (Scene::kContactOrderInterval), not at the pair list's rebuilds:
+// the order then depends only on the state and the step count, so a resumed run sums its forces in
+// the same order as an uninterrupted one. Between sorts new contacts are appended in pair order.
+void Scene::order_contacts() {
+  std::vector<ContactRecord>& records = table_.records();
+  std::vector<std::uint32_t> order(records.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<std::uint32_t>(i);
+  std::vector<std::uint64_t> keys(records.size());
+  for (std::size_t i = 0; i < records.size(); ++i) keys[i] = key_of(records[i]);
+  if (std::is_sorted(keys.begin(), keys.end())) return;
+  std::sort(order.begin(), order.end(), [&](std::uint32_t x, std::uint32_t y) { return keys[x] < keys[y]; });
+  table_.permute(order);
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    const ContactRecord& c = records[i];
+    if (c.pair_slot >= 0) pair_contact_[static_cast<std::size_t>(c.pair_slot)] = static_cast<std::int32_t>(i);
+    if (c.wall_slot >= 0) wall_contact_[static_cast<std::size_t>(c.wall_slot)] = static_cast<std::int32_t>(i);
+  }
 }
 
 // One exact pair's contact from its narrow-phase result.

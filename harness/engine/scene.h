@@ -212,6 +212,9 @@ class Scene {
   void body_pairs();  // exact (non-clump) body pairs of the neighbour list
   void wall_contacts();
   void pair_update(ContactRecord& c, const geometry::EllipsoidContact& g);
+  // The fast kernel's records sorted by key, every kContactOrderInterval steps (scene.cpp).
+  void order_contacts();
+  static constexpr std::uint64_t kContactOrderInterval = 100;
   // In parallel over the contacts (each writes only its own share): stops (EngineError) at the first
   // contact of this pass, in contact order, whose overlap is beyond settings.overlap_limit, and
   // computes each contact's share of the sums (shares_).
