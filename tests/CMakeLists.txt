@@ -148,6 +148,12 @@ add_test(NAME cli.reliability_help_ranges_enforced
 # Issue 30: the fast kernel's validate and collide reports against the batch kernel's, to 1e-9.
 add_test(NAME cli.fast_kernel_validate_and_collide_match_reference
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/kernel_equivalence.py ${HARNESS} ${CMAKE_CURRENT_BINARY_DIR}/kernel_equivalence)
+# A stopped run resumes under the kernel its checkpoint was written with; another family is refused by name.
+add_test(NAME cli.triaxial_resume_keeps_its_kernel
+  COMMAND sh -c "rm -rf \"$1\"; \"$0\" triaxial --particles 60 --strain 0.001 --kernel batch --out \"$1\" --no-vtu --no-plots --no-progress --accept-unconfined --stop-at-step 3000 >/dev/null 2>&1; \
+                 test $? -eq 130 && sh \"$2\" 2 'written under kernel pfc or batch' \"$0\" triaxial --resume \"$1\" --kernel fast && \
+                 \"$0\" triaxial --resume \"$1\" --no-progress >/dev/null && grep -q '\"kernel\": \"batch\"' \"$1\"/summary.json"
+          ${HARNESS} ${CMAKE_CURRENT_BINARY_DIR}/resume_kernel ${EXPECT})
 add_test(NAME cli.plugin_info_lists_name
   COMMAND sh -c "\"$0\" plugin-info | grep -q 'contactmodelmechanical3dhertzmorph'" ${HARNESS})
 if(CMAKE_SYSTEM_NAME STREQUAL "Linux")

@@ -151,6 +151,7 @@ int run_bed(const Paths& paths, const BedOptions& o) {
         {"deterministic", true},
         {"specialised_kernels", settings.specialise},
         {"kernel", engine::kernel_name(kernel)},
+        {"kernel_version", engine::kernel_version(kernel)},
         {"hardware_threads", std::thread::hardware_concurrency()},
         {"contacts", t.contacts},
         {"body_contacts", t.body_contacts},

@@ -140,7 +140,7 @@ CLI::App* add_triaxial_command(CLI::App& app, TriaxialOptions& o, Paths& paths) 
   o.out_option = t->add_option("--out", o.out_dir, "output directory (default: triaxial_<sample>); it must not hold another run");
   t->add_flag("--overwrite", o.overwrite, "replace the run already in --out (its files are removed first)");
   add_convention_option(t, o.convention);
-  add_kernel_option(t, o.kernel);
+  o.kernel_option = add_kernel_option(t, o.kernel);
   t->add_option("--geometry", o.geometry, "exact ellipsoids or bubble-packed clumps (the article's PFC way)")
       ->check(CLI::IsMember({"exact", "clump"}))
       ->capture_default_str();
@@ -241,7 +241,10 @@ int run_triaxial(const Paths& paths, const TriaxialOptions& o) {
       lock = io::lock_run_directory(o.resume, "--resume", "a run");  // two processes must not step one run
     }
     outcome = experiments::resume_triaxial(*prototype, o.resume, io::stop_flag(), o.stop_at_step, !o.no_progress,
-                                           threads, library->identity().to_json(), *engine::parse_kernel(o.kernel));
+                                           threads, library->identity().to_json(),
+                                           o.kernel_option != nullptr && o.kernel_option->count() > 0
+                                               ? std::optional<engine::ContactKernel>(*engine::parse_kernel(o.kernel))
+                                               : std::nullopt);
     config.out_dir = o.resume;
   } else {
     const bool custom = o.omega || o.sphericity || o.diameter;
@@ -355,6 +358,7 @@ CLI::App* add_campaign_command(CLI::App& app, CampaignOptions& o, Paths& paths) 
       ->capture_default_str();
   c->add_option("--out", o.out_dir, "output directory")->capture_default_str();
   add_convention_option(c, o.convention);
+  add_kernel_option(c, o.kernel);
   c->add_option("--geometry", o.geometry, "exact or clump")->check(CLI::IsMember({"exact", "clump"}))->capture_default_str();
   add_field_option(c, flags, run, "clump_spheres", o.spheres, "pebbles per clump")->capture_default_str();
   c->add_option("--clump-ridge-angle", o.clump_ridge_angle,
@@ -393,6 +397,7 @@ int run_campaign(const Paths& paths, const CampaignOptions& o, const char* self)
   config.seed = o.seed;
   config.out_dir = o.out_dir;
   config.convention = o.convention;
+  config.kernel = o.kernel;
   config.clump_spheres = o.geometry == "clump" ? o.spheres : 0;
   if (o.clump_ridge_angle != 0.0) {
     require("--clump-ridge-angle", o.clump_ridge_angle, open_open(0.0, 180.0, "degrees"));

@@ -15,6 +15,7 @@ namespace hertzmorph::cli {
 struct TriaxialOptions {
   std::string sample = "Shape3", mix, scale = "quick", out_dir, convention = "paper", geometry = "exact", resume;
   std::string kernel = engine::kernel_name(engine::kDefaultKernel);
+  CLI::Option* kernel_option = nullptr;  // given: --resume runs it; else the checkpoint's own kernel
   std::string boundary = "periodic";  // periodic or walls (TriaxialConfig::boundary)
   std::optional<double> omega, sphericity, diameter;
   std::optional<double> inertial_number, strain_rate, wall_speed;
@@ -33,6 +34,7 @@ struct TriaxialOptions {
 
 struct CampaignOptions {
   std::string scale = "quick", out_dir = "campaign", convention = "paper", geometry = "exact", boundary = "periodic";
+  std::string kernel = engine::kernel_name(engine::kDefaultKernel);
   std::vector<std::string> samples;  // empty: all ten
   double prep_friction = 0.1;
   int replicates = 3, jobs = 0, spheres = 20, threads = 0;

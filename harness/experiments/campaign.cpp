@@ -55,7 +55,8 @@ std::vector<std::string> run_arguments(const CampaignConfig& c, std::size_t s, i
     return {c.harness, "triaxial", "--resume", dir, "--no-progress", "--threads", threads};
   std::vector<std::string> a = {c.harness, "triaxial", "--sample", sample, "--scale", c.scale,
                                 "--seed", std::to_string(campaign_seed(c.seed, s, r)), "--out", run_dir(c, sample, r),
-                                "--convention", c.convention, "--strain", fmt::format("{}", c.final_axial_strain),
+                                "--convention", c.convention, "--kernel", c.kernel,
+                                "--strain", fmt::format("{}", c.final_axial_strain),
                                 "--boundary", c.boundary, "--prep-friction", fmt::format("{}", c.prep_friction),
                                 "--no-vtu", "--no-plots", "--no-progress", "--overwrite", "--threads", threads};  // no checkpoint: a fresh run
   const int spheres = sample_clump_spheres(c, canonical(c, sample));
@@ -76,8 +77,11 @@ std::vector<std::string> run_arguments(const CampaignConfig& c, std::size_t s, i
 void check_finished_run(const CampaignConfig& c, const std::string& sample, const std::string& dir) {
   const std::string path = dir + "/summary.json";
   nlohmann::json inputs;
+  std::string kernel;  // the run's kernel family: its trajectories (pfc and batch: the same)
   try {
-    inputs = nlohmann::json::parse(io::read_input_file(path, "run summary", io::kMaxJsonInputBytes)).at("inputs");
+    const nlohmann::json summary = nlohmann::json::parse(io::read_input_file(path, "run summary", io::kMaxJsonInputBytes));
+    inputs = summary.at("inputs");
+    kernel = summary.value("kernel", std::string("batch")) == "fast" ? "fast" : "pfc or batch";
   } catch (const nlohmann::json::exception&) {
     return;  // unreadable: the report leaves it out (campaign_report), the run is not repeated
   }
@@ -96,6 +100,7 @@ void check_finished_run(const CampaignConfig& c, const std::string& sample, cons
       {"particles", fmt::format("{}", inputs.value("particles", std::size_t{0})), fmt::format("{}", c.particles)},
       {"confinement check", inputs.value("check_confinement", true) ? "on" : "off (--accept-unconfined)",
        c.accept_unconfined ? "off (--accept-unconfined)" : "on"},
+      {"kernel", kernel, c.kernel == "fast" ? "fast" : "pfc or batch"},
   };
   for (const Setting& s : settings)
     if (s.run != s.campaign)
@@ -389,7 +394,7 @@ CampaignReport campaign_report(const CampaignConfig& config) {
   md += fmt::format("\nPeak q, Shape5 / Shape1: {} (article: 1.15-1.40). Size5 / Size1: {} (article: 1.20-1.35).\n",
                     shown(shape_trend), shown(size_trend));
   report.markdown = md;
-  report.json = {{"scale", config.scale}, {"replicates", config.replicates}, {"convention", config.convention},
+  report.json = {{"scale", config.scale}, {"replicates", config.replicates}, {"convention", config.convention}, {"kernel", config.kernel},
                  {"clump_spheres", config.clump_spheres}, {"clump_ridge_angle", config.clump_ridge_angle},
                  {"base_seed", config.seed},
                  {"final_axial_strain", config.final_axial_strain}, {"boundary", config.boundary},

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/contact_kernel.h"
 #include "experiments/config_fields.h"
 
 namespace hertzmorph::experiments {
@@ -24,6 +25,7 @@ struct CampaignConfig {
   std::uint64_t seed = 1;
   std::string out_dir = "campaign";
   std::string convention = "paper";
+  std::string kernel = engine::kernel_name(engine::kDefaultKernel);  // each run's --kernel
   int clump_spheres = 0;               // > 0: every sample's bodies are clumps of this many pebbles
   // > 0 (degrees): clumps whose pebble count is each sample's fewest with this ridge angle between
   // neighbouring pebbles (geometry::pebbles_for_ridge_angle, PFC's bubble-pack smoothness), resolved

@@ -78,7 +78,7 @@ TriaxialOutcome finish_final_checkpoint(const std::string& out_dir, const Json& 
 
 TriaxialOutcome resume_triaxial(const plugin::ContactModelMechanical& prototype, const std::string& out_dir,
                                 const std::atomic<bool>* interrupt, std::uint64_t stop_at_step, bool progress,
-                                int threads, const nlohmann::json& plugin, engine::ContactKernel kernel) {
+                                int threads, const nlohmann::json& plugin, std::optional<engine::ContactKernel> kernel) {
   const Json checkpoint = io::read_checkpoint(out_dir + "/checkpoint.hmc");
   // Its shape before anything is read from it: an object of a triaxial run with its three parts.
   const bool triaxial = checkpoint.is_object() && checkpoint.contains("kind") && checkpoint.at("kind").is_string() &&
@@ -105,7 +105,10 @@ TriaxialOutcome resume_triaxial(const plugin::ContactModelMechanical& prototype,
   config.stop_at_step = stop_at_step;
   config.progress = progress;
   config.threads = threads;
-  config.kernel = kernel;
+  // Unless told, the kernel the state was written with (Scene::save_state marks a fast one).
+  config.kernel = kernel ? *kernel
+                  : checkpoint.at("scene").contains("kernel") ? engine::ContactKernel::fast
+                                                              : engine::ContactKernel::batch;
   TriaxialRun run(prototype, config);
   run.generate();  // the same bodies and clump templates, then the saved state over them
   run.restore(checkpoint);

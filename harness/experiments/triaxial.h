@@ -17,6 +17,7 @@
 #include <atomic>
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -142,6 +143,8 @@ struct TriaxialOutcome {
   nlohmann::ordered_json summary;  // when completed
 };
 
+// resume_triaxial's `kernel`: nullopt continues under the kernel the checkpoint was written with
+// (fast, or batch for a reference state); a kernel of the other family is refused by name.
 // Runs (or, with resume = true, continues from out_dir/checkpoint.hmc) a triaxial test, writing
 // history.csv, summary.json, contacts_*.csv, VTU snapshots and figures into config.out_dir.
 // `interrupt` is polled every step: when set, a checkpoint is written and the run returns.
@@ -150,6 +153,6 @@ TriaxialOutcome run_triaxial(const plugin::ContactModelMechanical& prototype, co
 TriaxialOutcome resume_triaxial(const plugin::ContactModelMechanical& prototype, const std::string& out_dir,
                                 const std::atomic<bool>* interrupt = nullptr, std::uint64_t stop_at_step = 0,
                                 bool progress = true, int threads = 0, const nlohmann::json& plugin = nullptr,
-                                engine::ContactKernel kernel = engine::kDefaultKernel);
+                                std::optional<engine::ContactKernel> kernel = std::nullopt);
 
 }  // namespace hertzmorph::experiments

@@ -246,7 +246,10 @@ OrderedJson TriaxialRun::summary() const {
   s["simulated_time"] = scene_.time();
   s["wall_time"] = driver_.wall_time;
   s["threads"] = scene_.settings.threads;  // of this (last) session; results do not depend on it
-  s["kernel"] = engine::kernel_name(scene_.kernel());  // the contact-law path of this session; nor on it
+  // The contact-law kernel and its version: the trajectory the results are on (pfc and batch: the
+  // same bits; a run resumes only under the kernel family it began on).
+  s["kernel"] = engine::kernel_name(scene_.kernel());
+  s["kernel_version"] = engine::kernel_version(scene_.kernel());
   // A fingerprint of the final state (every body, wall and contact, bit for bit): equal for two
   // runs exactly when they ended in the same state, e.g. a resumed run and an uninterrupted one.
   s["state_checksum"] = fmt::format("{:016x}", io::fnv1a64(scene_.save_state().dump()));
