@@ -31,6 +31,7 @@ add_library(harness_core STATIC
   engine/contact_table.cpp
   engine/fast_kernel.cpp
   engine/scene.cpp
+  engine/scene_accumulate.cpp
   engine/scene_clumps.cpp
   engine/timestep.cpp
   engine/scene_state.cpp

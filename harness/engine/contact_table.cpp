@@ -26,15 +26,6 @@ unsigned energy_index(const plugin::ContactModelMechanical& model, std::string_v
   return 0;
 }
 
-// The principal curvatures the host hands over for one end (PFC's way; a model with the end's
-// shape uses its own): a pebble's 1/r, a sphere's 1/R, an ellipsoid's at the point.
-PrincipalCurvatures host_curvatures(const EndInput& in) {
-  const SemiAxes& axes = *in.axes;
-  return in.pebble_radius > 0.0 ? PrincipalCurvatures{1.0 / in.pebble_radius, 1.0 / in.pebble_radius}
-         : axes.is_sphere()     ? PrincipalCurvatures{1.0 / axes.a, 1.0 / axes.a}
-                                : principal_curvatures(axes, in.point_body);
-}
-
 // Carries c's axes to the new normal (unless this update replaced them), then twists them by the
 // pair's mean spin about the normal (PFC's second turn of the contact frame), which turns the
 // stored shear force with the bodies.
@@ -66,6 +57,13 @@ void describe_end(plugin::EndGeometry& end, const EndInput& in, bool has_point, 
 }
 
 }  // namespace
+
+PrincipalCurvatures host_curvatures(const EndInput& in) {
+  const SemiAxes& axes = *in.axes;
+  return in.pebble_radius > 0.0 ? PrincipalCurvatures{1.0 / in.pebble_radius, 1.0 / in.pebble_radius}
+         : axes.is_sphere()     ? PrincipalCurvatures{1.0 / axes.a, 1.0 / axes.a}
+                                : principal_curvatures(axes, in.point_body);
+}
 
 ContactTable::ContactTable(const plugin::ContactModelMechanical& prototype, Convention convention,
                            ContactKernel kernel)

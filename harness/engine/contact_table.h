@@ -106,6 +106,10 @@ struct EndInput {
   double pebble_radius = 0.0;                 // > 0: the host hands this pebble's curvature 1/r
 };
 
+// The principal curvatures the host hands over for one end (PFC's way; a model with the end's
+// shape uses its own): a pebble's 1/r, a sphere's 1/R, an ellipsoid's at the point.
+PrincipalCurvatures host_curvatures(const EndInput& in);
+
 // One contact's motion this step, in global axes. (Its gap and point go straight into its record:
 // ContactTable::staging.)
 struct ContactMotion {

@@ -33,14 +33,6 @@ void turn_with_plane(Vector3Map v, const Eigen::Vector3d& m, const Eigen::Vector
   v -= v.dot(n) * n;
 }
 
-// The principal curvatures the host hands over for one end (contact_table.cpp, host_curvatures).
-PrincipalCurvatures host_curvatures(const EndInput& in) {
-  const SemiAxes& axes = *in.axes;
-  return in.pebble_radius > 0.0 ? PrincipalCurvatures{1.0 / in.pebble_radius, 1.0 / in.pebble_radius}
-         : axes.is_sphere()     ? PrincipalCurvatures{1.0 / axes.a, 1.0 / axes.a}
-                                : principal_curvatures(axes, in.point_body);
-}
-
 }  // namespace
 
 // Every staged contact in one parallel pass over the table (no serial pass over it but the validation
