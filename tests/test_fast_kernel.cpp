@@ -15,9 +15,9 @@
 
 #include "engine/contact_table.h"
 #include "engine/scene.h"
-#include "experiments/lattice_pack.h"
 #include "experiments/triaxial.h"
 #include "io/checkpoint.h"
+#include "pack_scene.h"
 #include "scratch_directory.h"
 #include "host/contact_axes.h"
 #include "host/plugin_library.h"
@@ -33,8 +33,7 @@ const host::PluginLibrary& library() {
 
 constexpr double kDiameter = 0.0063;  // m, every body here
 
-// 64 bodies of `shape` in a squeezed lattice under gravity, Table 1 (friction, dashpots), frictional
-// walls, random velocities and spins, energies tracked; `steps` steps of 2e-7 s on `kernel`.
+// The 64-body pack (pack_scene.h) of `shape`; `steps` steps of 2e-7 s on `kernel`.
 struct Pack {
   ShapeParameters shape{0.5, 0.25, kDiameter};
   engine::ContactKernel kernel = engine::ContactKernel::fast;
@@ -44,24 +43,9 @@ struct Pack {
 };
 
 void build(engine::Scene& scene, const Pack& p) {
-  experiments::LatticePackConfig config;
-  config.shape = p.shape;
-  config.count = 64;
-  config.squeeze = 3e-3;
-  config.jitter_angle = 0.2;
-  experiments::build_lattice_pack(scene, config);
-  for (engine::Wall& wall : scene.walls) wall.friction = 0.3;
-  scene.settings.gravity = Eigen::Vector3d(0.0, 0.0, -9.81);
+  testing::build_pack_scene(scene, p.shape, p.clump_spheres);
   scene.settings.threads = p.threads;
   scene.settings.kernel = p.kernel;
-  scene.settings.energy_tracking = true;
-  if (p.clump_spheres > 0)
-    for (std::size_t i = 0; i < scene.bodies.size(); ++i) scene.make_clump(i, p.clump_spheres);
-  for (std::size_t i = 0; i < scene.bodies.size(); ++i) {
-    const double s = std::sin(1.0 + static_cast<double>(i)), c = std::cos(2.0 + 3.0 * static_cast<double>(i));
-    scene.bodies.velocity[i] = Eigen::Vector3d(0.02 * s, -0.02 * c, 0.01 * s * c);
-    scene.bodies.set_angular_velocity(i, Eigen::Vector3d(5.0 * c, 3.0 * s, -4.0 * s * c));
-  }
 }
 
 nlohmann::json run(const Pack& p) {

@@ -12,8 +12,8 @@
 #include "engine/parallel.h"
 #include "engine/scene.h"
 #include "experiments/bed.h"
-#include "experiments/lattice_pack.h"
 #include "host/plugin_library.h"
+#include "pack_scene.h"
 
 using namespace hertzmorph;
 
@@ -46,14 +46,7 @@ struct Run {
 nlohmann::json run_state(const ShapeParameters& shape, const Run& r) {
   const host::ModelPtr prototype = library().create_checked_instance();
   engine::Scene scene(*prototype, Material{}, r.convention);
-  experiments::LatticePackConfig config;
-  config.shape = shape;
-  config.count = 64;
-  config.squeeze = 3e-3;
-  config.jitter_angle = 0.2;
-  experiments::build_lattice_pack(scene, config);
-  for (engine::Wall& wall : scene.walls) wall.friction = 0.3;
-  scene.settings.gravity = Eigen::Vector3d(0.0, 0.0, -9.81);
+  testing::build_pack_scene(scene, shape, r.clump_spheres);
   scene.settings.threads = r.threads;
   scene.settings.specialise = r.specialise;
   scene.settings.kernel = r.kernel;
@@ -61,14 +54,6 @@ nlohmann::json run_state(const ShapeParameters& shape, const Run& r) {
   scene.settings.cull_pebbles = r.cull_pebbles;
   scene.settings.skip_separated = r.skip_separated;
   scene.settings.pebble_margin = r.pebble_margin;
-  scene.settings.energy_tracking = true;
-  if (r.clump_spheres > 0)
-    for (std::size_t i = 0; i < scene.bodies.size(); ++i) scene.make_clump(i, r.clump_spheres);
-  for (std::size_t i = 0; i < scene.bodies.size(); ++i) {
-    const double s = std::sin(1.0 + static_cast<double>(i)), c = std::cos(2.0 + 3.0 * static_cast<double>(i));
-    scene.bodies.velocity[i] = Eigen::Vector3d(0.02 * s, -0.02 * c, 0.01 * s * c);
-    scene.bodies.set_angular_velocity(i, Eigen::Vector3d(5.0 * c, 3.0 * s, -4.0 * s * c));
-  }
   scene.measure_thread_times(r.measure_thread_times);
   scene.settings.overlap_limit = r.overlap_limit;
   try {
