@@ -307,6 +307,26 @@ void update_one(const LawCoefficients& k, const BatchArrays& a, std::size_t i, d
   a.active[i] = 1;
 }
 
+// r's results with other shear vectors (its scalars as they are): between the model's local (s, t)
+// results and the fast law's global ones.
+template <int N, int M>
+BasicContactResults<N> with_shear(const BasicContactResults<M>& r, const ShearVector<N>& shear_force,
+                                  const ShearVector<N>& shear_dashpot_force) {
+  BasicContactResults<N> out;
+  out.overlap = r.overlap;
+  out.effective_radius = r.effective_radius;
+  out.hertz_force = r.hertz_force;
+  out.normal_dashpot_force = r.normal_dashpot_force;
+  out.normal_stiffness = r.normal_stiffness;
+  out.shear_stiffness = r.shear_stiffness;
+  out.shear_force = shear_force;
+  out.shear_dashpot_force = shear_dashpot_force;
+  out.slipping = r.slipping;
+  out.eccentricity_squared = r.eccentricity_squared;
+  out.timestep_stiffness = r.timestep_stiffness;
+  return out;
+}
+
 // The fast kernel's contact: its state as the fast law holds it (global axes), and back.
 GlobalContactResults results_of(const FastContact& c) {
   GlobalContactResults r;
@@ -449,18 +469,10 @@ class HertzMorphBatchLaw final : public BatchLaw {
   void load_global(const ContactModelMechanical& model, const LocalAxes& axes, FastContact& c) const override {
     const HertzMorphModel& own = own_model(model);
     const ContactResults& m = own.results_;
-    GlobalContactResults r;
-    r.overlap = m.overlap;
-    r.effective_radius = m.effective_radius;
-    r.hertz_force = m.hertz_force;
-    r.normal_dashpot_force = m.normal_dashpot_force;
-    r.normal_stiffness = m.normal_stiffness;
-    r.shear_stiffness = m.shear_stiffness;
-    r.shear_force = m.shear_force.x() * axes.shear_s + m.shear_force.y() * axes.shear_t;
-    r.shear_dashpot_force = m.shear_dashpot_force.x() * axes.shear_s + m.shear_dashpot_force.y() * axes.shear_t;
-    r.slipping = m.slipping;
-    r.timestep_stiffness = m.timestep_stiffness;
-    put_results(r, c);
+    put_results(with_shear<3>(m, Eigen::Vector3d(m.shear_force.x() * axes.shear_s + m.shear_force.y() * axes.shear_t),
+                              Eigen::Vector3d(m.shear_dashpot_force.x() * axes.shear_s +
+                                              m.shear_dashpot_force.y() * axes.shear_t)),
+                c);
     c.has_energies = own.energies_ ? 1 : 0;
     put_energies(own.energies_ ? *own.energies_ : ContactEnergies{}, c);
   }
@@ -468,17 +480,11 @@ class HertzMorphBatchLaw final : public BatchLaw {
   void store_global(const FastContact& c, const LocalAxes& axes, ContactModelMechanical& model) const override {
     auto& own = const_cast<HertzMorphModel&>(own_model(model));
     const GlobalContactResults r = results_of(c);
-    ContactResults& m = own.results_;
-    m.overlap = r.overlap;
-    m.effective_radius = r.effective_radius;
-    m.hertz_force = r.hertz_force;
-    m.normal_dashpot_force = r.normal_dashpot_force;
-    m.normal_stiffness = r.normal_stiffness;
-    m.shear_stiffness = r.shear_stiffness;
-    m.shear_force = {axes.shear_s.dot(r.shear_force), axes.shear_t.dot(r.shear_force)};
-    m.shear_dashpot_force = {axes.shear_s.dot(r.shear_dashpot_force), axes.shear_t.dot(r.shear_dashpot_force)};
-    m.slipping = r.slipping;
-    m.timestep_stiffness = r.timestep_stiffness;
+    const double eccentricity = own.results_.eccentricity_squared;  // the model's own (elliptic warm start)
+    own.results_ = with_shear<2>(r, Eigen::Vector2d(axes.shear_s.dot(r.shear_force), axes.shear_t.dot(r.shear_force)),
+                                 Eigen::Vector2d(axes.shear_s.dot(r.shear_dashpot_force),
+                                                 axes.shear_t.dot(r.shear_dashpot_force)));
+    own.results_.eccentricity_squared = eccentricity;
     if (c.has_energies != 0) {
       if (!own.energies_) own.energies_ = std::make_unique<ContactEnergies>();
       *own.energies_ = ContactEnergies{c.strain_energy, c.slip_energy, c.dashpot_energy};
