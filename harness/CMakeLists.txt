@@ -8,6 +8,12 @@ add_custom_target(hertzmorph_revision
   COMMENT "hertzmorph: source revision"
   VERBATIM)
 
+# The fast kernel's step of one contact (kernel/fast_contact.h), linked by both hosts: harness_core's
+# contact table and the LAMMPS front end (lammps/CMakeLists.txt).
+add_library(hertzmorph_fast_kernel STATIC kernel/fast_contact.cpp)
+target_include_directories(hertzmorph_fast_kernel PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hertzmorph_fast_kernel PUBLIC hertzmorph_physics)
+
 # The host machinery and experiments as a static library, so tests can drive them directly.
 # It is NOT linked against the plugin: the plugin is loaded at run time with dlopen.
 add_library(harness_core STATIC
@@ -57,7 +63,7 @@ target_include_directories(harness_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMA
 add_dependencies(harness_core hertzmorph_revision)
 target_compile_definitions(harness_core PRIVATE HERTZMORPH_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
                            HERTZMORPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(harness_core PUBLIC hertzmorph_physics fmt::fmt nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+target_link_libraries(harness_core PUBLIC hertzmorph_physics hertzmorph_fast_kernel fmt::fmt nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 if(OpenMP_CXX_FOUND)
   target_link_libraries(harness_core PUBLIC OpenMP::OpenMP_CXX)
 endif()

@@ -1,6 +1,7 @@
 # hertzmorph-lmp: the model inside LAMMPS (Debian 12's liblammps-dev, OpenMPI). docs/lammps.md.
 # The physics (include/hertzmorph), the model (contactmodel/hertzmorph_model.cpp, compiled in here
-# instead of loaded with dlopen), the narrow phase and the rotation scheme (harness_core) are the
+# instead of loaded with dlopen), the fast kernel's contact step (hertzmorph_fast_kernel, the same as
+# the harness's contact table), the narrow phase and the rotation scheme (harness_core) are the
 # project's own; nothing is copied.
 #
 # The styles are compiled once (hertzmorph_lammps_styles) for two users: the executable, and
@@ -20,7 +21,7 @@ add_library(hertzmorph_lammps_styles OBJECT
 target_include_directories(hertzmorph_lammps_styles PUBLIC src ${PROJECT_SOURCE_DIR}/contactmodel)
 # LAMMPS's headers as SYSTEM headers (an imported target's include directories are): they do not
 # build warning-free with -Wall -Wextra -Wpedantic.
-target_link_libraries(hertzmorph_lammps_styles PUBLIC LAMMPS::lammps MPI::MPI_CXX harness_core hertzmorph_physics
+target_link_libraries(hertzmorph_lammps_styles PUBLIC LAMMPS::lammps MPI::MPI_CXX harness_core hertzmorph_fast_kernel hertzmorph_physics
                       nlohmann_json::nlohmann_json)
 
 add_executable(hertzmorph-lmp src/main.cpp src/post_create_hook.cpp)

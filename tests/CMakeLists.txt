@@ -41,6 +41,18 @@ hertzmorph_test(test_hostile)
 hertzmorph_test(test_fuzz_regressions)
 hertzmorph_test(test_parallel)
 hertzmorph_test(test_fast_kernel)
+hertzmorph_test(test_fast_contact)
+# The LAMMPS front end's contact step (lammps/src/contact_kernel.cpp, free of LAMMPS), where it is built.
+if(TARGET hertzmorph_lammps_styles)
+  add_executable(test_lammps_contact_kernel test_lammps_contact_kernel.cpp $<TARGET_OBJECTS:test_main>
+    ${PROJECT_SOURCE_DIR}/lammps/src/contact_kernel.cpp ${PROJECT_SOURCE_DIR}/contactmodel/hertzmorph_model.cpp
+    ${PROJECT_SOURCE_DIR}/contactmodel/hertzmorph_law.cpp)
+  target_include_directories(test_lammps_contact_kernel PRIVATE ${PROJECT_SOURCE_DIR}/lammps/src
+                             ${PROJECT_SOURCE_DIR}/contactmodel)
+  target_link_libraries(test_lammps_contact_kernel PRIVATE harness_core Catch2::Catch2)
+  catch_discover_tests(test_lammps_contact_kernel TEST_PREFIX "lammps_contact_kernel."
+                       PROPERTIES ENVIRONMENT "${HERTZMORPH_TEST_ENVIRONMENT}")
+endif()
 hertzmorph_test(test_periodic)
 hertzmorph_test(test_analysis)
 hertzmorph_test(test_lifecycle)

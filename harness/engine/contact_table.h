@@ -23,6 +23,7 @@
 #include "hertzmorph/force_law.h"
 #include "hertzmorph/run_error.h"
 #include "host/plugin_library.h"
+#include "kernel/fast_contact.h"
 
 namespace hertzmorph::engine {
 
@@ -241,7 +242,7 @@ class ContactTable {
   // Normal jumps larger than this angle in one step (cosine below it) replace a contact's axes: a new
   // model takes the old one's state by propagateStateInformation (PFC's hand-over), instead of the
   // frame transport, which is meant for small turns.
-  static constexpr double kAxesReplacementCosine = 0.5;  // 60 degrees
+  static constexpr double kAxesReplacementCosine = kernel::kAxesReplacementCosine;  // 60 degrees
 
  private:
   struct PropertyIndices {

@@ -1,39 +1,19 @@
 // The fast kernel of the contact table (engine/contact_kernel.h): each staged contact in one pass,
-// its shear history kept in global axes (plugin::FastContact) and turned with its contact plane,
-// the plugin's law (batch law version 3, update_global) called on it in place, its force read back
-// in global axes. No local axes are carried: the record keeps only its last normal.
-//
-// The same physics as the reference kernels (contact_table.cpp, carry_axes and the batch law), to
-// rounding: PFC turns the local axes by the minimal rotation from the last normal to this one and
-// then by the pair's twist about it, and the shear force's local components stay; here the same two
-// rotations act on the global shear force. Invariant: a contact's shear_force lies in the plane of
-// its record's axes.normal (removed round-off out of the plane each turn).
+// its step the shared fast kernel's (kernel/fast_contact.h: the history in global axes turned with
+// the contact plane, the plugin's fast law called on it in place, its force read back in global
+// axes). No local axes are carried: the record keeps only its last normal.
 #include <algorithm>
 #include <fmt/format.h>
 
 #include "engine/contact_table.h"
 #include "engine/parallel.h"
-#include "hertzmorph/rotation.h"
+#include "kernel/fast_contact.h"
 #include "host/checked_model.h"
 #include "host/contact_axes.h"
 
 namespace hertzmorph::engine {
-namespace {
 
 using Vector3Map = Eigen::Map<Eigen::Vector3d>;
-
-// The minimal rotation taking unit m to unit n, applied to v in m's plane, then v's round-off out of
-// n's plane removed (host::transport_axes's reduced Rodrigues form; the general one near a half turn).
-void turn_with_plane(Vector3Map v, const Eigen::Vector3d& m, const Eigen::Vector3d& n) {
-  const double cosine = m.dot(n);
-  if (cosine > -0.5)
-    v -= v.dot(n) / (1.0 + cosine) * (m + n);
-  else
-    v = rotate_between(m, n, v);
-  v -= v.dot(n) * n;
-}
-
-}  // namespace
 
 // Every staged contact in one parallel pass over the table (no serial pass over it but the validation
 // of new coefficient sets, when some contact needs one), each in record order on its thread: the
@@ -60,7 +40,7 @@ void ContactTable::update_staged_fast(double dt, bool energy_tracking, std::uint
     FastTally& tally = fast_tallies_[static_cast<std::size_t>(thread_index())];
     ++tally.updates;
     const Eigen::Vector3d& normal = staged_[i].motion.normal;
-    c.axes_replaced = c.active && c.axes.normal.dot(normal) < kAxesReplacementCosine;
+    c.axes_replaced = kernel::hands_over(c.active, c.axes.normal, normal);
     if (c.axes_replaced) {
       fast_replace_axes(c, normal);
       ++tally.replacements;
@@ -79,23 +59,9 @@ void ContactTable::update_fast(std::size_t i, double dt, bool energy_tracking, s
   plugin::FastContact& f = fast_[i];
   const ContactGeometry& g = staged_[i];
   const ContactMotion& motion = g.motion;
-  const Eigen::Vector3d& n = motion.normal;
-  // The history turned with the plane (a hand-over this step turned it already), then twisted by
-  // the pair's mean spin about the normal: v -> cos v + sin n x v.
-  Vector3Map history(f.shear_force);
-  if (history.x() != 0.0 || history.y() != 0.0 || history.z() != 0.0) {
-    if (!c.axes_replaced) turn_with_plane(history, c.axes.normal, n);
-    if (const double twist = motion.spin.dot(n) * dt; twist != 0.0) {
-      double co = 1.0, si = 0.0;
-      small_angle_cos_sin(twist, co, si);
-      history = co * history + si * n.cross(history);
-    }
-  }
-  c.axes.normal = n;
-  Vector3Map(f.normal) = n;
-  f.gap = c.gap;
-  Vector3Map(f.increment) = motion.relative_velocity * dt;
-  f.effective_mass = motion.effective_mass;
+  kernel::prepare(f, c.axes.normal, c.axes_replaced, motion.normal, c.gap, motion.relative_velocity, motion.spin,
+                  motion.effective_mass, dt);
+  c.axes.normal = motion.normal;
   const plugin::LawCoefficients& coefficients = store_.sets()[f.coefficient_set];
   for (int end = 0; end < 2; ++end) {
     const bool present = end == 1 || g.has_end_1;
@@ -114,9 +80,7 @@ void ContactTable::update_fast(std::size_t i, double dt, bool energy_tracking, s
   fast_law_->update_global(store_.sets().data(), &f, 1, dt, energy_tracking, &failed);
   c.active = f.active != 0;
   if (!c.active) return;
-  // getForce in global axes: the Hertz and dashpot forces, normal and shear, as the model sums them.
-  const Eigen::Vector3d force = (f.hertz_force + f.normal_dashpot_force) * n + history +
-                                Eigen::Vector3d(f.shear_dashpot_force[0], f.shear_dashpot_force[1], f.shear_dashpot_force[2]);
+  const Eigen::Vector3d force = kernel::contact_force(f);
   if (!force.allFinite())
     throw EngineError(fmt::format("step {}: contact force on body {} is not finite", step, c.b));
   if (!(force.cwiseAbs().maxCoeff() <= host::kMaxPluginForce))
@@ -138,16 +102,7 @@ void ContactTable::update_fast(std::size_t i, double dt, bool energy_tracking, s
 // propagateStateInformation hands over), the energies kept.
 void ContactTable::fast_replace_axes(ContactRecord& c, const Eigen::Vector3d& normal) {
   plugin::FastContact& f = fast_[index(c)];
-  const Eigen::Vector3d turned = rotate_between(c.axes.normal, normal, Vector3Map(f.shear_force));
-  plugin::FastContact fresh;
-  fresh.coefficient_set = f.coefficient_set;
-  fresh.has_energies = f.has_energies;
-  fresh.strain_energy = f.strain_energy;
-  fresh.slip_energy = f.slip_energy;
-  fresh.dashpot_energy = f.dashpot_energy;
-  Vector3Map history(fresh.shear_force);
-  history = turned - turned.dot(normal) * normal;
-  f = fresh;
+  kernel::hand_over(f, c.axes.normal, normal);
   c.axes.normal = normal;
   // Its coefficient set stays: the new model's properties are the old one's (PFC validates the new
   // model; its coefficients are these). The caller counts the replacement.

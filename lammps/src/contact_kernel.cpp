@@ -7,6 +7,7 @@
 
 #include "hertzmorph/rotation.h"
 #include "host/contact_axes.h"
+#include "kernel/fast_contact.h"
 
 namespace hertzmorph::lmp {
 namespace {
@@ -37,25 +38,45 @@ void describe(plugin::EndGeometry& end, const EndState& s, const plugin::LocalAx
 void ContactEntry::pack(double* buf) const {
   buf[0] = key;
   for (int k = 0; k < 3; ++k) buf[1 + k] = normal[k];
-  for (int k = 0; k < 3; ++k) buf[4 + k] = shear_s[k];
-  buf[7] = shear_force.x();
-  buf[8] = shear_force.y();
-  buf[9] = lambda;
-  buf[10] = active ? 1.0 : 0.0;
+  for (int k = 0; k < 3; ++k) buf[4 + k] = shear_force[k];
+  buf[7] = lambda;
+  buf[8] = active ? 1.0 : 0.0;
 }
 
 void ContactEntry::unpack(const double* buf) {
   key = buf[0];
   for (int k = 0; k < 3; ++k) normal[k] = buf[1 + k];
-  for (int k = 0; k < 3; ++k) shear_s[k] = buf[4 + k];
-  shear_force = Eigen::Vector2d(buf[7], buf[8]);
+  for (int k = 0; k < 3; ++k) shear_force[k] = buf[4 + k];
+  lambda = buf[7];
+  active = buf[8] != 0.0;
+  seen = 0;
+}
+
+void ContactEntry::unpack_local_axes(const double* buf) {
+  key = buf[0];
+  for (int k = 0; k < 3; ++k) normal[k] = buf[1 + k];
+  const Eigen::Vector3d shear_s(buf[4], buf[5], buf[6]);
+  shear_force = buf[7] * shear_s + buf[8] * normal.cross(shear_s);
   lambda = buf[9];
   active = buf[10] != 0.0;
   seen = 0;
 }
 
-plugin::HertzMorphModel& ModelCache::model(const Material& m1, const Material& m2, const ShapeParameters* shape1,
-                                           const ShapeParameters* shape2, bool wall) {
+ModelCache::ModelCache(Convention convention, long long dashpot_mode, bool pfc_shear_combination)
+    : convention_(convention), dashpot_mode_(dashpot_mode), pfc_(pfc_shear_combination) {
+  const plugin::BatchLaw& law = plugin::hertzmorph_batch_law();
+  if (law.version() >= plugin::kFastLawVersion && law.supports(convention_)) fast_law_ = &law;
+}
+
+void ModelCache::clear() {
+  configured_.clear();
+  sets_.clear();
+  models_.clear();
+}
+
+const ModelCache::Configured& ModelCache::configured(const Material& m1, const Material& m2,
+                                                     const ShapeParameters* shape1, const ShapeParameters* shape2,
+                                                     bool wall) {
   const ShapeParameters none{1.0, 1.0, 0.0};
   const ShapeParameters& s1 = shape1 ? *shape1 : none;
   const ShapeParameters& s2 = shape2 ? *shape2 : none;
@@ -64,8 +85,8 @@ plugin::HertzMorphModel& ModelCache::model(const Material& m1, const Material& m
                 m2.normal_damping_ratio, m2.shear_damping_ratio, s1.aspect_ratio,    s1.sphericity_index,
                 s1.equivalent_diameter, s2.aspect_ratio,        s2.sphericity_index, s2.equivalent_diameter,
                 wall ? 1.0 : 0.0};
-  const auto found = models_.find(key);
-  if (found != models_.end()) return *found->second;
+  const auto found = configured_.find(key);
+  if (found != configured_.end()) return found->second;
   std::unique_ptr<plugin::HertzMorphModel, Deleter> m(new plugin::HertzMorphModel());
   set(*m, "convention", std::string(convention_name(convention_)));
   set(*m, "young_modulus_1", m1.young_modulus);
@@ -91,82 +112,121 @@ plugin::HertzMorphModel& ModelCache::model(const Material& m1, const Material& m
   }
   plugin::ContactState state;
   m->validate(state, 1.0);
-  return *models_.emplace(key, std::move(m)).first->second;
+  Configured configured;
+  configured.model = m.get();
+  if (fast_law_ != nullptr) {
+    configured.coefficient_set = static_cast<std::uint32_t>(sets_.size());
+    sets_.push_back(fast_law_->coefficients(*m));
+  }
+  models_.push_back(std::move(m));
+  return configured_.emplace(key, configured).first->second;
 }
 
-ContactOutput update_contact(ContactEntry& entry, bool fresh, double gap, const Eigen::Vector3d& normal,
-                             const EndState& end1, const EndState& end2, plugin::HertzMorphModel& model, double dt,
-                             bool setup) {
-  plugin::LocalAxes axes;
-  if (fresh) {
-    axes = host::initial_axes(normal);
-    entry.shear_force.setZero();
-    entry.active = false;
-  } else {
-    axes.normal = entry.normal;
-    axes.shear_s = entry.shear_s;
-    axes.shear_t = entry.normal.cross(entry.shear_s);
-    if (axes.normal.dot(normal) < 0.5 && entry.active) {
-      // PFC's hand-over (Scene::replace_axes + propagateStateInformation): fresh axes for the new
-      // normal, the old shear force turned by the minimal rotation between the normals.
-      const plugin::LocalAxes replaced = host::initial_axes(normal);
-      const Eigen::Vector3d old_shear = entry.shear_force.x() * axes.shear_s + entry.shear_force.y() * axes.shear_t;
-      const Eigen::Vector3d turned = rotate_between(axes.normal, replaced.normal, old_shear);
-      entry.shear_force = Eigen::Vector2d(replaced.shear_s.dot(turned), replaced.shear_t.dot(turned));
-      axes = replaced;
-    } else {
-      axes = host::transport_axes(axes, normal);
-    }
+namespace {
+
+// The fast law on one contact (kernel/fast_contact.h), its history already turned and its inputs
+// written; the ends' points, for the ends that have a shape (a wall's end is flat: zero host
+// curvatures).
+ContactOutput fast_step(plugin::FastContact& f, const EndState& end1, const EndState& end2, const ModelCache& models,
+                        double dt) {
+  const EndState* ends[2] = {&end1, &end2};
+  for (int end = 0; end < 2; ++end) {
+    const bool has_point = ends[end]->axes != nullptr;
+    f.has_surface_point[end] = has_point ? 1 : 0;
+    if (has_point) Eigen::Map<Eigen::Vector3d>(f.surface_point[end]) = ends[end]->point_body;
   }
-  // PFC's second turn: the pair's mean spin about the normal twists the shear axes.
-  {
-    const Eigen::Vector3d spin = end1.axes == nullptr ? end2.omega : Eigen::Vector3d(0.5 * (end2.omega + end1.omega));
-    const double twist = spin.dot(axes.normal) * dt;
-    if (twist != 0.0 && !setup) {
-      double co = 1.0, si = 0.0;
-      small_angle_cos_sin(twist, co, si);
-      const Eigen::Vector3d s_axis = co * axes.shear_s + si * axes.shear_t;
-      axes.shear_t = axes.normal.cross(s_axis);
-      axes.shear_s = s_axis;
-    }
-  }
-  Eigen::Vector3d relative = end2.velocity + end2.omega.cross(end2.arm);
-  relative -= end1.velocity + end1.omega.cross(end1.arm);
-  double effective_mass = effective_mass_eq18(end1.mass, end2.mass);
-  if (std::isinf(effective_mass)) effective_mass = end2.mass;
-  if (setup) relative.setZero();
+  std::size_t failed = 0;
+  models.fast_law()->update_global(models.sets(), &f, 1, dt, false, &failed);
+  ContactOutput out;
+  out.active = f.active != 0;
+  if (!out.active) return out;
+  out.force = kernel::contact_force(f);
+  out.hertz_force = f.hertz_force;
+  out.normal_dashpot_force = f.normal_dashpot_force;
+  out.effective_radius = f.effective_radius;
+  out.overlap = f.overlap;
+  out.strain_energy = kernel::strain_energy(f);
+  out.shear_elastic = Eigen::Vector3d(f.shear_force[0], f.shear_force[1], f.shear_force[2]);
+  out.shear_dashpot = Eigen::Vector3d(f.shear_dashpot_force[0], f.shear_dashpot_force[1], f.shear_dashpot_force[2]);
+  return out;
+}
+
+// The model's own law on one contact (elliptic), in a frame of the plane made from the normal: the
+// history read into it and the results read back out of it.
+ContactOutput model_step(plugin::FastContact& f, const EndState& end1, const EndState& end2,
+                         plugin::HertzMorphModel& model, bool was_active, double dt) {
+  const Eigen::Vector3d normal(f.normal[0], f.normal[1], f.normal[2]);
+  const plugin::LocalAxes axes = host::plane_axes(normal);
+  const Eigen::Vector3d history(f.shear_force[0], f.shear_force[1], f.shear_force[2]);
   plugin::ContactState state;
-  state.gap = gap;
-  state.relative_translation_increment = axes.to_local(relative * dt);
-  state.effective_mass = effective_mass;
+  state.gap = f.gap;
+  state.relative_translation_increment = axes.to_local(Eigen::Vector3d(f.increment[0], f.increment[1], f.increment[2]));
+  state.effective_mass = f.effective_mass;
   const bool shear_axes = model.properties().convention == Convention::elliptic;
   describe(state.end1, end1, axes, shear_axes);
   describe(state.end2, end2, axes, shear_axes);
-
-  model.setForce(Eigen::Vector3d(0.0, entry.shear_force.x(), entry.shear_force.y()), gap);
-  const bool active = model.checkActivity(gap);
-  state.activated = active && !entry.active;
+  model.setForce(Eigen::Vector3d(0.0, axes.shear_s.dot(history), axes.shear_t.dot(history)), f.gap);
+  const bool active = model.checkActivity(f.gap);
+  state.activated = active && !was_active;
   ContactOutput out;
-  if (active) {
-    model.forceDisplacementLaw(state, dt);
-  } else {
-    model.resetForcesAndMoments();
-  }
-  entry.active = active;
-  entry.normal = axes.normal;
-  entry.shear_s = axes.shear_s;
-  entry.shear_force = active ? model.results().shear_force : Eigen::Vector2d::Zero();
   out.active = active;
-  if (!active) return out;
+  f.active = active ? 1 : 0;
+  if (!active) {
+    model.resetForcesAndMoments();
+    return out;
+  }
+  model.forceDisplacementLaw(state, dt);
   const plugin::ContactResults& r = model.results();
+  const Eigen::Vector3d elastic = r.shear_force.x() * axes.shear_s + r.shear_force.y() * axes.shear_t;
+  for (int k = 0; k < 3; ++k) f.shear_force[k] = elastic[k];
   out.force = axes.to_global(model.getForce());
   out.hertz_force = r.hertz_force;
   out.normal_dashpot_force = r.normal_dashpot_force;
   out.effective_radius = r.effective_radius;
   out.overlap = r.overlap;
   out.strain_energy = normal_strain_energy(r.hertz_force, r.overlap) + shear_strain_energy(r.shear_force, r.shear_stiffness);
-  out.shear_elastic = r.shear_force.x() * axes.shear_s + r.shear_force.y() * axes.shear_t;
+  out.shear_elastic = elastic;
   out.shear_dashpot = r.shear_dashpot_force.x() * axes.shear_s + r.shear_dashpot_force.y() * axes.shear_t;
+  return out;
+}
+
+}  // namespace
+
+ContactOutput update_contact(ContactEntry& entry, bool fresh, double gap, const Eigen::Vector3d& normal,
+                             const EndState& end1, const EndState& end2, const ModelCache& models,
+                             const ModelCache::Configured& configured, double dt, bool setup) {
+  if (fresh) {
+    entry.normal = normal;
+    entry.shear_force.setZero();
+    entry.active = false;
+  }
+  // The relative velocity of the contact point and the pair's mean spin (PFC's second turn of the
+  // contact frame); none at set-up (a force evaluation, no step).
+  Eigen::Vector3d relative = end2.velocity + end2.omega.cross(end2.arm);
+  relative -= end1.velocity + end1.omega.cross(end1.arm);
+  Eigen::Vector3d spin = end1.axes == nullptr ? end2.omega : Eigen::Vector3d(0.5 * (end2.omega + end1.omega));
+  if (setup) {
+    relative.setZero();
+    spin.setZero();
+  }
+  double effective_mass = effective_mass_eq18(end1.mass, end2.mass);
+  if (std::isinf(effective_mass)) effective_mass = end2.mass;
+
+  plugin::FastContact f;
+  f.coefficient_set = configured.coefficient_set;
+  f.active = entry.active ? 1 : 0;
+  for (int k = 0; k < 3; ++k) f.shear_force[k] = entry.shear_force[k];
+  const bool handed_over = kernel::hands_over(entry.active, entry.normal, normal);
+  if (handed_over) kernel::hand_over(f, entry.normal, normal);
+  kernel::prepare(f, entry.normal, handed_over, normal, gap, relative, spin, effective_mass, dt);
+  const ContactOutput out = models.fast_law() != nullptr ? fast_step(f, end1, end2, models, dt)
+                                                         : model_step(f, end1, end2, *configured.model, entry.active, dt);
+  entry.active = out.active;
+  entry.normal = normal;
+  if (out.active)
+    entry.shear_force = Eigen::Vector3d(f.shear_force[0], f.shear_force[1], f.shear_force[2]);
+  else
+    entry.shear_force.setZero();
   return out;
 }
 

@@ -1,8 +1,10 @@
-// One contact's step, as the harness's engine takes it (harness/engine/scene.cpp, update_contact):
-// the local axes carried to the new normal (parallel transport, or PFC's hand-over past 60 degrees)
-// and twisted by the pair's mean spin, the relative velocity of the contact point, and the law of
-// the very model the harness loads (contactmodel/hertzmorph_model.cpp, linked here instead of
-// dlopen'ed). Free of LAMMPS: the pair style and the wall fix call it, and so do the tests.
+// One contact's step in LAMMPS, on the harness's fast kernel (harness/kernel/fast_contact.h: the
+// shear history in global axes, turned with the contact plane and twisted by the pair's mean spin,
+// PFC's hand-over past 60 degrees) and the fast law of the very model the harness loads
+// (contactmodel/hertzmorph_law.cpp, linked here instead of dlopen'ed: batch law version 3,
+// update_global). The `elliptic` convention, which the fast law does not run, calls the model's own
+// law per contact in a frame of the contact plane made from the normal (its result does not depend
+// on which). Free of LAMMPS: the pair style and the wall fix call it, and so do the tests.
 #pragma once
 
 #include <Eigen/Core>
@@ -10,7 +12,9 @@
 #include <map>
 #include <memory>
 #include <array>
+#include <vector>
 
+#include "hertzmorph/batch_law.h"
 #include "hertzmorph/contact_model_mechanical.h"
 #include "hertzmorph/ellipsoid.h"
 #include "hertzmorph/force_law.h"
@@ -18,21 +22,25 @@
 
 namespace hertzmorph::lmp {
 
-// What a contact keeps between steps (and what migrates with its atoms): the local axes (shear_t is
-// normal x shear_s), the model's elastic shear force in them, the Perram-Wertheim warm start, and
-// whether the model was active. `key` > 0: the partner atom's tag; < 0: a wall (-wall id).
+// What a contact keeps between steps (and what migrates with its atoms): the fast kernel's history,
+// its last normal and the model's elastic shear force in global axes (in that normal's plane), the
+// Perram-Wertheim warm start, and whether the model was active. `key` > 0: the partner atom's tag;
+// < 0: a wall (-wall id).
 struct ContactEntry {
   double key = 0.0;
   Eigen::Vector3d normal = Eigen::Vector3d::UnitX();
-  Eigen::Vector3d shear_s = Eigen::Vector3d::UnitY();
-  Eigen::Vector2d shear_force = Eigen::Vector2d::Zero();
+  Eigen::Vector3d shear_force = Eigen::Vector3d::Zero();  // N, global axes
   double lambda = 0.5;
   bool active = false;
   std::uint64_t seen = 0;  // bookkeeping of the pass that last updated it (not communicated)
 
-  static constexpr int kPacked = 11;  // doubles per entry in exchange and restart buffers
+  static constexpr int kPacked = 9;  // doubles per entry in exchange and restart buffers
   void pack(double* buf) const;
   void unpack(const double* buf);
+  // The entry of a restart file written before the fast kernel (11 doubles: key, normal, shear_s,
+  // the shear force's (s, t) components, lambda, active), its shear force turned into global axes.
+  static constexpr int kPackedLocalAxes = 11;
+  void unpack_local_axes(const double* buf);
 };
 
 // A material as the harness's Material has it (SI units).
@@ -68,17 +76,23 @@ struct ContactOutput {
 };
 
 // A hertzmorph model per (material 1, material 2, shape 1, shape 2), its properties set and validated
-// once; each step a contact loads its shear force into it (setForce with zero normal force), runs the
-// law and reads the results back, so the contact's history is all in ContactEntry.
+// once, and its law's coefficients (the fast law's coefficient set, as the harness's contact table
+// keeps them). The contact's history is all in ContactEntry.
 class ModelCache {
  public:
-  ModelCache(Convention convention, long long dashpot_mode, bool pfc_shear_combination)
-      : convention_(convention), dashpot_mode_(dashpot_mode), pfc_(pfc_shear_combination) {}
+  ModelCache(Convention convention, long long dashpot_mode, bool pfc_shear_combination);
+  struct Configured {
+    plugin::HertzMorphModel* model = nullptr;  // the model (elliptic: its law runs per contact)
+    std::uint32_t coefficient_set = 0;          // index into sets() (paper, hertz: the fast law)
+  };
   // wall_material: the wall's own E and nu (young_modulus 0: the body's), wall friction.
-  plugin::HertzMorphModel& model(const Material& m1, const Material& m2, const ShapeParameters* shape1,
-                                 const ShapeParameters* shape2, bool wall);
-  void clear() { models_.clear(); }
+  const Configured& configured(const Material& m1, const Material& m2, const ShapeParameters* shape1,
+                               const ShapeParameters* shape2, bool wall);
+  void clear();
   Convention convention() const { return convention_; }
+  // The plugin's fast law, or nullptr for a convention it does not run (elliptic).
+  const plugin::BatchLaw* fast_law() const { return fast_law_; }
+  const plugin::LawCoefficients* sets() const { return sets_.data(); }
 
  private:
   using Key = std::array<double, 17>;  // both materials, both shapes, wall flag
@@ -88,15 +102,18 @@ class ModelCache {
   Convention convention_;
   long long dashpot_mode_;
   bool pfc_;
-  std::map<Key, std::unique_ptr<plugin::HertzMorphModel, Deleter>> models_;
+  const plugin::BatchLaw* fast_law_ = nullptr;
+  std::vector<std::unique_ptr<plugin::HertzMorphModel, Deleter>> models_;
+  std::vector<plugin::LawCoefficients> sets_;
+  std::map<Key, Configured> configured_;
 };
 
-// The step of one existing (or just created) contact. `fresh`: created this pass (axes from the
-// normal). `setup`: forces at the start of a run (zero increments, no twist). Throws
-// hertzmorph::InputError from the model.
+// The step of one existing (or just created) contact. `fresh`: created this pass (no history).
+// `setup`: forces at the start of a run (zero increments, no twist). Throws hertzmorph::InputError
+// from the law.
 ContactOutput update_contact(ContactEntry& entry, bool fresh, double gap, const Eigen::Vector3d& normal,
-                             const EndState& end1, const EndState& end2, plugin::HertzMorphModel& model, double dt,
-                             bool setup);
+                             const EndState& end1, const EndState& end2, const ModelCache& models,
+                             const ModelCache::Configured& configured, double dt, bool setup);
 
 // Two spheres in closed form (the harness's sphere_contact).
 struct SphereGeometry {

@@ -83,22 +83,44 @@ int FixHertzmorphHistory::unpack_exchange(int nlocal, double* buf) {
   return 1 + n * ContactEntry::kPacked;
 }
 
-// Restart: buf[0] is the count of values including itself (LAMMPS's convention), then the entries.
+// Restart: buf[0] is the count of values including itself (LAMMPS's convention), then -kRestartFormat
+// (a negative number, where a file written before the fast kernel has its entry count) and the
+// entries as exchange packs them. A file of that older format (buf[1] >= 0: its count, then 11 doubles
+// an entry with the local axes) is read and its shear forces turned into global axes.
+namespace {
+constexpr int kRestartFormat = 2;  // 1: entries with local axes (ContactEntry::kPackedLocalAxes)
+}
+
 int FixHertzmorphHistory::pack_restart(int i, double* buf) {
-  const int m = pack_exchange(i, buf + 1);
-  buf[0] = m + 1;
-  return m + 1;
+  buf[1] = -static_cast<double>(kRestartFormat);
+  const int m = pack_exchange(i, buf + 2);
+  buf[0] = m + 2;
+  return m + 2;
 }
 
 void FixHertzmorphHistory::unpack_restart(int nlocal, int nth) {
   double** extra = atom->extra;
   int m = 0;
   for (int k = 0; k < nth; ++k) m += static_cast<int>(extra[nlocal][m]);
-  unpack_exchange(nlocal, &extra[nlocal][m + 1]);
+  const double* buf = &extra[nlocal][m + 1];
+  grow_arrays(nlocal + 1);
+  std::vector<ContactEntry>& list = contacts_[nlocal];
+  if (buf[0] >= 0.0) {  // format 1
+    const int n = static_cast<int>(buf[0]);
+    list.assign(n, ContactEntry{});
+    for (int k = 0; k < n; ++k) list[k].unpack_local_axes(buf + 1 + k * ContactEntry::kPackedLocalAxes);
+    return;
+  }
+  if (buf[0] != -static_cast<double>(kRestartFormat))
+    error->one(FLERR, "fix hertzmorph/history: atom " + std::to_string(atom->tag[nlocal]) +
+                          ": the restart file's contact history is of format " + std::to_string(-buf[0]) +
+                          "; valid formats are 1 and " + std::to_string(kRestartFormat) +
+                          " (a restart file written by a newer hertzmorph-lmp)");
+  unpack_exchange(nlocal, const_cast<double*>(buf + 1));
 }
 
 int FixHertzmorphHistory::size_restart(int i) {
-  return 2 + static_cast<int>(contacts_[i].size()) * ContactEntry::kPacked;
+  return 3 + static_cast<int>(contacts_[i].size()) * ContactEntry::kPacked;
 }
 
 int FixHertzmorphHistory::maxsize_restart() {

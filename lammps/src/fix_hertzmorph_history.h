@@ -1,5 +1,5 @@
-// fix hertzmorph/history: each owned atom's contacts (partner tag or wall, local axes, shear force,
-// warm start), carried with the atom when it migrates to another rank (exchange hooks) and written
+// fix hertzmorph/history: each owned atom's contacts (partner tag or wall, last normal, shear force in
+// global axes, warm start), carried with the atom when it migrates to another rank (exchange hooks) and written
 // to and read from restart files. Created by pair_style hertzmorph (ID HERTZMORPH_HISTORY); not meant
 // to be given in an input script.
 //

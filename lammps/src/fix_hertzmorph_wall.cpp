@@ -191,8 +191,9 @@ void FixHertzmorphWall::contacts(bool setup) {
     side.friction = friction_;
     ContactOutput out;
     try {
-      out = update_contact(entry, fresh, gap, normal_, wall, body,
-                           pair_->models().model(side, own, nullptr, &shape, true), dt, setup);
+      ModelCache& models = pair_->models();
+      out = update_contact(entry, fresh, gap, normal_, wall, body, models,
+                           models.configured(side, own, nullptr, &shape, true), dt, setup);
     } catch (const std::exception& e) {
       error->one(FLERR, "fix hertzmorph/wall " + std::string(id) + ": atom " + std::to_string(atom->tag[i]) + ": " +
                             e.what());

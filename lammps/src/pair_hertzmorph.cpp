@@ -427,9 +427,9 @@ void PairHertzmorph::compute(int eflag, int vflag) {
       e2.mass = B.mass;
       ContactOutput out;
       try {
-        plugin::HertzMorphModel& model =
-            models_->model(materials_[type[lo]], materials_[type[hi]], &A.shape, &B.shape, false);
-        out = update_contact(entry, fresh, gap, normal, e1, e2, model, dt, setup);
+        const ModelCache::Configured& model =
+            models_->configured(materials_[type[lo]], materials_[type[hi]], &A.shape, &B.shape, false);
+        out = update_contact(entry, fresh, gap, normal, e1, e2, *models_, model, dt, setup);
       } catch (const std::exception& e) {
         error->one(FLERR, "hertzmorph: step " + std::to_string(update->ntimestep) + ", atoms " +
                               std::to_string(tag[lo]) + " and " + std::to_string(tag[hi]) + ": " + e.what());

@@ -1,0 +1,76 @@
+// The LAMMPS front end's contact step (lammps/src/contact_kernel.h) against hand calculations: a
+// restart entry of the format before the fast kernel (local axes) read into global axes, an entry's
+// exchange round trip, and a head-on sphere pair's Hertz force (Eq 15, `hertz`: the classical one).
+#include <Eigen/Geometry>
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "contact_kernel.h"
+
+using namespace hertzmorph;
+using namespace hertzmorph::lmp;
+
+TEST_CASE("an entry of a restart file with local axes is read into global axes", "[lammps]") {
+  // normal y, shear_s z, so shear_t = y x z = x; the force (s, t) = (2, -3) N is 2 z - 3 x.
+  const double format1[ContactEntry::kPackedLocalAxes] = {42.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 2.0, -3.0, 0.25, 1.0};
+  ContactEntry e;
+  e.unpack_local_axes(format1);
+  CHECK(e.key == 42.0);
+  CHECK(e.normal == Eigen::Vector3d(0.0, 1.0, 0.0));
+  CHECK(e.shear_force == Eigen::Vector3d(-3.0, 0.0, 2.0));
+  CHECK(e.lambda == 0.25);
+  CHECK(e.active);
+
+  double packed[ContactEntry::kPacked];
+  e.pack(packed);
+  ContactEntry back;
+  back.unpack(packed);
+  CHECK(back.key == 42.0);
+  CHECK(back.normal == e.normal);
+  CHECK(back.shear_force == e.shear_force);
+  CHECK(back.lambda == 0.25);
+  CHECK(back.active);
+}
+
+TEST_CASE("two spheres head-on: the classical Hertz force, then a slide opposed in global axes", "[lammps]") {
+  const double radius = 0.003, E = 7e10, nu = 0.25, overlap = 4e-6;
+  ModelCache models(Convention::hertz, 2, false);
+  REQUIRE(models.fast_law() != nullptr);
+  lmp::Material m;
+  m.young_modulus = E;
+  m.poisson_ratio = nu;
+  m.friction = 0.5;
+  const ShapeParameters shape{1.0, 1.0, 2.0 * radius};
+  const ModelCache::Configured& configured = models.configured(m, m, &shape, &shape, false);
+  const SemiAxes axes{radius, radius, radius};
+  const Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  const Eigen::Vector3d normal(0.0, 0.0, 1.0);
+  EndState a, b;
+  a.axes = b.axes = &axes;
+  a.shape = b.shape = &shape;
+  a.rotation = b.rotation = &rotation;
+  a.point_body = radius * normal;
+  b.point_body = -radius * normal;
+  a.arm = (radius - 0.5 * overlap) * normal;
+  b.arm = -(radius - 0.5 * overlap) * normal;
+  a.mass = b.mass = 1e-3;
+  ContactEntry entry;
+  const ContactOutput out = update_contact(entry, true, -overlap, normal, a, b, models, configured, 1e-7, false);
+  // F = (4/3) E* sqrt(R*) delta^(3/2), E* = E / (2 (1 - nu^2)), R* = R / 2.
+  const double expected = 4.0 / 3.0 * (E / (2.0 * (1.0 - nu * nu))) * std::sqrt(0.5 * radius) * std::pow(overlap, 1.5);
+  REQUIRE(out.active);
+  CHECK(out.hertz_force == Approx(expected).epsilon(1e-12));
+  CHECK((out.force - expected * normal).norm() < 1e-12 * expected);
+  CHECK(out.strain_energy == Approx(0.4 * expected * overlap).epsilon(1e-12));
+
+  // End 2 slides along +x at 1 mm/s for one step of 1e-7 s: the elastic shear force on it points
+  // along -x, of k_s * 1e-10 m, and stays in the entry in global axes.
+  b.velocity = Eigen::Vector3d(1e-3, 0.0, 0.0);
+  const ContactOutput slid = update_contact(entry, false, -overlap, normal, a, b, models, configured, 1e-7, false);
+  REQUIRE(slid.active);
+  CHECK(slid.shear_elastic.x() < 0.0);
+  CHECK(std::abs(slid.shear_elastic.y()) < 1e-18);
+  CHECK(std::abs(slid.shear_elastic.z()) < 1e-18);
+  CHECK(entry.shear_force == slid.shear_elastic);
+  CHECK(entry.normal == normal);
+}
