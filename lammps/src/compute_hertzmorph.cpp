@@ -114,7 +114,7 @@ void ComputeHertzmorphContacts::compute_local() {
 double ComputeHertzmorphContacts::compute_scalar() {
   invoked_scalar = update->ntimestep;
   const auto* pair = dynamic_cast<PairHertzmorph*>(force->pair_match("hertzmorph", 1));
-  const double local = static_cast<double>(pair->reports().size());
+  const double local = static_cast<double>(pair->active_contacts());
   MPI_Allreduce(&local, &scalar, 1, MPI_DOUBLE, MPI_SUM, world);
   return scalar;
 }

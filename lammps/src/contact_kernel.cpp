@@ -69,6 +69,7 @@ ModelCache::ModelCache(Convention convention, long long dashpot_mode, bool pfc_s
 }
 
 void ModelCache::clear() {
+  last_ = nullptr;
   configured_.clear();
   sets_.clear();
   models_.clear();
@@ -85,8 +86,10 @@ const ModelCache::Configured& ModelCache::configured(const Material& m1, const M
                 m2.normal_damping_ratio, m2.shear_damping_ratio, s1.aspect_ratio,    s1.sphericity_index,
                 s1.equivalent_diameter, s2.aspect_ratio,        s2.sphericity_index, s2.equivalent_diameter,
                 wall ? 1.0 : 0.0};
+  if (last_ != nullptr && key == last_key_) return *last_;
+  last_key_ = key;
   const auto found = configured_.find(key);
-  if (found != configured_.end()) return found->second;
+  if (found != configured_.end()) return *(last_ = &found->second);
   std::unique_ptr<plugin::HertzMorphModel, Deleter> m(new plugin::HertzMorphModel());
   set(*m, "convention", std::string(convention_name(convention_)));
   set(*m, "young_modulus_1", m1.young_modulus);
@@ -119,7 +122,7 @@ const ModelCache::Configured& ModelCache::configured(const Material& m1, const M
     sets_.push_back(fast_law_->coefficients(*m));
   }
   models_.push_back(std::move(m));
-  return configured_.emplace(key, configured).first->second;
+  return *(last_ = &configured_.emplace(key, configured).first->second);
 }
 
 namespace {

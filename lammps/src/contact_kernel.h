@@ -106,6 +106,9 @@ class ModelCache {
   std::vector<std::unique_ptr<plugin::HertzMorphModel, Deleter>> models_;
   std::vector<plugin::LawCoefficients> sets_;
   std::map<Key, Configured> configured_;
+  // The last lookup (a bed of one material and shape finds it every time without the map).
+  Key last_key_{};
+  const Configured* last_ = nullptr;
 };
 
 // The step of one existing (or just created) contact. `fresh`: created this pass (no history).

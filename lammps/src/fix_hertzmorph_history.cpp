@@ -63,6 +63,15 @@ void FixHertzmorphHistory::prune_wall(int nlocal, double key, std::uint64_t pass
   }
 }
 
+void FixHertzmorphHistory::prune_wall(const std::vector<int>& atoms, double key, std::uint64_t pass) {
+  for (const int i : atoms) {
+    std::vector<ContactEntry>& list = contacts_[i];
+    list.erase(std::remove_if(list.begin(), list.end(),
+                              [key, pass](const ContactEntry& e) { return e.key == key && e.seen != pass; }),
+               list.end());
+  }
+}
+
 int FixHertzmorphHistory::pack_exchange(int i, double* buf) {
   const std::vector<ContactEntry>& list = contacts_[i];
   buf[0] = static_cast<double>(list.size());

@@ -42,6 +42,7 @@ class FixHertzmorphHistory : public LAMMPS_NS::Fix {
   // Removes atom i's entries of one kind (partners > 0, or walls with this key) not seen in `pass`.
   void prune_partners(int nlocal, std::uint64_t pass);
   void prune_wall(int nlocal, double key, std::uint64_t pass);
+  void prune_wall(const std::vector<int>& atoms, double key, std::uint64_t pass);  // of these atoms only
 
  private:
   std::vector<std::vector<ContactEntry>> contacts_;

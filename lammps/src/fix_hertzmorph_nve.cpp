@@ -11,15 +11,6 @@
 namespace hertzmorph::lmp {
 namespace {
 
-Eigen::Vector3d inertia_of(LAMMPS_NS::LAMMPS* lmp, const BodyArrays& arrays, int i) {
-  const ShapeParameters shape{arrays.shape[i][0], arrays.shape[i][1], 2.0 * lmp->atom->radius[i]};
-  try {
-    return principal_inertia(semi_axes_eq5(shape), lmp->atom->rmass[i]);
-  } catch (const InputError& e) {
-    lmp->error->one(FLERR, "fix hertzmorph/nve: atom " + std::to_string(lmp->atom->tag[i]) + ": " + e.what());
-  }
-}
-
 // Angular velocity in world axes from the world angular momentum (harness Bodies::angular_velocity).
 Eigen::Vector3d angular_velocity(const Eigen::Quaterniond& q, const Eigen::Vector3d& l, const Eigen::Vector3d& inertia) {
   if (inertia.x() == inertia.y() && inertia.y() == inertia.z()) return l / inertia.x();
@@ -44,8 +35,27 @@ void FixHertzmorphNVE::init() {
   arrays_ = body_arrays(lmp, "fix hertzmorph/nve");
 }
 
+const Eigen::Vector3d& FixHertzmorphNVE::inertia_of(int i) {
+  if (static_cast<int>(inertia_.size()) < atom->nmax) inertia_.resize(atom->nmax);
+  InertiaMemo& m = inertia_[i];
+  const double omega = arrays_.shape[i][0], sphericity = arrays_.shape[i][1], diameter = 2.0 * atom->radius[i];
+  const double mass = atom->rmass[i];
+  if (m.aspect_ratio == omega && m.sphericity_index == sphericity && m.equivalent_diameter == diameter && m.mass == mass)
+    return m.inertia;
+  try {
+    m.inertia = principal_inertia(semi_axes_eq5({omega, sphericity, diameter}), mass);
+  } catch (const InputError& e) {
+    error->one(FLERR, "fix hertzmorph/nve: atom " + std::to_string(atom->tag[i]) + ": " + e.what());
+  }
+  m.aspect_ratio = omega;
+  m.sphericity_index = sphericity;
+  m.equivalent_diameter = diameter;
+  m.mass = mass;
+  return m.inertia;
+}
+
 void FixHertzmorphNVE::update_omega(int i) {
-  const Eigen::Vector3d inertia = inertia_of(lmp, arrays_, i);
+  const Eigen::Vector3d& inertia = inertia_of(i);
   const Eigen::Quaterniond q = quaternion(arrays_.quat[i]);
   const double* l = arrays_.angmom[i];
   const Eigen::Vector3d w = angular_velocity(q, Eigen::Vector3d(l[0], l[1], l[2]), inertia);
@@ -76,7 +86,7 @@ void FixHertzmorphNVE::setup(int) {
     if (set.squaredNorm() > 0.0 && (set - derived).norm() > 1e-9 * std::max(set.norm(), derived.norm())) {
       const Eigen::Quaterniond q = quaternion(arrays_.quat[i]);
       const Eigen::Matrix3d r = q.toRotationMatrix();
-      const Eigen::Vector3d wanted = r * inertia_of(lmp, arrays_, i).cwiseProduct(r.transpose() * set);
+      const Eigen::Vector3d wanted = r * inertia_of(i).cwiseProduct(r.transpose() * set);
       const double l_wanted[3] = {wanted.x(), wanted.y(), wanted.z()};
       error->one(FLERR, "fix hertzmorph/nve: atom " + tag + ": omega = " + text(before) +
                             " rad/s was set outside the integrator (`set ... omega`?), but fix hertzmorph/nve integrates "
@@ -106,7 +116,7 @@ void FixHertzmorphNVE::initial_integrate(int) {
     double* l = arrays_.angmom[i];
     half_kick(atom, l, i, half);
     for (int d = 0; d < 3; ++d) atom->x[i][d] += atom->v[i][d] * step;
-    const Eigen::Vector3d inertia = inertia_of(lmp, arrays_, i);
+    const Eigen::Vector3d& inertia = inertia_of(i);
     const Eigen::Quaterniond q = engine::free_rotation(quaternion(arrays_.quat[i]), Eigen::Vector3d(l[0], l[1], l[2]),
                                                        inertia, step);
     store(arrays_.quat[i], q);

@@ -5,6 +5,8 @@
 // and for dumps. The principal inertia is the solid ellipsoid's, m (b^2 + c^2) / 5, ...
 #pragma once
 
+#include <vector>
+
 #include "body_data.h"
 #include "lammps_headers.h"
 
@@ -27,6 +29,14 @@ class FixHertzmorphNVE : public LAMMPS_NS::Fix {
 
  private:
   void update_omega(int i);
+  // Atom i's principal inertia, m (b^2 + c^2) / 5 ..., from its shape, diameter and mass; computed
+  // again only when one of them differs from the last time at this index.
+  const Eigen::Vector3d& inertia_of(int i);
+  struct InertiaMemo {
+    double aspect_ratio = 0.0, sphericity_index = 0.0, equivalent_diameter = -1.0, mass = -1.0;
+    Eigen::Vector3d inertia = Eigen::Vector3d::Zero();
+  };
+  std::vector<InertiaMemo> inertia_;
   BodyArrays arrays_;
 };
 

@@ -148,6 +148,7 @@ void FixHertzmorphWall::contacts(bool setup) {
   arrays_ = body_arrays(lmp, "fix hertzmorph/wall");  // they move when LAMMPS grows its arrays
   FixHertzmorphHistory* history = pair_->history();
   ++pass_;
+  touched_next_.clear();
   const int nlocal = atom->nlocal;
   double** x = atom->x;
   double** v = atom->v;
@@ -158,12 +159,18 @@ void FixHertzmorphWall::contacts(bool setup) {
   double total[5] = {0.0, 0.0, 0.0, 0.0, 0.0};  // force on the wall, active contacts, strain energy
   for (int i = 0; i < nlocal; ++i) {
     if (!(atom->mask[i] & groupbit)) continue;
+    // The body as the pair's force computation of this step saw it (its axes and rotation), or, where
+    // that did not run on these atoms, from the arrays.
+    const PairHertzmorph::Body* seen = pair_->body(i);
     ShapeParameters shape;
-    const SemiAxes axes = pair_->semi_axes(i, shape);
+    const SemiAxes axes = seen ? seen->axes : pair_->semi_axes(i, shape);
+    if (seen) shape = seen->shape;
     const Eigen::Vector3d position(x[i][0], x[i][1], x[i][2]);
     const double margin = pair_->detection_margin() * axes.shortest();
     if ((position - point_).dot(normal_) > axes.longest() + margin) continue;
-    const Eigen::Matrix3d rotation = quaternion(arrays_.quat[i]).toRotationMatrix();
+    const Eigen::Matrix3d rotation =
+        seen ? seen->rotation
+             : (axes.is_sphere() ? Eigen::Matrix3d::Identity() : quaternion(arrays_.quat[i]).toRotationMatrix());
     // The harness's ellipsoid_wall_contact: the body's deepest point along -n.
     const Eigen::Vector3d surface = support_point(axes, -(rotation.transpose() * normal_));
     const Eigen::Vector3d deepest = position + rotation * surface;
@@ -203,12 +210,15 @@ void FixHertzmorphWall::contacts(bool setup) {
                             ": atom " + std::to_string(atom->tag[i]) + ": overlap " + format_number(-gap) +
                             " m exceeds " + format_number(pair_->overlap_limit()) +
                             " x the shortest semi-axis; the timestep is too large or the bodies move too fast");
+    ContactEntry* kept = stored;
     if (!(setup && !fresh)) {
       ContactEntry& dst = stored ? *stored : history->add(i, key_);
       entry.key = key_;
       dst = entry;
+      kept = &dst;
     }
-    history->find(i, key_)->seen = pass_;
+    kept->seen = pass_;
+    touched_next_.push_back(i);
     if (!out.active) continue;
     const Eigen::Vector3d t = body.arm.cross(out.force);
     for (int d = 0; d < 3; ++d) {
@@ -219,7 +229,15 @@ void FixHertzmorphWall::contacts(bool setup) {
     total[3] += 1.0;
     total[4] += out.strain_energy;
   }
-  history->prune_wall(nlocal, key_, pass_);
+  // This wall's entries not seen in this pass go. Where no atom changed its index since the last
+  // pass (no neighbour-list build between them: LAMMPS reorders, exchanges, inserts and deletes atoms
+  // only then), only the atoms that had one then can have one now; else every atom is looked at.
+  if (touched_nlocal_ == nlocal && neighbor->ago != 0)
+    history->prune_wall(touched_, key_, pass_);
+  else
+    history->prune_wall(nlocal, key_, pass_);
+  touched_.swap(touched_next_);
+  touched_nlocal_ = nlocal;
   double sums[5];
   MPI_Allreduce(total, sums, 5, MPI_DOUBLE, MPI_SUM, world);
   for (int k = 0; k < 4; ++k) wall_force_[k] = sums[k];

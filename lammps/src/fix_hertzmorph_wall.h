@@ -13,6 +13,8 @@
 // at set-up and start afresh.
 #pragma once
 
+#include <vector>
+
 #include <Eigen/Core>
 #include <cstdio>
 
@@ -47,6 +49,9 @@ class FixHertzmorphWall : public LAMMPS_NS::Fix {
   double friction_ = 0.0, young_modulus_ = 0.0, poisson_ratio_ = -1.0;
   double key_ = -1.0;
   std::uint64_t pass_ = 0;
+  // The local atoms with an entry of this wall after the last pass (and the atom count then).
+  std::vector<int> touched_, touched_next_;
+  int touched_nlocal_ = -1;
   double wall_force_[4] = {0.0, 0.0, 0.0, 0.0};  // force on the wall (3), active contacts
   double strain_energy_ = 0.0;                    // J, of its contacts (all ranks)
   PairHertzmorph* pair_ = nullptr;

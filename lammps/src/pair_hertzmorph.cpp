@@ -180,6 +180,7 @@ void PairHertzmorph::init_style() {
   if (domain->triclinic) error->all(FLERR, who + " needs an orthogonal box (the box is triclinic)");
   arrays_ = body_arrays(lmp, who);
   models_->clear();
+  type_pairs_.assign(static_cast<std::size_t>(atom->ntypes + 1) * static_cast<std::size_t>(atom->ntypes + 1), TypePair{});
   const int existing = modify->find_fix("HERTZMORPH_HISTORY");
   if (existing >= 0) {
     history_ = dynamic_cast<FixHertzmorphHistory*>(modify->fix[existing]);
@@ -188,6 +189,10 @@ void PairHertzmorph::init_style() {
     history_ = dynamic_cast<FixHertzmorphHistory*>(modify->add_fix("HERTZMORPH_HISTORY all hertzmorph/history"));
   }
   neighbor->request(this, instance_me);
+  // Each contact's report costs a store per contact and step: kept only for a compute that reads them.
+  record_reports_ = false;
+  for (int c = 0; c < modify->ncompute; ++c)
+    if (std::string(modify->compute[c]->style) == "hertzmorph/contacts") record_reports_ = true;
 
   // Normalise the orientations; the cut-off from the longest semi-axis of all bodies.
   double longest = 0.0;
@@ -280,15 +285,23 @@ void PairHertzmorph::refresh_bodies() {
   const double largest = 0.5 * cutoff_ / (1.0 + 0.5 * margin_);
   for (int i = 0; i < nall; ++i) {
     Body& b = bodies_[i];
-    b.rotation = b.q.toRotationMatrix();
-    b.axes = checked_axes(i, b.shape);
+    const ShapeParameters& s = b.shape;
+    if (s.aspect_ratio != b.axes_shape.aspect_ratio || s.sphericity_index != b.axes_shape.sphericity_index ||
+        s.equivalent_diameter != b.axes_shape.equivalent_diameter) {
+      b.axes = checked_axes(i, s);
+      b.axes_shape = s;
+    }
+    b.rotation = b.axes.is_sphere() ? Eigen::Matrix3d::Identity() : b.q.toRotationMatrix();
     b.bounding = b.axes.longest();
+    b.shortest = b.axes.shortest();
     if (i < nlocal && b.bounding > largest * (1.0 + 1e-12))
       error->one(FLERR, "hertzmorph: atom " + std::to_string(atom->tag[i]) + " has a longest semi-axis of " +
                             number(b.bounding) + " m, beyond the " + number(largest) +
                             " m the neighbour cut-off was made for at the start of the run; valid range is (0, " +
                             number(largest) + "] m (start a new run after changing shapes)");
   }
+  refreshed_step_ = update->ntimestep;
+  refreshed_nlocal_ = nlocal;
 }
 
 int PairHertzmorph::pack_forward_comm(int n, int* list, double* buf, int pbc_flag, int* pbc) {
@@ -333,6 +346,7 @@ void PairHertzmorph::compute(int eflag, int vflag) {
   refresh_bodies();
   ++pass_;
   reports_.clear();
+  active_contacts_ = 0;
   const int nlocal = atom->nlocal;
   const LAMMPS_NS::tagint* tag = atom->tag;
   const int* type = atom->type;
@@ -362,7 +376,7 @@ void PairHertzmorph::compute(int eflag, int vflag) {
       // in one canonical expression (so both ranks of a straddling pair compute the same bits).
       const Eigen::Vector3d xa = A.x;
       const Eigen::Vector3d xb = periodic ? Eigen::Vector3d(A.x + ((B.x - A.x) + image.cwiseProduct(prd))) : B.x;
-      const double margin = margin_ * std::min(A.axes.shortest(), B.axes.shortest());
+      const double margin = margin_ * std::min(A.shortest, B.shortest);
       const double reach = A.bounding + B.bounding + margin;
       const Eigen::Vector3d r = xb - xa;
       if (r.squaredNorm() > reach * reach) continue;
@@ -385,8 +399,8 @@ void PairHertzmorph::compute(int eflag, int vflag) {
         gap = g.gap;
         normal = g.normal;
         point = g.contact_point;
-        sa = A.rotation.transpose() * (A.axes.a * normal);
-        sb = B.rotation.transpose() * (-B.axes.a * normal);
+        sa = A.axes.a * normal;  // a sphere's points in world axes (its rotation is the identity)
+        sb = -B.axes.a * normal;
       } else {
         const geometry::EllipsoidContact g = geometry::ellipsoid_contact(
             {xa, A.rotation, A.axes}, {xb, B.rotation, B.axes}, stored ? stored->lambda : 0.5);
@@ -399,8 +413,8 @@ void PairHertzmorph::compute(int eflag, int vflag) {
         lambda = g.lambda;
         normal = g.normal;
         point = g.contact_point;
-        sa = A.axes.is_sphere() ? Eigen::Vector3d(A.rotation.transpose() * (A.axes.a * normal)) : g.surface_point_a_body;
-        sb = B.axes.is_sphere() ? Eigen::Vector3d(B.rotation.transpose() * (-B.axes.a * normal)) : g.surface_point_b_body;
+        sa = A.axes.is_sphere() ? Eigen::Vector3d(A.axes.a * normal) : g.surface_point_a_body;
+        sb = B.axes.is_sphere() ? Eigen::Vector3d(-B.axes.a * normal) : g.surface_point_b_body;
       }
       if (gap >= margin) continue;
       const bool fresh = stored == nullptr;
@@ -427,8 +441,7 @@ void PairHertzmorph::compute(int eflag, int vflag) {
       e2.mass = B.mass;
       ContactOutput out;
       try {
-        const ModelCache::Configured& model =
-            models_->configured(materials_[type[lo]], materials_[type[hi]], &A.shape, &B.shape, false);
+        const ModelCache::Configured& model = configured(type[lo], type[hi], A.shape, B.shape);
         out = update_contact(entry, fresh, gap, normal, e1, e2, *models_, model, dt, setup);
       } catch (const std::exception& e) {
         error->one(FLERR, "hertzmorph: step " + std::to_string(update->ntimestep) + ", atoms " +
@@ -476,9 +489,11 @@ void PairHertzmorph::compute(int eflag, int vflag) {
           f[lo][d] -= F[d];
           torque[lo][d] += torque_lo[d];
         }
-        reports_.push_back({static_cast<double>(tag[lo]), static_cast<double>(tag[hi]), point, normal, F,
-                            out.shear_elastic, out.shear_dashpot, out.hertz_force, out.normal_dashpot_force,
-                            out.overlap, out.effective_radius});
+        ++active_contacts_;
+        if (record_reports_)
+          reports_.push_back({static_cast<double>(tag[lo]), static_cast<double>(tag[hi]), point, normal, F,
+                              out.shear_elastic, out.shear_dashpot, out.hertz_force, out.normal_dashpot_force,
+                              out.overlap, out.effective_radius});
       }
       if (evflag) {
         const Eigen::Vector3d del = xa - xb;  // x_lo - x_hi, the force on lo is -F
@@ -489,6 +504,21 @@ void PairHertzmorph::compute(int eflag, int vflag) {
     }
   }
   history_->prune_partners(nlocal, pass_);
+}
+
+const ModelCache::Configured& PairHertzmorph::configured(int type_1, int type_2, const ShapeParameters& shape_1,
+                                                        const ShapeParameters& shape_2) {
+  TypePair& t = type_pairs_[static_cast<std::size_t>(type_1) * static_cast<std::size_t>(atom->ntypes + 1) +
+                            static_cast<std::size_t>(type_2)];
+  const auto same = [](const ShapeParameters& x, const ShapeParameters& y) {
+    return x.aspect_ratio == y.aspect_ratio && x.sphericity_index == y.sphericity_index &&
+           x.equivalent_diameter == y.equivalent_diameter;
+  };
+  if (t.configured != nullptr && same(t.shape_1, shape_1) && same(t.shape_2, shape_2)) return *t.configured;
+  t.configured = &models_->configured(materials_[type_1], materials_[type_2], &shape_1, &shape_2, false);
+  t.shape_1 = shape_1;
+  t.shape_2 = shape_2;
+  return *t.configured;
 }
 
 double PairHertzmorph::memory_usage() {

@@ -39,6 +39,25 @@ struct ContactReport {
 
 class PairHertzmorph : public LAMMPS_NS::Pair {
  public:
+  // Per atom (owned and ghost), refreshed each force computation. Laid out for the pair loop: its
+  // first cache line is all the bounding-sphere test of a neighbour pair reads; the next two, what
+  // a sphere's contact reads; the orientation and the rest, an ellipsoid's.
+  struct alignas(64) Body {
+    Eigen::Vector3d x;      // unshifted: the owner's own values
+    double bounding = 0.0;  // m, the longest semi-axis
+    Eigen::Vector3d shift;  // periodic image (integers) of this copy
+    double shortest = 0.0;  // m, the shortest semi-axis
+    SemiAxes axes{0.0, 0.0, 0.0};
+    double mass = 0.0;
+    Eigen::Vector3d v, omega;
+    ShapeParameters shape{1.0, 1.0, 0.0};
+    ShapeParameters axes_shape{0.0, 0.0, 0.0};  // the shape `axes` was computed for (recomputed on change)
+    // body -> world; the identity for a sphere, whose law needs no orientation (its curvature is 1/a
+    // everywhere, its contact points are taken in world axes)
+    Eigen::Matrix3d rotation;
+    Eigen::Quaterniond q;
+  };
+
   explicit PairHertzmorph(LAMMPS_NS::LAMMPS* lmp);
   ~PairHertzmorph() override;
   static LAMMPS_NS::Pair* creator(LAMMPS_NS::LAMMPS* lmp) { return new PairHertzmorph(lmp); }
@@ -56,8 +75,17 @@ class PairHertzmorph : public LAMMPS_NS::Pair {
   const Material& material(int type) const { return materials_[type]; }
   ModelCache& models() { return *models_; }
   FixHertzmorphHistory* history() { return history_; }
+  // The active particle-particle contacts of the last force computation with end 1 owned here: their
+  // count, and their reports (kept only when a compute hertzmorph/contacts exists at the run's set-up).
+  long long active_contacts() const { return active_contacts_; }
   const std::vector<ContactReport>& reports() const { return reports_; }
   double detection_margin() const { return margin_; }
+  // Owned atom i as this step's force computation saw it, or nullptr when it has not run on this
+  // step's atoms (the wall fixes run after it and read the bodies' axes and rotations here).
+  const Body* body(int i) const {
+    return refreshed_step_ == update->ntimestep && refreshed_nlocal_ == atom->nlocal && i < atom->nlocal ? &bodies_[i]
+                                                                                                      : nullptr;
+  }
   double overlap_limit() const { return overlap_limit_; }
   // The body's semi-axes from its shape (error naming the atom for a bad shape).
   SemiAxes semi_axes(int i, ShapeParameters& shape);
@@ -94,6 +122,15 @@ class PairHertzmorph : public LAMMPS_NS::Pair {
   int parse_shape(int narg, char** arg, int k, TypeShape& shape);
 
   std::unique_ptr<ModelCache> models_;
+  // The configured model of a body-body contact: per pair of types, the last pair of shapes it was
+  // asked for (a bed of one shape per type asks the cache's map once).
+  const ModelCache::Configured& configured(int type_1, int type_2, const ShapeParameters& shape_1,
+                                           const ShapeParameters& shape_2);
+  struct TypePair {
+    ShapeParameters shape_1{0.0, 0.0, 0.0}, shape_2{0.0, 0.0, 0.0};
+    const ModelCache::Configured* configured = nullptr;
+  };
+  std::vector<TypePair> type_pairs_;  // [type 1 * (ntypes + 1) + type 2]
   Convention convention_ = Convention::paper;
   long long dashpot_mode_ = 2;
   bool pfc_combination_ = false;
@@ -106,19 +143,12 @@ class PairHertzmorph : public LAMMPS_NS::Pair {
   BodyArrays arrays_;
   std::uint64_t pass_ = 0;
   std::vector<ContactReport> reports_;
+  long long active_contacts_ = 0;
+  bool record_reports_ = false;
 
-  // Per atom (owned and ghost), refreshed each force computation.
-  struct Body {
-    Eigen::Vector3d x, v, omega;  // unshifted: the owner's own values
-    Eigen::Vector3d shift;        // periodic image (integers) of this copy
-    Eigen::Quaterniond q;
-    Eigen::Matrix3d rotation;
-    SemiAxes axes{0.0, 0.0, 0.0};
-    ShapeParameters shape{1.0, 1.0, 0.0};
-    double bounding = 0.0;
-    double mass = 0.0;
-  };
   std::vector<Body> bodies_;
+  LAMMPS_NS::bigint refreshed_step_ = -1;  // the step and atom count bodies_ were refreshed for
+  int refreshed_nlocal_ = -1;
 };
 
 }  // namespace hertzmorph::lmp
