@@ -4,6 +4,7 @@
 #include <string>
 
 #include "hertzmorph/ellipsoid.h"
+#include "fix_hertzmorph_wall.h"
 #include "hertzmorph/input_error.h"
 #include "pair_hertzmorph.h"
 
@@ -63,6 +64,37 @@ double ComputeHertzmorphBody::compute_scalar() {
 
 double ComputeHertzmorphBody::memory_usage() { return 7.0 * nmax_ * sizeof(double); }
 
+ComputeHertzmorphEnergy::ComputeHertzmorphEnergy(LAMMPS_NS::LAMMPS* lmp, int narg, char** arg) : Compute(lmp, narg, arg) {
+  if (narg != 3) error->all(FLERR, std::string("compute hertzmorph/energy takes no arguments"));
+  if (igroup != 0)
+    error->all(FLERR, "compute hertzmorph/energy: group '" + std::string(arg[1]) +
+                          "': valid group is all (the energies are of every contact)");
+  vector = values_;
+  vector_flag = 1;
+  size_vector = 3;
+  extvector = 1;
+}
+
+void ComputeHertzmorphEnergy::init() {
+  if (dynamic_cast<PairHertzmorph*>(force->pair_match("hertzmorph", 1)) == nullptr)
+    error->all(FLERR, std::string("compute hertzmorph/energy needs pair_style hertzmorph"));
+}
+
+void ComputeHertzmorphEnergy::compute_vector() {
+  invoked_vector = update->ntimestep;
+  const auto* pair = dynamic_cast<PairHertzmorph*>(force->pair_match("hertzmorph", 1));
+  double local[3] = {pair->strain_energy_now(), pair->slip_dissipated(), pair->dashpot_dissipated()};
+  double walls_strain = 0.0;  // each wall's strain energy is its own total over all ranks
+  for (int k = 0; k < modify->nfix; ++k)
+    if (const auto* wall = dynamic_cast<const FixHertzmorphWall*>(modify->fix[k])) {
+      walls_strain += wall->strain_energy();
+      local[1] += wall->slip_dissipated();
+      local[2] += wall->dashpot_dissipated();
+    }
+  MPI_Allreduce(local, values_, 3, MPI_DOUBLE, MPI_SUM, world);
+  values_[0] += walls_strain;
+}
+
 ComputeHertzmorphContacts::ComputeHertzmorphContacts(LAMMPS_NS::LAMMPS* lmp, int narg, char** arg)
     : Compute(lmp, narg, arg) {
   if (narg != 3) error->all(FLERR, std::string("compute hertzmorph/contacts takes no arguments"));
@@ -84,15 +116,18 @@ void ComputeHertzmorphContacts::compute_local() {
   invoked_local = update->ntimestep;
   const auto* pair = dynamic_cast<PairHertzmorph*>(force->pair_match("hertzmorph", 1));
   const std::vector<ContactReport>& reports = pair->reports();
-  const int n = static_cast<int>(reports.size());
+  // The contacts this rank reports (end 1 owned here): each contact once over all ranks.
+  int n = 0;
+  for (const ContactReport& c : reports) n += c.owned ? 1 : 0;
   if (n > rows_ || values_ == nullptr) {
     memory->destroy(values_);
     rows_ = std::max(n, 1);
     memory->create(values_, rows_, 17, "hertzmorph/contacts:values");
   }
-  for (int r = 0; r < n; ++r) {
-    const ContactReport& c = reports[r];
-    double* row = values_[r];
+  int r = 0;
+  for (const ContactReport& c : reports) {
+    if (!c.owned) continue;
+    double* row = values_[r++];
     row[0] = c.tag1;
     row[1] = c.tag2;
     for (int d = 0; d < 3; ++d) {

@@ -31,6 +31,21 @@ class ComputeHertzmorphBody : public LAMMPS_NS::Compute {
   BodyArrays arrays_;
 };
 
+// compute ID all hertzmorph/energy: global vector of 3, summed over all ranks, J: [1] the elastic
+//   strain energy stored in the contacts now (particle-particle and with every fix hertzmorph/wall),
+//   [2] the work dissipated by slip and [3] by the normal and shear dashpots, both since the start of
+//   the first run with this compute defined (the pair tracks energies only then; not kept in restart
+//   files). Frictional and viscous losses, e.g. against the drop of kinetic energy in a settling bed.
+class ComputeHertzmorphEnergy : public LAMMPS_NS::Compute {
+ public:
+  ComputeHertzmorphEnergy(LAMMPS_NS::LAMMPS* lmp, int narg, char** arg);
+  void init() override;
+  void compute_vector() override;
+
+ private:
+  double values_[3] = {0.0, 0.0, 0.0};
+};
+
 class ComputeHertzmorphContacts : public LAMMPS_NS::Compute {
  public:
   ComputeHertzmorphContacts(LAMMPS_NS::LAMMPS* lmp, int narg, char** arg);

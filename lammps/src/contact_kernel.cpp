@@ -131,7 +131,7 @@ namespace {
 // written; the ends' points, for the ends that have a shape (a wall's end is flat: zero host
 // curvatures).
 ContactOutput fast_step(plugin::FastContact& f, const EndState& end1, const EndState& end2, const ModelCache& models,
-                        double dt) {
+                        double dt, bool energy_tracking) {
   const EndState* ends[2] = {&end1, &end2};
   for (int end = 0; end < 2; ++end) {
     const bool has_point = ends[end]->axes != nullptr;
@@ -139,7 +139,11 @@ ContactOutput fast_step(plugin::FastContact& f, const EndState& end1, const EndS
     if (has_point) Eigen::Map<Eigen::Vector3d>(f.surface_point[end]) = ends[end]->point_body;
   }
   std::size_t failed = 0;
-  models.fast_law()->update_global(models.sets(), &f, 1, dt, false, &failed);
+  // The law accumulates dissipation onto the contact's energies: from zero, this step's alone.
+  f.has_energies = energy_tracking ? 1 : 0;
+  f.slip_energy = 0.0;
+  f.dashpot_energy = 0.0;
+  models.fast_law()->update_global(models.sets(), &f, 1, dt, energy_tracking, &failed);
   ContactOutput out;
   out.active = f.active != 0;
   if (!out.active) return out;
@@ -151,13 +155,15 @@ ContactOutput fast_step(plugin::FastContact& f, const EndState& end1, const EndS
   out.strain_energy = kernel::strain_energy(f);
   out.shear_elastic = Eigen::Vector3d(f.shear_force[0], f.shear_force[1], f.shear_force[2]);
   out.shear_dashpot = Eigen::Vector3d(f.shear_dashpot_force[0], f.shear_dashpot_force[1], f.shear_dashpot_force[2]);
+  out.slip_energy = f.slip_energy;
+  out.dashpot_energy = f.dashpot_energy;
   return out;
 }
 
 // The model's own law on one contact (elliptic), in a frame of the plane made from the normal: the
 // history read into it and the results read back out of it.
 ContactOutput model_step(plugin::FastContact& f, const EndState& end1, const EndState& end2,
-                         plugin::HertzMorphModel& model, bool was_active, double dt) {
+                         plugin::HertzMorphModel& model, bool was_active, double dt, bool energy_tracking) {
   const Eigen::Vector3d normal(f.normal[0], f.normal[1], f.normal[2]);
   const plugin::LocalAxes axes = host::plane_axes(normal);
   const Eigen::Vector3d history(f.shear_force[0], f.shear_force[1], f.shear_force[2]);
@@ -178,6 +184,11 @@ ContactOutput model_step(plugin::FastContact& f, const EndState& end1, const End
     model.resetForcesAndMoments();
     return out;
   }
+  state.energy_tracking = energy_tracking;
+  if (energy_tracking) {  // the model's energies 2 (slip) and 3 (dashpot) from zero: this step's alone
+    model.setEnergy(2, 0.0);
+    model.setEnergy(3, 0.0);
+  }
   model.forceDisplacementLaw(state, dt);
   const plugin::ContactResults& r = model.results();
   const Eigen::Vector3d elastic = r.shear_force.x() * axes.shear_s + r.shear_force.y() * axes.shear_t;
@@ -190,6 +201,10 @@ ContactOutput model_step(plugin::FastContact& f, const EndState& end1, const End
   out.strain_energy = normal_strain_energy(r.hertz_force, r.overlap) + shear_strain_energy(r.shear_force, r.shear_stiffness);
   out.shear_elastic = elastic;
   out.shear_dashpot = r.shear_dashpot_force.x() * axes.shear_s + r.shear_dashpot_force.y() * axes.shear_t;
+  if (energy_tracking) {
+    out.slip_energy = model.getEnergy(2);
+    out.dashpot_energy = model.getEnergy(3);
+  }
   return out;
 }
 
@@ -197,7 +212,8 @@ ContactOutput model_step(plugin::FastContact& f, const EndState& end1, const End
 
 ContactOutput update_contact(ContactEntry& entry, bool fresh, double gap, const Eigen::Vector3d& normal,
                              const EndState& end1, const EndState& end2, const ModelCache& models,
-                             const ModelCache::Configured& configured, double dt, bool setup) {
+                             const ModelCache::Configured& configured, double dt, bool setup,
+                             bool energy_tracking) {
   if (fresh) {
     entry.normal = normal;
     entry.shear_force.setZero();
@@ -222,8 +238,9 @@ ContactOutput update_contact(ContactEntry& entry, bool fresh, double gap, const 
   const bool handed_over = kernel::hands_over(entry.active, entry.normal, normal);
   if (handed_over) kernel::hand_over(f, entry.normal, normal);
   kernel::prepare(f, entry.normal, handed_over, normal, gap, relative, spin, effective_mass, dt);
-  const ContactOutput out = models.fast_law() != nullptr ? fast_step(f, end1, end2, models, dt)
-                                                         : model_step(f, end1, end2, *configured.model, entry.active, dt);
+  const ContactOutput out =
+      models.fast_law() != nullptr ? fast_step(f, end1, end2, models, dt, energy_tracking)
+                                   : model_step(f, end1, end2, *configured.model, entry.active, dt, energy_tracking);
   entry.active = out.active;
   entry.normal = normal;
   if (out.active)

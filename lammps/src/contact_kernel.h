@@ -72,6 +72,9 @@ struct ContactOutput {
   // J, stored in the contact now: (2/5) F_H delta + |F_s|^2 / (2 k_s), as the law's energy tracking
   // (contactmodel/hertzmorph_law.cpp) and the harness's Scene::strain_energy compute it.
   double strain_energy = 0.0;
+  // J, dissipated in this step by slip and by the dashpots (normal and shear), when tracked
+  // (update_contact's energy_tracking; the law's energy tracking).
+  double slip_energy = 0.0, dashpot_energy = 0.0;
   Eigen::Vector3d shear_elastic = Eigen::Vector3d::Zero(), shear_dashpot = Eigen::Vector3d::Zero();  // global
 };
 
@@ -112,11 +115,13 @@ class ModelCache {
 };
 
 // The step of one existing (or just created) contact. `fresh`: created this pass (no history).
-// `setup`: forces at the start of a run (zero increments, no twist). Throws hertzmorph::InputError
-// from the law.
+// `setup`: forces at the start of a run (zero increments, no twist). `energy_tracking`: the step's
+// dissipation too (ContactOutput::slip_energy, dashpot_energy). Throws hertzmorph::InputError from
+// the law.
 ContactOutput update_contact(ContactEntry& entry, bool fresh, double gap, const Eigen::Vector3d& normal,
                              const EndState& end1, const EndState& end2, const ModelCache& models,
-                             const ModelCache::Configured& configured, double dt, bool setup);
+                             const ModelCache::Configured& configured, double dt, bool setup,
+                             bool energy_tracking = false);
 
 // Two spheres in closed form (the harness's sphere_contact).
 struct SphereGeometry {

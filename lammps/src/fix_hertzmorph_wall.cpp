@@ -200,7 +200,9 @@ void FixHertzmorphWall::contacts(bool setup) {
     try {
       ModelCache& models = pair_->models();
       out = update_contact(entry, fresh, gap, normal_, wall, body, models,
-                           models.configured(side, own, nullptr, &shape, true), dt, setup);
+                           models.configured(side, own, nullptr, &shape, true), dt, setup, pair_->tracks_energy());
+      slip_dissipated_ += out.slip_energy;
+      dashpot_dissipated_ += out.dashpot_energy;
     } catch (const std::exception& e) {
       error->one(FLERR, "fix hertzmorph/wall " + std::string(id) + ": atom " + std::to_string(atom->tag[i]) + ": " +
                             e.what());
@@ -209,7 +211,11 @@ void FixHertzmorphWall::contacts(bool setup) {
       error->one(FLERR, "fix hertzmorph/wall " + std::string(id) + ": step " + std::to_string(update->ntimestep) +
                             ": atom " + std::to_string(atom->tag[i]) + ": overlap " + format_number(-gap) +
                             " m exceeds " + format_number(pair_->overlap_limit()) +
-                            " x the shortest semi-axis; the timestep is too large or the bodies move too fast");
+                            " x the shortest semi-axis; " +
+                            (setup ? "it is inside the wall at the start of the run, before any step: its initial "
+                                     "position or orientation puts it there (the data file, create_atoms, an "
+                                     "insertion or a `set`), not the timestep"
+                                   : "the timestep is too large or the bodies move too fast"));
     ContactEntry* kept = stored;
     if (!(setup && !fresh)) {
       ContactEntry& dst = stored ? *stored : history->add(i, key_);

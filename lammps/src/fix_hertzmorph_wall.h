@@ -41,6 +41,11 @@ class FixHertzmorphWall : public LAMMPS_NS::Fix {
   void write_restart(FILE* fp) override;
   void restart(char* buf) override;
   double history_key() const { return key_; }
+  // J, this rank's atoms' contacts with the wall, tallied while the pair tracks energy
+  // (PairHertzmorph::tracks_energy): the work dissipated by slip and by the dashpots.
+  double strain_energy() const { return strain_energy_; }  // J, of its contacts now (all ranks)
+  double slip_dissipated() const { return slip_dissipated_; }
+  double dashpot_dissipated() const { return dashpot_dissipated_; }
 
  private:
   void contacts(bool setup);
@@ -54,6 +59,7 @@ class FixHertzmorphWall : public LAMMPS_NS::Fix {
   int touched_nlocal_ = -1;
   double wall_force_[4] = {0.0, 0.0, 0.0, 0.0};  // force on the wall (3), active contacts
   double strain_energy_ = 0.0;                    // J, of its contacts (all ranks)
+  double slip_dissipated_ = 0.0, dashpot_dissipated_ = 0.0;
   PairHertzmorph* pair_ = nullptr;
   BodyArrays arrays_;
 };

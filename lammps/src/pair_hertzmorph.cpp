@@ -22,7 +22,9 @@ std::string number(double value) { return format_number(value); }
 }  // namespace
 
 PairHertzmorph::PairHertzmorph(LAMMPS_NS::LAMMPS* lmp) : Pair(lmp) {
-  single_enable = 0;
+  single_enable = 1;
+  single_extra = 9;
+  svector = new double[single_extra];
   restartinfo = 0;
   no_virial_fdotr_compute = 1;
   comm_forward = kForwardSize;
@@ -31,6 +33,7 @@ PairHertzmorph::PairHertzmorph(LAMMPS_NS::LAMMPS* lmp) : Pair(lmp) {
 }
 
 PairHertzmorph::~PairHertzmorph() {
+  delete[] svector;
   if (allocated) {
     memory->destroy(setflag);
     memory->destroy(cutsq);
@@ -190,9 +193,14 @@ void PairHertzmorph::init_style() {
   }
   neighbor->request(this, instance_me);
   // Each contact's report costs a store per contact and step: kept only for a compute that reads them.
+  // The law's energy tracking, the same way, only for a compute hertzmorph/energy.
   record_reports_ = false;
-  for (int c = 0; c < modify->ncompute; ++c)
-    if (std::string(modify->compute[c]->style) == "hertzmorph/contacts") record_reports_ = true;
+  track_energy_ = false;
+  for (int c = 0; c < modify->ncompute; ++c) {
+    const std::string style = modify->compute[c]->style;
+    if (style == "hertzmorph/contacts" || style == "pair/local") record_reports_ = true;
+    if (style == "hertzmorph/energy") track_energy_ = true;
+  }
 
   // Normalise the orientations; the cut-off from the longest semi-axis of all bodies.
   double longest = 0.0;
@@ -347,6 +355,7 @@ void PairHertzmorph::compute(int eflag, int vflag) {
   ++pass_;
   reports_.clear();
   active_contacts_ = 0;
+  strain_now_ = 0.0;
   const int nlocal = atom->nlocal;
   const LAMMPS_NS::tagint* tag = atom->tag;
   const int* type = atom->type;
@@ -442,7 +451,7 @@ void PairHertzmorph::compute(int eflag, int vflag) {
       ContactOutput out;
       try {
         const ModelCache::Configured& model = configured(type[lo], type[hi], A.shape, B.shape);
-        out = update_contact(entry, fresh, gap, normal, e1, e2, *models_, model, dt, setup);
+        out = update_contact(entry, fresh, gap, normal, e1, e2, *models_, model, dt, setup, track_energy_);
       } catch (const std::exception& e) {
         error->one(FLERR, "hertzmorph: step " + std::to_string(update->ntimestep) + ", atoms " +
                               std::to_string(tag[lo]) + " and " + std::to_string(tag[hi]) + ": " + e.what());
@@ -490,11 +499,18 @@ void PairHertzmorph::compute(int eflag, int vflag) {
           torque[lo][d] += torque_lo[d];
         }
         ++active_contacts_;
-        if (record_reports_)
-          reports_.push_back({static_cast<double>(tag[lo]), static_cast<double>(tag[hi]), point, normal, F,
-                              out.shear_elastic, out.shear_dashpot, out.hertz_force, out.normal_dashpot_force,
-                              out.overlap, out.effective_radius});
+        if (track_energy_) {
+          strain_now_ += out.strain_energy;
+          slip_dissipated_ += out.slip_energy;
+          dashpot_dissipated_ += out.dashpot_energy;
+        }
       }
+      // Every contact with an end owned here, for single(): compute pair/local assigns a pair across
+      // two ranks to either of them.
+      if (record_reports_)
+        reports_.push_back({static_cast<double>(tag[lo]), static_cast<double>(tag[hi]), point, normal, F,
+                            out.shear_elastic, out.shear_dashpot, out.hertz_force, out.normal_dashpot_force,
+                            out.overlap, out.effective_radius, out.strain_energy, lo < nlocal});
       if (evflag) {
         const Eigen::Vector3d del = xa - xb;  // x_lo - x_hi, the force on lo is -F
         // The contact's elastic strain energy as the pair's energy (compute pe, thermo pe), half to each
@@ -519,6 +535,36 @@ const ModelCache::Configured& PairHertzmorph::configured(int type_1, int type_2,
   t.shape_1 = shape_1;
   t.shape_2 = shape_2;
   return *t.configured;
+}
+
+double PairHertzmorph::single(int i, int j, int, int, double rsq, double, double, double& fforce) {
+  fforce = 0.0;
+  for (int k = 0; k < single_extra; ++k) svector[k] = 0.0;
+  if (!record_reports_)
+    error->all(FLERR, std::string("pair_style hertzmorph: single() reads the contacts of the last force computation, "
+                                  "which are kept only when a compute pair/local or hertzmorph/contacts exists at the "
+                                  "run's set-up"));
+  if (report_index_pass_ != pass_) {
+    report_index_.clear();
+    for (std::size_t r = 0; r < reports_.size(); ++r)
+      report_index_[{static_cast<LAMMPS_NS::tagint>(reports_[r].tag1), static_cast<LAMMPS_NS::tagint>(reports_[r].tag2)}] = r;
+    report_index_pass_ = pass_;
+  }
+  const LAMMPS_NS::tagint ti = atom->tag[i], tj = atom->tag[j];
+  const auto found = report_index_.find({std::min(ti, tj), std::max(ti, tj)});
+  if (found == report_index_.end()) return 0.0;
+  const ContactReport& c = reports_[found->second];
+  const Eigen::Vector3d on_i = static_cast<double>(ti) == c.tag2 ? c.force : Eigen::Vector3d(-c.force);  // force is on 2
+  const Eigen::Vector3d del(atom->x[i][0] - atom->x[j][0], atom->x[i][1] - atom->x[j][1], atom->x[i][2] - atom->x[j][2]);
+  if (rsq > 0.0) fforce = on_i.dot(del) / rsq;
+  for (int d = 0; d < 3; ++d) svector[d] = on_i[d];
+  svector[3] = c.hertz_force;
+  svector[4] = c.normal_dashpot_force;
+  svector[5] = c.shear_elastic.norm();
+  svector[6] = c.shear_dashpot.norm();
+  svector[7] = c.overlap;
+  svector[8] = c.effective_radius;
+  return c.strain_energy;
 }
 
 double PairHertzmorph::memory_usage() {

@@ -19,6 +19,8 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
+#include <utility>
 #include <memory>
 #include <vector>
 
@@ -31,10 +33,13 @@ namespace hertzmorph::lmp {
 class FixHertzmorphHistory;
 
 // One active contact of the last force computation, for compute hertzmorph/contacts.
+// One active contact of the last force computation, for compute hertzmorph/contacts and single().
 struct ContactReport {
-  double tag1, tag2;  // tag2 > 0 always; tag1 < 0: a wall (its id)
+  double tag1, tag2;  // tag1 < tag2
   Eigen::Vector3d point, normal, force, shear_elastic, shear_dashpot;
   double hertz_force, normal_dashpot_force, overlap, effective_radius;
+  double strain_energy;  // J
+  bool owned;            // end 1 (tag1) is owned here: the rank that reports the contact
 };
 
 class PairHertzmorph : public LAMMPS_NS::Pair {
@@ -63,6 +68,13 @@ class PairHertzmorph : public LAMMPS_NS::Pair {
   static LAMMPS_NS::Pair* creator(LAMMPS_NS::LAMMPS* lmp) { return new PairHertzmorph(lmp); }
 
   void compute(int eflag, int vflag) override;
+  // compute pair/local's view of one pair of the neighbour list: the contact of the last force
+  // computation, its strain energy returned, fforce the force on i along x_i - x_j over r, and
+  // svector (p1 .. p9 of compute pair/local): the force on i (x, y, z, N), the Hertz force, the normal
+  // dashpot force, |elastic shear force|, |shear dashpot force| (N), the overlap and R_m (m); all 0
+  // for a pair not in contact.
+  double single(int i, int j, int itype, int jtype, double rsq, double factor_coul, double factor_lj,
+                double& fforce) override;
   void settings(int narg, char** arg) override;
   void coeff(int narg, char** arg) override;
   void init_style() override;
@@ -78,6 +90,14 @@ class PairHertzmorph : public LAMMPS_NS::Pair {
   // The active particle-particle contacts of the last force computation with end 1 owned here: their
   // count, and their reports (kept only when a compute hertzmorph/contacts exists at the run's set-up).
   long long active_contacts() const { return active_contacts_; }
+  // Energy tallies (J, this rank's contacts: a pair where its lower-tag end is owned here), kept only
+  // when a compute hertzmorph/energy exists at the run's set-up: the strain energy stored in the
+  // particle-particle contacts at the last force computation, and the work dissipated by slip and
+  // by the dashpots since tallying began.
+  bool tracks_energy() const { return track_energy_; }
+  double strain_energy_now() const { return strain_now_; }
+  double slip_dissipated() const { return slip_dissipated_; }
+  double dashpot_dissipated() const { return dashpot_dissipated_; }
   const std::vector<ContactReport>& reports() const { return reports_; }
   double detection_margin() const { return margin_; }
   // Owned atom i as this step's force computation saw it, or nullptr when it has not run on this
@@ -143,8 +163,12 @@ class PairHertzmorph : public LAMMPS_NS::Pair {
   BodyArrays arrays_;
   std::uint64_t pass_ = 0;
   std::vector<ContactReport> reports_;
+  std::map<std::pair<LAMMPS_NS::tagint, LAMMPS_NS::tagint>, std::size_t> report_index_;  // for single()
+  std::uint64_t report_index_pass_ = 0;
   long long active_contacts_ = 0;
   bool record_reports_ = false;
+  bool track_energy_ = false;
+  double strain_now_ = 0.0, slip_dissipated_ = 0.0, dashpot_dissipated_ = 0.0;
 
   std::vector<Body> bodies_;
   LAMMPS_NS::bigint refreshed_step_ = -1;  // the step and atom count bodies_ were refreshed for

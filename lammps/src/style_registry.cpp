@@ -30,6 +30,7 @@ void register_styles(LAMMPS_NS::LAMMPS* lmp) {
   (*lmp->modify->fix_map)["hertzmorph/history"] = &make_fix<FixHertzmorphHistory>;
   (*lmp->modify->compute_map)["hertzmorph/body"] = &make_compute<ComputeHertzmorphBody>;
   (*lmp->modify->compute_map)["hertzmorph/contacts"] = &make_compute<ComputeHertzmorphContacts>;
+  (*lmp->modify->compute_map)["hertzmorph/energy"] = &make_compute<ComputeHertzmorphEnergy>;
 }
 
 int registrations() { return registered; }

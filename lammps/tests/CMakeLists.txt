@@ -105,6 +105,17 @@ add_test(NAME lammps_clear_keeps_styles
          COMMAND Python3::Interpreter ${HM_DIR}/clear.py --lmp ${HM_LMP} --out ${CMAKE_CURRENT_BINARY_DIR}/clear)
 set_tests_properties(lammps_clear_keeps_styles PROPERTIES TIMEOUT 120)
 
+# compute hertzmorph/energy against the energy balance of three colliding spheres on a floor.
+add_test(NAME lammps_energy_balance
+         COMMAND Python3::Interpreter ${HM_DIR}/energy.py --lmp ${HM_LMP} --out ${CMAKE_CURRENT_BINARY_DIR}/energy)
+set_tests_properties(lammps_energy_balance PROPERTIES TIMEOUT 120)
+
+# single(): compute pair/local's energy, force and p1..p9 against the Hertz force by hand, 1 and 2 ranks.
+add_test(NAME lammps_pair_local_single
+         COMMAND Python3::Interpreter ${HM_DIR}/pair_local.py --lmp ${HM_LMP} --out ${CMAKE_CURRENT_BINARY_DIR}/pair_local
+                 --mpirun "${MPIEXEC_EXECUTABLE};--allow-run-as-root;--oversubscribe")
+set_tests_properties(lammps_pair_local_single PROPERTIES TIMEOUT 120)
+
 # Every test runs with HERTZMORPH_TEST_ENVIRONMENT (the top-level CMakeLists.txt says why).
 get_property(hertzmorph_lammps_tests DIRECTORY PROPERTY TESTS)
 set_property(TEST ${hertzmorph_lammps_tests} APPEND PROPERTY ENVIRONMENT "${HERTZMORPH_TEST_ENVIRONMENT}")

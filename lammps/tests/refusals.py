@@ -98,6 +98,11 @@ CASES = [
      TWO.format(z=0.004) + HERTZMORPH_PAIR + "run 10\n",
      TWO.format(z=0.02) + HERTZMORPH_PAIR + "run 10\n",
      r"ERROR.*step 0: atoms 1 and 2: overlap .* they overlap at the start of the run, before any step.*not the timestep"),
+    ("born_inside_the_wall",
+     ORIENTED + HERTZMORPH_PAIR + "fix floor all hertzmorph/wall 0 0 -0.003 0 0 1\nrun 10\n",
+     ORIENTED + HERTZMORPH_PAIR + "fix floor all hertzmorph/wall 0 0 -0.04 0 0 1\nrun 10\n",
+     r"ERROR.*fix hertzmorph/wall floor: step 0: atom 1: overlap .* it is inside the wall at the start of the run, "
+     r"before any step.*not the timestep"),
     ("velocity_infinite",
      ORIENTED + "set atom 1 vx 1e400\n" + HERTZMORPH_PAIR + "run 10\n",
      ORIENTED + "set atom 1 vx 0.1\n" + HERTZMORPH_PAIR + "run 10\n",
