@@ -18,6 +18,7 @@ target_link_libraries(hertzmorph_fast_kernel PUBLIC hertzmorph_physics)
 # It is NOT linked against the plugin: the plugin is loaded at run time with dlopen.
 add_library(harness_core STATIC
   host/plugin_library.cpp
+  host/checked_model.cpp
   geometry/ellipsoid_contact.cpp
   io/atomic_file.cpp
   export/vtu.cpp

@@ -1,4 +1,5 @@
-// Issue 15's classes of failure, one test case (or more) per class, each against the root fix:
+// Issue 15's classes of failure, one test case (or more) per class, each against the root fix
+// (over 600 lines on purpose: the table of docs/reliability.md points at this one file, class by class):
 //   1 bounded, regular-file-only input reading (io/input_file.h)
 //   3 run directories: ownership, identity of a checkpoint against its directory
 //   4 the plugin boundary: complete shared objects only, everything caught, returned values

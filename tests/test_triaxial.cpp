@@ -1,6 +1,6 @@
 // Triaxial compression: the sample-scale measures against hand calculations, a small test to a
 // short strain (the acceptance criteria), and checkpoints (bit-for-bit resume, refusal
-// of damaged files).
+// of damaged files). Over 600 lines on purpose: the cases share the small sample built once here.
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>

@@ -1,5 +1,7 @@
 // contactmodelhertzmorph.cpp: the PFC adapter of the hertzmorph contact model (see the header
 // and docs/pfc.md). Every number comes from the owned native model; this file only translates.
+// One file over 600 lines on purpose: a PFC user adds exactly this file and its header to Itasca's
+// plug-in project (docs/pfc.md), so the adapter is not split across sources.
 #include "contactmodelhertzmorph.h"
 
 #include <algorithm>

@@ -1,4 +1,6 @@
 // Fuzzes the harness's input files: the first byte picks the loader, the rest is the file.
+// Over 600 lines on purpose: one libFuzzer target (one LLVMFuzzerTestOneInput) for every loader,
+// so that one corpus and one run cover them all (scripts/fuzz.sh).
 //   0 io::load_material (harness/io/inputs.cpp)          material files (data/material_table1.json)
 //   1 io::load_shapes (harness/io/inputs.cpp)            particle and sample definitions (data/shapes.json)
 //   2 experiments::load_mix (harness/experiments/triaxial_config.cpp)  mix files, against data/shapes.json
@@ -7,7 +9,7 @@
 //   5 io::read_input_file (harness/io/inputs.cpp), the bounded reader behind every loader: the
 //     next byte picks what the path is (a regular file of the rest, a FIFO with no writer, a
 //     directory, a link to /dev/zero, a sparse file just above the limit) and the limit
-//   6 the plugin boundary (host::CheckedModel, harness/host/plugin_library.cpp) around a hostile
+//   6 the plugin boundary (host::CheckedModel, harness/host/checked_model.cpp) around a hostile
 //     in-process model whose every return (forces, moments, stiffnesses, energies, properties,
 //     activity distance, clone) and throw (an int, a std::exception, an InputError) the bytes pick
 //   7 the restore of `harness triaxial --resume DIR` (experiments::resume_triaxial: the driver's

@@ -1,3 +1,5 @@
+// Over 600 lines on purpose: every case drives the one adapter through the one fake PFC host, and
+// the file is the contract's checklist read top to bottom (docs/pfc.md points here).
 // The PFC adapter (contactmodel/pfc) against PFC's contract, driven as PFC drives a contact-model
 // DLL, through the fake PFC host of fake_pfc_host.h: loaded by its four C entry points,
 // prototype, clone + copy per contact, properties and inheritance from the pieces' surface
