@@ -70,7 +70,7 @@ if(OpenMP_CXX_FOUND)
 endif()
 
 add_executable(harness main.cpp cli/common.cpp cli/number.cpp cli/plugin_info_command.cpp cli/twoparticle_command.cpp cli/collide_command.cpp
-  cli/triaxial_command.cpp cli/bench_command.cpp)
+  cli/triaxial_command.cpp cli/triaxial_options.cpp cli/bench_command.cpp)
 add_dependencies(harness hertzmorph_revision)
 target_compile_definitions(harness PRIVATE HERTZMORPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(harness PRIVATE harness_core CLI11::CLI11)

@@ -8,10 +8,14 @@ if(NOT pybind11_FOUND)
   message(STATUS "pybind11 not found: python/ (import hertzmorph) is not built (apt-get install pybind11-dev python3-dev python3-numpy)")
   return()
 endif()
-# With the command line's number parser (harness/cli/number.cpp, part of the harness executable):
-# the numbers inside an option's text are read by one parser.
-pybind11_add_module(_hertzmorph src/module.cpp src/law.cpp src/experiments.cpp ${PROJECT_SOURCE_DIR}/harness/cli/number.cpp)
-target_link_libraries(_hertzmorph PRIVATE harness_core hertzmorph_physics)
+# With the command line's number parser (harness/cli/number.cpp) and its triaxial options
+# (cli/triaxial_options.cpp, cli/common.cpp), parts of the harness executable: the numbers inside
+# an option's text are read by one parser, and a triaxial run is configured by one conversion with
+# one set of defaults.
+pybind11_add_module(_hertzmorph src/module.cpp src/law.cpp src/experiments.cpp src/triaxial.cpp
+  ${PROJECT_SOURCE_DIR}/harness/cli/number.cpp ${PROJECT_SOURCE_DIR}/harness/cli/triaxial_options.cpp
+  ${PROJECT_SOURCE_DIR}/harness/cli/common.cpp)
+target_link_libraries(_hertzmorph PRIVATE harness_core hertzmorph_physics CLI11::CLI11)
 set_target_properties(_hertzmorph PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/hertzmorph)
 configure_file(hertzmorph/__init__.py ${CMAKE_BINARY_DIR}/python/hertzmorph/__init__.py COPYONLY)
 install(TARGETS _hertzmorph LIBRARY DESTINATION python/hertzmorph)
@@ -22,7 +26,7 @@ if(HERTZMORPH_BUILD_TESTS)
   execute_process(COMMAND ${HERTZMORPH_PYTHON} -c "import pytest, numpy" RESULT_VARIABLE hertzmorph_no_pytest
                   OUTPUT_QUIET ERROR_QUIET)
   if(hertzmorph_no_pytest EQUAL 0)
-    foreach(part law experiments)
+    foreach(part law experiments triaxial)
       add_test(NAME python_${part}
                COMMAND ${HERTZMORPH_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${part}.py)
       set_tests_properties(python_${part} PROPERTIES TIMEOUT 300

@@ -19,31 +19,6 @@
 namespace hertzmorph::cli {
 namespace {
 
-// The options that set a field of the triaxial configuration (experiments/triaxial.h): --help
-// shows each field's range, and errors about a field name the option.
-const FlagTable& triaxial_flags() {
-  static const FlagTable flags = {
-      {"particles", "--particles"},
-      {"generation_friction", "--prep-friction"},
-      {"confining_pressure", "--confining-pressure"},
-      {"target_porosity", "--target-porosity"},
-      {"inertial_number", "--inertial-number"},
-      {"strain_rate", "--strain-rate"},
-      {"wall_speed", "--wall-speed"},
-      {"final_axial_strain", "--strain"},
-      {"output_interval", "--output-interval"},
-      {"equilibrium_ratio", "--equilibrium-ratio"},
-      {"shearing_local_damping", "--shearing-local-damping"},
-      {"timestep", "--dt"},
-      {"clump_spheres", "--spheres"},
-      {"checkpoint_interval", "--checkpoint-interval"},
-      {"max_stage_steps", "--max-stage-steps"},
-      {"threads", "--threads"},
-      {"exceed_budget", "--exceed-budget"},
-      {"check_confinement", "--accept-unconfined"},
-  };
-  return flags;
-}
 
 void print_summary(const nlohmann::ordered_json& s, const std::string& out_dir) {
   const auto& sample = s["sample"];
@@ -104,16 +79,6 @@ void add_budget_flags(CLI::App* command, bool& exceed_budget, bool& accept_uncon
                     "passes its bound (else exit 1 with a diagnosis)");
 }
 
-// What a triaxial run writes into its directory (experiments/triaxial_output.cpp, scripts/plot_triaxial.py).
-io::RunFiles triaxial_run_files() {
-  io::RunFiles run;
-  run.markers = {"run.json", "checkpoint.hmc", "summary.json"};
-  run.files = {"run.json", "checkpoint.hmc", "summary.json", "history.csv", "contacts_start.csv",
-               "contacts_end.csv", "shearing_start.data", "fig8_stress_strain.png", "fig9_force_chains.png", "fig10_force_cdf.png",
-               "fig11_contact_forces.png", "fig12_fabric.png", "stress_check.png"};
-  run.subdirectories = {"vtu"};
-  return run;
-}
 
 }  // namespace
 
@@ -191,26 +156,6 @@ CLI::App* add_triaxial_command(CLI::App& app, TriaxialOptions& o, Paths& paths) 
 
 namespace {
 
-// A sample of the shape library (a sample definition, or one particle by name) as a configuration
-// with every other field at its default.
-experiments::TriaxialConfig library_sample_config(const io::ShapeLibrary& shapes, const std::string& name,
-                                                  const char* option) {
-  experiments::TriaxialConfig config;
-  config.sample = name;
-  if (const io::SampleDefinition* sample = shapes.find_sample(name)) {
-    config.kinds = {{sample->particle, shapes.find(sample->particle), 1.0, std::nullopt}};
-    config.paper_box = sample->box;
-    config.target_porosity = sample->porosity_target;
-  } else if (shapes.particles.count(name) > 0) {
-    config.kinds = {{name, shapes.find(name), 1.0, std::nullopt}};
-  } else {
-    std::string list;
-    for (const auto& n : shapes.sample_names) list += (list.empty() ? "" : ", ") + n;
-    for (const auto& n : shapes.names) list += ", " + n;
-    throw InputError(std::string(option) + " '" + name + "' is unknown; valid samples are " + list);
-  }
-  return config;
-}
 
 int run_triaxial(const Paths& paths, const TriaxialOptions& o);
 
@@ -247,57 +192,7 @@ int run_triaxial(const Paths& paths, const TriaxialOptions& o) {
                                                : std::nullopt);
     config.out_dir = o.resume;
   } else {
-    const bool custom = o.omega || o.sphericity || o.diameter;
-    if (custom && (!o.omega || !o.sphericity || !o.diameter))
-      throw InputError("a custom particle needs all of --omega, --sphericity and --de");
-    if (custom && !o.mix.empty()) throw InputError("--mix and a custom particle (--omega ...) exclude each other");
-    if ((custom || !o.mix.empty()) && o.sample_option->count() > 0)
-      throw InputError("--sample names a library sample; leave it out with --mix or --omega/--sphericity/--de");
-    const io::ShapeLibrary shapes = load_library(paths);
-    if (!o.mix.empty()) {
-      config.kinds = experiments::load_mix(o.mix, shapes, config.sample);
-    } else if (custom) {
-      config.sample = "custom";
-      config.kinds = {{"custom", {*o.omega, *o.sphericity, *o.diameter}, 1.0, std::nullopt}};
-    } else {
-      config = library_sample_config(shapes, o.sample, "--sample");
-    }
-    config.scale = o.scale == "paper" ? experiments::TriaxialScale::paper : experiments::TriaxialScale::quick;
-    config.particles = o.particles;
-    config.seed = o.seed;
-    config.boundary = o.boundary == "periodic" ? experiments::TriaxialBoundary::periodic : experiments::TriaxialBoundary::walls;
-    config.material = load_material(paths);
-    config.convention = *parse_convention(o.convention);
-    config.clump_spheres = o.geometry == "clump" ? o.spheres : 0;
-    config.confining_pressure = o.confining_pressure;
-    config.generation_friction = o.prep_friction;
-    if (o.target_porosity_option->count() > 0) config.target_porosity = o.target_porosity;
-    config.final_axial_strain = o.final_strain;
-    if (o.strain_rate) {
-      config.loading = experiments::LoadingControl::strain_rate;
-      config.loading_value = *o.strain_rate;
-    } else if (o.wall_speed) {
-      config.loading = experiments::LoadingControl::wall_speed;
-      config.loading_value = *o.wall_speed;
-    } else if (o.inertial_number) {
-      config.loading_value = *o.inertial_number;
-    }
-    config.output_interval = o.output_interval;
-    config.equilibrium_ratio = o.equilibrium_ratio;
-    config.max_stage_steps = o.max_stage_steps;
-    config.shearing_local_damping = o.shearing_local_damping;
-    config.timestep = o.timestep;
-    config.checkpoint_interval = o.checkpoint_interval;
-    config.stop_at_step = o.stop_at_step;
-    config.threads = threads;
-    config.kernel = *engine::parse_kernel(o.kernel);
-    config.plugin = library->identity().to_json();
-    config.out_dir = o.out_dir.empty() ? "triaxial_" + config.sample : o.out_dir;
-    config.vtu = !o.no_vtu;
-    config.plots = !o.no_plots;
-    config.progress = !o.no_progress;
-    config.exceed_budget = o.exceed_budget;
-    config.check_confinement = !o.accept_unconfined;
+    config = triaxial_config(paths, o, library->identity().to_json());
     experiments::check_triaxial_config(config);
     lock = io::claim_run_directory(config.out_dir, o.out_dir.empty() ? "the output directory (default of --out)" : "--out",
                             o.overwrite, triaxial_run_files());

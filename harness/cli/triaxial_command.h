@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "engine/contact_kernel.h"
+#include "experiments/triaxial.h"
+#include "io/run_directory.h"
 #include "cli/common.h"
 
 namespace hertzmorph::cli {
@@ -30,6 +32,8 @@ struct TriaxialOptions {
   CLI::Option* resume_option = nullptr;
   CLI::Option* out_option = nullptr;
   CLI::Option* target_porosity_option = nullptr;
+  // Given without a parser (Python's hertzmorph.triaxial): --sample and --target-porosity were set.
+  bool sample_given = false, target_porosity_given = false;
 };
 
 struct CampaignOptions {
@@ -47,6 +51,22 @@ struct CampaignOptions {
 };
 
 CLI::App* add_triaxial_command(CLI::App& app, TriaxialOptions& options, Paths& paths);
+
+// A new run's configuration from the options (triaxial_options.cpp): the sample (a library sample,
+// a mix or a custom particle), the scale and every field, `plugin` the loaded plugin's identity.
+// Not checked yet (experiments::check_triaxial_config). InputError names the command's options.
+experiments::TriaxialConfig triaxial_config(const Paths& paths, const TriaxialOptions& options,
+                                            const nlohmann::json& plugin);
+// What a triaxial run writes into its directory (experiments/triaxial_output.cpp,
+// scripts/plot_triaxial.py): claimed by io::claim_run_directory.
+io::RunFiles triaxial_run_files();
+// The options that set a field of the configuration: --help shows each field's range, and errors
+// about a field name the option (with_flag_names).
+const FlagTable& triaxial_flags();
+// A sample of the shape library (a sample definition, or one particle by name) as a configuration
+// with every other field at its default; `option` names the input in the error for an unknown one.
+experiments::TriaxialConfig library_sample_config(const io::ShapeLibrary& shapes, const std::string& name,
+                                                  const char* option);
 CLI::App* add_campaign_command(CLI::App& app, CampaignOptions& options, Paths& paths);
 
 // Exit codes as main's: 0 done, 1 a run broke, 2 bad input, 130 interrupted (checkpoint written).

@@ -78,7 +78,8 @@ TriaxialOutcome finish_final_checkpoint(const std::string& out_dir, const Json& 
 
 TriaxialOutcome resume_triaxial(const plugin::ContactModelMechanical& prototype, const std::string& out_dir,
                                 const std::atomic<bool>* interrupt, std::uint64_t stop_at_step, bool progress,
-                                int threads, const nlohmann::json& plugin, std::optional<engine::ContactKernel> kernel) {
+                                int threads, const nlohmann::json& plugin, std::optional<engine::ContactKernel> kernel,
+                                io::ProgressListener progress_listener) {
   const Json checkpoint = io::read_checkpoint(out_dir + "/checkpoint.hmc");
   // Its shape before anything is read from it: an object of a triaxial run with its three parts.
   const bool triaxial = checkpoint.is_object() && checkpoint.contains("kind") && checkpoint.at("kind").is_string() &&
@@ -104,6 +105,7 @@ TriaxialOutcome resume_triaxial(const plugin::ContactModelMechanical& prototype,
   config.out_dir = out_dir;
   config.stop_at_step = stop_at_step;
   config.progress = progress;
+  config.progress_listener = std::move(progress_listener);
   config.threads = threads;
   // Unless told, the kernel the state was written with (Scene::save_state marks a fast one).
   config.kernel = kernel ? *kernel

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "engine/contact_kernel.h"
+#include "io/progress.h"
 #include "experiments/config_fields.h"
 #include "experiments/random_pack.h"
 #include "experiments/work_budget.h"
@@ -81,6 +82,9 @@ struct TriaxialConfig {
   bool vtu = true;
   bool plots = true;
   bool progress = true;
+  // Told the progress as the run goes, shown or not (Python's callback, which also polls for
+  // Ctrl-C); called from the run's thread. Not saved.
+  io::ProgressListener progress_listener;
   double checkpoint_interval = 300.0;   // s of wall time between checkpoints (<= 0: only on interrupt)
   // > 0: at this step the run writes a checkpoint and returns as if interrupted (to split a long
   // run across batch jobs, and for the bit-for-bit resume test). Not saved: a resumed run goes on.
@@ -153,6 +157,7 @@ TriaxialOutcome run_triaxial(const plugin::ContactModelMechanical& prototype, co
 TriaxialOutcome resume_triaxial(const plugin::ContactModelMechanical& prototype, const std::string& out_dir,
                                 const std::atomic<bool>* interrupt = nullptr, std::uint64_t stop_at_step = 0,
                                 bool progress = true, int threads = 0, const nlohmann::json& plugin = nullptr,
-                                std::optional<engine::ContactKernel> kernel = std::nullopt);
+                                std::optional<engine::ContactKernel> kernel = std::nullopt,
+                                io::ProgressListener progress_listener = {});
 
 }  // namespace hertzmorph::experiments

@@ -18,7 +18,7 @@ namespace hertzmorph::experiments::triaxial_detail {
 class TriaxialRun {
  public:
   TriaxialRun(const plugin::ContactModelMechanical& prototype, const TriaxialConfig& config)
-      : config_(config), scene_(prototype, config.material, config.convention), progress_(config.progress) {}
+      : config_(config), scene_(prototype, config.material, config.convention), progress_(config.progress, config.progress_listener) {}
 
   // Builds the loose sample (generation) and the walls.
   void generate();

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <fmt/format.h>
 #include <unistd.h>
+#include <utility>
 
 namespace hertzmorph::io {
 namespace {
@@ -17,13 +18,15 @@ std::string duration(double seconds) {
 
 }  // namespace
 
-Progress::Progress(bool enabled) : enabled_(enabled), terminal_(enabled && ::isatty(STDERR_FILENO) != 0) {}
+Progress::Progress(bool enabled, ProgressListener listener)
+    : listener_(std::move(listener)), enabled_(enabled), terminal_(enabled && ::isatty(STDERR_FILENO) != 0) {}
 
 void Progress::update(const std::string& stage, double fraction, const std::string& detail) {
-  if (!enabled_) return;
+  if (!enabled_ && !listener_) return;
   const auto now = std::chrono::steady_clock::now();
   fraction = std::clamp(fraction, 0.0, 1.0);
-  if (stage != stage_) {
+  const bool new_stage = stage != stage_;
+  if (new_stage) {
     if (drawn_ && terminal_) std::fputc('\n', stderr);
     stage_ = stage;
     stage_start_ = now;
@@ -31,13 +34,22 @@ void Progress::update(const std::string& stage, double fraction, const std::stri
     last_decile_ = -1;
     drawn_ = false;
   }
+  const auto eta_of = [&](double elapsed) {
+    const double done = fraction - stage_start_fraction_;
+    return done > 1e-6 ? elapsed * (1.0 - fraction) / done : -1.0;
+  };
+  if (listener_ && (new_stage || now - last_report_ >= std::chrono::milliseconds(500))) {
+    last_report_ = now;
+    const double elapsed = std::chrono::duration<double>(now - stage_start_).count();
+    listener_({stage, fraction, detail, elapsed, eta_of(elapsed)});
+  }
+  if (!enabled_) return;
   const int decile = static_cast<int>(fraction * 10.0);
   if (terminal_ ? (drawn_ && now - last_draw_ < std::chrono::milliseconds(500)) : decile == last_decile_) return;
   last_draw_ = now;
   last_decile_ = decile;
   const double elapsed = std::chrono::duration<double>(now - stage_start_).count();
-  const double done = fraction - stage_start_fraction_;
-  const double eta = done > 1e-6 ? elapsed * (1.0 - fraction) / done : -1.0;
+  const double eta = eta_of(elapsed);
   const int width = 24, filled = static_cast<int>(fraction * width);
   const std::string bar = std::string(filled, '#') + std::string(width - filled, '.');
   // fputs, not fmt::print: a progress line that cannot be written (a closed pipe, a full log disk)

@@ -9,6 +9,7 @@ outside its range with ValueError naming the parameter, the value and the range,
 line does.
 """
 import os
+import sys
 
 import numpy as np
 
@@ -17,6 +18,8 @@ from ._hertzmorph import (  # noqa: F401
     _twoparticle,
     _collide,
     _validate,
+    _triaxial,
+    _resume_triaxial,
     _semi_axis,
     _shape_parameter,
     volume,
@@ -95,3 +98,87 @@ def validate(*, timestep=None, kernel=None, model=None, shapes=None, material=No
     `harness validate --json`: the report as a dict (the cases, the largest error, the theory curves,
     the plugin under "plugin")."""
     return _validate(model or default_model(), shapes or "", material or "", timestep, kernel or "")
+
+
+_TRIAXIAL_KEYWORDS = ("sample", "mix", "aspect_ratio", "sphericity", "equivalent_diameter", "scale", "boundary", "particles",
+                      "seed", "out", "overwrite", "convention", "kernel", "geometry", "spheres", "confining_pressure",
+                      "prep_friction", "target_porosity", "strain", "inertial_number", "strain_rate", "wall_speed",
+                      "output_interval", "equilibrium_ratio", "max_stage_steps", "shearing_local_damping", "timestep",
+                      "checkpoint_interval", "stop_at_step", "threads", "vtu", "plots", "exceed_budget",
+                      "accept_unconfined")
+
+
+class _ProgressLine:
+    """The progress of a run on sys.stderr, one line a stage redrawn in place: what `progress=True`
+    shows, in a terminal and in a Jupyter cell alike."""
+
+    def __init__(self):
+        self.stage = None
+
+    def __call__(self, report):
+        if report["stage"] != self.stage:
+            if self.stage is not None:
+                sys.stderr.write("\n")
+            self.stage = report["stage"]
+        eta = report["eta_seconds"]
+        bar = "#" * int(24 * report["fraction"])
+        sys.stderr.write(f"\r{report['stage']:<11} [{bar:.<24}] {100 * report['fraction']:5.1f}%  {report['detail']}  "
+                         f"ETA {'--' if eta is None else f'{eta:.0f} s'}   ")
+        sys.stderr.flush()
+
+
+def _progress_callback(progress):
+    if progress is None or progress is False:
+        return None
+    if progress is True:
+        return _ProgressLine()
+    if callable(progress):
+        return progress
+    raise ValueError(f"progress = {progress!r}: give True (a progress line on stderr), False, or a callable taking "
+                     "the report dict")
+
+
+def _triaxial_result(result):
+    if not result["completed"]:
+        return result
+    out = result["out"]
+    summary = result["summary"]
+    summary["out"] = out
+    summary["completed"] = True
+    with open(os.path.join(out, "history.csv"), encoding="utf-8") as f:  # its first lines: '#' comments
+        table = [line for line in f if not line.startswith("#")]
+    summary["history"] = np.genfromtxt(table, delimiter=",", names=True, dtype=None, encoding="utf-8")
+    return summary
+
+
+def triaxial(sample=None, *, progress=None, model=None, shapes=None, material=None, **options):
+    """A drained triaxial test, as `harness triaxial`: the same options as keywords (the flag without
+    its dashes: prep_friction, confining_pressure, strain, boundary, kernel, threads, seed, out,
+    overwrite ...; aspect_ratio, sphericity, equivalent_diameter for --omega, --sphericity, --de;
+    timestep for --dt; vtu=False, plots=False for --no-vtu, --no-plots), each left out taking the
+    command line's default (one conversion for both: cli::triaxial_config). Writes the run directory
+    as the command line does and returns its summary.json as a dict with "history" (history.csv as
+    a numpy structured array) and "out"; the run's identity is in the summary (plugin path and
+    hash, hertzmorph_revision, kernel, inputs.seed). Runs with the GIL released. progress: True for
+    a progress line on stderr, or a callable taking a dict (stage, fraction, detail,
+    elapsed_seconds, eta_seconds), called at most every 0.5 s. Ctrl-C (KeyboardInterrupt) stops the
+    run with a checkpoint (continue with resume_triaxial(out)); with stop_at_step the run stops
+    there the same way and {"completed": False, "out": ...} is returned. Bad input: ValueError
+    naming the keyword; a run that broke: RuntimeError with the diagnosis."""
+    unknown = sorted(set(options) - set(_TRIAXIAL_KEYWORDS))
+    if unknown:
+        raise ValueError(f"triaxial: unknown keyword(s) {', '.join(unknown)}; valid keywords are "
+                         f"{', '.join(_TRIAXIAL_KEYWORDS)}")
+    given = {k: v for k, v in options.items() if v is not None}
+    if sample is not None:
+        given["sample"] = sample
+    return _triaxial_result(_triaxial(model or default_model(), shapes or "", material or "", given,
+                                      _progress_callback(progress), False))
+
+
+def resume_triaxial(out, *, threads=None, kernel=None, stop_at_step=0, progress=None, model=None):
+    """Continues the triaxial run in `out` from its checkpoint (checkpoint.hmc), as `harness triaxial
+    --resume OUT`: under the checkpoint's kernel unless `kernel` says otherwise, with the plugin that
+    began it (refused otherwise); returns what triaxial() returns."""
+    return _triaxial_result(_resume_triaxial(model or default_model(), out, threads, kernel or "", stop_at_step,
+                                             _progress_callback(progress), False))

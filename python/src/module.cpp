@@ -4,6 +4,7 @@
 
 #include "experiments.h"
 #include "law.h"
+#include "triaxial.h"
 #include "version.h"
 
 PYBIND11_MODULE(_hertzmorph, m) {
@@ -11,6 +12,7 @@ PYBIND11_MODULE(_hertzmorph, m) {
   m.attr("__version__") = hertzmorph::kVersion;
   hertzmorph::python::bind_law(m);
   hertzmorph::python::bind_experiments(m);
+  hertzmorph::python::bind_triaxial(m);
   // The plugin's errors (host::PluginError) are runtime errors of loading; a run that broke
   // (hertzmorph::RunError) is RuntimeError too, with the diagnosis: pybind11's default for both.
 }
