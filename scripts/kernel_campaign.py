@@ -79,7 +79,7 @@ def main():
             f"{m['batch']['mean']:.3f} ± {m['batch']['se']:.3f} | {m['fast']['mean']:.3f} ± {m['fast']['se']:.3f} | "
             f"{m['difference']:+.3f} | {m['twice_standard_error']:.3f} | {'yes' if m['within'] else 'no'} | "
             f"{q['batch']['mean']:.0f} ± {q['batch']['se']:.0f} | {q['fast']['mean']:.0f} ± {q['fast']['se']:.0f} | "
-            f"{q['difference']:+.0f} | {q['twice_standard_error']:.0f} | {'yes' if q['within'] else 'no'} |")
+            f"{q['difference']:+.1f} | {q['twice_standard_error']:.1f} | {'yes' if q['within'] else 'no'} |")
     lines += ["", "Per seed (M batch / fast):", ""]
     for row in table:
         pairs = ", ".join(f"{b['M']:.3f} / {f['M']:.3f}" for b, f in zip(row["runs"]["batch"], row["runs"]["fast"]))
