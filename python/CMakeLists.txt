@@ -12,7 +12,7 @@ endif()
 # (cli/triaxial_options.cpp, cli/common.cpp), parts of the harness executable: the numbers inside
 # an option's text are read by one parser, and a triaxial run is configured by one conversion with
 # one set of defaults.
-pybind11_add_module(_hertzmorph src/module.cpp src/law.cpp src/experiments.cpp src/triaxial.cpp
+pybind11_add_module(_hertzmorph src/module.cpp src/law.cpp src/experiments.cpp src/triaxial.cpp src/scene.cpp
   ${PROJECT_SOURCE_DIR}/harness/cli/number.cpp ${PROJECT_SOURCE_DIR}/harness/cli/triaxial_options.cpp
   ${PROJECT_SOURCE_DIR}/harness/cli/common.cpp)
 target_link_libraries(_hertzmorph PRIVATE harness_core hertzmorph_physics CLI11::CLI11)
@@ -26,7 +26,7 @@ if(HERTZMORPH_BUILD_TESTS)
   execute_process(COMMAND ${HERTZMORPH_PYTHON} -c "import pytest, numpy" RESULT_VARIABLE hertzmorph_no_pytest
                   OUTPUT_QUIET ERROR_QUIET)
   if(hertzmorph_no_pytest EQUAL 0)
-    foreach(part law experiments triaxial)
+    foreach(part law experiments triaxial scene)
       add_test(NAME python_${part}
                COMMAND ${HERTZMORPH_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${part}.py)
       set_tests_properties(python_${part} PROPERTIES TIMEOUT 300

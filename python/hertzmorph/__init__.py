@@ -20,6 +20,8 @@ from ._hertzmorph import (  # noqa: F401
     _validate,
     _triaxial,
     _resume_triaxial,
+    _Scene,
+    RunError,
     _semi_axis,
     _shape_parameter,
     volume,
@@ -182,3 +184,116 @@ def resume_triaxial(out, *, threads=None, kernel=None, stop_at_step=0, progress=
     began it (refused otherwise); returns what triaxial() returns."""
     return _triaxial_result(_resume_triaxial(model or default_model(), out, threads, kernel or "", stop_at_step,
                                              _progress_callback(progress), False))
+
+
+class Scene:
+    """A DEM scene of the engine, built and stepped from Python: exact ellipsoids (and spheres) of
+    the shape library or of (Omega, S, D_e), plane walls, gravity, each contact a model of the
+    loaded plugin on the chosen kernel. SI units throughout.
+
+        s = hm.Scene(gravity=(0, 0, -9.81))
+        s.add_wall((0, 0, 0), (0, 0, 1), friction=0.3)
+        i = s.add_body("P3", (0, 0, 0.004))
+        s.step(1000, 1e-6)                       # the GIL released; Ctrl-C: KeyboardInterrupt
+        s.positions, s.contacts()["normal_force"], s.energies()
+
+    The arrays are copies (a later add_body cannot leave them dangling). step(n, dt) computes the
+    forces first when bodies or walls were added (or a position set) since the last step. A run that
+    breaks raises hertzmorph.RunError (a RuntimeError) with the diagnosis; bad input ValueError."""
+
+    def __init__(self, *, material=None, convention="paper", kernel=None, threads=0, gravity=(0.0, 0.0, 0.0),
+                 energy_tracking=False, model=None):
+        """material: None (Table 1), a JSON file's path, or a dict of its keys (young_modulus,
+        poisson_ratio, density, friction, normal_damping_ratio, shear_damping_ratio); kernel: None
+        (the command line's default) or fast, batch, pfc; threads: 0 every core (results do not
+        depend on it)."""
+        self._s = _Scene(model or default_model(), material, convention, kernel or "", threads)
+        self._s.set_gravity(list(gravity))
+        self._s.set_energy_tracking(bool(energy_tracking))
+
+    def add_body(self, shape, position, orientation=(1.0, 0.0, 0.0, 0.0), *, velocity=None, angular_velocity=None,
+                 angular_momentum=None, density=None):
+        """A body of `shape` (a library particle's name, or (Omega, S, D_e)) at `position`, turned by
+        the unit quaternion `orientation` (w, x, y, z; body -> world), of the material's density
+        unless given; returns its index."""
+        i = self._s.add_body(shape if isinstance(shape, str) else list(shape), list(position), list(orientation), density)
+        if velocity is not None:
+            self._s.set_velocity(i, list(velocity))
+        if angular_momentum is not None and angular_velocity is not None:
+            raise ValueError("give angular_velocity or angular_momentum, not both")
+        if angular_momentum is not None:
+            self._s.set_angular_momentum(i, list(angular_momentum))
+        if angular_velocity is not None:
+            self._s.set_angular_velocity(i, list(angular_velocity))
+        return i
+
+    def add_wall(self, point, normal, *, velocity=(0.0, 0.0, 0.0), friction=0.0, young_modulus=None, poisson_ratio=None):
+        """A plane through `point` with `normal` pointing into the domain, moving at `velocity`;
+        frictionless unless given; the particles' elastic constants unless given. Returns its index."""
+        return self._s.add_wall(list(point), list(normal), list(velocity), friction, young_modulus, poisson_ratio)
+
+    def step(self, n=1, dt=None):
+        """n steps of dt seconds (velocity Verlet, the engine's own loop), with the GIL released. Ctrl-C
+        stops at the next step boundary (looked for every 50 ms) with KeyboardInterrupt, the scene as
+        after that step (`steps` says how many were taken)."""
+        if dt is None:
+            raise ValueError("dt is needed: the timestep in s (e.g. 0.3 x critical_timestep() once contacts exist)")
+        self._s.step(n, dt)
+
+    def set_velocity(self, i, v):
+        self._s.set_velocity(i, list(v))
+
+    def set_angular_velocity(self, i, w):
+        self._s.set_angular_velocity(i, list(w))
+
+    def set_angular_momentum(self, i, l):
+        self._s.set_angular_momentum(i, list(l))
+
+    def set_position(self, i, x):
+        self._s.set_position(i, list(x))
+
+    def contacts(self):
+        """The active contacts as arrays: a, b (bodies; a = -1 for a wall contact), wall (its index,
+        else -1), normal (from a to b), point (m), force (N, on b), normal_force, shear_force (N),
+        overlap (m), effective_radius (m, R_m)."""
+        return self._s.contacts()
+
+    def energies(self):
+        """J: kinetic (translation and rotation), strain (stored in the contacts now), dashpot and slip
+        (dissipated so far; tracked only with energy_tracking=True)."""
+        return self._s.energies()
+
+    def save_state(self):
+        """The whole state (bodies, walls, contacts with their models' archives, the kernel) as a
+        JSON string: restore_state continues it bit for bit."""
+        return self._s.save_state()
+
+    def restore_state(self, state):
+        """Replaces the scene's state with one from save_state (of a scene of the same plugin and kernel
+        family; refused by name otherwise)."""
+        self._s.restore_state(state)
+
+    def write_vtu(self, path):
+        """The bodies as a VTU file (ParaView: ellipsoid glyphs from the semi-axes and orientations)."""
+        self._s.write_vtu(path)
+
+    def critical_timestep(self):
+        return self._s.critical_timestep()
+
+    def __len__(self):
+        return self._s.size()
+
+    positions = property(lambda self: self._s.positions(), doc="m, (N, 3)")
+    velocities = property(lambda self: self._s.velocities(), doc="m/s, (N, 3)")
+    orientations = property(lambda self: self._s.orientations(), doc="unit quaternions w, x, y, z, (N, 4)")
+    angular_velocities = property(lambda self: self._s.angular_velocities(), doc="rad/s, world axes, (N, 3)")
+    angular_momenta = property(lambda self: self._s.angular_momenta(), doc="kg m^2/s, world axes, (N, 3)")
+    forces = property(lambda self: self._s.forces(), doc="N, the last step's, (N, 3)")
+    semi_axes = property(lambda self: self._s.semi_axes(), doc="m, a <= b <= c, (N, 3)")
+    wall_forces = property(lambda self: self._s.wall_forces(), doc="N, the force on each wall, (walls, 3)")
+    time = property(lambda self: self._s.time(), doc="s simulated")
+    steps = property(lambda self: self._s.steps(), doc="steps taken")
+    kernel = property(lambda self: self._s.kernel(), doc="the contact-law kernel running")
+    plugin = property(lambda self: self._s.plugin(), doc="the plugin's path, name, version and hash")
+    gravity = property(lambda self: tuple(self._s.gravity()), lambda self, g: self._s.set_gravity(list(g)),
+                       doc="m/s^2")

@@ -3,7 +3,9 @@
 #include <pybind11/pybind11.h>
 
 #include "experiments.h"
+#include "hertzmorph/run_error.h"
 #include "law.h"
+#include "scene.h"
 #include "triaxial.h"
 #include "version.h"
 
@@ -13,6 +15,9 @@ PYBIND11_MODULE(_hertzmorph, m) {
   hertzmorph::python::bind_law(m);
   hertzmorph::python::bind_experiments(m);
   hertzmorph::python::bind_triaxial(m);
-  // The plugin's errors (host::PluginError) are runtime errors of loading; a run that broke
-  // (hertzmorph::RunError) is RuntimeError too, with the diagnosis: pybind11's default for both.
+  hertzmorph::python::bind_scene(m);
+  // A run that broke (hertzmorph::RunError: an unstable scene, a step past the overlap limit ...) is
+  // hertzmorph.RunError, a RuntimeError, with the diagnosis; the plugin's errors (host::PluginError)
+  // are RuntimeError (pybind11's default).
+  pybind11::register_exception<hertzmorph::RunError>(m, "RunError", PyExc_RuntimeError);
 }
