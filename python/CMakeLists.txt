@@ -32,14 +32,17 @@ if(HERTZMORPH_BUILD_TESTS)
       set_tests_properties(python_${part} PROPERTIES TIMEOUT 300
                            ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;HERTZMORPH_HARNESS=$<TARGET_FILE:harness>;${HERTZMORPH_TEST_ENVIRONMENT}")
     endforeach()
-    # The examples run, small (python/examples: the Figs 3-6 figure, and a sweep of M at 150 bodies
-    # to 0.5 % strain): each exits 0 and writes its figure.
+    # The examples run, small (python/examples: the Figs 3-6 figure, a sweep of M at 150 bodies to
+    # 0.5 % strain, the oedometer at 40 bodies to 100 kPa): each exits 0 and writes its figure.
     add_test(NAME python_example_figs3_6
              COMMAND ${HERTZMORPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/examples/figs3_6.py ${CMAKE_CURRENT_BINARY_DIR}/figs3_6.png)
     add_test(NAME python_example_sweep_m
              COMMAND sh -c "rm -rf \"$2\" && exec \"$0\" \"$1\" --omegas 1,0.5 --particles 150 --strain 0.005 --threads 1 --out \"$2\""
                      ${HERTZMORPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/examples/sweep_m.py ${CMAKE_CURRENT_BINARY_DIR}/sweep_m)
-    set_tests_properties(python_example_figs3_6 python_example_sweep_m PROPERTIES TIMEOUT 300
+    add_test(NAME python_example_oedometer
+             COMMAND ${HERTZMORPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/examples/oedometer.py --particles 40 --stress 1e5
+                     --out ${CMAKE_CURRENT_BINARY_DIR}/oedometer)
+    set_tests_properties(python_example_figs3_6 python_example_sweep_m python_example_oedometer PROPERTIES TIMEOUT 300
                          ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;${HERTZMORPH_TEST_ENVIRONMENT}")
   else()
     message(STATUS "${HERTZMORPH_PYTHON} cannot import pytest and numpy: the python tests are not added (apt-get install python3-pytest python3-numpy)")

@@ -252,6 +252,14 @@ class Scene:
     def set_position(self, i, x):
         self._s.set_position(i, list(x))
 
+    def set_wall_point(self, j, point):
+        """Wall j moved to pass through `point` (m), its normal kept."""
+        self._s.set_wall_point(j, list(point))
+
+    def set_wall_velocity(self, j, v):
+        """Wall j moves at v (m/s) from the next step on."""
+        self._s.set_wall_velocity(j, list(v))
+
     def contacts(self):
         """The active contacts as arrays: a, b (bodies; a = -1 for a wall contact), wall (its index,
         else -1), normal (from a to b), point (m), force (N, on b), normal_force, shear_force (N),
@@ -291,6 +299,9 @@ class Scene:
     forces = property(lambda self: self._s.forces(), doc="N, the last step's, (N, 3)")
     semi_axes = property(lambda self: self._s.semi_axes(), doc="m, a <= b <= c, (N, 3)")
     wall_forces = property(lambda self: self._s.wall_forces(), doc="N, the force on each wall, (walls, 3)")
+    wall_points = property(lambda self: self._s.wall_points(), doc="m, a point of each wall (it moves with it), (walls, 3)")
+    local_damping = property(None, lambda self, d: self._s.set_local_damping(d),
+                             doc="Cundall's local damping coefficient in [0, 1) (0: none; for settling, not dynamics)")
     time = property(lambda self: self._s.time(), doc="s simulated")
     steps = property(lambda self: self._s.steps(), doc="steps taken")
     kernel = property(lambda self: self._s.kernel(), doc="the contact-law kernel running")

@@ -172,6 +172,24 @@ void bind_scene(py::module_& m) {
         s.scene_->bodies.position[s.body(i)] = vector_of(x, "position", "m");
         s.changed_ = true;
       })
+      .def("set_wall_velocity", [](PythonScene& s, long long j, const std::vector<double>& v) {
+        if (j < 0 || static_cast<std::size_t>(j) >= s.scene_->walls.size())
+          throw InputError("wall = " + std::to_string(j) + " is out of range; valid range is [0, " +
+                           std::to_string(s.scene_->walls.size()) + ")");
+        s.scene_->walls[static_cast<std::size_t>(j)].velocity = vector_of(v, "velocity", "m/s");
+      })
+      .def("set_wall_point", [](PythonScene& s, long long j, const std::vector<double>& p) {
+        if (j < 0 || static_cast<std::size_t>(j) >= s.scene_->walls.size())
+          throw InputError("wall = " + std::to_string(j) + " is out of range; valid range is [0, " +
+                           std::to_string(s.scene_->walls.size()) + ")");
+        s.scene_->walls[static_cast<std::size_t>(j)].point = vector_of(p, "point", "m");
+        s.changed_ = true;
+      })
+      .def("wall_points", [](const PythonScene& s) {
+        std::vector<Eigen::Vector3d> p;
+        for (const engine::Wall& w : s.scene_->walls) p.push_back(w.point);
+        return s.rows(p);
+      })
       .def("size", [](const PythonScene& s) { return s.scene_->bodies.size(); })
       .def("positions", [](const PythonScene& s) { return s.rows(s.scene_->bodies.position); })
       .def("velocities", [](const PythonScene& s) { return s.rows(s.scene_->bodies.velocity); })
