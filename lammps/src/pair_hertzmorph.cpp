@@ -5,6 +5,7 @@
 #include <string>
 #include <tuple>
 
+#include "engine/contact_kernel.h"
 #include "fix_hertzmorph_history.h"
 #include "geometry/ellipsoid_contact.h"
 #include "hertzmorph/input_error.h"
@@ -192,6 +193,14 @@ void PairHertzmorph::init_style() {
     history_ = dynamic_cast<FixHertzmorphHistory*>(modify->add_fix("HERTZMORPH_HISTORY all hertzmorph/history"));
   }
   neighbor->request(this, instance_me);
+  // The kernel in the log, as every output of the harness names it.
+  if (comm->me == 0)
+    LAMMPS_NS::utils::logmesg(
+        lmp, models_->fast_law() != nullptr
+                 ? "pair_style hertzmorph: kernel fast, version " + std::to_string(engine::kFastKernelVersion) +
+                       " (the harness's; convention " + convention_name(convention_) + ")\n"
+                 : std::string("pair_style hertzmorph: convention elliptic: the model's own law per contact, in a frame "
+                               "of the contact plane (the fast law does not run it)\n"));
   // Each contact's report costs a store per contact and step: kept only for a compute that reads them.
   // The law's energy tracking, the same way, only for a compute hertzmorph/energy.
   record_reports_ = false;
