@@ -40,7 +40,7 @@ if(HERTZMORPH_BUILD_TESTS)
              COMMAND sh -c "rm -rf \"$2\" && exec \"$0\" \"$1\" --omegas 1,0.5 --particles 150 --strain 0.005 --threads 1 --out \"$2\""
                      ${HERTZMORPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/examples/sweep_m.py ${CMAKE_CURRENT_BINARY_DIR}/sweep_m)
     add_test(NAME python_example_oedometer
-             COMMAND ${HERTZMORPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/examples/oedometer.py --particles 40 --stress 1e5
+             COMMAND ${HERTZMORPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/examples/oedometer.py --particles 40 --stress 1e5 --speed 0.05
                      --out ${CMAKE_CURRENT_BINARY_DIR}/oedometer)
     set_tests_properties(python_example_figs3_6 python_example_sweep_m python_example_oedometer PROPERTIES TIMEOUT 300
                          ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;${HERTZMORPH_TEST_ENVIRONMENT}")

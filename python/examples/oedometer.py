@@ -4,18 +4,20 @@ hertzmorph.Scene: the e-log sigma_v curve of a loose sample pressed between rigi
 walls, its sides held (no lateral strain).
 
     PYTHONPATH=build/python /usr/bin/python3 python/examples/oedometer.py [--particles 300] [--seed 1]
-        [--stress 400e3] [--speed 0.05] [--out oedometer]
+        [--stress 400e3] [--speed 0.01] [--out oedometer]
 
 1. Fill: the bodies on a cubic lattice of pitch 2.1 c (c the longest semi-axis: none touch), random
    orientations from --seed, in a square box (floor, four sides) about a third as wide as high.
 2. Settle: gravity 10 g with local damping 0.5 until the kinetic energy is below 1e-7 J a body.
-3. Compress: gravity off, local damping 0.3 (quasi-static loading: the lid's approach and the
+3. Compress: gravity off, local damping 0.5 (quasi-static loading: the lid's approach and the
    sample's rearrangements would ring otherwise), a lid put on the sample's top and moving down at --speed
    (m/s), a tenth of it once sigma_v passes 1 % of --stress (the stiff part slowly), until the
    vertical stress on it, sigma_v = F_lid / A, reaches --stress (Pa), recording sigma_v and the
    void ratio e = (A h - V_s) / V_s every 200 steps (h the lid's height, V_s the bodies' volume)
    from a seating stress of --seating (Pa) on.
-Table 1's material (E 10 GPa, nu 0.3, friction 0.3, damping 0.02), dt 1e-6 s. Prints the table and
+Below about 10 kPa the curve shows the loose sample's collapses under the lid (its stress drops as
+the structure gives way); above, the compression line. Table 1's material (E 10 GPa, nu 0.3,
+friction 0.3, damping 0.02), dt 1e-6 s. Prints the table and
 writes OUT/oedometer.json and OUT/oedometer_e_log_sigma.png (matplotlib, where it imports).
 """
 import argparse
@@ -42,7 +44,7 @@ def main():
     ap.add_argument("--particles", type=int, default=300)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--stress", type=float, default=400e3, help="final vertical stress, Pa")
-    ap.add_argument("--speed", type=float, default=0.05, help="the lid's speed while compressing, m/s")
+    ap.add_argument("--speed", type=float, default=0.01, help="the lid's speed while compressing, m/s")
     ap.add_argument("--seating", type=float, default=1e3, help="the stress the curve starts from, Pa")
     ap.add_argument("--max-steps", type=int, default=2_000_000, help="a cap on each stage's steps")
     ap.add_argument("--out", default="oedometer")
@@ -90,7 +92,7 @@ def main():
     print(f"  settled in {steps} steps; the top of the sample at {1e3 * top:.2f} mm", flush=True)
 
     s.gravity = (0, 0, 0)
-    s.local_damping = 0.3
+    s.local_damping = 0.5
     s.set_wall_velocity(lid, (0, 0, -a.speed))
     rows, steps, slow = [], 0, False
     while steps < a.max_steps:
