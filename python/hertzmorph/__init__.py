@@ -202,21 +202,27 @@ class Scene:
     breaks raises hertzmorph.RunError (a RuntimeError) with the diagnosis; bad input ValueError."""
 
     def __init__(self, *, material=None, convention="paper", kernel=None, threads=0, gravity=(0.0, 0.0, 0.0),
-                 energy_tracking=False, model=None):
+                 energy_tracking=False, pebble_curvature=False, model=None):
         """material: None (Table 1), a JSON file's path, or a dict of its keys (young_modulus,
         poisson_ratio, density, friction, normal_damping_ratio, shear_damping_ratio); kernel: None
         (the command line's default) or fast, batch, pfc; threads: 0 every core (results do not
-        depend on it)."""
+        depend on it); pebble_curvature: clumps hand the model each pebble's curvature (PFC's
+        default) instead of the ellipsoid's where the pebble's normal meets it (the article's)."""
         self._s = _Scene(model or default_model(), material, convention, kernel or "", threads)
         self._s.set_gravity(list(gravity))
         self._s.set_energy_tracking(bool(energy_tracking))
+        self._s.set_pebble_curvature(bool(pebble_curvature))
 
     def add_body(self, shape, position, orientation=(1.0, 0.0, 0.0, 0.0), *, velocity=None, angular_velocity=None,
-                 angular_momentum=None, density=None):
+                 angular_momentum=None, density=None, pebbles=None):
         """A body of `shape` (a library particle's name, or (Omega, S, D_e)) at `position`, turned by
         the unit quaternion `orientation` (w, x, y, z; body -> world), of the material's density
-        unless given; returns its index."""
+        unless given; with `pebbles`, a bubble-packed clump of that many spheres on its long axis
+        (the article's PFC way; its mass and inertia the ellipsoid's: docs/engine.md). Returns its
+        index."""
         i = self._s.add_body(shape if isinstance(shape, str) else list(shape), list(position), list(orientation), density)
+        if pebbles is not None:
+            self._s.make_clump(i, int(pebbles))
         if velocity is not None:
             self._s.set_velocity(i, list(velocity))
         if angular_momentum is not None and angular_velocity is not None:

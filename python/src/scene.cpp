@@ -172,6 +172,13 @@ void bind_scene(py::module_& m) {
         s.scene_->bodies.position[s.body(i)] = vector_of(x, "position", "m");
         s.changed_ = true;
       })
+      .def("make_clump", [](PythonScene& s, long long i, int pebbles) {
+        if (pebbles < 1 || pebbles > 4000)
+          throw InputError("pebbles = " + std::to_string(pebbles) + " is out of range; valid range is [1, 4000]");
+        s.scene_->make_clump(s.body(i), pebbles);
+        s.changed_ = true;
+      })
+      .def("set_pebble_curvature", [](PythonScene& s, bool on) { s.scene_->settings.pebble_curvature = on; })
       .def("set_wall_velocity", [](PythonScene& s, long long j, const std::vector<double>& v) {
         if (j < 0 || static_cast<std::size_t>(j) >= s.scene_->walls.size())
           throw InputError("wall = " + std::to_string(j) + " is out of range; valid range is [0, " +

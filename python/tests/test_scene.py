@@ -144,3 +144,20 @@ def test_a_scene_that_breaks_is_a_run_error():
     with pytest.raises(hm.RunError, match="overlap"):
         s.step(1, 1e-7)
     assert issubclass(hm.RunError, RuntimeError)
+
+
+def test_a_clump_rests_on_the_floor_through_its_end_pebble():
+    # P3 upright (c = 5 mm along z) as a clump of 8 pebbles, its tip 10 um above a floor: it touches
+    # it through its lowest pebble, whose contact point is on the long axis.
+    s = hm.Scene(gravity=(0, 0, -9.81))
+    s.add_wall((0, 0, 0), (0, 0, 1), friction=0.3)
+    s.add_body("P3", (0, 0, 0.00501), pebbles=8)
+    seen = []
+    for _ in range(40):
+        s.step(500, 1e-6)
+        c = s.contacts()
+        seen += [(int(w), float(p[0]), float(p[1]), float(p[2])) for w, p in zip(c["wall"], c["point"])]
+    assert seen, "no contact with the floor in 20 ms"
+    assert all(w == 0 and abs(x) < 1e-9 and abs(y) < 1e-9 and abs(z) < 1e-5 for w, x, y, z in seen)
+    with pytest.raises(ValueError, match=r"pebbles = 0 is out of range"):
+        s.add_body("P3", (0.1, 0, 0), pebbles=0)
