@@ -258,6 +258,25 @@ class Scene:
     def set_position(self, i, x):
         self._s.set_position(i, list(x))
 
+    def set_periodic_cell(self, lengths, strain_rate=(0.0, 0.0, 0.0)):
+        """Makes the scene a periodic cell [0, L_x) x [0, L_y) x [0, L_z) (m), deformed homogeneously
+        at `strain_rate` (1/s per axis: L_k <- L_k (1 + rate_k dt) each step, the centres mapped with
+        it; docs/engine.md). A periodic scene has no walls (the engine refuses them)."""
+        self._s.set_periodic_cell(list(lengths), list(strain_rate))
+
+    def set_cell_strain_rate(self, strain_rate):
+        """The cell's strain rate (1/s per axis) from the next step on: a servo written in Python sets it."""
+        self._s.set_cell_strain_rate(list(strain_rate))
+
+    def stress(self):
+        """Pa, the contacts' stress tensor (Love-Weber), sum of branch (x) force over the contacts
+        divided by the cell's volume; a periodic scene only. Compressive normal stresses are positive."""
+        lengths = self.cell_lengths
+        if lengths is None:
+            raise ValueError("stress: the scene has no periodic cell (its volume is the cell's)")
+        c = self._s.contacts()
+        return np.einsum("ki,kj->ij", self._s.branches(), c["force"]) / float(np.prod(lengths))
+
     def set_wall_point(self, j, point):
         """Wall j moved to pass through `point` (m), its normal kept."""
         self._s.set_wall_point(j, list(point))
@@ -306,6 +325,7 @@ class Scene:
     semi_axes = property(lambda self: self._s.semi_axes(), doc="m, a <= b <= c, (N, 3)")
     wall_forces = property(lambda self: self._s.wall_forces(), doc="N, the force on each wall, (walls, 3)")
     wall_points = property(lambda self: self._s.wall_points(), doc="m, a point of each wall (it moves with it), (walls, 3)")
+    cell_lengths = property(lambda self: self._s.cell_lengths(), doc="m, (L_x, L_y, L_z) of the periodic cell, or None")
     local_damping = property(None, lambda self, d: self._s.set_local_damping(d),
                              doc="Cundall's local damping coefficient in [0, 1) (0: none; for settling, not dynamics)")
     time = property(lambda self: self._s.time(), doc="s simulated")

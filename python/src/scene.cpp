@@ -178,6 +178,29 @@ void bind_scene(py::module_& m) {
         s.scene_->make_clump(s.body(i), pebbles);
         s.changed_ = true;
       })
+      .def("set_periodic_cell", [](PythonScene& s, const std::vector<double>& lengths, const std::vector<double>& rate) {
+        engine::PeriodicCell cell;
+        cell.lengths = vector_of(lengths, "lengths", "m");
+        cell.strain_rate = vector_of(rate, "strain_rate", "1/s");
+        engine::check_periodic_cell(cell);
+        s.scene_->cell = cell;
+        s.changed_ = true;
+      })
+      .def("set_cell_strain_rate", [](PythonScene& s, const std::vector<double>& rate) {
+        if (!s.scene_->cell) throw InputError("strain_rate: the scene has no periodic cell (set_periodic_cell first)");
+        s.scene_->cell->strain_rate = vector_of(rate, "strain_rate", "1/s");
+        engine::check_periodic_cell(*s.scene_->cell);
+      })
+      .def("cell_lengths", [](const PythonScene& s) -> py::object {
+        if (!s.scene_->cell) return py::none();
+        const Eigen::Vector3d& l = s.scene_->cell->lengths;
+        return py::make_tuple(l.x(), l.y(), l.z());
+      })
+      .def("branches", [](const PythonScene& s) {
+        std::vector<Eigen::Vector3d> b;
+        for (const engine::ContactSample& x : s.scene_->contact_samples()) b.push_back(x.branch);
+        return s.rows(b);
+      })
       .def("set_pebble_curvature", [](PythonScene& s, bool on) { s.scene_->settings.pebble_curvature = on; })
       .def("set_wall_velocity", [](PythonScene& s, long long j, const std::vector<double>& v) {
         if (j < 0 || static_cast<std::size_t>(j) >= s.scene_->walls.size())

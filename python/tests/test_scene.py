@@ -161,3 +161,29 @@ def test_a_clump_rests_on_the_floor_through_its_end_pebble():
     assert all(w == 0 and abs(x) < 1e-9 and abs(y) < 1e-9 and abs(z) < 1e-5 for w, x, y, z in seen)
     with pytest.raises(ValueError, match=r"pebbles = 0 is out of range"):
         s.add_body("P3", (0.1, 0, 0), pebbles=0)
+
+
+def test_a_periodic_cell_finds_contacts_through_its_faces_and_deforms():
+    # Two P1 (D_e 6.3 mm) 3.1 mm inside each face of a 25.2 mm cell: they touch through the x faces,
+    # 0.1 mm inside each other, the branch from body 0 to body 1's image 6.2 mm along -x.
+    s = hm.Scene()
+    length = 0.0252
+    s.set_periodic_cell((length, 0.03, 0.03))
+    s.add_body("P1", (0.0031, 0.015, 0.015))
+    s.add_body("P1", (length - 0.0031, 0.015, 0.015))
+    s.step(1, 1e-9)
+    c = s.contacts()
+    assert list(c["a"]) == [0] and list(c["b"]) == [1]
+    assert np.allclose(c["normal"][0], (-1, 0, 0), atol=1e-12)
+    assert abs(c["overlap"][0] - 1e-4) < 1e-9
+    # Love-Weber: sigma_xx = branch_x force_x / V = 6.2 mm x F_n / (L_x L_y L_z), compressive.
+    expected = 0.0062 * c["normal_force"][0] / (length * 0.03 * 0.03)
+    assert abs(s.stress()[0, 0] - expected) < 1e-6 * expected
+    s.set_cell_strain_rate((-1.0, 0.0, 0.0))
+    s.step(10, 1e-6)
+    assert s.cell_lengths[0] == pytest.approx(length * (1 - 1e-6) ** 10, rel=1e-15)
+    with pytest.raises(ValueError, match="periodic cell length L_x = 0.01 m is shorter"):
+        t = hm.Scene()
+        t.set_periodic_cell((0.01, 0.03, 0.03))
+        t.add_body("P1", (0.005, 0.015, 0.015))
+        t.step(1, 1e-7)
