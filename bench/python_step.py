@@ -6,7 +6,7 @@ the same walls, material, gravity, kernel and thread), alternating, ROUNDS round
 round, the medians and the ratio Python / engine (the issue's bound: 1.05).
 
     PYTHONPATH=build/python /usr/bin/python3 bench/python_step.py [--steps 1000] [--rounds 5]
-        [--harness build/bin/harness] [--out /tmp/hertzmorph-python-step]
+        [--harness build/bin/harness] [--out /tmp/hertzmorph-python-step] [--cache DIR]
 
 Run on an idle machine (a benchmark, not a test: not in CI).
 """
@@ -30,11 +30,12 @@ def main():
     ap.add_argument("--rounds", type=int, default=5)
     ap.add_argument("--harness", default=os.path.join(here, "..", "build", "bin", "harness"))
     ap.add_argument("--out", default="/tmp/hertzmorph-python-step")
+    ap.add_argument("--cache", default=None, help="the bed cache (default: the harness's, ~/.cache/hertzmorph)")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     data = os.path.join(a.out, "bed.data")
-    common = ["bench", "bed", "--shape", "P3", "--particles", "1000", "--threads", "1", "--json", "--cache",
-              os.path.join(a.out, "cache")]
+    common = ["bench", "bed", "--shape", "P3", "--particles", "1000", "--threads", "1", "--json"] + \
+        (["--cache", a.cache] if a.cache else [])
     report = json.loads(subprocess.run([a.harness, *common, "--steps", "1", "--export-lammps", data], check=True,
                                        capture_output=True, text=True).stdout)
     _, atoms = read_data(data)
