@@ -281,6 +281,17 @@ class Scene:
         """Wall j moved to pass through `point` (m), its normal kept."""
         self._s.set_wall_point(j, list(point))
 
+    def set_wall_servo(self, j, stress, area, *, gain=0.5, max_speed=1.0):
+        """Wall j held at a normal stress (Pa, compressive > 0) over `area` (m^2) by the engine's servo
+        (PFC's: each step v = G (sigma - target), G = gain A / (k_sum dt), at most max_speed, along
+        its normal; the stress without the normal dashpots); stress=None switches it off."""
+        self._s.set_wall_servo(j, stress, area, gain, max_speed)
+
+    def wall_stress(self, j):
+        """Pa, the particles' normal stress on wall j (compressive > 0) over its servo's area, without
+        the normal dashpots: what its servo controls."""
+        return self._s.wall_stress(j)
+
     def set_wall_velocity(self, j, v):
         """Wall j moves at v (m/s) from the next step on."""
         self._s.set_wall_velocity(j, list(v))

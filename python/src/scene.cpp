@@ -100,6 +100,13 @@ class PythonScene {
     return static_cast<std::size_t>(i);
   }
 
+  engine::Wall& wall(long long j) {
+    if (j < 0 || static_cast<std::size_t>(j) >= scene_->walls.size())
+      throw InputError("wall = " + std::to_string(j) + " is out of range; valid range is [0, " +
+                       std::to_string(scene_->walls.size()) + ")");
+    return scene_->walls[static_cast<std::size_t>(j)];
+  }
+
   // n steps of dt, the GIL released; a pending Ctrl-C is looked for every 50 ms and stops the loop
   // at the next step boundary (the scene as after that step) with KeyboardInterrupt.
   void step(long long n, double dt) {
@@ -203,18 +210,26 @@ void bind_scene(py::module_& m) {
       })
       .def("set_pebble_curvature", [](PythonScene& s, bool on) { s.scene_->settings.pebble_curvature = on; })
       .def("set_wall_velocity", [](PythonScene& s, long long j, const std::vector<double>& v) {
-        if (j < 0 || static_cast<std::size_t>(j) >= s.scene_->walls.size())
-          throw InputError("wall = " + std::to_string(j) + " is out of range; valid range is [0, " +
-                           std::to_string(s.scene_->walls.size()) + ")");
-        s.scene_->walls[static_cast<std::size_t>(j)].velocity = vector_of(v, "velocity", "m/s");
+        s.wall(j).velocity = vector_of(v, "velocity", "m/s");
       })
       .def("set_wall_point", [](PythonScene& s, long long j, const std::vector<double>& p) {
-        if (j < 0 || static_cast<std::size_t>(j) >= s.scene_->walls.size())
-          throw InputError("wall = " + std::to_string(j) + " is out of range; valid range is [0, " +
-                           std::to_string(s.scene_->walls.size()) + ")");
-        s.scene_->walls[static_cast<std::size_t>(j)].point = vector_of(p, "point", "m");
+        s.wall(j).point = vector_of(p, "point", "m");
         s.changed_ = true;
       })
+      .def("set_wall_servo", [](PythonScene& s, long long j, std::optional<double> stress, double area, double gain,
+                                double max_speed) {
+        engine::Wall& w = s.wall(j);
+        if (!stress) {
+          w.servo.enabled = false;
+          return;
+        }
+        w.servo.target_stress = require("stress", *stress, positive("Pa"));
+        w.servo.area = require("area", area, positive("m^2"));
+        w.servo.gain = require("gain", gain, open_open(0.0, 1.0, ""));
+        w.servo.max_speed = require("max_speed", max_speed, positive("m/s"));
+        w.servo.enabled = true;
+      })
+      .def("wall_stress", [](PythonScene& s, long long j) { return engine::wall_elastic_stress(s.wall(j)); })
       .def("wall_points", [](const PythonScene& s) {
         std::vector<Eigen::Vector3d> p;
         for (const engine::Wall& w : s.scene_->walls) p.push_back(w.point);

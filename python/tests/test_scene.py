@@ -187,3 +187,29 @@ def test_a_periodic_cell_finds_contacts_through_its_faces_and_deforms():
         t.set_periodic_cell((0.01, 0.03, 0.03))
         t.add_body("P1", (0.005, 0.015, 0.015))
         t.step(1, 1e-7)
+
+
+def test_a_servo_lid_holds_its_stress():
+    # 27 P1 (6.3 mm) on a 7 mm lattice in a 21 mm square box without gravity, a lid above them
+    # servoed to 50 kPa over the box's area: it comes down, and once the bodies have settled under
+    # it the stress it reads stays within 2 % of the target.
+    s = hm.Scene()
+    s.local_damping = 0.3
+    width, pitch = 0.021, 0.007
+    for point, normal in (((0, 0, 0), (0, 0, 1)), ((0, 0, 0), (1, 0, 0)), ((width, 0, 0), (-1, 0, 0)),
+                          ((0, 0, 0), (0, 1, 0)), ((0, width, 0), (0, -1, 0))):
+        s.add_wall(point, normal)
+    lid = s.add_wall((0, 0, 3 * pitch + 0.0005), (0, 0, -1))
+    for k in range(3):
+        for j in range(3):
+            for i in range(3):
+                s.add_body("P1", ((i + 0.5) * pitch, (j + 0.5) * pitch, (k + 0.5) * pitch))
+    s.set_wall_servo(lid, 50e3, width * width, max_speed=0.5)
+    stresses = []
+    for _ in range(60):
+        s.step(1000, 1e-6)
+        stresses.append(s.wall_stress(lid))
+    assert s.wall_points[lid][2] < 3 * pitch  # it came down onto the bodies
+    assert all(abs(x / 50e3 - 1.0) < 0.02 for x in stresses[-10:]), stresses[-10:]
+    with pytest.raises(ValueError, match="gain = 1 is out of range"):
+        s.set_wall_servo(lid, 50e3, width * width, gain=1.0)
