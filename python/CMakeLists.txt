@@ -26,7 +26,7 @@ if(HERTZMORPH_BUILD_TESTS)
   execute_process(COMMAND ${HERTZMORPH_PYTHON} -c "import pytest, numpy" RESULT_VARIABLE hertzmorph_no_pytest
                   OUTPUT_QUIET ERROR_QUIET)
   if(hertzmorph_no_pytest EQUAL 0)
-    foreach(part law experiments triaxial scene)
+    foreach(part law experiments triaxial scene campaign)
       add_test(NAME python_${part}
                COMMAND ${HERTZMORPH_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${part}.py)
       set_tests_properties(python_${part} PROPERTIES TIMEOUT 300

@@ -8,8 +8,13 @@ Every function takes scalars or numpy arrays (broadcast together) in SI units an
 outside its range with ValueError naming the parameter, the value and the range, as the command
 line does.
 """
+import json
 import os
+import re
+import signal
+import subprocess
 import sys
+import threading
 
 import numpy as np
 
@@ -345,3 +350,91 @@ class Scene:
     plugin = property(lambda self: self._s.plugin(), doc="the plugin's path, name, version and hash")
     gravity = property(lambda self: tuple(self._s.gravity()), lambda self, g: self._s.set_gravity(list(g)),
                        doc="m/s^2")
+
+
+_CAMPAIGN_FLAGS = {"scale": "--scale", "replicates": "--replicates", "jobs": "--jobs", "seed": "--seed",
+                   "convention": "--convention", "kernel": "--kernel", "geometry": "--geometry", "spheres": "--spheres",
+                   "clump_ridge_angle": "--clump-ridge-angle", "strain": "--strain", "particles": "--particles",
+                   "max_stage_steps": "--max-stage-steps", "boundary": "--boundary", "prep_friction": "--prep-friction",
+                   "threads": "--threads", "samples": "--samples", "exceed_budget": "--exceed-budget",
+                   "accept_unconfined": "--accept-unconfined", "report_only": "--report-only", "plots": "--no-plots",
+                   "shapes": "--shapes", "material": "--material"}
+
+
+def default_harness():
+    """The harness executable campaign() runs: $HERTZMORPH_HARNESS, else bin/harness of the build
+    (or install) tree this module is in (build/python/hertzmorph -> build/bin)."""
+    env = os.environ.get("HERTZMORPH_HARNESS")
+    if env:
+        return env
+    here = os.path.dirname(os.path.abspath(__file__))
+    return os.path.normpath(os.path.join(here, "..", "..", "bin", "harness"))
+
+
+def campaign(*, out="campaign", progress=None, model=None, harness=None, **options):
+    """Shape1-5 and Size1-5 triaxial tests with replicates, as `harness campaign`: that command run
+    with these keywords as its options (the flag without its dashes: replicates, samples (a list),
+    particles, strain, boundary, prep_friction, kernel, jobs, threads, seed, ...; plots=False for
+    --no-plots), each left out taking its default, so both take the same defaults and refuse the
+    same inputs (ValueError with the command's message, the keyword named). A campaign runs its
+    triaxial tests as processes of the harness (`harness`: default_harness()). Returns the report,
+    campaign.json, as a dict (with "out"). progress: True echoes the command's lines to stderr, or a
+    callable gets each line. Ctrl-C stops it: its runs write their checkpoints and KeyboardInterrupt
+    is raised; the same call again continues (finished runs are kept)."""
+    unknown = sorted(set(options) - set(_CAMPAIGN_FLAGS))
+    if unknown:
+        raise ValueError(f"campaign: unknown keyword(s) {', '.join(unknown)}; valid keywords are {', '.join(_CAMPAIGN_FLAGS)}")
+    args = [harness or default_harness()] + (["--model", model] if model else []) + ["campaign", "--out", out]
+    for key, value in options.items():
+        if value is None:
+            continue
+        flag = _CAMPAIGN_FLAGS[key]
+        if key == "plots":
+            args += [] if value else [flag]
+        elif isinstance(value, bool):
+            args += [flag] if value else []
+        elif key == "samples":
+            args += [flag, value if isinstance(value, str) else ",".join(value)]
+        elif isinstance(value, float):
+            args += [flag, repr(value)]
+        else:
+            args += [flag, str(value)]
+    echo = _progress_callback(progress)
+    p = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         start_new_session=True)  # Ctrl-C reaches it from here, once, as SIGINT
+    errors = []
+
+    def pump(stream, keep):
+        for line in stream:
+            if keep:
+                errors.append(line)
+            if echo is _ProgressLine or isinstance(echo, _ProgressLine):
+                sys.stderr.write(line)
+            elif echo is not None:
+                echo(line.rstrip("\n"))
+    readers = [threading.Thread(target=pump, args=(p.stdout, False)), threading.Thread(target=pump, args=(p.stderr, True))]
+    for r in readers:
+        r.start()
+    try:
+        code = p.wait()
+    except KeyboardInterrupt:
+        p.send_signal(signal.SIGINT)
+        p.wait()
+        for r in readers:
+            r.join()
+        raise KeyboardInterrupt(f"campaign interrupted: its runs wrote their checkpoints in {out}; call campaign() "
+                                "again with the same keywords to continue") from None
+    for r in readers:
+        r.join()
+    message = "".join(errors).strip()
+    if code == 2:
+        names = {flag: key for key, flag in _CAMPAIGN_FLAGS.items()}
+        first = next((line for line in message.splitlines() if line.startswith("error:")), message)
+        raise ValueError(re.sub(r"--[a-z][a-z-]*", lambda m: names.get(m.group(0), m.group(0)[2:].replace("-", "_")),
+                                first.removeprefix("error: ")))
+    if code not in (0, 1):
+        raise RunError(f"harness campaign exited {code}: {message[-2000:]}")
+    with open(os.path.join(out, "campaign.json")) as f:
+        report = json.load(f)
+    report["out"] = out
+    return report
