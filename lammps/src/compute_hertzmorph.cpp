@@ -135,12 +135,7 @@ void ComputeHertzmorphContacts::compute_local() {
       row[5 + d] = c.normal[d];
       row[8 + d] = c.force[d];
     }
-    row[11] = c.hertz_force;
-    row[12] = c.normal_dashpot_force;
-    row[13] = c.shear_elastic.norm();
-    row[14] = c.shear_dashpot.norm();
-    row[15] = c.overlap;
-    row[16] = c.effective_radius;
+    c.write_forces(row + 11);
   }
   size_local_rows = n;
   array_local = values_;

@@ -567,12 +567,7 @@ double PairHertzmorph::single(int i, int j, int, int, double rsq, double, double
   const Eigen::Vector3d del(atom->x[i][0] - atom->x[j][0], atom->x[i][1] - atom->x[j][1], atom->x[i][2] - atom->x[j][2]);
   if (rsq > 0.0) fforce = on_i.dot(del) / rsq;
   for (int d = 0; d < 3; ++d) svector[d] = on_i[d];
-  svector[3] = c.hertz_force;
-  svector[4] = c.normal_dashpot_force;
-  svector[5] = c.shear_elastic.norm();
-  svector[6] = c.shear_dashpot.norm();
-  svector[7] = c.overlap;
-  svector[8] = c.effective_radius;
+  c.write_forces(svector + 3);
   return c.strain_energy;
 }
 

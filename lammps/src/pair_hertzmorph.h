@@ -40,6 +40,16 @@ struct ContactReport {
   double hertz_force, normal_dashpot_force, overlap, effective_radius;
   double strain_energy;  // J
   bool owned;            // end 1 (tag1) is owned here: the rank that reports the contact
+  // The six scalars both reports list (compute hertzmorph/contacts' columns 12-17, single()'s p4-p9):
+  // F_H, the normal dashpot force, |elastic shear|, |shear dashpot| (N), the overlap, R_m (m).
+  void write_forces(double* out) const {
+    out[0] = hertz_force;
+    out[1] = normal_dashpot_force;
+    out[2] = shear_elastic.norm();
+    out[3] = shear_dashpot.norm();
+    out[4] = overlap;
+    out[5] = effective_radius;
+  }
 };
 
 class PairHertzmorph : public LAMMPS_NS::Pair {

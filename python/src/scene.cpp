@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -57,7 +58,8 @@ class PythonScene {
                        std::optional<double> density) {
     ShapeParameters s;
     if (py::isinstance<py::str>(shape)) {
-      s = io::load_shapes(io::default_data_directory() + "/shapes.json").find(shape.cast<std::string>());
+      if (!shapes_) shapes_ = io::load_shapes(io::default_data_directory() + "/shapes.json");  // read once
+      s = shapes_->find(shape.cast<std::string>());
     } else {
       const auto v = shape.cast<std::vector<double>>();
       if (v.size() != 3) throw InputError("shape must be a particle's name or (Omega, S, D_e)");
@@ -149,6 +151,7 @@ class PythonScene {
   host::ModelPtr prototype_;
   std::unique_ptr<engine::Scene> scene_;
   bool changed_ = false, initialised_ = false;
+  std::optional<io::ShapeLibrary> shapes_;  // the shape library, read at the first body named from it
 };
 
 }  // namespace

@@ -9,6 +9,7 @@ import subprocess
 import pytest
 
 import hertzmorph as hm
+from summaries import differences
 
 HARNESS = os.environ.get("HERTZMORPH_HARNESS", "build/bin/harness")
 SMALL = {"samples": ["Shape1"], "replicates": 1, "particles": 140, "strain": 0.002, "jobs": 1, "threads": 1,
@@ -16,14 +17,6 @@ SMALL = {"samples": ["Shape1"], "replicates": 1, "particles": 140, "strain": 0.0
 SMALL_CLI = ["--samples", "Shape1", "--replicates", "1", "--particles", "140", "--strain", "0.002", "--jobs", "1",
              "--threads", "1", "--no-plots", "--accept-unconfined"]
 DIFFERENT = {"wall_time", "directory", "out"}
-
-
-def differences(a, b, path=""):
-    if isinstance(a, dict) and isinstance(b, dict):
-        return [d for k in sorted(set(a) | set(b)) if k not in DIFFERENT for d in differences(a.get(k), b.get(k), f"{path}.{k}")]
-    if isinstance(a, list) and isinstance(b, list) and len(a) == len(b):
-        return [d for i, (x, y) in enumerate(zip(a, b)) for d in differences(x, y, f"{path}[{i}]")]
-    return [] if a == b else [f"{path}: {a!r} != {b!r}"]
 
 
 def test_campaign_is_the_command_line(tmp_path):
@@ -35,7 +28,7 @@ def test_campaign_is_the_command_line(tmp_path):
     lines = []
     report = hm.campaign(out=str(tmp_path / "py"), harness=HARNESS, progress=lines.append, **SMALL)
     assert report["out"] == str(tmp_path / "py") and report["completed"] == report["runs"] == 1
-    bad = differences(report, cli)
+    bad = differences(report, cli, DIFFERENT)
     assert not bad, "\n".join(bad)
     assert "campaign: [1/1] Shape1 replicate 1 done" in lines
 

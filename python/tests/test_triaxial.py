@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 import hertzmorph as hm
+from summaries import differences
 
 HARNESS = os.environ.get("HERTZMORPH_HARNESS", "build/bin/harness")
 SMALL = {"particles": 60, "strain": 0.002, "threads": 1, "vtu": False, "plots": False, "accept_unconfined": True,
@@ -22,14 +23,6 @@ SMALL = {"particles": 60, "strain": 0.002, "threads": 1, "vtu": False, "plots": 
 SMALL_CLI = ["--particles", "60", "--strain", "0.002", "--threads", "1", "--no-vtu", "--no-plots", "--accept-unconfined",
              "--checkpoint-interval", "0", "--no-progress"]
 DIFFERENT = {"wall_time", "out", "out_dir", "history", "completed"}  # the run's own, or added by the module
-
-
-def differences(a, b, path=""):
-    if isinstance(a, dict) and isinstance(b, dict):
-        return [d for k in sorted(set(a) | set(b)) if k not in DIFFERENT for d in differences(a.get(k), b.get(k), f"{path}.{k}")]
-    if isinstance(a, list) and isinstance(b, list) and len(a) == len(b):
-        return [d for i, (x, y) in enumerate(zip(a, b)) for d in differences(x, y, f"{path}[{i}]")]
-    return [] if a == b else [f"{path}: {a!r} != {b!r}"]
 
 
 @pytest.fixture(scope="module")
@@ -46,7 +39,7 @@ def test_triaxial_is_the_command_line_bit_for_bit(command_line, tmp_path):
     reports = []
     result = hm.triaxial(out=str(tmp_path / "run"), progress=reports.append, **SMALL)
     assert result["completed"] and result["out"] == str(tmp_path / "run")
-    bad = differences(result, cli)
+    bad = differences(result, cli, DIFFERENT)
     assert not bad, "\n".join(bad)
     # The history as the command line's CSV, every number.
     with open(os.path.join(cli_out, "history.csv")) as f:
