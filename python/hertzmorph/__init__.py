@@ -202,7 +202,8 @@ class Scene:
         s.step(1000, 1e-6)                       # the GIL released; Ctrl-C: KeyboardInterrupt
         s.positions, s.contacts()["normal_force"], s.energies()
 
-    The arrays are copies (a later add_body cannot leave them dangling). step(n, dt) computes the
+    The array properties (positions, ...) are copies, the state when read; view(name) gives the
+    same array without a copy, read-only, following the scene as it steps. step(n, dt) computes the
     forces first when bodies or walls were added (or a position set) since the last step. A run that
     breaks raises hertzmorph.RunError (a RuntimeError) with the diagnosis; bad input ValueError."""
 
@@ -326,6 +327,20 @@ class Scene:
         """The bodies as a VTU file (ParaView: ellipsoid glyphs from the semi-axes and orientations)."""
         self._s.write_vtu(path)
 
+    _VIEWS = {"positions": "position_view", "velocities": "velocity_view", "angular_momenta": "angular_momentum_view",
+              "forces": "force_view", "torques": "torque_view"}
+
+    def view(self, name):
+        """The engine's own (N, 3) array of `name` (positions m, velocities m/s, angular_momenta kg m^2/s,
+        forces N, torques N m: the last step's), without a copy: read-only, and it changes as the scene
+        steps (np.copy it to keep a state). While a view (or a slice of one) exists, add_body and
+        restore_state are refused, since they move that memory; orientations are stored x, y, z, w
+        and are read as copies (the orientations property, w, x, y, z)."""
+        method = self._VIEWS.get(name)
+        if method is None:
+            raise ValueError(f"view: name = {name!r} is unknown; valid names are {', '.join(self._VIEWS)}")
+        return getattr(self._s, method)()
+
     def critical_timestep(self):
         return self._s.critical_timestep()
 
@@ -338,6 +353,7 @@ class Scene:
     angular_velocities = property(lambda self: self._s.angular_velocities(), doc="rad/s, world axes, (N, 3)")
     angular_momenta = property(lambda self: self._s.angular_momenta(), doc="kg m^2/s, world axes, (N, 3)")
     forces = property(lambda self: self._s.forces(), doc="N, the last step's, (N, 3)")
+    torques = property(lambda self: self._s.torques(), doc="N m, the last step's, world axes, (N, 3)")
     semi_axes = property(lambda self: self._s.semi_axes(), doc="m, a <= b <= c, (N, 3)")
     wall_forces = property(lambda self: self._s.wall_forces(), doc="N, the force on each wall, (walls, 3)")
     wall_points = property(lambda self: self._s.wall_points(), doc="m, a point of each wall (it moves with it), (walls, 3)")

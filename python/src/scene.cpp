@@ -29,6 +29,20 @@ Eigen::Vector3d vector_of(const std::vector<double>& v, const std::string& name,
   return {v[0], v[1], v[2]};
 }
 
+class PythonScene;
+
+// The owner of a view into a scene's body arrays (the numpy array's base): it keeps the scene
+// alive and counts itself, so that whatever would move those arrays (a body added, a state
+// restored) is refused while a view could still read the old memory.
+struct ViewGuard {
+  ViewGuard(PythonScene& s, py::object o);
+  ~ViewGuard();
+  ViewGuard(const ViewGuard&) = delete;
+  ViewGuard& operator=(const ViewGuard&) = delete;
+  PythonScene* scene;
+  py::object owner;  // the _Scene
+};
+
 // A scene with the plugin it was made with (the prototype must outlive every contact's model).
 class PythonScene {
  public:
@@ -67,6 +81,7 @@ class PythonScene {
            require("shape equivalent diameter", v[2], equivalent_diameter_range())};
     }
     (void)semi_axes_eq5(s);
+    refuse_if_viewed("add_body");
     if (orientation.size() != 4) throw InputError("orientation needs four numbers (w, x, y, z)");
     Eigen::Quaterniond q(orientation[0], orientation[1], orientation[2], orientation[3]);
     for (double x : orientation) require("orientation", x, any_finite(""));
@@ -139,6 +154,28 @@ class PythonScene {
     if (interrupted) throw py::error_already_set();
   }
 
+  // Arrays that move when the bodies' vectors grow or are replaced cannot be touched while views
+  // into them live (each view's base is a ViewGuard).
+  void refuse_if_viewed(const char* what) const {
+    if (live_views_ == 0) return;
+    throw InputError(std::string(what) + ": " + std::to_string(live_views_) +
+                     " array view(s) of this scene's positions, velocities, angular momenta or forces still exist, and "
+                     "this would move the memory they read; delete them (or keep .copy()s) first");
+  }
+
+  // A read-only (N, 3) view of a body field: no copy; it follows the scene as it steps.
+  static py::array view(const py::object& self, std::vector<Eigen::Vector3d> engine::Bodies::*field) {
+    auto& s = self.cast<PythonScene&>();
+    static_assert(sizeof(Eigen::Vector3d) == 3 * sizeof(double), "Vector3d rows are three packed doubles");
+    std::vector<Eigen::Vector3d>& v = s.scene_->bodies.*field;
+    py::object guard = py::cast(new ViewGuard(s, self), py::return_value_policy::take_ownership);
+    py::array a(py::dtype::of<double>(), {static_cast<py::ssize_t>(v.size()), py::ssize_t{3}},
+                {static_cast<py::ssize_t>(sizeof(Eigen::Vector3d)), static_cast<py::ssize_t>(sizeof(double))},
+                v.empty() ? nullptr : v.front().data(), guard);
+    a.attr("flags").attr("writeable") = false;  // the engine's state: set it through the setters
+    return a;
+  }
+
   py::array_t<double> rows(const std::vector<Eigen::Vector3d>& v) const {
     py::array_t<double> out({static_cast<py::ssize_t>(v.size()), py::ssize_t{3}});
     auto a = out.mutable_unchecked<2>();
@@ -151,12 +188,17 @@ class PythonScene {
   host::ModelPtr prototype_;
   std::unique_ptr<engine::Scene> scene_;
   bool changed_ = false, initialised_ = false;
+  int live_views_ = 0;  // ViewGuards alive
   std::optional<io::ShapeLibrary> shapes_;  // the shape library, read at the first body named from it
 };
+
+ViewGuard::ViewGuard(PythonScene& s, py::object o) : scene(&s), owner(std::move(o)) { ++scene->live_views_; }
+ViewGuard::~ViewGuard() { --scene->live_views_; }
 
 }  // namespace
 
 void bind_scene(py::module_& m) {
+  py::class_<ViewGuard>(m, "_ViewGuard");
   py::class_<PythonScene>(m, "_Scene")
       .def(py::init<const std::string&, const py::object&, const std::string&, const std::string&, int>())
       .def("add_body", &PythonScene::add_body)
@@ -239,10 +281,17 @@ void bind_scene(py::module_& m) {
         return s.rows(p);
       })
       .def("size", [](const PythonScene& s) { return s.scene_->bodies.size(); })
+      .def("position_view", [](const py::object& self) { return PythonScene::view(self, &engine::Bodies::position); })
+      .def("velocity_view", [](const py::object& self) { return PythonScene::view(self, &engine::Bodies::velocity); })
+      .def("angular_momentum_view",
+           [](const py::object& self) { return PythonScene::view(self, &engine::Bodies::angular_momentum); })
+      .def("force_view", [](const py::object& self) { return PythonScene::view(self, &engine::Bodies::force); })
+      .def("torque_view", [](const py::object& self) { return PythonScene::view(self, &engine::Bodies::torque); })
       .def("positions", [](const PythonScene& s) { return s.rows(s.scene_->bodies.position); })
       .def("velocities", [](const PythonScene& s) { return s.rows(s.scene_->bodies.velocity); })
       .def("angular_momenta", [](const PythonScene& s) { return s.rows(s.scene_->bodies.angular_momentum); })
       .def("forces", [](const PythonScene& s) { return s.rows(s.scene_->bodies.force); })
+      .def("torques", [](const PythonScene& s) { return s.rows(s.scene_->bodies.torque); })
       .def("angular_velocities", [](const PythonScene& s) {
         std::vector<Eigen::Vector3d> w(s.scene_->bodies.size());
         for (std::size_t i = 0; i < w.size(); ++i) w[i] = s.scene_->bodies.angular_velocity(i);
@@ -326,6 +375,7 @@ void bind_scene(py::module_& m) {
         } catch (const nlohmann::json::exception& e) {
           throw InputError(std::string("restore_state: the state is not JSON: ") + e.what());
         }
+        s.refuse_if_viewed("restore_state");
         s.scene_->restore_state(state);
         s.initialised_ = true;  // a saved state carries its forces
         s.changed_ = false;

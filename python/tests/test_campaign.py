@@ -43,3 +43,43 @@ def test_bad_input_is_a_value_error_naming_the_keyword(kwargs, message, tmp_path
     with pytest.raises(ValueError, match=message):
         hm.campaign(out=out, harness=HARNESS, **kwargs)
     assert not os.path.exists(os.path.join(out, "campaign.json"))
+
+
+def test_ctrl_c_checkpoints_the_run_and_the_same_call_continues_it(tmp_path):
+    """A SIGINT while the run shears raises KeyboardInterrupt, the run's checkpoint written; the same
+    call again continues it, and the report is that of a campaign never interrupted."""
+    import signal
+    import threading
+    import time
+    longer = dict(SMALL, strain=0.08)
+    cli_out = str(tmp_path / "cli")
+    args = [HARNESS, "campaign", "--out", cli_out]
+    for i, word in enumerate(SMALL_CLI):
+        args.append("0.08" if i > 0 and SMALL_CLI[i - 1] == "--strain" else word)
+    p = subprocess.run(args, capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr[-2000:]
+    with open(os.path.join(cli_out, "campaign.json")) as f:
+        whole = json.load(f)
+
+    out = str(tmp_path / "py")
+    run_dir = os.path.join(out, "Shape1", "rep1")
+
+    def interrupt_once_shearing():
+        deadline = time.monotonic() + 60
+        while not os.path.isdir(run_dir) and time.monotonic() < deadline:
+            time.sleep(0.01)
+        time.sleep(1.0)  # into the run (4-5 s in all here, its preparation about 1.5 s)
+        os.kill(os.getpid(), signal.SIGINT)
+    t = threading.Thread(target=interrupt_once_shearing)
+    t.start()
+    with pytest.raises(KeyboardInterrupt, match="call campaign\\(\\) again"):
+        hm.campaign(out=out, harness=HARNESS, **longer)
+    t.join()
+    assert os.path.exists(os.path.join(run_dir, "checkpoint.hmc"))
+    if os.path.exists(os.path.join(out, "campaign.json")):
+        with open(os.path.join(out, "campaign.json")) as f:
+            assert json.load(f)["completed"] == 0
+    report = hm.campaign(out=out, harness=HARNESS, **longer)
+    assert report["completed"] == 1
+    bad = differences(report, whole, DIFFERENT)
+    assert not bad, "\n".join(bad)

@@ -107,6 +107,45 @@ def test_save_and_restore_continue_bit_for_bit(bed):
     assert second.steps == STEPS
 
 
+def test_views_read_the_engines_arrays_without_a_copy_and_guard_their_memory(bed):
+    report, _ = bed
+    s = scene_of(bed)
+    x = s.view("positions")
+    f = s.view("forces")
+    before = x.copy()
+    assert x.shape == (len(s), 3) and not x.flags.writeable and not x.flags.owndata
+    with pytest.raises(ValueError):
+        x[0, 0] = 1.0
+    s.step(5, report["timestep"])
+    # the same array, read again without being asked for: the scene's state after the 5 steps
+    assert np.array_equal(x, s.positions) and not np.array_equal(x, before)
+    assert np.array_equal(f, s.forces)
+    assert np.array_equal(s.view("velocities"), s.velocities)
+    assert np.array_equal(s.view("angular_momenta"), s.angular_momenta)
+    assert np.array_equal(s.view("torques"), s.torques)
+    column = x[:, 2]  # a slice keeps the guard alive through its base
+    del x
+    with pytest.raises(ValueError, match="array view"):
+        s.add_body("P3", (0.0, 0.0, 1.0))
+    with pytest.raises(ValueError, match="array view"):
+        s.restore_state(s.save_state())
+    height = float(column[0])
+    del column, f
+    import gc
+    gc.collect()
+    s.add_body("P3", (0.0, 0.0, 1.0))  # no view left: the arrays may move
+    assert s.positions[0, 2] == height and len(s) == s.view("positions").shape[0]
+    with pytest.raises(ValueError, match="valid names are positions"):
+        s.view("orientations")
+    del s
+    # a view keeps its scene: deleting the scene leaves it readable
+    t = scene_of(bed)
+    v = t.view("positions")
+    del t
+    gc.collect()
+    assert np.all(np.isfinite(v))
+
+
 def test_ctrl_c_stops_at_a_step_boundary_with_the_scene_intact(bed):
     report, _ = bed
     s = scene_of(bed)
