@@ -375,6 +375,19 @@ void PairHertzmorph::compute(int eflag, int vflag) {
   const Eigen::Vector3d prd(domain->xprd, domain->yprd, domain->zprd);
   const bool vremap = domain->deform_vremap != 0;
   const Eigen::Vector3d h_rate(domain->h_rate[0], domain->h_rate[1], domain->h_rate[2]);
+  // The cell's affine motion, as the harness's periodic cell (docs/engine.md): when a fix changes the
+  // box and maps the positions with it (fix deform ... remap x, fix press/berendsen or nh with
+  // dilate all), the velocities are fluctuations about the field rate o x, so a contact's relative
+  // velocity adds rate o (x_b - x_a), rate_k the box's strain rate over the last step along each
+  // periodic axis. With fix deform ... remap v the velocities carry the deformation instead (below).
+  // A setup pass records the lengths (it advances no history).
+  Eigen::Vector3d affine_rate = Eigen::Vector3d::Zero();
+  if (!setup && !vremap && domain->box_change_size && dt > 0.0)
+    for (int k = 0; k < 3; ++k)
+      if (domain->periodicity[k] && last_box_lengths_[k] > 0.0)
+        affine_rate[k] = (prd[k] - last_box_lengths_[k]) / (last_box_lengths_[k] * dt);
+  last_box_lengths_ = prd;
+  const bool affine = affine_rate.squaredNorm() > 0.0;
 
   const int inum = list->inum;
   const int* ilist = list->ilist;
@@ -455,6 +468,7 @@ void PairHertzmorph::compute(int eflag, int vflag) {
       e2.velocity = B.v;
       // fix deform remap v: a periodic image moves with the box (LAMMPS's ghost velocities do the same).
       if (vremap && periodic) e2.velocity = B.v + image.cwiseProduct(h_rate);
+      if (affine) e2.velocity = B.v + affine_rate.cwiseProduct(r);
       e2.omega = B.omega;
       e2.mass = B.mass;
       ContactOutput out;

@@ -172,6 +172,8 @@ class PairHertzmorph : public LAMMPS_NS::Pair {
   FixHertzmorphHistory* history_ = nullptr;
   BodyArrays arrays_;
   std::uint64_t pass_ = 0;
+  // The box lengths at the last force pass (m), for the cell's affine rate (compute()).
+  Eigen::Vector3d last_box_lengths_ = Eigen::Vector3d::Zero();
   std::vector<ContactReport> reports_;
   std::map<std::pair<LAMMPS_NS::tagint, LAMMPS_NS::tagint>, std::size_t> report_index_;  // for single()
   std::uint64_t report_index_pass_ = 0;

@@ -119,3 +119,11 @@ set_tests_properties(lammps_pair_local_single PROPERTIES TIMEOUT 120)
 # Every test runs with HERTZMORPH_TEST_ENVIRONMENT (the top-level CMakeLists.txt says why).
 get_property(hertzmorph_lammps_tests DIRECTORY PROPERTY TESTS)
 set_property(TEST ${hertzmorph_lammps_tests} APPEND PROPERTY ENVIRONMENT "${HERTZMORPH_TEST_ENVIRONMENT}")
+
+# The periodic triaxial deck: lammps/examples/triaxial_periodic.lmp shears the harness's own 120-P3
+# sample to 2 % on 1 and 2 ranks (triaxial.py says what is checked).
+add_test(NAME lammps_triaxial_periodic
+         COMMAND Python3::Interpreter ${HM_DIR}/triaxial.py --lmp ${HM_LMP} --harness ${HM_HARNESS}
+                 --deck ${PROJECT_SOURCE_DIR}/lammps/examples/triaxial_periodic.lmp --out ${CMAKE_CURRENT_BINARY_DIR}/triaxial
+                 --mpirun "${MPIEXEC_EXECUTABLE};--allow-run-as-root;--oversubscribe")
+set_tests_properties(lammps_triaxial_periodic PROPERTIES TIMEOUT 300)
