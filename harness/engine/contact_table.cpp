@@ -163,6 +163,7 @@ ContactRecord& ContactTable::create(std::uint64_t key, std::uint32_t a, std::uin
   c.needs_validate = true;  // validated with its first state (update), as PFC at creation
   validations_pending_ = true;
   records_.push_back(std::move(c));
+  ++layout_generation_;
   staged_.emplace_back();
   lookup_.assign(key, records_.size() - 1);
   if (batch_ != nullptr) {
@@ -181,6 +182,7 @@ void ContactTable::update_staged(double dt, bool energy_tracking, std::uint64_t 
   if (fast_law_ != nullptr) return update_staged_fast(dt, energy_tracking, step, threads, after);
   prepare_staged();
   const std::size_t count = staged_list_.size();
+  all_staged_generation_ = count == records_.size() ? layout_generation_ : kNoGeneration;
   contact_updates_ += count;
   if (batch_ == nullptr) {
     parallel_for(count, threads, [&](std::size_t n) {
@@ -395,6 +397,10 @@ void ContactTable::replace_axes(ContactRecord& c, const Eigen::Vector3d& normal)
 
 void ContactTable::remove_stale(std::uint64_t pass, std::vector<std::int32_t>& pair_contact,
                                 std::vector<std::int32_t>& wall_contact) {
+  // Every record staged in this pass's update was seen in it (stage_contact marks both): none is stale.
+  const bool all_seen = all_staged_generation_ == layout_generation_;
+  all_staged_generation_ = kNoGeneration;
+  if (all_seen) return;
   for (std::size_t i = 0; i < records_.size();) {
     ContactRecord& c = records_[i];
     if (c.seen > pass || !c.model->isOKToDelete()) {
@@ -417,6 +423,7 @@ void ContactTable::remove_stale(std::uint64_t pass, std::vector<std::int32_t>& p
       if (moved.wall_slot >= 0) wall_contact[moved.wall_slot] = static_cast<std::int32_t>(i);
     }
     records_.pop_back();
+    ++layout_generation_;
     staged_.pop_back();
     if (batch_ != nullptr) store_.resize(records_.size());
     if (fast_law_ != nullptr) fast_.pop_back();
@@ -437,6 +444,7 @@ void ContactTable::set_body_friction(double friction) {
 }
 
 void ContactTable::rebuild_lookup() {
+  ++layout_generation_;  // after a restore: the records may be new
   lookup_.clear();
   staged_.assign(records_.size(), ContactGeometry{});
   if (batch_ != nullptr) store_.resize(records_.size());
@@ -455,6 +463,7 @@ void ContactTable::rebuild_lookup() {
 
 void ContactTable::clear() {
   records_.clear();
+  ++layout_generation_;
   staged_.clear();
   store_.resize(0);
   fast_.clear();

@@ -153,6 +153,9 @@ class ContactTable {
 
   std::vector<ContactRecord>& records() { return records_; }
   const std::vector<ContactRecord>& records() const { return records_; }
+  // Changes whenever a record is created, removed or moved (the ends of records()[i] for every i are
+  // then as they were at the same generation): what the scene's per-body contact lists follow.
+  std::uint64_t layout_generation() const { return layout_generation_; }
   ContactRecord* find(std::uint64_t key);
   // The index in records() of the contact with that key, -1 if none. Safe from many threads at once
   // while nothing is created or removed.
@@ -298,6 +301,11 @@ class ContactTable {
     std::uint64_t updates = 0, replacements = 0;
   };
   std::vector<FastTally> fast_tallies_;
+  std::uint64_t layout_generation_ = 0;
+  // The layout generation at the last update that staged every record (each was seen in that pass,
+  // so remove_stale has nothing to remove and skips its pass over the records), else kNoGeneration.
+  static constexpr std::uint64_t kNoGeneration = ~std::uint64_t{0};
+  std::uint64_t all_staged_generation_ = kNoGeneration;
   mutable BatchStore store_;                  // the batch path's state (mutable: model() stores into models)
   KeyIndex lookup_;
   double retired_dashpot_energy_ = 0.0, retired_slip_energy_ = 0.0;

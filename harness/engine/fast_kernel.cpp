@@ -48,10 +48,13 @@ void ContactTable::update_staged_fast(double dt, bool energy_tracking, std::uint
     update_fast(i, dt, energy_tracking, step);
     if (after) after(i);
   });
+  std::uint64_t staged = 0;
   for (const FastTally& tally : fast_tallies_) {
-    contact_updates_ += tally.updates;
+    staged += tally.updates;
     axes_replacements_ += tally.replacements;
   }
+  contact_updates_ += staged;
+  all_staged_generation_ = staged == records_.size() ? layout_generation_ : kNoGeneration;
 }
 
 void ContactTable::update_fast(std::size_t i, double dt, bool energy_tracking, std::uint64_t step) {
@@ -134,6 +137,7 @@ void ContactTable::permute(const std::vector<std::uint32_t>& order) {
     fast.push_back(fast_[from]);
   }
   records_.swap(records);
+  ++layout_generation_;
   staged_.swap(staged);
   fast_.swap(fast);
   for (std::size_t i = 0; i < records_.size(); ++i) lookup_.assign(key_of(records_[i]), i);

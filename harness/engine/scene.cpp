@@ -280,7 +280,7 @@ void Scene::compute_forces(double dt) {
   busy.reset();
   busy.emplace(measure_thread_times_ ? &stage_seconds_.update_busy : nullptr, threads);
   if (table_.kernel() == ContactKernel::fast) {  // each contact's share in its own pass (fast_kernel.cpp)
-    shares_.resize(table_.records().size());
+    resize_shares();
     table_.update_staged(dt, settings.energy_tracking, steps_ + 1, threads, [&](std::size_t i) { share_of(i, dt); });
   } else {
     table_.update_staged(dt, settings.energy_tracking, steps_ + 1, threads);
@@ -288,7 +288,7 @@ void Scene::compute_forces(double dt) {
   }
   stage_seconds_.update += lap(clock);
   busy.reset();
-  accumulate();
+  accumulate(threads);
   remove_stale();
   ++passes_;
   body_force_sum_ = 0.0;

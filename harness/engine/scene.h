@@ -220,9 +220,11 @@ class Scene {
   // computes each contact's share of the sums (shares_).
   void prepare_shares(double dt, int threads);
   void share_of(std::size_t i, double dt);  // contact i's part of prepare_shares
-  // Sums the shares of the contacts updated in this pass into bodies and walls, in contact order
-  // (serial: the same additions in the same order on any thread count).
-  void accumulate();
+  void resize_shares();                     // shares_ and its two arrays, one per contact
+  // Sums the shares of the contacts updated in this pass into bodies and walls, in contact order:
+  // each body's on the thread of its body (its own contacts in contact order), the walls' and the
+  // unbalanced-force sum on one thread; the same additions in the same order on any thread count.
+  void accumulate(int threads);
   // The contact of that key, or a new one with the properties its ends give it (PFC's inheritance).
   ContactRecord& find_or_create(std::uint64_t key, std::uint32_t a, std::uint32_t b, std::int32_t wall,
                                 const Eigen::Vector3d& normal, std::int32_t pebble_a = -1, std::int32_t pebble_b = -1);
@@ -323,6 +325,20 @@ class Scene {
     bool applies;
   };
   std::vector<ContactShare> shares_;
+  // The shares' magnitudes (0 where a share does not apply) and whether each applies, apart from the
+  // shares: the ordered sum of the magnitudes (the unbalanced-force ratio) reads only these.
+  std::vector<double> share_magnitude_;
+  std::vector<std::uint8_t> share_applies_;
+  // Each body's contacts, for accumulating in parallel by body: body i's are
+  // body_contact_entries_[body_contact_start_[i] .. body_contact_start_[i + 1]), each
+  // (contact index << 1) | (1 where the body is the contact's end 1), in increasing contact index:
+  // the order a serial pass over the contacts adds them in, so that each body's sum, taken on its
+  // own thread, has the same bits. The wall contacts in contact order (for the walls' sums). Built
+  // again when the table's layout generation or the body count changes (index_body_contacts).
+  std::vector<std::uint32_t> body_contact_start_, body_contact_entries_, wall_contact_list_;
+  std::uint64_t body_contact_layout_ = ~std::uint64_t{0};
+  std::size_t body_contact_bodies_ = 0;
+  void index_body_contacts();
   // Contacts found this pass that do not exist yet, per thread (joined in thread order = item order).
   struct FreshPair {
     std::size_t pair;

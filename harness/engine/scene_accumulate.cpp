@@ -1,7 +1,8 @@
 // The end of the update stage and the accumulate stage of a step (scene.h): each contact's share of
-// the sums, computed in parallel (each writes only its own share), and the shares added into bodies
-// and walls on one thread in contact order (only the additions keep an order: that is what makes the
-// result independent of the thread count).
+// the sums, computed in parallel (each writes only its own share), and the shares added in contact
+// order: into each body by the thread that owns the body (its own contacts, listed in contact order),
+// into the walls and the unbalanced-force sum on one thread. Only the additions keep an order, the
+// same on any thread count: that is what makes the result independent of it.
 #include <fmt/format.h>
 
 #include "engine/parallel.h"
@@ -12,10 +13,17 @@ namespace hertzmorph::engine {
 // After the table's update: the overlap limit (the run stops at the first contact beyond it, in
 // contact order) and each contact's share of the sums, in parallel.
 void Scene::prepare_shares(double dt, int threads) {
-  shares_.resize(table_.records().size());
+  resize_shares();
   // Read only but for contact i's own share; parallel_for rethrows the lowest contact's error: the
   // first in contact order.
   parallel_for(table_.records().size(), threads, [&](std::size_t i) { share_of(i, dt); });
+}
+
+void Scene::resize_shares() {
+  const std::size_t n = table_.records().size();
+  shares_.resize(n);
+  share_magnitude_.resize(n);
+  share_applies_.resize(n);
 }
 
 void Scene::share_of(std::size_t i, double dt) {
@@ -23,6 +31,8 @@ void Scene::share_of(std::size_t i, double dt) {
   const ContactRecord& c = table_.records()[i];
   ContactShare& share = shares_[i];
   share.applies = c.seen == pass && c.active;
+  share_applies_[i] = share.applies ? 1 : 0;
+  share_magnitude_[i] = 0.0;
   if (!share.applies) return;
   const std::size_t b = c.b;
   const double shortest =
@@ -38,6 +48,7 @@ void Scene::share_of(std::size_t i, double dt) {
   share.wall = c.wall;
   share.force = c.force;
   share.force_magnitude = c.force.norm();
+  share_magnitude_[i] = share.force_magnitude;
   // The lever arm from end 2's centre, in a periodic cell its image nearest end 1 (the one the
   // contact was found with: the positions have not changed since).
   const Eigen::Vector3d centre_b = c.wall < 0 ? image_of(c.b, c.a) : bodies.position[b];
@@ -45,27 +56,66 @@ void Scene::share_of(std::size_t i, double dt) {
   if (c.wall < 0) share.torque_1 = (c.contact_point - bodies.position[c.a]).cross(-c.force) + c.moment_1;
 }
 
-void Scene::accumulate() {
+void Scene::index_body_contacts() {
   const std::vector<ContactRecord>& records = table_.records();
-  for (std::size_t i = 0; i < records.size(); ++i) {
-    const ContactShare& share = shares_[i];
-    if (!share.applies) continue;
-    contact_force_sum_ += share.force_magnitude;
-    ++forced_contacts_;
-    const std::size_t b = share.b;
-    bodies.force[b] += share.force;
-    bodies.torque[b] += share.torque_2;
-    if (share.wall >= 0) {
-      const ContactRecord& c = records[i];
-      Wall& wall = walls[share.wall];
-      wall.force -= share.force;
-      wall.elastic_force -= share.force - c.dashpot * c.axes.normal;
-      wall.normal_stiffness += c.normal_stiffness;
-    } else {
-      const std::size_t a = share.a;
-      bodies.force[a] -= share.force;
-      bodies.torque[a] += share.torque_1;
+  const std::size_t n = bodies.size();
+  if (body_contact_layout_ == table_.layout_generation() && body_contact_bodies_ == n) return;
+  if (records.size() >= (std::size_t{1} << 31))
+    throw EngineError(fmt::format("the scene has {} contacts; at most 2^31 - 1", records.size()));
+  body_contact_start_.assign(n + 1, 0);
+  wall_contact_list_.clear();
+  for (std::size_t k = 0; k < records.size(); ++k) {
+    const ContactRecord& c = records[k];
+    ++body_contact_start_[c.b + 1];
+    if (c.wall >= 0)
+      wall_contact_list_.push_back(static_cast<std::uint32_t>(k));
+    else
+      ++body_contact_start_[c.a + 1];
+  }
+  for (std::size_t i = 0; i < n; ++i) body_contact_start_[i + 1] += body_contact_start_[i];
+  body_contact_entries_.resize(body_contact_start_[n]);
+  std::vector<std::uint32_t> next(body_contact_start_.begin(), body_contact_start_.end() - 1);
+  for (std::size_t k = 0; k < records.size(); ++k) {  // increasing k: each body's list in contact order
+    const ContactRecord& c = records[k];
+    const auto entry = static_cast<std::uint32_t>(k) << 1;
+    if (c.wall < 0) body_contact_entries_[next[c.a]++] = entry | 1u;
+    body_contact_entries_[next[c.b]++] = entry;
+  }
+  body_contact_layout_ = table_.layout_generation();
+  body_contact_bodies_ = n;
+}
+
+void Scene::accumulate(int threads) {
+  const std::vector<ContactRecord>& records = table_.records();
+  index_body_contacts();
+  parallel_for(bodies.size(), threads, [&](std::size_t i) {
+    Eigen::Vector3d& force = bodies.force[i];
+    Eigen::Vector3d& torque = bodies.torque[i];
+    for (std::uint32_t e = body_contact_start_[i]; e < body_contact_start_[i + 1]; ++e) {
+      const std::uint32_t entry = body_contact_entries_[e];
+      const ContactShare& share = shares_[entry >> 1];
+      if (!share.applies) continue;
+      if ((entry & 1u) != 0) {  // end 1
+        force -= share.force;
+        torque += share.torque_1;
+      } else {
+        force += share.force;
+        torque += share.torque_2;
+      }
     }
+  });
+  for (std::size_t k = 0; k < share_applies_.size(); ++k) {
+    contact_force_sum_ += share_magnitude_[k];  // + 0.0 where it does not apply: the same bits
+    forced_contacts_ += share_applies_[k];
+  }
+  for (const std::uint32_t k : wall_contact_list_) {
+    const ContactShare& share = shares_[k];
+    if (!share.applies) continue;
+    const ContactRecord& c = records[k];
+    Wall& wall = walls[share.wall];
+    wall.force -= share.force;
+    wall.elastic_force -= share.force - c.dashpot * c.axes.normal;
+    wall.normal_stiffness += c.normal_stiffness;
   }
 }
 
