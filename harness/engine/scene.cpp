@@ -293,14 +293,13 @@ void Scene::compute_forces(double dt) {
   ++passes_;
   body_force_sum_ = 0.0;
   free_bodies_ = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (bodies.fixity[i] != 0) continue;
-    body_force_sum_ += bodies.force[i].norm();
-    ++free_bodies_;
+  for (std::size_t i = 0; i < n; ++i) {  // in body order; the norms taken by accumulate
+    body_force_sum_ += body_force_norm_[i];  // + 0.0 for a fixed body: the same bits
+    free_bodies_ += bodies.fixity[i] == 0 ? 1 : 0;
   }
   // Cundall's local damping: each force component reduced by alpha |F| against the velocity.
   if (settings.local_damping > 0.0) {
-    for (std::size_t i = 0; i < n; ++i) {
+    parallel_for(n, threads, [&](std::size_t i) {
       const Eigen::Vector3d& omega = omega_[i];
       for (int k = 0; k < 3; ++k) {
         bodies.force[i][k] -= settings.local_damping * std::abs(bodies.force[i][k]) *
@@ -308,7 +307,7 @@ void Scene::compute_forces(double dt) {
         bodies.torque[i][k] -= settings.local_damping * std::abs(bodies.torque[i][k]) *
                                (omega[k] > 0.0 ? 1.0 : omega[k] < 0.0 ? -1.0 : 0.0);
       }
-    }
+    });
   }
   stage_seconds_.accumulate += lap(clock);
 }

@@ -328,6 +328,7 @@ class Scene {
   // The shares' magnitudes (0 where a share does not apply) and whether each applies, apart from the
   // shares: the ordered sum of the magnitudes (the unbalanced-force ratio) reads only these.
   std::vector<double> share_magnitude_;
+  std::vector<double> body_force_norm_;  // |F| of each free body after accumulate (0: fixed), for the ratio
   std::vector<std::uint8_t> share_applies_;
   // Each body's contacts, for accumulating in parallel by body: body i's are
   // body_contact_entries_[body_contact_start_[i] .. body_contact_start_[i + 1]), each

@@ -88,6 +88,7 @@ void Scene::index_body_contacts() {
 void Scene::accumulate(int threads) {
   const std::vector<ContactRecord>& records = table_.records();
   index_body_contacts();
+  body_force_norm_.resize(bodies.size());
   parallel_for(bodies.size(), threads, [&](std::size_t i) {
     Eigen::Vector3d& force = bodies.force[i];
     Eigen::Vector3d& torque = bodies.torque[i];
@@ -103,6 +104,7 @@ void Scene::accumulate(int threads) {
         torque += share.torque_2;
       }
     }
+    body_force_norm_[i] = bodies.fixity[i] == 0 ? force.norm() : 0.0;
   });
   for (std::size_t k = 0; k < share_applies_.size(); ++k) {
     contact_force_sum_ += share_magnitude_[k];  // + 0.0 where it does not apply: the same bits
