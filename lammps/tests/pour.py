@@ -22,7 +22,7 @@ import sys
 
 from common import launcher
 
-ARGS = ["-var", "n", "60", "-var", "half", "0.02", "-var", "pour_steps", "100000", "-var", "settle_steps", "100000",
+ARGS = ["-var", "n", "60", "-var", "half", "0.02", "-var", "settle_steps", "100000",
         "-var", "shear_steps", "20000"]
 
 
