@@ -8,8 +8,8 @@ aspect_ratio = 0": inserted atoms had no shape. Checked on each run:
   - settled below the insertion slab (its bottom at 20 mm): 60 bodies of pi/6 D_e^3 = 1.309e-7 m^3
     fill 7.9e-6 m^3, a 40 x 40 mm floor 4.9 mm high at a solid fraction of 0.5, so the highest
     centre stays below 20 mm, and still (kinetic energy below 1e-6 J a body);
-  - sheared: the lid, moving along +x, touches the bed (at least one contact) and the bed drags it
-    back (f_x < 0), pressed on (f_z > 0);
+  - sheared: averaged over the shearing's steps, the lid, moving along +x, touches the bed (a mean
+    contact count of at least 1) and the bed drags it back (mean f_x < 0), pressed on (mean f_z > 0);
   - every body's mass that of its ellipsoid at 2500 kg/m^3 (pi/6 D_e^3 rho = 3.2725e-4 kg).
 Usage: pour.py --lmp HERTZMORPH_LMP --deck DECK --out DIR [--mpirun "mpirun;...;-np;2"]
 """
@@ -45,13 +45,15 @@ def main():
         failures.append(f"exit {p.returncode}:\n{text[-3000:]}")
     poured = re.search(r"^HM_POURED (\d+)", p.stdout, re.M)
     settled = re.search(r"^HM_SETTLED (\d+) (\S+) (\S+)", p.stdout, re.M)
-    sheared = re.search(r"^HM_SHEARED (\d+) (\S+) (\S+) (\S+) (\S+)", p.stdout, re.M)
+    sheared = re.search(r"^HM_SHEARED (\d+) (\S+) (\S+) (\S+)", p.stdout, re.M)
     if not poured or int(poured.group(1)) != 60:
         failures.append(f"poured {poured.group(1) if poured else 'nothing'}, expected 60")
     if not settled or not float(settled.group(2)) < 0.020 or not float(settled.group(3)) < 1e-6:
         failures.append(f"not settled below 20 mm and still: {settled.groups() if settled else None}")
-    if not sheared or not int(float(sheared.group(5))) >= 1 or not float(sheared.group(2)) < 0.0 or not float(sheared.group(4)) > 0.0:
-        failures.append(f"the lid was not dragged back (f_x < 0, f_z > 0, a contact): {sheared.groups() if sheared else None}")
+    fx, fz, touching = (float(x) for x in sheared.groups()[1:]) if sheared else (0.0, 0.0, 0.0)
+    if not (touching >= 1.0 and fx < 0.0 and fz > 0.0):
+        failures.append(f"the lid was not dragged back (mean f_x < 0, mean f_z > 0, contacts): {sheared.groups() if sheared else None}")
+
     expected = math.pi / 6.0 * 0.0063 ** 3 * 2500.0
     try:
         lines = open(mass_check).read().splitlines()
