@@ -9,26 +9,14 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from peer_triaxial import mean_sd  # noqa: E402
+from peer_triaxial import finished_runs, mean_sd  # noqa: E402
 
 
 def main():
     if len(sys.argv) != 3:
         sys.exit(__doc__)
     directory, stem = sys.argv[1:]
-    runs = []
-    for name in sorted(os.listdir(directory)):
-        paths = {k: os.path.join(directory, name, f) for k, f in
-                 (("harness", "summary.json"), ("np1", "lammps_np1.json"), ("np2", "lammps_np2.json"))}
-        if all(os.path.exists(p) for p in paths.values()):
-            loaded = {}
-            for k, p in paths.items():
-                with open(p) as f:
-                    loaded[k] = json.load(f)
-            loaded["run"] = name
-            runs.append(loaded)
-    if not runs:
-        sys.exit(f"lammps_triaxial.py: no finished runs (summary.json, lammps_np1.json, lammps_np2.json) under {directory}")
+    runs = finished_runs(directory, {"harness": "summary.json", "np1": "lammps_np1.json", "np2": "lammps_np2.json"})
     table = ["| run | particles | seed | M harness | M LAMMPS 1 rank | M LAMMPS 2 ranks | peak q (kPa) harness / 1 / 2 | "
              "lateral error (%) harness / 1 / 2 | wall time (s): harness (all stages) / 1 / 2 (shearing) |",
              "|---|---|---|---|---|---|---|---|---|"]

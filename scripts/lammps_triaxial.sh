@@ -34,16 +34,7 @@ for seed in "${seeds[@]}"; do
     "$harness" triaxial --sample Shape3 --particles "$particles" --boundary periodic --seed "$seed" \
       --no-vtu --no-plots --no-progress --overwrite --out "$dir" > "$dir.harness.log"
   fi
-  read -r speed dt steps < <(/usr/bin/env python3 - "$dir" <<'PY'
-import json, math, sys
-d = sys.argv[1]
-s = json.load(open(d + "/summary.json"))
-zlo, zhi = next(map(float, l.split()[:2]) for l in open(d + "/shearing_start.data") if l.rstrip().endswith("zlo zhi"))
-speed = s["loading"]["closing_speed"]
-dt = s["timestep"]
-print(f"{speed:.17g} {dt:.17g} {math.ceil(s['inputs']['final_axial_strain'] * (zhi - zlo) / speed / dt)}")
-PY
-)
+  read -r speed dt steps < <(python3 scripts/peer_triaxial.py protocol "$dir")
   for ranks in 1 2; do
     [ -f "$dir/lammps_np$ranks.json" ] && continue
     echo "lammps_triaxial.sh: seed $seed: hertzmorph-lmp on $ranks rank(s), $steps steps at dt $dt s ($(date +%T))"

@@ -13,6 +13,7 @@ the largest |sigma_ii / P - 1| of x and y over the shearing (the harness's later
 """
 import argparse
 import json
+import math
 import os
 import statistics
 import sys
@@ -87,11 +88,12 @@ def mean_sd(values, spec=".3f"):
     return f"{mean:{spec}} ± {sd:{spec}}"
 
 
-def report(directory, stem):
+def finished_runs(directory, files):
+    """The run directories under `directory` that hold every file of `files` ({key: name}), each as
+    {key: the file's JSON, ..., "run": the directory's name}, sorted by name."""
     runs = []
     for name in sorted(os.listdir(directory)):
-        paths = {k: os.path.join(directory, name, f) for k, f in
-                 (("x", "peer_x.json"), ("v", "peer_v.json"), ("harness", "summary.json"))}
+        paths = {k: os.path.join(directory, name, f) for k, f in files.items()}
         if all(os.path.exists(p) for p in paths.values()):
             loaded = {}
             for k, p in paths.items():
@@ -100,7 +102,23 @@ def report(directory, stem):
             loaded["run"] = name
             runs.append(loaded)
     if not runs:
-        sys.exit(f"peer_triaxial.py: no finished runs (summary.json, peer_x.json, peer_v.json) under {directory}")
+        sys.exit(f"no finished runs ({', '.join(files.values())}) under {directory}")
+    return runs
+
+
+def protocol(directory):
+    """The harness run's shearing as LAMMPS reruns it: closing speed (m/s), timestep (s), and the steps
+    to its final axial strain from the length L_z of its shearing_start.data."""
+    with open(os.path.join(directory, "summary.json")) as f:
+        s = json.load(f)
+    with open(os.path.join(directory, "shearing_start.data")) as f:
+        zlo, zhi = next(map(float, line.split()[:2]) for line in f if line.rstrip().endswith("zlo zhi"))
+    speed, dt = s["loading"]["closing_speed"], s["timestep"]
+    return speed, dt, math.ceil(s["inputs"]["final_axial_strain"] * (zhi - zlo) / speed / dt)
+
+
+def report(directory, stem):
+    runs = finished_runs(directory, {"x": "peer_x.json", "v": "peer_v.json", "harness": "summary.json"})
     table = [
         "| run | particles | seed | M harness | M LAMMPS remap x | M LAMMPS remap v | peak q harness (kPa) | peak q remap x | peak q remap v | lateral error harness / x / v (%) | wall time (s): harness (preparation and shearing) / x / v (shearing) |",
         "|---|---|---|---|---|---|---|---|---|---|---|",
@@ -153,11 +171,15 @@ def main():
     one.add_argument("log")
     one.add_argument("--pressure", type=float, default=4.0e5)
     one.add_argument("--window", type=float, default=0.05)
+    steps = sub.add_parser("protocol", help="closing speed, timestep and steps of a harness run directory")
+    steps.add_argument("directory")
     many = sub.add_parser("report")
     many.add_argument("directory")
     many.add_argument("stem")
     a = parser.parse_args()
-    if a.command == "log":
+    if a.command == "protocol":
+        print("{:.17g} {:.17g} {}".format(*protocol(a.directory)))
+    elif a.command == "log":
         if not (a.pressure > 0 and a.window > 0):
             sys.exit(f"peer_triaxial.py: --pressure {a.pressure} and --window {a.window} must be > 0")
         print(json.dumps(figures(a.log, a.pressure, a.window), indent=2))

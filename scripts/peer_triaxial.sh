@@ -37,16 +37,7 @@ for seed in "${seeds[@]}"; do
     "$harness" triaxial --sample Shape1 --particles "$particles" --prep-friction 0 --boundary periodic --convention hertz \
     --seed "$seed" --threads 1 --no-vtu --no-plots --no-progress --overwrite --out "$dir" > "$dir.harness.log"
   fi
-  read -r speed dt steps < <(/usr/bin/env python3 - "$dir" <<'EOF'
-import json, math, sys
-d = sys.argv[1]
-s = json.load(open(d + "/summary.json"))
-zlo, zhi = next(map(float, l.split()[:2]) for l in open(d + "/shearing_start.data") if l.rstrip().endswith("zlo zhi"))
-speed = s["loading"]["closing_speed"]
-dt = s["timestep"]
-print(f"{speed:.17g} {dt:.17g} {math.ceil(s['inputs']['final_axial_strain'] * (zhi - zlo) / speed / dt)}")
-EOF
-)
+  read -r speed dt steps < <(python3 scripts/peer_triaxial.py protocol "$dir")
   for remap in x v; do
     [ -f "$dir/peer_$remap.json" ] && continue
     echo "peer_triaxial.sh: seed $seed: LAMMPS (remap $remap), $steps steps at dt $dt s, closing at $speed m/s"

@@ -23,21 +23,10 @@ import sys
 
 from common import launcher, run
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts"))
+from peer_triaxial import read_rows as thermo_rows  # noqa: E402  (the deck's thermo rows, as the hand script reads them)
+
 PRESSURE = 4.0e5  # Pa, the harness's confining stress (its default) and the deck's
-
-
-def thermo_rows(path):
-    rows, inside = [], False
-    with open(path) as f:
-        for line in f:
-            words = line.split()
-            if words[:2] == ["Step", "Time"]:
-                inside = True
-            elif inside and words and words[0] == "Loop":
-                inside = False
-            elif inside and len(words) == 9:
-                rows.append([float(w) for w in words])
-    return rows
 
 
 def ratio(row):
