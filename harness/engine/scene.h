@@ -319,13 +319,12 @@ class Scene {
     Eigen::Vector3d force;     // N, on end 2 (end 1, a body: minus it)
     Eigen::Vector3d torque_2;  // N m on end 2: lever arm from its centre x force + the model's moment
     Eigen::Vector3d torque_1;  // N m on end 1 (a body-body contact)
-    double force_magnitude;    // N, |force|, for the unbalanced-force ratio
     std::uint32_t a, b;        // the contact's ends (its record's), so that the sums read only shares_
     std::int32_t wall;
     bool applies;
   };
   std::vector<ContactShare> shares_;
-  // The shares' magnitudes (0 where a share does not apply) and whether each applies, apart from the
+  // Each share's |force| (N, 0 where the share does not apply) and whether it applies, apart from the
   // shares: the ordered sum of the magnitudes (the unbalanced-force ratio) reads only these.
   std::vector<double> share_magnitude_;
   std::vector<double> body_force_norm_;  // |F| of each free body after accumulate (0: fixed), for the ratio

@@ -47,8 +47,7 @@ void Scene::share_of(std::size_t i, double dt) {
   share.b = c.b;
   share.wall = c.wall;
   share.force = c.force;
-  share.force_magnitude = c.force.norm();
-  share_magnitude_[i] = share.force_magnitude;
+  share_magnitude_[i] = c.force.norm();
   // The lever arm from end 2's centre, in a periodic cell its image nearest end 1 (the one the
   // contact was found with: the positions have not changed since).
   const Eigen::Vector3d centre_b = c.wall < 0 ? image_of(c.b, c.a) : bodies.position[b];
