@@ -23,6 +23,8 @@ def main():
     out = []
     for r in runs:
         h, a, b = r["harness"], r["np1"], r["np2"]
+        for log in (a, b):  # the log as a path inside DIR, not this machine's
+            log["log"] = os.path.relpath(log["log"], os.path.abspath(directory))
         table.append(f"| {r['run']} | {h['inputs']['particles']} | {h['inputs']['seed']} | {h['critical_state_ratio']:.3f} | "
                      f"{a['critical_state_ratio']:.3f} | {b['critical_state_ratio']:.3f} | "
                      f"{h['peak']['deviatoric_stress'] / 1e3:.0f} / {a['peak_deviatoric_stress'] / 1e3:.0f} / "
