@@ -4,7 +4,10 @@ callback is told the command's lines; bad input raises ValueError naming the key
 run. HERTZMORPH_HARNESS names the harness executable (ctest sets it)."""
 import json
 import os
+import signal
 import subprocess
+import threading
+import time
 
 import pytest
 
@@ -48,18 +51,8 @@ def test_bad_input_is_a_value_error_naming_the_keyword(kwargs, message, tmp_path
 def test_ctrl_c_checkpoints_the_run_and_the_same_call_continues_it(tmp_path):
     """A SIGINT while the run shears raises KeyboardInterrupt, the run's checkpoint written; the same
     call again continues it, and the report is that of a campaign never interrupted."""
-    import signal
-    import threading
-    import time
     longer = dict(SMALL, strain=0.08)
-    cli_out = str(tmp_path / "cli")
-    args = [HARNESS, "campaign", "--out", cli_out]
-    for i, word in enumerate(SMALL_CLI):
-        args.append("0.08" if i > 0 and SMALL_CLI[i - 1] == "--strain" else word)
-    p = subprocess.run(args, capture_output=True, text=True)
-    assert p.returncode == 0, p.stderr[-2000:]
-    with open(os.path.join(cli_out, "campaign.json")) as f:
-        whole = json.load(f)
+    whole = hm.campaign(out=str(tmp_path / "whole"), harness=HARNESS, **longer)  # the command line's (above)
 
     out = str(tmp_path / "py")
     run_dir = os.path.join(out, "Shape1", "rep1")

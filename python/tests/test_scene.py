@@ -7,6 +7,7 @@ scene continues to the same bits; Ctrl-C during step() raises KeyboardInterrupt 
 with the scene intact (it steps on); bad input raises ValueError naming the parameter; a scene
 that breaks raises hertzmorph.RunError (a RuntimeError) with the diagnosis.
 HERTZMORPH_HARNESS names the harness executable (ctest sets it)."""
+import gc
 import json
 import os
 import signal
@@ -131,7 +132,6 @@ def test_views_read_the_engines_arrays_without_a_copy_and_guard_their_memory(bed
         s.restore_state(s.save_state())
     height = float(column[0])
     del column, f
-    import gc
     gc.collect()
     s.add_body("P3", (0.0, 0.0, 1.0))  # no view left: the arrays may move
     assert s.positions[0, 2] == height and len(s) == s.view("positions").shape[0]
