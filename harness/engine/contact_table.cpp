@@ -178,8 +178,8 @@ ContactRecord& ContactTable::create(std::uint64_t key, std::uint32_t a, std::uin
 }
 
 void ContactTable::update_staged(double dt, bool energy_tracking, std::uint64_t step, int threads,
-                                 const std::function<void(std::size_t)>& after) {
-  if (fast_law_ != nullptr) return update_staged_fast(dt, energy_tracking, step, threads, after);
+                                 const std::function<void(std::size_t)>& after, const std::uint16_t* owner) {
+  if (fast_law_ != nullptr) return update_staged_fast(dt, energy_tracking, step, threads, after, owner);
   prepare_staged();
   const std::size_t count = staged_list_.size();
   all_staged_generation_ = count == records_.size() ? layout_generation_ : kNoGeneration;

@@ -188,9 +188,11 @@ class ContactTable {
   // `step`) for a non-finite force, InputError for a state the law refuses.
   // `after` (the fast kernel only): called for every record, staged or not, in the same parallel
   // pass, right after its update (the scene's share of the sums); a throw there counts as the
-  // contact's failure (the first in contact order is rethrown).
+  // contact's failure (the first in contact order is rethrown). `owner` (the fast kernel only; one
+  // per record, or nullptr): record i runs on thread owner[i] (parallel_for_owned), the thread that
+  // staged it, else each thread takes a block of the records.
   void update_staged(double dt, bool energy_tracking, std::uint64_t step, int threads,
-                     const std::function<void(std::size_t)>& after = {});
+                     const std::function<void(std::size_t)>& after = {}, const std::uint16_t* owner = nullptr);
 
   // Deletes the contacts not seen since `pass` whose models agree (isOKToDelete), keeping their
   // energies; pair_contact (the broad phase's pair -> contact index) and wall_contact (the scene's
@@ -274,7 +276,7 @@ class ContactTable {
   // The fast kernel's parts (engine/fast_kernel.cpp): contact i's whole update; its state into its
   // model (in axes(c)) and back (in the record's axes); its hand-over of axes.
   void update_staged_fast(double dt, bool energy_tracking, std::uint64_t step, int threads,
-                          const std::function<void(std::size_t)>& after);
+                          const std::function<void(std::size_t)>& after, const std::uint16_t* owner);
   void update_fast(std::size_t i, double dt, bool energy_tracking, std::uint64_t step);
   void fast_store_model(std::size_t i) const;
   void fast_load_model(std::size_t i);

@@ -16,10 +16,11 @@ namespace hertzmorph::engine {
 using Vector3Map = Eigen::Map<Eigen::Vector3d>;
 
 // Every staged contact in one parallel pass over the table (no serial pass over it but the validation
-// of new coefficient sets, when some contact needs one), each in record order on its thread: the
-// hand-over of axes where its normal jumped, then its update. The counts per thread, summed after.
+// of new coefficient sets, when some contact needs one), each in record order on its thread (the
+// one that staged it, where the caller says which: `owner`): the hand-over of axes where its normal
+// jumped, then its update. The counts per thread, summed after.
 void ContactTable::update_staged_fast(double dt, bool energy_tracking, std::uint64_t step, int threads,
-                                      const std::function<void(std::size_t)>& after) {
+                                      const std::function<void(std::size_t)>& after, const std::uint16_t* owner) {
   if (validations_pending_) {
     for (std::size_t i = 0; i < records_.size(); ++i) {
       ContactRecord& c = records_[i];
@@ -30,7 +31,7 @@ void ContactTable::update_staged_fast(double dt, bool energy_tracking, std::uint
     validations_pending_ = false;
   }
   fast_tallies_.assign(static_cast<std::size_t>(std::max(1, threads)), FastTally{});
-  parallel_for(records_.size(), threads, [&](std::size_t i) {
+  const auto update = [&](std::size_t i) {
     ContactRecord& c = records_[i];
     if (!c.staged) {
       if (after) after(i);
@@ -47,7 +48,11 @@ void ContactTable::update_staged_fast(double dt, bool energy_tracking, std::uint
     }
     update_fast(i, dt, energy_tracking, step);
     if (after) after(i);
-  });
+  };
+  if (owner != nullptr)
+    parallel_for_owned(records_.size(), threads, owner, update);
+  else
+    parallel_for(records_.size(), threads, update);
   std::uint64_t staged = 0;
   for (const FastTally& tally : fast_tallies_) {
     staged += tally.updates;

@@ -10,8 +10,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cstddef>
+#include <cstdint>
 #include <exception>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "engine/clock.h"
@@ -86,6 +88,23 @@ class ThreadBusyScope {
   std::vector<double>* previous_;
 };
 
+// The blocks parallel_for hands out: thread t of `threads` takes items [block_begin(t),
+// block_begin(t + 1)) of `count`; with q = count / threads and r = count % threads, the first r
+// threads take q + 1 items, the others q. block_owner is the inverse: the thread whose block holds
+// `item`. A loop whose items follow another loop's (a contact found by the pair loop, updated by
+// the contact loop) runs each on that thread through parallel_for_owned.
+inline std::size_t block_begin(std::size_t count, int threads, int t) {
+  const std::size_t n = static_cast<std::size_t>(std::max(1, threads)), k = static_cast<std::size_t>(t);
+  const std::size_t q = count / n, r = count % n;
+  return k * q + std::min(k, r);
+}
+inline int block_owner(std::size_t item, std::size_t count, int threads) {
+  const std::size_t n = static_cast<std::size_t>(std::max(1, threads));
+  const std::size_t q = count / n, r = count % n;
+  const std::size_t long_blocks = r * (q + 1);
+  return static_cast<int>(item < long_blocks ? item / (q + 1) : r + (item - long_blocks) / q);
+}
+
 // The first exception (lowest item index) thrown inside a parallel loop, rethrown after it: the same
 // item's error whatever the thread count.
 class FirstError {
@@ -119,8 +138,8 @@ class FirstError {
 // exceptions are caught per item and the lowest item's rethrown after the loop (every item runs
 // either way, as on many threads).
 //
-// Each thread takes one contiguous block of the items, the same block while the count stays
-// (OpenMP's static schedule). So a body, a pair or a contact is handled by the same thread step
+// Each thread takes one contiguous block of the items (block_begin), the same block while the count
+// stays. So a body, a pair or a contact is handled by the same thread step
 // after step, and its cache lines stay in that core's cache; and as the step's loops run over
 // orders that go together (contacts created in pair order, pairs in body order), the blocks of
 // one loop mostly meet those of the next. The dynamic schedule (chunks of 64 to whichever thread
@@ -150,16 +169,17 @@ void parallel_for(std::size_t count, int threads, Body&& body) {
     first.rethrow();
     return;
   }
-  const long long n = static_cast<long long>(count);
 #pragma omp parallel num_threads(threads)
   {
     const auto start = busy != nullptr ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
-#pragma omp for schedule(static) nowait
-    for (long long i = 0; i < n; ++i) {
+    // The team may be smaller than asked (nested in another parallel region): its blocks then.
+    const int team = omp_get_num_threads(), t = omp_get_thread_num();
+    const std::size_t end = block_begin(count, team, t + 1);
+    for (std::size_t i = block_begin(count, team, t); i < end; ++i) {
       try {
-        body(static_cast<std::size_t>(i));
+        body(i);
       } catch (...) {
-        first.record(static_cast<std::size_t>(i), std::current_exception());
+        first.record(i, std::current_exception());
       }
     }
     // Each thread its own slot (the sink has one per thread), then the region's closing barrier.
@@ -179,6 +199,38 @@ void parallel_for(std::size_t count, int threads, Body&& body) {
   if (busy != nullptr) (*busy)[0] += seconds_since(start);
 #endif
   first.rethrow();
+}
+
+// for (i = 0; i < count; ++i) body(i) as parallel_for does it, but item i on thread owner[i] (a value
+// in [0, threads); in a smaller team, owner[i] modulo its size), each thread its items in increasing
+// order: a contact on the thread that found it, so that its cache lines stay in that core's cache
+// from one stage to the next. Results as parallel_for's: each item writes only its own slots.
+template <class Body>
+void parallel_for_owned(std::size_t count, int threads, const std::uint16_t* owner, Body&& body) {
+#ifdef _OPENMP
+  if (threads > 1) {
+    FirstError first;
+    std::vector<double>* const busy = thread_busy_sink();
+#pragma omp parallel num_threads(threads)
+    {
+      const auto start = busy != nullptr ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
+      const int team = omp_get_num_threads(), t = omp_get_thread_num();
+      for (std::size_t i = 0; i < count; ++i) {
+        if (owner[i] % team != t) continue;
+        try {
+          body(i);
+        } catch (...) {
+          first.record(i, std::current_exception());
+        }
+      }
+      if (busy != nullptr) (*busy)[static_cast<std::size_t>(t)] += seconds_since(start);
+    }
+    first.rethrow();
+    return;
+  }
+#endif
+  (void)owner;
+  parallel_for(count, threads, std::forward<Body>(body));
 }
 
 }  // namespace hertzmorph::engine

@@ -281,7 +281,8 @@ void Scene::compute_forces(double dt) {
   busy.emplace(measure_thread_times_ ? &stage_seconds_.update_busy : nullptr, threads);
   if (table_.kernel() == ContactKernel::fast) {  // each contact's share in its own pass (fast_kernel.cpp)
     resize_shares();
-    table_.update_staged(dt, settings.energy_tracking, steps_ + 1, threads, [&](std::size_t i) { share_of(i, dt); });
+    table_.update_staged(dt, settings.energy_tracking, steps_ + 1, threads, [&](std::size_t i) { share_of(i, dt); },
+                         assign_record_owners(threads));
   } else {
     table_.update_staged(dt, settings.energy_tracking, steps_ + 1, threads);
     prepare_shares(dt, threads);
@@ -423,6 +424,24 @@ void Scene::body_pairs() {
   if (any_clump)
     for (const BodyPair& pair : pairs)
       if (bodies.clump[pair.a] >= 0 || bodies.clump[pair.b] >= 0) clump_pair(pair.a, pair.b);
+}
+
+const std::uint16_t* Scene::assign_record_owners(int threads) {
+  if (threads <= 1) return nullptr;
+  const OwnerKey key{table_.layout_generation(), broad_phase_.rebuilds(), threads, bodies.size(),
+                     broad_phase_.pairs().size()};
+  const std::vector<ContactRecord>& records = table_.records();
+  if (key == record_owner_key_ && record_owner_.size() == records.size()) return record_owner_.data();
+  record_owner_key_ = key;
+  record_owner_.resize(records.size());
+  parallel_for(records.size(), threads, [&](std::size_t i) {
+    const ContactRecord& c = records[i];
+    const int owner = c.pair_slot >= 0                   ? block_owner(static_cast<std::size_t>(c.pair_slot), key.pairs, threads)
+                      : c.wall >= 0 && c.pebble_b < 0 ? block_owner(c.b, key.bodies, threads)
+                                                        : block_owner(i, records.size(), threads);
+    record_owner_[i] = static_cast<std::uint16_t>(owner);
+  });
+  return record_owner_.data();
 }
 
 // The fast kernel's records sorted by key: the body pairs in the order of the pair list (sorted by

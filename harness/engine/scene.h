@@ -339,6 +339,21 @@ class Scene {
   std::uint64_t body_contact_layout_ = ~std::uint64_t{0};
   std::size_t body_contact_bodies_ = 0;
   void index_body_contacts();
+  // The fast kernel's update runs each record on the thread that staged it (parallel_for_owned):
+  // record_owner_[i] is the block owner (parallel.h) of its pair in the pair loop, of its body in the
+  // wall loop, else of its own index. Assigned again when the table's layout, the pair list, the
+  // thread count or the body count changes (the key below); in parallel, one byte pair per record.
+  std::vector<std::uint16_t> record_owner_;
+  struct OwnerKey {
+    std::uint64_t layout = ~std::uint64_t{0}, pair_list = 0;
+    int threads = 0;
+    std::size_t bodies = 0, pairs = 0;
+    bool operator==(const OwnerKey& o) const {
+      return layout == o.layout && pair_list == o.pair_list && threads == o.threads && bodies == o.bodies &&
+             pairs == o.pairs;
+    }
+  } record_owner_key_;
+  const std::uint16_t* assign_record_owners(int threads);
   // Contacts found this pass that do not exist yet, per thread (joined in thread order = item order).
   struct FreshPair {
     std::size_t pair;
