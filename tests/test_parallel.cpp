@@ -106,6 +106,54 @@ TEST_CASE("the thread count does not change a single bit: spheres") {
   CHECK(run(p1, 2, true) == one);
 }
 
+TEST_CASE("the loops' blocks: block_begin and block_owner agree; owned and balanced loops run each item once") {
+  // 10 items on 3 threads: q = 3, r = 1, so blocks of 4, 3, 3 (by hand).
+  CHECK(engine::block_begin(10, 3, 0) == 0);
+  CHECK(engine::block_begin(10, 3, 1) == 4);
+  CHECK(engine::block_begin(10, 3, 2) == 7);
+  CHECK(engine::block_begin(10, 3, 3) == 10);
+  // 2 items on 3 threads: the third thread's block is empty.
+  CHECK(engine::block_begin(2, 3, 2) == 2);
+  CHECK(engine::block_begin(2, 3, 3) == 2);
+  for (std::size_t count : {1u, 2u, 7u, 64u, 1001u})
+    for (int threads : {1, 2, 3, 5}) {
+      INFO(count << " items, " << threads << " threads");
+      for (int t = 0; t < threads; ++t)
+        for (std::size_t i = engine::block_begin(count, threads, t); i < engine::block_begin(count, threads, t + 1); ++i)
+          REQUIRE(engine::block_owner(i, count, threads) == t);
+    }
+  // Owned: item i on thread owner[i], every item once.
+  const std::size_t n = 1000;
+  std::vector<std::uint16_t> owner(n);
+  for (std::size_t i = 0; i < n; ++i) owner[i] = static_cast<std::uint16_t>((i / 7) % 2);
+  std::vector<int> ran_on(n, -1), runs(n, 0);
+  engine::parallel_for_owned(n, 2, owner.data(), [&](std::size_t i) {
+    ran_on[i] = engine::thread_index();
+    ++runs[i];
+  });
+  for (std::size_t i = 0; i < n; ++i) {
+    REQUIRE(runs[i] == 1);
+    if (engine::parallel_available()) REQUIRE(ran_on[i] == owner[i]);
+  }
+  // Balanced blocks: thread t takes [begin[t], begin[t + 1]) of [5, 905).
+  const std::vector<std::size_t> begin{5, 100, 905};
+  std::vector<int> block_ran_on(n, -1), block_runs(n, 0);
+  engine::parallel_for_blocks(begin, 2, [&](std::size_t i) {
+    block_ran_on[i] = engine::thread_index();
+    ++block_runs[i];
+  });
+  for (std::size_t i = 0; i < n; ++i) {
+    REQUIRE(block_runs[i] == (i >= 5 && i < 905 ? 1 : 0));
+    if (engine::parallel_available() && block_runs[i] == 1) REQUIRE(block_ran_on[i] == (i < 100 ? 0 : 1));
+  }
+  // The lowest item's error, whichever thread threw it (7 on thread 1, 14 on thread 0).
+  CHECK_THROWS_WITH(engine::parallel_for_owned(n, 2, owner.data(),
+                                               [&](std::size_t i) {
+                                                 if (i == 7 || i == 14) throw std::runtime_error(std::to_string(i));
+                                               }),
+                    "7");
+}
+
 TEST_CASE("per-thread busy times: a slot per thread, each within its stage's wall time, the bits unchanged") {
   const ShapeParameters p3{0.5, 0.25, 0.0063};
   for (int threads : {1, 2}) {

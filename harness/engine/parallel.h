@@ -233,4 +233,39 @@ void parallel_for_owned(std::size_t count, int threads, const std::uint16_t* own
   parallel_for(count, threads, std::forward<Body>(body));
 }
 
+// for (i = begin[0]; i < begin.back(); ++i) body(i), thread t taking [begin[t], begin[t + 1])
+// (begin: threads + 1 increasing bounds, set by the caller to balance its items' work; a smaller
+// team takes parallel_for's blocks of the whole range). Results as parallel_for's.
+template <class Body>
+void parallel_for_blocks(const std::vector<std::size_t>& begin, int threads, Body&& body) {
+  const std::size_t count = begin.back() - begin.front();
+#ifdef _OPENMP
+  if (threads > 1 && begin.size() == static_cast<std::size_t>(threads) + 1) {
+    FirstError first;
+    std::vector<double>* const busy = thread_busy_sink();
+#pragma omp parallel num_threads(threads)
+    {
+      const auto start = busy != nullptr ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
+      const int team = omp_get_num_threads(), t = omp_get_thread_num();
+      const std::size_t from = team == threads ? begin[static_cast<std::size_t>(t)]
+                                               : begin.front() + block_begin(count, team, t);
+      const std::size_t to = team == threads ? begin[static_cast<std::size_t>(t) + 1]
+                                             : begin.front() + block_begin(count, team, t + 1);
+      for (std::size_t i = from; i < to; ++i) {
+        try {
+          body(i);
+        } catch (...) {
+          first.record(i, std::current_exception());
+        }
+      }
+      if (busy != nullptr) (*busy)[static_cast<std::size_t>(t)] += seconds_since(start);
+    }
+    first.rethrow();
+    return;
+  }
+#endif
+  const std::size_t offset = begin.front();
+  parallel_for(count, threads, [&](std::size_t i) { body(offset + i); });
+}
+
 }  // namespace hertzmorph::engine

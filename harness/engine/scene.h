@@ -340,20 +340,33 @@ class Scene {
   std::size_t body_contact_bodies_ = 0;
   void index_body_contacts();
   // The fast kernel's update runs each record on the thread that staged it (parallel_for_owned):
-  // record_owner_[i] is the block owner (parallel.h) of its pair in the pair loop, of its body in the
-  // wall loop, else of its own index. Assigned again when the table's layout, the pair list, the
-  // thread count or the body count changes (the key below); in parallel, one byte pair per record.
+  // record_owner_[i] is the thread whose block holds its pair in the pair loop (pair_block_), its
+  // body in the wall loop (parallel.h, block_owner), else its own index. Assigned again when the
+  // table's layout, the pair list or its blocks, the thread count or the body count changes (the
+  // key below); in parallel, two bytes per record.
   std::vector<std::uint16_t> record_owner_;
   struct OwnerKey {
-    std::uint64_t layout = ~std::uint64_t{0}, pair_list = 0;
+    std::uint64_t layout = ~std::uint64_t{0}, pair_list = 0, pair_blocks = 0;
     int threads = 0;
     std::size_t bodies = 0, pairs = 0;
     bool operator==(const OwnerKey& o) const {
-      return layout == o.layout && pair_list == o.pair_list && threads == o.threads && bodies == o.bodies &&
-             pairs == o.pairs;
+      return layout == o.layout && pair_list == o.pair_list && pair_blocks == o.pair_blocks && threads == o.threads &&
+             bodies == o.bodies && pairs == o.pairs;
     }
   } record_owner_key_;
   const std::uint16_t* assign_record_owners(int threads);
+  // The pair loop's blocks (parallel_for_blocks): thread t takes pairs [pair_block_[t],
+  // pair_block_[t + 1]), bounds that give each thread the same weight, a pair with a contact
+  // counting kContactPairWeight and one without 1 (its bounding-sphere test, mostly; on two threads,
+  // P1 bed, the weights 1, 4, 8 and 16 gave 0.81, 0.72, 0.72 and 0.72 s, medians of 5 alternating
+  // rounds; P3, 1, 8, 16 and 32: 0.87, 0.84, 0.83 and 0.85 s, of 4). Set again
+  // when the pair list, the table's layout or the thread count changes (pair_block_key_), each
+  // time with a new pair_block_generation_.
+  static constexpr std::size_t kContactPairWeight = 8;
+  std::vector<std::size_t> pair_block_;
+  OwnerKey pair_block_key_;
+  std::uint64_t pair_block_generation_ = 0;
+  void balance_pair_blocks(int threads);
   // Contacts found this pass that do not exist yet, per thread (joined in thread order = item order).
   struct FreshPair {
     std::size_t pair;
