@@ -372,9 +372,14 @@ void Scene::body_pairs() {
       return;
     }
     const bool spheres = bodies.axes[a].is_sphere() && bodies.axes[b].is_sphere();
+    const std::int32_t existing = pair_contact_[p];  // this pair's contact, or -1
     // Separating-axis test along the line of centres: if the two bodies' extents along it do not
-    // reach each other (plus the margin), they are apart; cheaper than the narrow phase.
-    if (!spheres) {
+    // reach each other (plus the margin), they are apart; cheaper than the narrow phase. Not for a
+    // pair that touched at its last update, which almost always still does: the narrow phase finds
+    // what the test would (its gap is never below the true distance, which the test bounds from
+    // below), so the result is the same either way (P3 bed, one thread: 1.506 s against 1.593 s with
+    // the test, medians of 5 alternating rounds).
+    if (!spheres && (existing < 0 || !table_.records()[static_cast<std::size_t>(existing)].active)) {
       const double distance = r.norm();
       const Eigen::Vector3d d = r / distance;
       const double extents = half_width(bodies.axes[a], rotation_[a].transpose() * d) +
@@ -384,7 +389,6 @@ void Scene::body_pairs() {
         return;
       }
     }
-    const std::int32_t existing = pair_contact_[p];  // this pair's contact, or -1
     const geometry::EllipsoidContact g =
         spheres ? geometry::sphere_contact(bodies.position[a], bodies.axes[a].a, centre_b, bodies.axes[b].a)
                 : geometry::ellipsoid_contact({bodies.position[a], rotation_[a], bodies.axes[a]},
