@@ -53,43 +53,43 @@ Eigen::Quaterniond free_rotation(const Eigen::Quaterniond& orientation, const Ei
   return q.normalized();
 }
 
+void kick_body(Bodies& bodies, std::size_t i, double half_step) {
+  const std::uint8_t fixed = bodies.fixity[i];
+  Eigen::Vector3d& v = bodies.velocity[i];
+  const Eigen::Vector3d dv = bodies.force[i] * (bodies.inverse_mass[i] * half_step);
+  for (int k = 0; k < 3; ++k) v[k] = (fixed & (1u << k)) ? bodies.prescribed_velocity[i][k] : v[k] + dv[k];
+  if (!bodies.rotation_held(i)) bodies.angular_momentum[i] += bodies.torque[i] * half_step;
+  // Partly held: keep L consistent with the held components of omega (their reaction torque).
+  if (bodies.rotation_partly_held(i)) bodies.set_angular_velocity(i, bodies.angular_velocity(i));
+}
+
 void kick(Bodies& bodies, double half_step, int threads) {
-  parallel_for(bodies.size(), threads, [&](std::size_t i) {
-    const std::uint8_t fixed = bodies.fixity[i];
-    Eigen::Vector3d& v = bodies.velocity[i];
-    const Eigen::Vector3d dv = bodies.force[i] * (bodies.inverse_mass[i] * half_step);
-    for (int k = 0; k < 3; ++k) v[k] = (fixed & (1u << k)) ? bodies.prescribed_velocity[i][k] : v[k] + dv[k];
-    if (!bodies.rotation_held(i)) bodies.angular_momentum[i] += bodies.torque[i] * half_step;
-    // Partly held: keep L consistent with the held components of omega (their reaction torque).
-    if (bodies.rotation_partly_held(i)) bodies.set_angular_velocity(i, bodies.angular_velocity(i));
-  });
+  parallel_for(bodies.size(), threads, [&](std::size_t i) { kick_body(bodies, i, half_step); });
+}
+
+void drift_body(Bodies& bodies, std::size_t i, double step) {
+  bodies.position[i] += bodies.velocity[i] * step;
+  if (bodies.rotation_partly_held(i)) {
+    // Constrained: turn at the constrained omega over the step (first order in the rotation;
+    // L's free components, unchanged here, carry the motion to the next kick).
+    const Eigen::Vector3d omega = bodies.angular_velocity(i);
+    const double angle = omega.norm() * step;
+    if (angle > 0.0)
+      bodies.orientation[i] = (Eigen::Quaterniond(Eigen::AngleAxisd(angle, omega / omega.norm())) * bodies.orientation[i]).normalized();
+  } else if (bodies.rotation_held(i)) {
+    const Eigen::Vector3d& omega = bodies.prescribed_angular_velocity[i];
+    const double angle = omega.norm() * step;
+    if (angle > 0.0) {
+      bodies.orientation[i] = (Eigen::Quaterniond(Eigen::AngleAxisd(angle, omega.normalized())) * bodies.orientation[i]).normalized();
+      bodies.set_angular_velocity(i, omega);
+    }
+  } else {
+    bodies.orientation[i] = free_rotation(bodies.orientation[i], bodies.angular_momentum[i], bodies.inertia[i], step);
+  }
 }
 
 void drift(Bodies& bodies, double step, int threads) {
-  parallel_for(bodies.size(), threads, [&](std::size_t i) {
-    bodies.position[i] += bodies.velocity[i] * step;
-    if (bodies.rotation_partly_held(i)) {
-      // Constrained: turn at the constrained omega over the step (first order in the rotation;
-      // L's free components, unchanged here, carry the motion to the next kick).
-      const Eigen::Vector3d omega = bodies.angular_velocity(i);
-      const double angle = omega.norm() * step;
-      if (angle > 0.0)
-        bodies.orientation[i] = (Eigen::Quaterniond(Eigen::AngleAxisd(angle, omega / omega.norm())) * bodies.orientation[i]).normalized();
-    } else if (bodies.rotation_held(i)) {
-      const Eigen::Vector3d& omega = bodies.prescribed_angular_velocity[i];
-      const double angle = omega.norm() * step;
-      if (angle > 0.0) {
-        bodies.orientation[i] = (Eigen::Quaterniond(Eigen::AngleAxisd(angle, omega.normalized())) * bodies.orientation[i]).normalized();
-        bodies.set_angular_velocity(i, omega);
-      }
-    } else {
-      bodies.orientation[i] = free_rotation(bodies.orientation[i], bodies.angular_momentum[i], bodies.inertia[i], step);
-    }
-  });
-}
-
-void affine_map(Bodies& bodies, const Eigen::Vector3d& factor, int threads) {
-  parallel_for(bodies.size(), threads, [&](std::size_t i) { bodies.position[i] = bodies.position[i].cwiseProduct(factor); });
+  parallel_for(bodies.size(), threads, [&](std::size_t i) { drift_body(bodies, i, step); });
 }
 
 }  // namespace hertzmorph::engine

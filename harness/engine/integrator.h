@@ -20,9 +20,9 @@ namespace hertzmorph::engine {
 // Each body on its own: `threads` > 1 splits the bodies among threads with identical results.
 void kick(Bodies& bodies, double half_step, int threads = 1);
 void drift(Bodies& bodies, double step, int threads = 1);
-// A periodic cell's homogeneous deformation of one step (engine/periodic_cell.h): every centre
-// x_k <- x_k factor_k, factor = 1 + rate dt; velocities (the fluctuations) and orientations unchanged.
-void affine_map(Bodies& bodies, const Eigen::Vector3d& factor, int threads = 1);
+// The same for body i alone: a loop that does more to each body (Scene::step) calls these.
+void kick_body(Bodies& bodies, std::size_t i, double half_step);
+void drift_body(Bodies& bodies, std::size_t i, double step);
 
 // The free rotation of one body over `step` at constant world angular momentum (exposed for tests).
 Eigen::Quaterniond free_rotation(const Eigen::Quaterniond& orientation, const Eigen::Vector3d& angular_momentum,

@@ -596,12 +596,16 @@ void Scene::step(double dt) {
   std::vector<double>* const integrate_busy = measure_thread_times_ ? &stage_seconds_.integrate_busy : nullptr;
   {
     const ThreadBusyScope busy(integrate_busy, threads);
-    kick(bodies, 0.5 * dt, threads);
-    drift(bodies, dt, threads);
-    if (cell) {  // the homogeneous deformation: lengths and centres by 1 + rate dt (wrapped in compute_forces)
-      cell->lengths = deformed.lengths;
-      affine_map(bodies, cell->step_factor(dt), threads);
-    }
+    // kick(dt/2), drift(dt) and, with a cell, the homogeneous deformation (lengths and centres by
+    // 1 + rate dt; wrapped in compute_forces), each body through all three in one loop.
+    const Eigen::Vector3d factor = cell ? cell->step_factor(dt) : Eigen::Vector3d::Ones();
+    const bool deform = cell.has_value();
+    parallel_for(bodies.size(), threads, [&](std::size_t i) {
+      kick_body(bodies, i, 0.5 * dt);
+      drift_body(bodies, i, dt);
+      if (deform) bodies.position[i] = bodies.position[i].cwiseProduct(factor);
+    });
+    if (cell) cell->lengths = deformed.lengths;
   }
   for (Wall& wall : walls) wall.point += wall.velocity * dt;
   stage_seconds_.integrate += lap(clock);
@@ -609,10 +613,10 @@ void Scene::step(double dt) {
   clock = std::chrono::steady_clock::now();
   for (Wall& wall : walls) update_servo(wall, dt);
   const ThreadBusyScope busy(integrate_busy, threads);
-  kick(bodies, 0.5 * dt, threads);
   time_ += dt;
   ++steps_;
-  parallel_for(bodies.size(), threads, [&](std::size_t i) {
+  parallel_for(bodies.size(), threads, [&](std::size_t i) {  // kick(dt/2), then the check
+    kick_body(bodies, i, 0.5 * dt);
     if (!bodies.velocity[i].allFinite() || !bodies.angular_momentum[i].allFinite())
       throw EngineError(fmt::format("step {}: body {} has a non-finite velocity", steps_, i));
   });
