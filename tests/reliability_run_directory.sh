@@ -17,7 +17,7 @@ here=$(dirname "$0")
 . "$here/wait_for_log.sh"
 fail() { echo "reliability_run_directory ($mode): $*"; exit 1; }
 mkdir -p "$(dirname "$d")" || exit 1
-rm -rf "$d" "$d.log" "$d.second.log" "$d.plugin.so"
+rm -rf "$d" "$d.log" "$d.stopped.log" "$d.second.log" "$d.plugin.so"
 log="$d.log"; second="$d.second.log"
 set -- triaxial --boundary walls --particles 30 --strain 0.1 --max-stage-steps 2000 --accept-unconfined --no-plots --no-vtu --checkpoint-interval 0
 
@@ -33,8 +33,11 @@ out)
   wait "$pid" || { cat "$log"; fail "the first run failed (exit $?)"; }
   ;;
 resume)
-  "$h" "$@" --out "$d" --stop-at-step 300 >"$log" 2>&1
-  [ $? -eq 130 ] || { cat "$log"; fail "the run did not stop at step 300 with its checkpoint"; }
+  "$h" "$@" --out "$d" --stop-at-step 300 >"$d.stopped.log" 2>&1
+  [ $? -eq 130 ] || { cat "$d.stopped.log"; fail "the run did not stop at step 300 with its checkpoint"; }
+  # The resumed run logs into a file of its own: the stopped run's log shows the same progress
+  # lines, and a wait on it could end before the background shell had truncated it, so that the
+  # second --resume started first, took the run and finished it (exit 0).
   "$h" triaxial --resume "$d" >"$log" 2>&1 &
   pid=$!
   wait_for_log "$log" "$pid" "^compaction .*%" || exit 1

@@ -134,6 +134,33 @@ class FirstError {
   std::exception_ptr error_;
 };
 
+#ifdef _OPENMP
+// The team of the parallel loops below: `threads` threads (fewer when nested in another parallel
+// region), thread t handing its items to run(i) through each_item(team, t, run); run catches an
+// item's exception, and the lowest item's is rethrown after the team's closing barrier. Each
+// thread's busy seconds go to the calling thread's sink (thread_busy_sink), slot t.
+template <class EachItem, class Body>
+void team_for(int threads, EachItem&& each_item, Body&& body) {
+  FirstError first;
+  std::vector<double>* const busy = thread_busy_sink();  // the calling thread's: read before the team starts
+#pragma omp parallel num_threads(threads)
+  {
+    const auto start = busy != nullptr ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
+    const int team = omp_get_num_threads(), t = omp_get_thread_num();
+    each_item(team, t, [&](std::size_t i) {
+      try {
+        body(i);
+      } catch (...) {
+        first.record(i, std::current_exception());
+      }
+    });
+    // Each thread its own slot (the sink has one per thread), then the region's closing barrier.
+    if (busy != nullptr) (*busy)[static_cast<std::size_t>(t)] += seconds_since(start);
+  }
+  first.rethrow();
+}
+#endif
+
 // for (i = 0; i < count; ++i) body(i), on `threads` threads (serial when 1 or without OpenMP);
 // exceptions are caught per item and the lowest item's rethrown after the loop (every item runs
 // either way, as on many threads).
@@ -169,22 +196,15 @@ void parallel_for(std::size_t count, int threads, Body&& body) {
     first.rethrow();
     return;
   }
-#pragma omp parallel num_threads(threads)
-  {
-    const auto start = busy != nullptr ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
-    // The team may be smaller than asked (nested in another parallel region): its blocks then.
-    const int team = omp_get_num_threads(), t = omp_get_thread_num();
-    const std::size_t end = block_begin(count, team, t + 1);
-    for (std::size_t i = block_begin(count, team, t); i < end; ++i) {
-      try {
-        body(i);
-      } catch (...) {
-        first.record(i, std::current_exception());
-      }
-    }
-    // Each thread its own slot (the sink has one per thread), then the region's closing barrier.
-    if (busy != nullptr) (*busy)[static_cast<std::size_t>(omp_get_thread_num())] += seconds_since(start);
-  }
+  // The team may be smaller than asked (nested in another parallel region): its blocks then.
+  team_for(
+      threads,
+      [&](int team, int t, const auto& run) {
+        const std::size_t end = block_begin(count, team, t + 1);
+        for (std::size_t i = block_begin(count, team, t); i < end; ++i) run(i);
+      },
+      body);
+  return;
 #else
   const auto start = busy != nullptr ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
   (void)threads;
@@ -209,23 +229,13 @@ template <class Body>
 void parallel_for_owned(std::size_t count, int threads, const std::uint16_t* owner, Body&& body) {
 #ifdef _OPENMP
   if (threads > 1) {
-    FirstError first;
-    std::vector<double>* const busy = thread_busy_sink();
-#pragma omp parallel num_threads(threads)
-    {
-      const auto start = busy != nullptr ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
-      const int team = omp_get_num_threads(), t = omp_get_thread_num();
-      for (std::size_t i = 0; i < count; ++i) {
-        if (owner[i] % team != t) continue;
-        try {
-          body(i);
-        } catch (...) {
-          first.record(i, std::current_exception());
-        }
-      }
-      if (busy != nullptr) (*busy)[static_cast<std::size_t>(t)] += seconds_since(start);
-    }
-    first.rethrow();
+    team_for(
+        threads,
+        [&](int team, int t, const auto& run) {
+          for (std::size_t i = 0; i < count; ++i)
+            if (owner[i] % team == t) run(i);
+        },
+        body);
     return;
   }
 #endif
@@ -241,26 +251,16 @@ void parallel_for_blocks(const std::vector<std::size_t>& begin, int threads, Bod
   const std::size_t count = begin.back() - begin.front();
 #ifdef _OPENMP
   if (threads > 1 && begin.size() == static_cast<std::size_t>(threads) + 1) {
-    FirstError first;
-    std::vector<double>* const busy = thread_busy_sink();
-#pragma omp parallel num_threads(threads)
-    {
-      const auto start = busy != nullptr ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
-      const int team = omp_get_num_threads(), t = omp_get_thread_num();
-      const std::size_t from = team == threads ? begin[static_cast<std::size_t>(t)]
-                                               : begin.front() + block_begin(count, team, t);
-      const std::size_t to = team == threads ? begin[static_cast<std::size_t>(t) + 1]
-                                             : begin.front() + block_begin(count, team, t + 1);
-      for (std::size_t i = from; i < to; ++i) {
-        try {
-          body(i);
-        } catch (...) {
-          first.record(i, std::current_exception());
-        }
-      }
-      if (busy != nullptr) (*busy)[static_cast<std::size_t>(t)] += seconds_since(start);
-    }
-    first.rethrow();
+    team_for(
+        threads,
+        [&](int team, int t, const auto& run) {
+          const std::size_t from = team == threads ? begin[static_cast<std::size_t>(t)]
+                                                   : begin.front() + block_begin(count, team, t);
+          const std::size_t to = team == threads ? begin[static_cast<std::size_t>(t) + 1]
+                                                 : begin.front() + block_begin(count, team, t + 1);
+          for (std::size_t i = from; i < to; ++i) run(i);
+        },
+        body);
     return;
   }
 #endif
