@@ -37,6 +37,10 @@ void Scene::balance_pair_blocks(int threads) {
   if (key == pair_block_key_ && !pair_block_.empty()) return;
   pair_block_key_ = key;
   ++pair_block_generation_;
+  if (threads <= 1) {  // one block: nothing to weigh
+    pair_block_ = {0, pairs};
+    return;
+  }
   const auto weight = [&](std::size_t p) { return pair_contact_[p] >= 0 ? kContactPairWeight : std::size_t{1}; };
   std::size_t total = 0;
   for (std::size_t p = 0; p < pairs; ++p) total += weight(p);
