@@ -39,6 +39,7 @@ add_library(harness_core STATIC
   engine/fast_kernel.cpp
   engine/scene.cpp
   engine/scene_accumulate.cpp
+  engine/scene_detect.cpp
   engine/scene_threads.cpp
   engine/scene_clumps.cpp
   engine/timestep.cpp

@@ -268,4 +268,39 @@ void parallel_for_blocks(const std::vector<std::size_t>& begin, int threads, Bod
   parallel_for(count, threads, [&](std::size_t i) { body(offset + i); });
 }
 
+// Two loops in one team, with no barrier between them: thread t takes items [begin[t], begin[t +
+// 1]) of the first (as parallel_for_blocks) and then its block of the second's `count_2` items (as
+// parallel_for), so the two loops' waits are one. For loops whose items write nothing the other's
+// read. Errors: the first loop's lowest item's, else the second's (on one thread the second loop
+// does not run after an error in the first).
+template <class First, class Second>
+void parallel_for_blocks_then(const std::vector<std::size_t>& begin, std::size_t count_2, int threads, First&& first,
+                              Second&& second) {
+#ifdef _OPENMP
+  if (threads > 1 && begin.size() == static_cast<std::size_t>(threads) + 1) {
+    const std::size_t count_1 = begin.back() - begin.front(), second_base = begin.back();
+    team_for(
+        threads,
+        [&](int team, int t, const auto& run) {
+          const std::size_t from = team == threads ? begin[static_cast<std::size_t>(t)]
+                                                   : begin.front() + block_begin(count_1, team, t);
+          const std::size_t to = team == threads ? begin[static_cast<std::size_t>(t) + 1]
+                                                 : begin.front() + block_begin(count_1, team, t + 1);
+          for (std::size_t i = from; i < to; ++i) run(i);
+          const std::size_t end = block_begin(count_2, team, t + 1);
+          for (std::size_t j = block_begin(count_2, team, t); j < end; ++j) run(second_base + j);
+        },
+        [&](std::size_t i) {
+          if (i < second_base)
+            first(i);
+          else
+            second(i - second_base);
+        });
+    return;
+  }
+#endif
+  parallel_for_blocks(begin, threads, first);
+  parallel_for(count_2, threads, second);
+}
+
 }  // namespace hertzmorph::engine

@@ -143,8 +143,8 @@ class Scene {
     double detect = 0.0;      // caches, broad and narrow phase, staging (bodies and walls)
     double update = 0.0;      // the contact table (frames, the plugin's law, results), the overlap
                               // check and each contact's share of the sums
-    double accumulate = 0.0;  // the shares summed into bodies and walls, stale contacts, local damping
-    double integrate = 0.0;   // kicks, drift, walls and their servos
+    double accumulate = 0.0;  // the shares summed into bodies and walls, local damping, the last kick, stale contacts
+    double integrate = 0.0;   // the first kick, drift, walls and their servos
     // Each thread's busy seconds in the parallel loops of a stage (slot t: thread t; engine/parallel.h,
     // thread_busy_sink), while measure_thread_times(true); empty otherwise. A stage's wall time less
     // the largest of its threads' is its serial part and the waits at the loops' ends. (The
@@ -199,18 +199,39 @@ class Scene {
   Convention convention() const { return convention_; }
 
  private:
-  void compute_forces(double dt);
-  // With a cell: its checks, no walls, every body wrapped into it.
-  void prepare_cell();
+  // in_step: called by step(), whose kick-drift loop refreshed the bodies' caches (body_caches); the
+  // step's last kick(dt/2) too, body by body as its sums are done (accumulate).
+  void compute_forces(double dt, bool in_step = false);
+  // A periodic cell's checks: its lengths and strain rates, and no walls (InputError).
+  void check_cell(const PeriodicCell& checked) const;
+  // The per-body caches of a force computation, body by body: begin_body_caches first (spheres_only_,
+  // the caches' sizes; whether travel_ advances this pass), then body_caches(i) for every body (with
+  // a cell its wrap into `wrap_into`, the rotation matrix, travel_, omega, the force and torque reset
+  // to gravity's), then end_body_caches (travel_ restarted, or the cell's travel added).
+  bool begin_body_caches();
+  void body_caches(std::size_t i, bool advance, const PeriodicCell* wrap_into);
+  void end_body_caches(bool advance);
   // Body b's centre as seen from body a: itself without a cell, else its image nearest a.
   Eigen::Vector3d image_of(std::uint32_t b, std::uint32_t a) const {
     if (!cell) return bodies.position[b];
     const Eigen::Vector3i shift = image_shift(*cell, bodies.position[b] - bodies.position[a]);
     return shift.isZero() ? bodies.position[b] : Eigen::Vector3d(bodies.position[b] + image_offset(*cell, shift));
   }
-  // Detect: each stage_* hands a contact's geometry and motion to the table (ContactTable::stage).
-  void body_pairs();  // exact (non-clump) body pairs of the neighbour list
-  void wall_contacts();
+  // Detect (scene_detect.cpp): each stage_* hands a contact's geometry and motion to the table
+  // (ContactTable::stage).
+  void detect();
+  struct DetectPass {
+    bool skipping = false;   // separated pairs are skipped (travel_ is valid)
+    bool any_clump = false;  // some body is a clump's (its pairs run on one thread)
+  };
+  DetectPass prepare_pairs(int threads);
+  void pair_test(std::size_t p, const DetectPass& pass);  // pair p of the list, not a clump pair
+  void skip_until_near(std::size_t p, std::uint32_t a, std::uint32_t b, const Eigen::Vector3d& r, double clearance,
+                       double margin);
+  void create_fresh_pairs(const DetectPass& pass);
+  void prepare_walls();
+  void body_walls(std::uint32_t b);  // body b (not a clump's) against every wall
+  void create_fresh_walls();
   void pair_update(ContactRecord& c, const geometry::EllipsoidContact& g);
   // The fast kernel's records sorted by key, every kContactOrderInterval steps (scene.cpp).
   void order_contacts();
@@ -224,7 +245,9 @@ class Scene {
   // Sums the shares of the contacts updated in this pass into bodies and walls, in contact order:
   // each body's on the thread of its body (its own contacts in contact order), the walls' and the
   // unbalanced-force sum on one thread; the same additions in the same order on any thread count.
-  void accumulate(int threads);
+  // Then, in the same per-body pass, each body's local damping and, with last_half_step > 0 (the
+  // end of a step), its last kick and the check that its velocities are finite (EngineError).
+  void accumulate(int threads, double last_half_step);
   // The contact of that key, or a new one with the properties its ends give it (PFC's inheritance).
   ContactRecord& find_or_create(std::uint64_t key, std::uint32_t a, std::uint32_t b, std::int32_t wall,
                                 const Eigen::Vector3d& normal, std::int32_t pebble_a = -1, std::int32_t pebble_b = -1);

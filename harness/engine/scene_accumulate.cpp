@@ -5,6 +5,7 @@
 // same on any thread count: that is what makes the result independent of it.
 #include <fmt/format.h>
 
+#include "engine/integrator.h"
 #include "engine/parallel.h"
 #include "engine/scene.h"
 
@@ -84,7 +85,7 @@ void Scene::index_body_contacts() {
   body_contact_bodies_ = n;
 }
 
-void Scene::accumulate(int threads) {
+void Scene::accumulate(int threads, double last_half_step) {
   const std::vector<ContactRecord>& records = table_.records();
   index_body_contacts();
   body_force_norm_.resize(bodies.size());
@@ -104,6 +105,22 @@ void Scene::accumulate(int threads) {
       }
     }
     body_force_norm_[i] = bodies.fixity[i] == 0 ? force.norm() : 0.0;
+    // Cundall's local damping: each force component reduced by alpha |F| against the velocity.
+    if (settings.local_damping > 0.0) {
+      const Eigen::Vector3d& omega = omega_[i];
+      for (int k = 0; k < 3; ++k) {
+        force[k] -= settings.local_damping * std::abs(force[k]) *
+                    (bodies.velocity[i][k] > 0.0 ? 1.0 : bodies.velocity[i][k] < 0.0 ? -1.0 : 0.0);
+        torque[k] -= settings.local_damping * std::abs(torque[k]) * (omega[k] > 0.0 ? 1.0 : omega[k] < 0.0 ? -1.0 : 0.0);
+      }
+    }
+    // The step's last kick, in the same pass: nothing after the sums reads a body's velocity or
+    // moves one before the step ends (the walls' servos read only the walls' sums).
+    if (last_half_step > 0.0) {
+      kick_body(bodies, i, last_half_step);
+      if (!bodies.velocity[i].allFinite() || !bodies.angular_momentum[i].allFinite())
+        throw EngineError(fmt::format("step {}: body {} has a non-finite velocity", steps_ + 1, i));
+    }
   });
   for (std::size_t k = 0; k < share_applies_.size(); ++k) {
     contact_force_sum_ += share_magnitude_[k];  // + 0.0 where it does not apply: the same bits
