@@ -237,7 +237,12 @@ void Scene::compute_forces(double dt, bool in_step) {
   stage_seconds_.detect += lap(clock);
   busy.reset();
   busy.emplace(measure_thread_times_ ? &stage_seconds_.update_busy : nullptr, threads);
-  if (table_.kernel() == ContactKernel::fast) {  // each contact's share in its own pass (fast_kernel.cpp)
+  // The fast kernel: each contact's share in its update's pass (fast_kernel.cpp); on one thread,
+  // added into the sums there and then, in contact order.
+  const bool added = table_.kernel() == ContactKernel::fast && threads <= 1;
+  if (added) {
+    table_.update_staged(dt, settings.energy_tracking, steps_ + 1, threads, [&](std::size_t i) { add_share(i, dt); });
+  } else if (table_.kernel() == ContactKernel::fast) {
     resize_shares();
     table_.update_staged(dt, settings.energy_tracking, steps_ + 1, threads, [&](std::size_t i) { share_of(i, dt); },
                          assign_record_owners(threads));
@@ -247,7 +252,7 @@ void Scene::compute_forces(double dt, bool in_step) {
   }
   stage_seconds_.update += lap(clock);
   busy.reset();
-  accumulate(threads, in_step ? 0.5 * dt : 0.0);
+  accumulate(threads, in_step ? 0.5 * dt : 0.0, added);
   remove_stale();
   ++passes_;
   body_force_sum_ = 0.0;

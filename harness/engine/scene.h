@@ -241,13 +241,21 @@ class Scene {
   // computes each contact's share of the sums (shares_).
   void prepare_shares(double dt, int threads);
   void share_of(std::size_t i, double dt);  // contact i's part of prepare_shares
+  // One thread only: contact i's share added into its bodies, its wall and the unbalanced-force
+  // sums at once, as accumulate would add it (then called with added = true).
+  void add_share(std::size_t i, double dt);
+  // Whether contact c adds to the sums this pass (updated and active); EngineError past the overlap limit.
+  bool share_applies(const ContactRecord& c, double dt) const;
+  Eigen::Vector3d torque_on_2(const ContactRecord& c) const;  // N m: lever arm x force + the model's moment
+  Eigen::Vector3d torque_on_1(const ContactRecord& c) const;  // on end 1 of a body-body contact
   void resize_shares();                     // shares_ and its two arrays, one per contact
   // Sums the shares of the contacts updated in this pass into bodies and walls, in contact order:
   // each body's on the thread of its body (its own contacts in contact order), the walls' and the
   // unbalanced-force sum on one thread; the same additions in the same order on any thread count.
   // Then, in the same per-body pass, each body's local damping and, with last_half_step > 0 (the
   // end of a step), its last kick and the check that its velocities are finite (EngineError).
-  void accumulate(int threads, double last_half_step);
+  // added: the contacts' shares were added already (add_share); only the per-body pass runs.
+  void accumulate(int threads, double last_half_step, bool added = false);
   // The contact of that key, or a new one with the properties its ends give it (PFC's inheritance).
   ContactRecord& find_or_create(std::uint64_t key, std::uint32_t a, std::uint32_t b, std::int32_t wall,
                                 const Eigen::Vector3d& normal, std::int32_t pebble_a = -1, std::int32_t pebble_b = -1);

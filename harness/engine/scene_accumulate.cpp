@@ -2,7 +2,9 @@
 // the sums, computed in parallel (each writes only its own share), and the shares added in contact
 // order: into each body by the thread that owns the body (its own contacts, listed in contact order),
 // into the walls and the unbalanced-force sum on one thread. Only the additions keep an order, the
-// same on any thread count: that is what makes the result independent of it.
+// same on any thread count: that is what makes the result independent of it. On one thread the fast
+// kernel adds each contact's share as it is updated (add_share): in contact order, every body, wall
+// and sum then receives the same terms in the same order, with no shares stored.
 #include <fmt/format.h>
 
 #include "engine/integrator.h"
@@ -27,14 +29,8 @@ void Scene::resize_shares() {
   share_applies_.resize(n);
 }
 
-void Scene::share_of(std::size_t i, double dt) {
-  const std::uint64_t pass = passes_ + 1;
-  const ContactRecord& c = table_.records()[i];
-  ContactShare& share = shares_[i];
-  share.applies = c.seen == pass && c.active;
-  share_applies_[i] = share.applies ? 1 : 0;
-  share_magnitude_[i] = 0.0;
-  if (!share.applies) return;
+bool Scene::share_applies(const ContactRecord& c, double dt) const {
+  if (!(c.seen == passes_ + 1 && c.active)) return false;
   const std::size_t b = c.b;
   const double shortest =
       c.wall >= 0 ? bodies.axes[b].shortest() : std::min(bodies.axes[b].shortest(), bodies.axes[c.a].shortest());
@@ -44,16 +40,57 @@ void Scene::share_of(std::size_t i, double dt) {
         "({:.4g} m); the timestep {:.3g} s is too large or the bodies move too fast",
         steps_ + 1, time_ + dt, c.wall >= 0 ? fmt::format("wall {}", c.wall) : fmt::format("body {}", c.a), b, -c.gap,
         settings.overlap_limit, settings.overlap_limit * shortest, dt));
+  return true;
+}
+
+// The lever arm from end 2's centre, in a periodic cell its image nearest end 1 (the one the contact
+// was found with: the positions have not changed since).
+Eigen::Vector3d Scene::torque_on_2(const ContactRecord& c) const {
+  const Eigen::Vector3d centre_b = c.wall < 0 ? image_of(c.b, c.a) : bodies.position[c.b];
+  return (c.contact_point - centre_b).cross(c.force) + c.moment_2;
+}
+Eigen::Vector3d Scene::torque_on_1(const ContactRecord& c) const {
+  return (c.contact_point - bodies.position[c.a]).cross(-c.force) + c.moment_1;
+}
+
+void Scene::share_of(std::size_t i, double dt) {
+  const ContactRecord& c = table_.records()[i];
+  ContactShare& share = shares_[i];
+  share.applies = share_applies(c, dt);
+  share_applies_[i] = share.applies ? 1 : 0;
+  share_magnitude_[i] = 0.0;
+  if (!share.applies) return;
   share.a = c.a;
   share.b = c.b;
   share.wall = c.wall;
   share.force = c.force;
   share_magnitude_[i] = c.force.norm();
-  // The lever arm from end 2's centre, in a periodic cell its image nearest end 1 (the one the
-  // contact was found with: the positions have not changed since).
-  const Eigen::Vector3d centre_b = c.wall < 0 ? image_of(c.b, c.a) : bodies.position[b];
-  share.torque_2 = (c.contact_point - centre_b).cross(c.force) + c.moment_2;
-  if (c.wall < 0) share.torque_1 = (c.contact_point - bodies.position[c.a]).cross(-c.force) + c.moment_1;
+  share.torque_2 = torque_on_2(c);
+  if (c.wall < 0) share.torque_1 = torque_on_1(c);
+}
+
+// accumulate's additions for contact i, made at once: on one thread, in contact order, each body
+// and each wall then receives its contacts' terms in the order accumulate adds them, and so do the
+// unbalanced-force sums (the same bits, without the shares written and read back).
+void Scene::add_share(std::size_t i, double dt) {
+  const ContactRecord& c = table_.records()[i];
+  if (!share_applies(c, dt)) {
+    contact_force_sum_ += 0.0;  // accumulate adds a 0 for it
+    return;
+  }
+  contact_force_sum_ += c.force.norm();
+  ++forced_contacts_;
+  bodies.force[c.b] += c.force;
+  bodies.torque[c.b] += torque_on_2(c);
+  if (c.wall < 0) {
+    bodies.force[c.a] -= c.force;
+    bodies.torque[c.a] += torque_on_1(c);
+    return;
+  }
+  Wall& wall = walls[c.wall];
+  wall.force -= c.force;
+  wall.elastic_force -= c.force - c.dashpot * c.axes.normal;
+  wall.normal_stiffness += c.normal_stiffness;
 }
 
 void Scene::index_body_contacts() {
@@ -85,14 +122,15 @@ void Scene::index_body_contacts() {
   body_contact_bodies_ = n;
 }
 
-void Scene::accumulate(int threads, double last_half_step) {
+void Scene::accumulate(int threads, double last_half_step, bool added) {
   const std::vector<ContactRecord>& records = table_.records();
-  index_body_contacts();
+  if (!added) index_body_contacts();
   body_force_norm_.resize(bodies.size());
   parallel_for(bodies.size(), threads, [&](std::size_t i) {
     Eigen::Vector3d& force = bodies.force[i];
     Eigen::Vector3d& torque = bodies.torque[i];
-    for (std::uint32_t e = body_contact_start_[i]; e < body_contact_start_[i + 1]; ++e) {
+    const std::uint32_t entries_end = added ? 0 : body_contact_start_[i + 1];
+    for (std::uint32_t e = added ? 0 : body_contact_start_[i]; e < entries_end; ++e) {
       const std::uint32_t entry = body_contact_entries_[e];
       const ContactShare& share = shares_[entry >> 1];
       if (!share.applies) continue;
@@ -122,6 +160,7 @@ void Scene::accumulate(int threads, double last_half_step) {
         throw EngineError(fmt::format("step {}: body {} has a non-finite velocity", steps_ + 1, i));
     }
   });
+  if (added) return;
   for (std::size_t k = 0; k < share_applies_.size(); ++k) {
     contact_force_sum_ += share_magnitude_[k];  // + 0.0 where it does not apply: the same bits
     forced_contacts_ += share_applies_[k];
