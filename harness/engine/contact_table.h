@@ -173,13 +173,14 @@ class ContactTable {
   void stage(std::size_t index, double gap, const Eigen::Vector3d& point, const ContactGeometry& geometry) {
     staging(index, gap, point) = geometry;
   }
-  // The same, filled in place: contact `index`'s input, reset, to be written by the caller.
+  // The same, filled in place: contact `index`'s input, not reset (it holds the last step's), every
+  // field of it to be written by the caller.
   ContactGeometry& staging(std::size_t index, double gap, const Eigen::Vector3d& point) {
     ContactRecord& c = records_[index];
     c.staged = true;
     c.gap = gap;
     c.contact_point = point;
-    return staged_[index] = ContactGeometry{};
+    return staged_[index];
   }
   // The update stage: every staged contact's axes carried to its new normal and twisted (or
   // replaced past kAxesReplacementCosine, in contact order), validate when due, checkActivity,

@@ -96,9 +96,7 @@ void ContactTable::update_fast(std::size_t i, double dt, bool energy_tracking, s
                                             "beyond the limit of {:g} N per component",
                                             host::label_of(prototype_), force.x(), force.y(), force.z(), c.b,
                                             host::kMaxPluginForce));
-  c.force = force;
-  c.moment_1.setZero();  // a batch law's models have no contact moments (batch_law.h)
-  c.moment_2.setZero();
+  c.force = force;  // its moments stay zero: a batch law's models have none (batch_law.h; fast_load_model)
   if (c.wall >= 0) {
     c.dashpot = f.normal_dashpot_force;
     c.normal_stiffness = f.timestep_stiffness[0];
@@ -124,6 +122,8 @@ void ContactTable::fast_load_model(std::size_t i) {
   ContactRecord& c = records_[i];
   fast_law_->load_global(host::unchecked(*c.model), c.axes, fast_[i]);
   fast_[i].active = c.active ? 1 : 0;
+  c.moment_1.setZero();  // and zero from here on: the fast kernel's contacts have no moments
+  c.moment_2.setZero();
 }
 
 void ContactTable::permute(const std::vector<std::uint32_t>& order) {

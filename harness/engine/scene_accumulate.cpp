@@ -80,11 +80,15 @@ void Scene::add_share(std::size_t i, double dt) {
   }
   contact_force_sum_ += c.force.norm();
   ++forced_contacts_;
+  // The torques without the model's moments, which are zero under the fast kernel (fast_load_model):
+  // a term then differs at most in the sign of a zero, which leaves every sum as it was (each
+  // starts at +0, and x + (+-0) is x for x != 0, +0 for x = +0).
+  const Eigen::Vector3d centre_b = c.wall < 0 ? image_of(c.b, c.a) : bodies.position[c.b];
   bodies.force[c.b] += c.force;
-  bodies.torque[c.b] += torque_on_2(c);
+  bodies.torque[c.b] += (c.contact_point - centre_b).cross(c.force);
   if (c.wall < 0) {
     bodies.force[c.a] -= c.force;
-    bodies.torque[c.a] += torque_on_1(c);
+    bodies.torque[c.a] += (c.contact_point - bodies.position[c.a]).cross(-c.force);
     return;
   }
   Wall& wall = walls[c.wall];

@@ -295,27 +295,25 @@ void Scene::stage_contact(ContactRecord& c, double gap, const Eigen::Vector3d& n
   }
   if (std::isinf(effective_mass)) effective_mass = bodies.mass[b];  // two held bodies: any finite value
   motion.effective_mass = effective_mass * mass_share;  // clumps: the pair's m* shared among its pebble contacts
-  if (!initialising_) {  // forces at t = 0: nothing has moved yet
-    motion.relative_velocity = relative;
-    motion.spin = spin;
-  }
+  // Forces at t = 0: nothing has moved yet.
+  motion.relative_velocity = initialising_ ? Eigen::Vector3d::Zero() : relative;
+  motion.spin = initialising_ ? Eigen::Vector3d::Zero() : spin;
   // Shear axes in the body frames only for a model that uses the curvature's orientation.
   const bool shear_axes = convention_ == Convention::elliptic || !settings.specialise;
+  // Every field of the slot is written (ContactTable::staging does not reset it): a default
+  // EndInput where an end has nothing of its own.
+  g.has_end_1 = c.wall < 0;
+  g.has_point_1 = c.wall < 0 && surface_a != nullptr;
+  g.end_1 = EndInput{};
   if (c.wall < 0) {
-    g.has_end_1 = true;
     g.end_1.axes = &bodies.axes[c.a];
-    if (surface_a != nullptr) {
-      g.end_1.point_body = *surface_a;
-      g.has_point_1 = true;
-    }
+    if (surface_a != nullptr) g.end_1.point_body = *surface_a;
     g.end_1.rotation = shear_axes ? &rotation_[c.a] : nullptr;
     g.end_1.pebble_radius = pebble_radius_a;
   }
   g.end_2.axes = &bodies.axes[b];
-  if (!spheres_only_) {
-    g.end_2.point_body = surface_b;
-    g.has_point_2 = true;
-  }
+  g.end_2.point_body = spheres_only_ ? Eigen::Vector3d::Zero() : surface_b;
+  g.has_point_2 = !spheres_only_;
   g.end_2.rotation = shear_axes ? &rotation_[b] : nullptr;
   g.end_2.pebble_radius = pebble_radius_b;
 }
