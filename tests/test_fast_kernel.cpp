@@ -86,6 +86,43 @@ TEST_CASE("fast kernel: the thread count does not change a single bit (ellipsoid
   }
 }
 
+TEST_CASE("fast kernel: the unbalanced-force ratio is its definition, on one thread and on two") {
+  // (mean |F| over the free bodies) / (mean |F| over the contacts that pushed in the last pass), from
+  // the bodies' forces (no local damping here: what the kick used) and the contacts' own forces.
+  double ratio_one = 0.0;
+  for (const int threads : {1, 2}) {
+    INFO(threads << " threads");
+    Pack p;
+    p.threads = threads;
+    const host::ModelPtr prototype = library().create_checked_instance();
+    engine::Scene scene(*prototype, Material{}, Convention::paper);
+    build(scene, p);
+    REQUIRE(scene.settings.local_damping == 0.0);
+    scene.initialise(2e-7);
+    for (int k = 0; k < p.steps; ++k) scene.step(2e-7);
+    const std::uint64_t pass = scene.save_state().at("passes").get<std::uint64_t>();
+    double bodies_sum = 0.0, contacts_sum = 0.0;
+    std::size_t free_bodies = 0, contacts = 0;
+    for (std::size_t i = 0; i < scene.bodies.size(); ++i) {
+      if (scene.bodies.fixity[i] != 0) continue;
+      bodies_sum += scene.bodies.force[i].norm();
+      ++free_bodies;
+    }
+    for (const engine::ContactRecord& c : scene.contact_table().records()) {
+      if (!c.active || c.seen != pass) continue;
+      contacts_sum += c.force.norm();
+      ++contacts;
+    }
+    REQUIRE(free_bodies == scene.bodies.size());
+    REQUIRE(contacts > 50);
+    const double by_hand = (bodies_sum / static_cast<double>(free_bodies)) / (contacts_sum / static_cast<double>(contacts));
+    REQUIRE(by_hand > 1e-3);  // a pack still moving: the ratio is no trivial 0
+    CHECK(std::abs(scene.unbalanced_force_ratio() - by_hand) <= 1e-12 * by_hand);
+    if (threads == 1) ratio_one = scene.unbalanced_force_ratio();
+    CHECK(scene.unbalanced_force_ratio() == ratio_one);  // and the same bits on both
+  }
+}
+
 TEST_CASE("fast kernel against the reference: the same motion to rounding over 400 steps of a pack") {
   for (const Pack fast : {Pack{}, Pack{{1.0, 1.0, kDiameter}}, Pack{{0.5, 0.25, kDiameter}, engine::ContactKernel::fast, 1, 5}}) {
     INFO("shape (" << fast.shape.aspect_ratio << ", " << fast.shape.sphericity_index << "), clump " << fast.clump_spheres);

@@ -210,6 +210,7 @@ void Scene::compute_forces(double dt, bool in_step) {
     parallel_for(n, threads, [&](std::size_t i) { body_caches(i, advance, into); });
     end_body_caches(advance);
   }
+  contact_sums_pending_ = false;  // a pass starts its sums afresh (the last pass's, if never asked for, go)
   contact_force_sum_ = 0.0;
   forced_contacts_ = 0;
   for (Wall& wall : walls) {

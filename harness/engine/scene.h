@@ -419,8 +419,14 @@ class Scene {
   // Unbalanced-force bookkeeping of the last force computation.
   StageSeconds stage_seconds_;
   bool measure_thread_times_ = false;
-  double body_force_sum_ = 0.0, contact_force_sum_ = 0.0;
-  std::size_t free_bodies_ = 0, forced_contacts_ = 0;
+  double body_force_sum_ = 0.0;
+  // The contacts' part, summed serially over the shares when first asked for after a pass on many
+  // threads (settle_contact_sums; a pass on one thread adds it as it goes: add_share).
+  mutable double contact_force_sum_ = 0.0;
+  std::size_t free_bodies_ = 0;
+  mutable std::size_t forced_contacts_ = 0;
+  mutable bool contact_sums_pending_ = false;
+  void settle_contact_sums() const;
 };
 
 }  // namespace hertzmorph::engine

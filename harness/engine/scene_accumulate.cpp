@@ -165,10 +165,7 @@ void Scene::accumulate(int threads, double last_half_step, bool added) {
     }
   });
   if (added) return;
-  for (std::size_t k = 0; k < share_applies_.size(); ++k) {
-    contact_force_sum_ += share_magnitude_[k];  // + 0.0 where it does not apply: the same bits
-    forced_contacts_ += share_applies_[k];
-  }
+  contact_sums_pending_ = true;  // the contacts' sums when asked (settle_contact_sums)
   for (const std::uint32_t k : wall_contact_list_) {
     const ContactShare& share = shares_[k];
     if (!share.applies) continue;
@@ -177,6 +174,17 @@ void Scene::accumulate(int threads, double last_half_step, bool added) {
     wall.force -= share.force;
     wall.elastic_force -= share.force - c.dashpot * c.axes.normal;
     wall.normal_stiffness += c.normal_stiffness;
+  }
+}
+
+// The unbalanced-force sums over the last pass's contacts, from its shares' magnitudes, which stay
+// as they are until the next pass: the same additions in the same order as right after the pass.
+void Scene::settle_contact_sums() const {
+  if (!contact_sums_pending_) return;
+  contact_sums_pending_ = false;
+  for (std::size_t k = 0; k < share_applies_.size(); ++k) {
+    contact_force_sum_ += share_magnitude_[k];  // + 0.0 where it does not apply: the same bits
+    forced_contacts_ += share_applies_[k];
   }
 }
 
