@@ -154,6 +154,49 @@ TEST_CASE("the loops' blocks: block_begin and block_owner agree; owned and balan
                     "7");
 }
 
+TEST_CASE("two loops in one team: each item of both once, on the thread its loop names; the first loop's error first") {
+  // The first loop: [5, 905) in the blocks [5, 100) and [100, 905); the second: 11 items, in
+  // parallel_for's blocks of 6 and 5 (by hand).
+  const std::vector<std::size_t> begin{5, 100, 905};
+  const std::size_t second_count = 11;
+  std::vector<int> first_on(905, -1), first_runs(905, 0), second_on(second_count, -1), second_runs(second_count, 0);
+  engine::parallel_for_blocks_then(
+      begin, second_count, 2,
+      [&](std::size_t i) {
+        first_on[i] = engine::thread_index();
+        ++first_runs[i];
+      },
+      [&](std::size_t j) {
+        second_on[j] = engine::thread_index();
+        ++second_runs[j];
+      });
+  for (std::size_t i = 0; i < 905; ++i) {
+    REQUIRE(first_runs[i] == (i >= 5 ? 1 : 0));
+    if (engine::parallel_available() && i >= 5) REQUIRE(first_on[i] == (i < 100 ? 0 : 1));
+  }
+  for (std::size_t j = 0; j < second_count; ++j) {
+    REQUIRE(second_runs[j] == 1);
+    if (engine::parallel_available()) REQUIRE(second_on[j] == (j < 6 ? 0 : 1));
+  }
+  // Errors in both loops: the first loop's lowest (item 700, thread 1) wins over the second's (item
+  // 0, thread 0), as when the loops run one after the other; with none in the first, the second's.
+  const auto throwing = [&](std::size_t bad_first, int threads) {
+    engine::parallel_for_blocks_then(
+        begin, second_count, threads,
+        [&](std::size_t i) {
+          if (i == bad_first) throw std::runtime_error("first " + std::to_string(i));
+        },
+        [&](std::size_t j) {
+          if (j == 0 || j == 8) throw std::runtime_error("second " + std::to_string(j));
+        });
+  };
+  for (const int threads : {1, 2}) {
+    INFO(threads << " threads");
+    CHECK_THROWS_WITH(throwing(700, threads), "first 700");
+    CHECK_THROWS_WITH(throwing(905, threads), "second 0");  // 905: no item of the first loop
+  }
+}
+
 TEST_CASE("per-thread busy times: a slot per thread, each within its stage's wall time, the bits unchanged") {
   const ShapeParameters p3{0.5, 0.25, 0.0063};
   for (int threads : {1, 2}) {

@@ -246,6 +246,16 @@ void parallel_for_owned(std::size_t count, int threads, const std::uint16_t* own
 // for (i = begin[0]; i < begin.back(); ++i) body(i), thread t taking [begin[t], begin[t + 1])
 // (begin: threads + 1 increasing bounds, set by the caller to balance its items' work; a smaller
 // team takes parallel_for's blocks of the whole range). Results as parallel_for's.
+// Thread t's part [first, second) of the items [begin.front(), begin.back()) in a team of `team`:
+// begin's own bounds in the team of `threads` they were set for, parallel_for's blocks of the
+// range in a smaller one.
+inline std::pair<std::size_t, std::size_t> weighted_block(const std::vector<std::size_t>& begin, int threads, int team,
+                                                          int t) {
+  if (team == threads) return {begin[static_cast<std::size_t>(t)], begin[static_cast<std::size_t>(t) + 1]};
+  const std::size_t count = begin.back() - begin.front();
+  return {begin.front() + block_begin(count, team, t), begin.front() + block_begin(count, team, t + 1)};
+}
+
 template <class Body>
 void parallel_for_blocks(const std::vector<std::size_t>& begin, int threads, Body&& body) {
   const std::size_t count = begin.back() - begin.front();
@@ -254,10 +264,7 @@ void parallel_for_blocks(const std::vector<std::size_t>& begin, int threads, Bod
     team_for(
         threads,
         [&](int team, int t, const auto& run) {
-          const std::size_t from = team == threads ? begin[static_cast<std::size_t>(t)]
-                                                   : begin.front() + block_begin(count, team, t);
-          const std::size_t to = team == threads ? begin[static_cast<std::size_t>(t) + 1]
-                                                 : begin.front() + block_begin(count, team, t + 1);
+          const auto [from, to] = weighted_block(begin, threads, team, t);
           for (std::size_t i = from; i < to; ++i) run(i);
         },
         body);
@@ -278,14 +285,11 @@ void parallel_for_blocks_then(const std::vector<std::size_t>& begin, std::size_t
                               Second&& second) {
 #ifdef _OPENMP
   if (threads > 1 && begin.size() == static_cast<std::size_t>(threads) + 1) {
-    const std::size_t count_1 = begin.back() - begin.front(), second_base = begin.back();
+    const std::size_t second_base = begin.back();
     team_for(
         threads,
         [&](int team, int t, const auto& run) {
-          const std::size_t from = team == threads ? begin[static_cast<std::size_t>(t)]
-                                                   : begin.front() + block_begin(count_1, team, t);
-          const std::size_t to = team == threads ? begin[static_cast<std::size_t>(t) + 1]
-                                                 : begin.front() + block_begin(count_1, team, t + 1);
+          const auto [from, to] = weighted_block(begin, threads, team, t);
           for (std::size_t i = from; i < to; ++i) run(i);
           const std::size_t end = block_begin(count_2, team, t + 1);
           for (std::size_t j = block_begin(count_2, team, t); j < end; ++j) run(second_base + j);

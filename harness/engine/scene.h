@@ -140,11 +140,12 @@ class Scene {
   std::uint64_t skipped_pair_tests() const { return skipped_pair_tests_; }
   // Wall-clock seconds spent in each stage of the steps so far (bench bed reports them).
   struct StageSeconds {
-    double detect = 0.0;      // caches, broad and narrow phase, staging (bodies and walls)
+    double detect = 0.0;      // broad and narrow phase, staging (bodies and walls); the caches
+                              // too at initialise (in a step they are the integration's)
     double update = 0.0;      // the contact table (frames, the plugin's law, results), the overlap
                               // check and each contact's share of the sums
     double accumulate = 0.0;  // the shares summed into bodies and walls, local damping, the last kick, stale contacts
-    double integrate = 0.0;   // the first kick, drift, walls and their servos
+    double integrate = 0.0;   // the first kick, drift, the bodies' caches, walls and their servos
     // Each thread's busy seconds in the parallel loops of a stage (slot t: thread t; engine/parallel.h,
     // thread_busy_sink), while measure_thread_times(true); empty otherwise. A stage's wall time less
     // the largest of its threads' is its serial part and the waits at the loops' ends. (The
