@@ -149,7 +149,7 @@ class Scene {
     // Each thread's busy seconds in the parallel loops of a stage (slot t: thread t; engine/parallel.h,
     // thread_busy_sink), while measure_thread_times(true); empty otherwise. A stage's wall time less
     // the largest of its threads' is its serial part and the waits at the loops' ends. (The
-    // accumulate stage is serial.)
+    // accumulate stage's per-body pass is not measured.)
     std::vector<double> detect_busy, update_busy, integrate_busy;
   };
   const StageSeconds& stage_seconds() const { return stage_seconds_; }
