@@ -155,7 +155,7 @@ bool Scene::begin_body_caches() {
   // Skipping separated pairs: the bodies' travel (see scene.h), advanced from the last step's
   // positions and rotation matrices, or started afresh (every pair tested this step).
   // A change of the detection margin (reach_ below) restarts it too: the skips' cell caps hold it.
-  const bool track = settings.skip_separated && !spheres_only_;
+  const bool track = tracks_travel();
   const bool margin_changed = reach_.size() != n || reach_margin_ != settings.detection_margin;
   return track && travel_valid_ && travel_.size() == n && !margin_changed;
 }
@@ -175,7 +175,7 @@ void Scene::body_caches(std::size_t i, bool advance, const PeriodicCell* wrap_in
 }
 
 void Scene::end_body_caches(bool advance) {
-  const bool track = settings.skip_separated && !spheres_only_;
+  const bool track = tracks_travel();
   if (!track) {
     if (travel_valid_ || !travel_.empty()) {  // once, when tracking stops: nothing per step
       travel_.clear();

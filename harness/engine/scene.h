@@ -210,6 +210,7 @@ class Scene {
   // a cell its wrap into `wrap_into`, the rotation matrix, travel_, omega, the force and torque reset
   // to gravity's), then end_body_caches (travel_ restarted, or the cell's travel added).
   bool begin_body_caches();
+  bool tracks_travel() const { return settings.skip_separated && !spheres_only_; }  // skipping separated pairs
   void body_caches(std::size_t i, bool advance, const PeriodicCell* wrap_into);
   void end_body_caches(bool advance);
   // Body b's centre as seen from body a: itself without a cell, else its image nearest a.
@@ -247,8 +248,6 @@ class Scene {
   void add_share(std::size_t i, double dt);
   // Whether contact c adds to the sums this pass (updated and active); EngineError past the overlap limit.
   bool share_applies(const ContactRecord& c, double dt) const;
-  Eigen::Vector3d torque_on_2(const ContactRecord& c) const;  // N m: lever arm x force + the model's moment
-  Eigen::Vector3d torque_on_1(const ContactRecord& c) const;  // on end 1 of a body-body contact
   void resize_shares();                     // shares_ and its two arrays, one per contact
   // Sums the shares of the contacts updated in this pass into bodies and walls, in contact order:
   // each body's on the thread of its body (its own contacts in contact order), the walls' and the

@@ -43,16 +43,6 @@ bool Scene::share_applies(const ContactRecord& c, double dt) const {
   return true;
 }
 
-// The lever arm from end 2's centre, in a periodic cell its image nearest end 1 (the one the contact
-// was found with: the positions have not changed since).
-Eigen::Vector3d Scene::torque_on_2(const ContactRecord& c) const {
-  const Eigen::Vector3d centre_b = c.wall < 0 ? image_of(c.b, c.a) : bodies.position[c.b];
-  return (c.contact_point - centre_b).cross(c.force) + c.moment_2;
-}
-Eigen::Vector3d Scene::torque_on_1(const ContactRecord& c) const {
-  return (c.contact_point - bodies.position[c.a]).cross(-c.force) + c.moment_1;
-}
-
 void Scene::share_of(std::size_t i, double dt) {
   const ContactRecord& c = table_.records()[i];
   ContactShare& share = shares_[i];
@@ -65,8 +55,11 @@ void Scene::share_of(std::size_t i, double dt) {
   share.wall = c.wall;
   share.force = c.force;
   share_magnitude_[i] = c.force.norm();
-  share.torque_2 = torque_on_2(c);
-  if (c.wall < 0) share.torque_1 = torque_on_1(c);
+  // The lever arm from end 2's centre, in a periodic cell its image nearest end 1 (the one the
+  // contact was found with: the positions have not changed since).
+  const Eigen::Vector3d centre_b = c.wall < 0 ? image_of(c.b, c.a) : bodies.position[c.b];
+  share.torque_2 = (c.contact_point - centre_b).cross(c.force) + c.moment_2;
+  if (c.wall < 0) share.torque_1 = (c.contact_point - bodies.position[c.a]).cross(-c.force) + c.moment_1;
 }
 
 // accumulate's additions for contact i, made at once: on one thread, in contact order, each body
@@ -74,10 +67,8 @@ void Scene::share_of(std::size_t i, double dt) {
 // unbalanced-force sums (the same bits, without the shares written and read back).
 void Scene::add_share(std::size_t i, double dt) {
   const ContactRecord& c = table_.records()[i];
-  if (!share_applies(c, dt)) {
-    contact_force_sum_ += 0.0;  // accumulate adds a 0 for it
-    return;
-  }
+  // (accumulate adds a 0 for a contact that does not apply: to a sum of norms from +0, a no-op.)
+  if (!share_applies(c, dt)) return;
   contact_force_sum_ += c.force.norm();
   ++forced_contacts_;
   // The torques without the model's moments, which are zero under the fast kernel (fast_load_model):
@@ -133,17 +124,18 @@ void Scene::accumulate(int threads, double last_half_step, bool added) {
   parallel_for(bodies.size(), threads, [&](std::size_t i) {
     Eigen::Vector3d& force = bodies.force[i];
     Eigen::Vector3d& torque = bodies.torque[i];
-    const std::uint32_t entries_end = added ? 0 : body_contact_start_[i + 1];
-    for (std::uint32_t e = added ? 0 : body_contact_start_[i]; e < entries_end; ++e) {
-      const std::uint32_t entry = body_contact_entries_[e];
-      const ContactShare& share = shares_[entry >> 1];
-      if (!share.applies) continue;
-      if ((entry & 1u) != 0) {  // end 1
-        force -= share.force;
-        torque += share.torque_1;
-      } else {
-        force += share.force;
-        torque += share.torque_2;
+    if (!added) {  // (added: no lists were built, the shares are in the sums already)
+      for (std::uint32_t e = body_contact_start_[i]; e < body_contact_start_[i + 1]; ++e) {
+        const std::uint32_t entry = body_contact_entries_[e];
+        const ContactShare& share = shares_[entry >> 1];
+        if (!share.applies) continue;
+        if ((entry & 1u) != 0) {  // end 1
+          force -= share.force;
+          torque += share.torque_1;
+        } else {
+          force += share.force;
+          torque += share.torque_2;
+        }
       }
     }
     body_force_norm_[i] = bodies.fixity[i] == 0 ? force.norm() : 0.0;
