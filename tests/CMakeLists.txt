@@ -131,6 +131,11 @@ add_test(NAME cli.bench_suite_unknown_section_exits_2
 add_test(NAME cli.bench_bed_tiny_json
   COMMAND sh -c "d=\"$1\"; shift; rm -rf \"$d\" && \"$0\" bench bed --shape P1 --particles 40 --box 0.03 --steps 20 --threads 2 --json --cache \"$d\" > \"$d.json\" && grep -q '\"particle_steps_per_second\"' \"$d.json\" && grep -q '\"contacts_per_particle\"' \"$d.json\" && grep -q '\"built_now\": true' \"$d.json\""
           ${HARNESS} ${CMAKE_CURRENT_BINARY_DIR}/bench_bed_cache)
+# --threads defaults to 0, automatic: every core, at most one per 256 bodies, so a 40-body bed runs on
+# one thread on any machine; the report names the count used and the count asked for.
+add_test(NAME cli.bench_bed_threads_automatic_by_default
+  COMMAND sh -c "d=\"$1\"; rm -rf \"$d\" && \"$0\" bench bed --shape P1 --particles 40 --box 0.03 --steps 5 --json --cache \"$d\" > \"$d.json\" && grep -q '\"threads\": 1,' \"$d.json\" && grep -q '\"threads_requested\": 0,' \"$d.json\" && \"$0\" bench bed --shape P1 --particles 40 --box 0.03 --steps 5 --threads 3 --json --cache \"$d\" > \"$d.json\" && grep -q '\"threads\": 3,' \"$d.json\" && grep -q '\"threads_requested\": 3,' \"$d.json\""
+          ${HARNESS} ${CMAKE_CURRENT_BINARY_DIR}/bench_bed_threads_cache)
 # Building a bed shows progress with an ETA from the start (set-up, fall, settle), on stderr.
 add_test(NAME cli.bench_bed_build_shows_progress
   COMMAND sh -c "d=\"$1\"; rm -rf \"$d\" && \"$0\" bench bed --shape P1 --particles 40 --box 0.03 --steps 5 --cache \"$d\" 2>&1 >/dev/null | grep 'bed set-up' -A100 | grep -q 'bed fall .*ETA'"

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "engine/contact_table.h"
+#include "engine/parallel.h"
 #include "experiments/bed.h"
 #include "experiments/bench_suite.h"
 #include "hertzmorph/input_error.h"
@@ -129,6 +130,8 @@ int run_bed(const Paths& paths, const BedOptions& o) {
   const engine::ContactKernel kernel = engine::ContactTable::kernel_for(*prototype, config.convention, settings.kernel);
   const experiments::BedTiming t =
       experiments::time_bed(*prototype, material, config, state, o.steps, o.repeat, settings);
+  // The threads the steps ran on (0 asks for every core, at most one per 256 bodies).
+  const int threads = engine::threads_for(o.threads, t.particles);
   const double contacts_per_particle = static_cast<double>(t.contacts) / static_cast<double>(t.particles);
   const double coordination = 2.0 * static_cast<double>(t.body_contacts) / static_cast<double>(t.particles);
   if (o.json) {
@@ -147,7 +150,8 @@ int run_bed(const Paths& paths, const BedOptions& o) {
         {"box_width", config.box_width},
         {"seed", config.seed},
         {"convention", o.convention},
-        {"threads", o.threads},
+        {"threads", threads},
+        {"threads_requested", o.threads},
         {"deterministic", true},
         {"specialised_kernels", settings.specialise},
         {"kernel", engine::kernel_name(kernel)},
@@ -184,7 +188,7 @@ int run_bed(const Paths& paths, const BedOptions& o) {
   std::string each;
   for (double s : t.seconds) each += fmt::format(" {:.4f}", s);
   fmt::print("  {} steps of {:.3g} s on {} thread{}, {} kernel: wall seconds {:.4f} (median of {}:{})\n", o.steps,
-             config.timestep, o.threads, o.threads == 1 ? "" : "s", engine::kernel_name(kernel), t.median_seconds,
+             config.timestep, threads, threads == 1 ? "" : "s", engine::kernel_name(kernel), t.median_seconds,
              t.seconds.size(), each);
   fmt::print("  particle_steps_per_second {:.4g}\n", t.particle_steps_per_second);
   // Each stage's share and its cost per contact update (staged contacts, summed over the steps).
@@ -274,7 +278,9 @@ CLI::App* add_bench_command(CLI::App& app, BenchOptions& options, Paths& paths) 
   bed->add_option("--shape", o.shape, "particle name from data/shapes.json (P1-P5, S1-S5)")->capture_default_str();
   add_field_option(bed, flags, fields, "particles", o.particles, "number of bodies")->capture_default_str();
   add_field_option(bed, flags, fields, "steps", o.steps, "timed steps")->capture_default_str();
-  add_field_option(bed, flags, fields, "threads", o.threads, "threads for detection and forces")->capture_default_str();
+  add_field_option(bed, flags, fields, "threads", o.threads,
+                   "threads for detection and forces (results do not depend on it)")
+      ->capture_default_str();
   bed->add_flag("--deterministic", o.deterministic,
                 "results independent of the thread count (always so: forces are summed in contact order)");
   add_field_option(bed, flags, fields, "repeat", o.repeat, "timed repetitions from the same bed; the median is reported")

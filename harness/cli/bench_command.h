@@ -16,7 +16,7 @@ struct BedOptions {
   std::string shape = "P3", convention = "paper", kernel = engine::kernel_name(engine::kDefaultKernel), cache_dir, export_lammps;
   std::size_t particles = 1000;
   std::uint64_t steps = 5000, seed = 1;
-  int threads = 1, repeat = 1;
+  int threads = 0, repeat = 1;  // threads 0: automatic (engine::threads_for)
   double box = 0.100, timestep = 1.0e-6;
   bool json = false, deterministic = false, no_skips = false, exceed_budget = false;
 };

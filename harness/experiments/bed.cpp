@@ -24,7 +24,7 @@ namespace hertzmorph::experiments {
 const ConfigFields& bed_config_fields() {
   static const ConfigFields fields = {{"particles", closed_closed(1.0, 1e6)}, {"box_width", positive("m")},
                                       {"timestep", open_closed(0.0, 1e-3, "s")},  {"steps", closed_closed(1.0, 1e9)},
-                                      {"repeat", closed_closed(1.0, 100.0)},      {"threads", closed_closed(1.0, 256.0)}};
+                                      {"repeat", closed_closed(1.0, 100.0)},      {"threads", closed_closed(0.0, 256.0, "(0: automatic, every core for beds of 256 bodies per core)")}};
   return fields;
 }
 
