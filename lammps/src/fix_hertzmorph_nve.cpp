@@ -12,8 +12,10 @@ namespace hertzmorph::lmp {
 namespace {
 
 // Angular velocity in world axes from the world angular momentum (harness Bodies::angular_velocity).
+bool is_isotropic(const Eigen::Vector3d& inertia) { return inertia.x() == inertia.y() && inertia.y() == inertia.z(); }
+
 Eigen::Vector3d angular_velocity(const Eigen::Quaterniond& q, const Eigen::Vector3d& l, const Eigen::Vector3d& inertia) {
-  if (inertia.x() == inertia.y() && inertia.y() == inertia.z()) return l / inertia.x();
+  if (is_isotropic(inertia)) return l / inertia.x();
   const Eigen::Vector3d body = q.conjugate() * l;
   return q * body.cwiseQuotient(inertia);
 }
@@ -56,9 +58,11 @@ const Eigen::Vector3d& FixHertzmorphNVE::inertia_of(int i) {
 
 void FixHertzmorphNVE::update_omega(int i) {
   const Eigen::Vector3d& inertia = inertia_of(i);
-  const Eigen::Quaterniond q = quaternion(arrays_.quat[i]);
   const double* l = arrays_.angmom[i];
-  const Eigen::Vector3d w = angular_velocity(q, Eigen::Vector3d(l[0], l[1], l[2]), inertia);
+  // A sphere's omega needs no orientation (isotropic inertia: omega = L / I).
+  const Eigen::Vector3d w = is_isotropic(inertia) ? Eigen::Vector3d(Eigen::Vector3d(l[0], l[1], l[2]) / inertia.x())
+                                                  : angular_velocity(quaternion(arrays_.quat[i]),
+                                                                     Eigen::Vector3d(l[0], l[1], l[2]), inertia);
   for (int d = 0; d < 3; ++d) atom->omega[i][d] = w[d];
 }
 
@@ -117,6 +121,13 @@ void FixHertzmorphNVE::initial_integrate(int) {
     half_kick(atom, l, i, half);
     for (int d = 0; d < 3; ++d) atom->x[i][d] += atom->v[i][d] * step;
     const Eigen::Vector3d& inertia = inertia_of(i);
+    if (is_isotropic(inertia)) {
+      // A sphere: its orientation is not turned (nothing reads it: its law, its contact points and
+      // its walls need none, as in stock LAMMPS's atom_style sphere), so d2_hm_quat keeps its value
+      // while the angular momentum and omega = L / I are integrated.
+      for (int d = 0; d < 3; ++d) atom->omega[i][d] = l[d] / inertia.x();
+      continue;
+    }
     const Eigen::Quaterniond q = engine::free_rotation(quaternion(arrays_.quat[i]), Eigen::Vector3d(l[0], l[1], l[2]),
                                                        inertia, step);
     store(arrays_.quat[i], q);
