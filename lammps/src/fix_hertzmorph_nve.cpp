@@ -11,9 +11,10 @@
 namespace hertzmorph::lmp {
 namespace {
 
-// Angular velocity in world axes from the world angular momentum (harness Bodies::angular_velocity).
+// A sphere's principal moments (the harness's free_rotation tells a sphere the same way).
 bool is_isotropic(const Eigen::Vector3d& inertia) { return inertia.x() == inertia.y() && inertia.y() == inertia.z(); }
 
+// Angular velocity in world axes from the world angular momentum (harness Bodies::angular_velocity).
 Eigen::Vector3d angular_velocity(const Eigen::Quaterniond& q, const Eigen::Vector3d& l, const Eigen::Vector3d& inertia) {
   if (is_isotropic(inertia)) return l / inertia.x();
   const Eigen::Vector3d body = q.conjugate() * l;
