@@ -308,3 +308,72 @@ TEST_CASE("broad phase: bad input is refused, naming the body", "[broad_phase]")
   CHECK_THROWS_AS(BroadPhase(std::nan("")), InputError);
   CHECK_THROWS_AS(BroadPhase(0.1, -1.0), InputError);
 }
+
+// The drift tests body by body (what the scene's kick-drift loop runs instead of a serial pass):
+// each body against the hand-worked limit, skin / 2 in the open form, (skin - |L - L(build)|) / 2
+// in a periodic cell; a body failing them is exactly one that makes update() rebuild or refuse.
+TEST_CASE("broad phase: the body-by-body drift tests agree with update()", "[broad_phase]") {
+  using hertzmorph::engine::PeriodicCell;
+  const double skin = 1e-3, r = 2e-3;
+  const std::vector<double> radii(4, r);
+  std::vector<Eigen::Vector3d> x = {{0.01, 0.01, 0.01}, {0.02, 0.01, 0.01}, {0.01, 0.02, 0.01}, {0.03, 0.03, 0.03}};
+  SECTION("open form") {
+    BroadPhase bp(skin);
+    CHECK_FALSE(bp.drift_limit(4, nullptr).usable);  // never built: update() must run
+    REQUIRE(bp.update(x, radii));
+    const BroadPhase::DriftLimit limit = bp.drift_limit(4, nullptr);
+    REQUIRE(limit.usable);
+    CHECK(limit.allowed == 0.5e-3);
+    CHECK_FALSE(bp.drift_limit(3, nullptr).usable);  // another body count
+    PeriodicCell cell;
+    cell.lengths = Eigen::Vector3d::Constant(0.05);
+    CHECK_FALSE(bp.drift_limit(4, &cell).usable);  // another form
+    CHECK_FALSE(bp.moved(limit, 1, x[1] + Eigen::Vector3d(0.49e-3, 0.0, 0.0), r, nullptr));
+    CHECK(bp.moved(limit, 1, x[1] + Eigen::Vector3d(0.0, -0.51e-3, 0.0), r, nullptr));
+    // A radius grown by 0.2 mm uses that much of the half skin: 0.29 mm of travel passes, 0.31 not.
+    CHECK_FALSE(bp.moved(limit, 2, x[2] + Eigen::Vector3d(0.29e-3, 0.0, 0.0), r + 0.2e-3, nullptr));
+    CHECK(bp.moved(limit, 2, x[2] + Eigen::Vector3d(0.31e-3, 0.0, 0.0), r + 0.2e-3, nullptr));
+    CHECK(bp.moved(limit, 0, Eigen::Vector3d(std::nan(""), 0.01, 0.01), r, nullptr));
+    CHECK(bp.moved(limit, 0, x[0], -1.0, nullptr));
+    // update() on the same moves: no rebuild for the first, a rebuild for the second.
+    x[1].x() += 0.49e-3;
+    CHECK_FALSE(bp.update(x, radii));
+    x[1].y() -= 0.51e-3;  // 0.71 mm from where it was built
+    CHECK(bp.moved(bp.drift_limit(4, nullptr), 1, x[1], r, nullptr));
+    CHECK(bp.update(x, radii));
+    CHECK_FALSE(bp.moved(bp.drift_limit(4, nullptr), 1, x[1], r, nullptr));  // built from here now
+    bp.invalidate();
+    CHECK_FALSE(bp.valid());
+    CHECK_FALSE(bp.drift_limit(4, nullptr).usable);
+  }
+  SECTION("periodic cell") {
+    PeriodicCell cell;
+    cell.lengths = Eigen::Vector3d::Constant(0.05);
+    BroadPhase bp(skin);
+    x[3] = Eigen::Vector3d(0.0499, 0.03, 0.03);  // by the +x face
+    REQUIRE(bp.update(x, radii, cell));
+    CHECK_FALSE(bp.drift_limit(4, nullptr).usable);
+    BroadPhase::DriftLimit limit = bp.drift_limit(4, &cell);
+    REQUIRE(limit.usable);
+    CHECK(limit.allowed == 0.5e-3);
+    // Across the face: 0.2 mm in +x re-enters at x = 0.0001, a drift of 0.2 mm by minimum image.
+    CHECK_FALSE(bp.moved(limit, 3, Eigen::Vector3d(0.0001, 0.03, 0.03), r, &cell));
+    CHECK(bp.moved(limit, 3, Eigen::Vector3d(0.0499, 0.03, 0.03 + 0.6e-3), r, &cell));
+    CHECK(bp.moved(limit, 3, Eigen::Vector3d(0.05, 0.03, 0.03), r, &cell));  // outside [0, L): refused by update()
+    // The cell shortened by 0.4 mm along x: (1 mm - 0.4 mm) / 2 = 0.3 mm allowed.
+    PeriodicCell shorter = cell;
+    shorter.lengths.x() -= 0.4e-3;
+    limit = bp.drift_limit(4, &shorter);
+    REQUIRE(limit.usable);
+    CHECK(limit.allowed == Approx(0.3e-3).epsilon(1e-12));
+    CHECK_FALSE(bp.moved(limit, 0, x[0] + Eigen::Vector3d(0.0, 0.29e-3, 0.0), r, &shorter));
+    CHECK(bp.moved(limit, 0, x[0] + Eigen::Vector3d(0.0, 0.31e-3, 0.0), r, &shorter));
+    // Shortened by more than the skin: nothing left, update() must run (and rebuild).
+    shorter.lengths.x() = cell.lengths.x() - 1.2e-3;
+    CHECK_FALSE(bp.drift_limit(4, &shorter).usable);
+    // A cell update() refuses (shorter than 2 (2 max r + skin) = 10 mm): update() must run, and names it.
+    PeriodicCell tiny = cell;
+    tiny.lengths.y() = 0.009;
+    CHECK_FALSE(bp.drift_limit(4, &tiny).usable);
+  }
+}

@@ -510,3 +510,33 @@ TEST_CASE("per-axis rotation fixity: held about x and y, free about z") {
   const Eigen::Vector3d x_axis = bodies.rotation(i).col(0);
   CHECK(std::atan2(x_axis.y(), x_axis.x()) == Approx(std::remainder(angle, 2.0 * kPi)).epsilon(2e-3));
 }
+
+// The broad phase's drift tests run body by body in the kick-drift loop, and its update only when a
+// body fails them: a body moved by hand between steps, far beyond half the skin, must still be found
+// (the list rebuilt), and a non-finite position still refused naming the body. Two spheres of
+// R = 10 mm, 50 mm apart; body 1 put at 19.9 mm from body 0: an overlap of 0.1 mm, whose Hertz force
+// (hertz convention: R* = R / 2, E* = E / (2 (1 - nu^2))) is (4/3) E* sqrt(R*) delta^1.5.
+TEST_CASE("a body moved by hand between steps is found: the broad phase rebuilds") {
+  const host::ModelPtr prototype = library().create_instance();
+  const Material material = elastic(48e9, 0.20, 2800);
+  for (int threads : {1, 2}) {
+    INFO("threads " << threads);
+    engine::Scene scene(*prototype, material, Convention::hertz);
+    scene.settings.threads = threads;
+    scene.bodies.add(ShapeParameters{1.0, 1.0, 0.02}, material.density, Eigen::Vector3d(0.0, 0.0, 0.0));
+    scene.bodies.add(ShapeParameters{1.0, 1.0, 0.02}, material.density, Eigen::Vector3d(0.05, 0.0, 0.0));
+    const double dt = 1e-7;
+    scene.initialise(dt);
+    scene.step(dt);
+    CHECK(scene.active_contacts() == 0);
+    scene.bodies.position[1] = Eigen::Vector3d(0.0199, 0.0, 0.0);
+    scene.step(dt);
+    REQUIRE(scene.active_contacts() == 1);
+    const double e_star = 48e9 / (2.0 * (1.0 - 0.2 * 0.2)), r_star = 0.005, overlap = 1e-4;
+    const double hertz = 4.0 / 3.0 * e_star * std::sqrt(r_star) * std::pow(overlap, 1.5);
+    CHECK(scene.contacts().front().gap == Approx(-overlap).epsilon(1e-9));
+    CHECK(scene.contacts().front().force.norm() == Approx(hertz).epsilon(1e-9));
+    scene.bodies.position[0].y() = std::nan("");
+    CHECK_THROWS_WITH(scene.step(dt), Catch::Contains("body 0") && Catch::Contains("non-finite position"));
+  }
+}

@@ -185,6 +185,26 @@ void BroadPhase::check_cell_length(const PeriodicCell& cell, double max_radius, 
                                    format_number(shortest)));
 }
 
+BroadPhase::DriftLimit BroadPhase::drift_limit(std::size_t bodies, const PeriodicCell* cell) const {
+  DriftLimit limit;
+  if (!valid_ || bodies != built_positions_.size() || periodic_ != (cell != nullptr)) return limit;
+  if (cell == nullptr) {
+    limit.allowed = 0.5 * skin_;  // update(): skin / 2
+  } else {
+    // update()'s checks of the cell itself: one it refuses goes to update(), which names it.
+    try {
+      check_periodic_cell(*cell);
+      check_cell_length(*cell, max_radius_, skin_);
+    } catch (const InputError&) {
+      return limit;
+    }
+    limit.allowed = 0.5 * (skin_ - (cell->lengths - built_cell_.lengths).norm());
+    if (!(limit.allowed > 0.0)) return limit;
+  }
+  limit.usable = true;
+  return limit;
+}
+
 bool BroadPhase::update(const std::vector<Eigen::Vector3d>& positions, const std::vector<double>& radii,
                         const PeriodicCell& cell) {
   check(positions, radii);

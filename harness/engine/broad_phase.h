@@ -45,6 +45,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -85,6 +87,33 @@ class BroadPhase {
                      const PeriodicCell& cell);
   // The next update() rebuilds (e.g. after bodies were moved by hand or replaced).
   void invalidate() { valid_ = false; }
+  bool valid() const { return valid_; }  // built, and not invalidated since
+
+  // update()'s tests body by body, for a caller that makes them where it moves each body (on that
+  // body's thread, with no serial pass over them all): drift_limit() for the bodies' count and cell
+  // (nullptr: the open form), then moved() for every body. If no body moved, update() with those
+  // positions, radii and cell would neither rebuild nor refuse, and need not be called; otherwise
+  // call it (it rebuilds, or names the body it refuses).
+  struct DriftLimit {
+    bool usable = false;  // false: call update() (never built, the count or the form changed, the
+                          // skin used up by the cell's change, or a cell update() refuses)
+    double allowed = 0.0;  // m: the drift past which update() rebuilds
+  };
+  DriftLimit drift_limit(std::size_t bodies, const PeriodicCell* cell) const;
+  // Whether body i, at x with radius r, fails update()'s tests: a non-finite position or radius, a
+  // negative radius, a position outside the cell, or a drift beyond the limit.
+  bool moved(const DriftLimit& limit, std::size_t i, const Eigen::Vector3d& x, double radius,
+             const PeriodicCell* cell) const {
+    if (!x.allFinite() || !(radius >= 0.0 && std::isfinite(radius))) return true;
+    const double growth = radius - built_radii_[i];
+    if (cell == nullptr) {
+      const double d2 = (x - built_positions_[i]).squaredNorm();
+      return growth > 0.0 ? std::sqrt(d2) + growth > limit.allowed : d2 > limit.allowed * limit.allowed;
+    }
+    for (int k = 0; k < 3; ++k)
+      if (!(x[k] >= 0.0 && x[k] < cell->lengths[k])) return true;
+    return minimum_image(*cell, x - built_positions_[i]).norm() + std::max(0.0, growth) > limit.allowed;
+  }
 
   const std::vector<BodyPair>& pairs() const { return pairs_; }
   std::uint64_t rebuilds() const { return rebuilds_; }

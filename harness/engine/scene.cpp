@@ -145,10 +145,15 @@ void Scene::check_cell(const PeriodicCell& checked) const {
                                  "periodic cell (valid: 0 walls)", walls.size()));
 }
 
-bool Scene::begin_body_caches() {
+bool Scene::begin_body_caches(int threads, const PeriodicCell* wrap_into) {
   const std::size_t n = bodies.size();
   rotation_.resize(n);
   omega_.resize(n);
+  // The broad phase's tests in the loop, with the radii detect will pass it (reach_ as it stands,
+  // unless compute_forces is about to recompute it).
+  const bool reach_holds = reach_.size() == n && reach_margin_ == settings.detection_margin;
+  drift_limit_ = reach_holds ? broad_phase_.drift_limit(n, wrap_into) : BroadPhase::DriftLimit{};
+  drift_per_thread_.assign(static_cast<std::size_t>(std::max(1, threads)), DriftFlag{});
   spheres_only_ = settings.specialise && convention_ != Convention::elliptic;
   for (std::size_t i = 0; i < n && spheres_only_; ++i)
     spheres_only_ = bodies.axes[i].is_sphere() && bodies.clump[i] < 0;
@@ -163,6 +168,8 @@ bool Scene::begin_body_caches() {
 void Scene::body_caches(std::size_t i, bool advance, const PeriodicCell* wrap_into) {
   // Into the cell (a non-finite position is left for the broad phase to name).
   if (wrap_into != nullptr && bodies.position[i].allFinite()) bodies.position[i] = wrap(*wrap_into, bodies.position[i]).position;
+  if (drift_limit_.usable && broad_phase_.moved(drift_limit_, i, bodies.position[i], reach_[i], wrap_into))
+    drift_per_thread_[static_cast<std::size_t>(thread_index())].moved = true;
   // Spheres only: no rotation matrix is used (no body-frame points, no curvature, no half-widths).
   if (!spheres_only_) {
     const Eigen::Matrix3d rotation = bodies.rotation(i);
@@ -205,8 +212,8 @@ void Scene::compute_forces(double dt, bool in_step) {
   busy.emplace(measure_thread_times_ ? &stage_seconds_.detect_busy : nullptr, threads);
   if (!in_step) {  // a step refreshes the caches in its kick-drift loop (Scene::step)
     if (cell) check_cell(*cell);
-    const bool advance = begin_body_caches();
     const PeriodicCell* const into = cell ? &*cell : nullptr;
+    const bool advance = begin_body_caches(threads, into);
     parallel_for(n, threads, [&](std::size_t i) { body_caches(i, advance, into); });
     end_body_caches(advance);
   }
@@ -291,7 +298,7 @@ void Scene::step(double dt) {
     const Eigen::Vector3d factor = cell ? cell->step_factor(dt) : Eigen::Vector3d::Ones();
     const bool deform = cell.has_value();
     const PeriodicCell* const into = cell ? &deformed : nullptr;
-    const bool advance = begin_body_caches();
+    const bool advance = begin_body_caches(threads, into);
     parallel_for(bodies.size(), threads, [&](std::size_t i) {
       kick_body(bodies, i, 0.5 * dt);
       drift_body(bodies, i, dt);

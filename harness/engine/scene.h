@@ -209,7 +209,8 @@ class Scene {
   // the caches' sizes; whether travel_ advances this pass), then body_caches(i) for every body (with
   // a cell its wrap into `wrap_into`, the rotation matrix, travel_, omega, the force and torque reset
   // to gravity's), then end_body_caches (travel_ restarted, or the cell's travel added).
-  bool begin_body_caches();
+  // `threads`: the loop's; `wrap_into`: the cell body_caches wraps into (nullptr: none).
+  bool begin_body_caches(int threads, const PeriodicCell* wrap_into);
   bool tracks_travel() const { return settings.skip_separated && !spheres_only_; }  // skipping separated pairs
   void body_caches(std::size_t i, bool advance, const PeriodicCell* wrap_into);
   void end_body_caches(bool advance);
@@ -327,6 +328,15 @@ class Scene {
     std::uint64_t count = 0;
   };
   std::vector<SkipCount> skipped_per_thread_;
+  // The broad phase's drift tests, made body by body in the caches' loop (BroadPhase::moved), so
+  // that no serial pass reads every body's position: the limit of this pass (usable only when
+  // reach_ is the one detect will use), and per thread whether some body of its block failed them
+  // (each on its own cache line). prepare_pairs calls the broad phase's update only then.
+  BroadPhase::DriftLimit drift_limit_;
+  struct alignas(64) DriftFlag {
+    bool moved = false;
+  };
+  std::vector<DriftFlag> drift_per_thread_;
   std::uint64_t skipped_pair_tests_ = 0;
   // Advances travel_ (rotation_ still holds the last step's matrices); called in compute_forces.
   void advance_travel(std::size_t i, const Eigen::Matrix3d& rotation);

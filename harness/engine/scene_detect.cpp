@@ -35,10 +35,17 @@ void Scene::detect() {
 // the skin), its pairs mapped to their contacts, the fast kernel's contact order, the skip limits
 // and the pair blocks.
 Scene::DetectPass Scene::prepare_pairs(int threads) {
-  if (cell)
-    broad_phase_.update(bodies.position, reach_, *cell);
-  else
-    broad_phase_.update(bodies.position, reach_);
+  // The broad phase's update only where the caches' loop found a body failing its tests (or could
+  // not test them): otherwise it would neither rebuild nor refuse.
+  bool list_holds = drift_limit_.usable && broad_phase_.valid();
+  for (const DriftFlag& flag : drift_per_thread_) list_holds = list_holds && !flag.moved;
+  drift_limit_ = BroadPhase::DriftLimit{};  // one pass's
+  if (!list_holds) {
+    if (cell)
+      broad_phase_.update(bodies.position, reach_, *cell);
+    else
+      broad_phase_.update(bodies.position, reach_);
+  }
   const std::vector<BodyPair>& pairs = broad_phase_.pairs();
   if (pair_contact_list_ != broad_phase_.rebuilds()) {  // a new list: map its pairs to contacts once
     pair_contact_list_ = broad_phase_.rebuilds();
