@@ -100,6 +100,8 @@ TEST_CASE("fast kernel: the unbalanced-force ratio is its definition, on one thr
     REQUIRE(scene.settings.local_damping == 0.0);
     scene.initialise(2e-7);
     for (int k = 0; k < p.steps; ++k) scene.step(2e-7);
+    // Asked for before anything else settles the deferred sums (save_state does too).
+    const double ratio = scene.unbalanced_force_ratio();
     const std::uint64_t pass = scene.save_state().at("passes").get<std::uint64_t>();
     double bodies_sum = 0.0, contacts_sum = 0.0;
     std::size_t free_bodies = 0, contacts = 0;
@@ -117,9 +119,10 @@ TEST_CASE("fast kernel: the unbalanced-force ratio is its definition, on one thr
     REQUIRE(contacts > 50);
     const double by_hand = (bodies_sum / static_cast<double>(free_bodies)) / (contacts_sum / static_cast<double>(contacts));
     REQUIRE(by_hand > 1e-3);  // a pack still moving: the ratio is no trivial 0
-    CHECK(std::abs(scene.unbalanced_force_ratio() - by_hand) <= 1e-12 * by_hand);
-    if (threads == 1) ratio_one = scene.unbalanced_force_ratio();
-    CHECK(scene.unbalanced_force_ratio() == ratio_one);  // and the same bits on both
+    CHECK(std::abs(ratio - by_hand) <= 1e-12 * by_hand);
+    CHECK(scene.unbalanced_force_ratio() == ratio);  // asked again: the same
+    if (threads == 1) ratio_one = ratio;
+    CHECK(ratio == ratio_one);  // and the same bits on both
   }
 }
 

@@ -263,12 +263,11 @@ void Scene::compute_forces(double dt, bool in_step) {
   accumulate(threads, in_step ? 0.5 * dt : 0.0, added);
   remove_stale();
   ++passes_;
-  body_force_sum_ = 0.0;
+  // The free bodies counted by accumulate's threads (an integer sum: exact in any order); the sum of
+  // their |F| in body order when first asked for (settle_body_sums).
   free_bodies_ = 0;
-  for (std::size_t i = 0; i < n; ++i) {  // in body order; the norms taken by accumulate
-    body_force_sum_ += body_force_norm_[i];  // + 0.0 for a fixed body: the same bits
-    free_bodies_ += bodies.fixity[i] == 0 ? 1 : 0;
-  }
+  for (const BodyCount& count : free_per_thread_) free_bodies_ += count.count;
+  body_sums_pending_ = true;
   stage_seconds_.accumulate += lap(clock);
 }
 

@@ -429,7 +429,15 @@ class Scene {
   // Unbalanced-force bookkeeping of the last force computation.
   StageSeconds stage_seconds_;
   bool measure_thread_times_ = false;
-  double body_force_sum_ = 0.0;
+  // The bodies' part, summed when first asked for after a pass (settle_body_sums); the free bodies
+  // counted by accumulate's threads.
+  mutable double body_force_sum_ = 0.0;
+  mutable bool body_sums_pending_ = false;
+  struct alignas(64) BodyCount {
+    std::size_t count = 0;
+  };
+  std::vector<BodyCount> free_per_thread_;
+  void settle_body_sums() const;
   // The contacts' part, summed serially over the shares when first asked for after a pass on many
   // threads (settle_contact_sums; a pass on one thread adds it as it goes: add_share).
   mutable double contact_force_sum_ = 0.0;

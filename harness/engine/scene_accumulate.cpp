@@ -121,6 +121,7 @@ void Scene::accumulate(int threads, double last_half_step, bool added) {
   const std::vector<ContactRecord>& records = table_.records();
   if (!added) index_body_contacts();
   body_force_norm_.resize(bodies.size());
+  free_per_thread_.assign(static_cast<std::size_t>(std::max(1, threads)), BodyCount{});
   parallel_for(bodies.size(), threads, [&](std::size_t i) {
     Eigen::Vector3d& force = bodies.force[i];
     Eigen::Vector3d& torque = bodies.torque[i];
@@ -138,7 +139,9 @@ void Scene::accumulate(int threads, double last_half_step, bool added) {
         }
       }
     }
-    body_force_norm_[i] = bodies.fixity[i] == 0 ? force.norm() : 0.0;
+    const bool free = bodies.fixity[i] == 0;
+    body_force_norm_[i] = free ? force.norm() : 0.0;
+    free_per_thread_[static_cast<std::size_t>(thread_index())].count += free ? 1 : 0;
     // Cundall's local damping: each force component reduced by alpha |F| against the velocity.
     if (settings.local_damping > 0.0) {
       const Eigen::Vector3d& omega = omega_[i];
@@ -167,6 +170,15 @@ void Scene::accumulate(int threads, double last_half_step, bool added) {
     wall.elastic_force -= share.force - c.dashpot * c.axes.normal;
     wall.normal_stiffness += c.normal_stiffness;
   }
+}
+
+// The bodies' |F| summed in body order (each 0.0 for a fixed body: the same bits), from the norms
+// accumulate took, which stay as they are until the next pass.
+void Scene::settle_body_sums() const {
+  if (!body_sums_pending_) return;
+  body_sums_pending_ = false;
+  body_force_sum_ = 0.0;
+  for (const double norm : body_force_norm_) body_force_sum_ += norm;
 }
 
 // The unbalanced-force sums over the last pass's contacts, from its shares' magnitudes, which stay

@@ -154,6 +154,7 @@ void Scene::contact_samples(std::vector<ContactSample>& samples) const {
 }
 
 double Scene::unbalanced_force_ratio() const {
+  settle_body_sums();
   settle_contact_sums();
   if (forced_contacts_ == 0 || free_bodies_ == 0 || contact_force_sum_ <= 0.0) return 0.0;
   return (body_force_sum_ / static_cast<double>(free_bodies_)) /
@@ -167,6 +168,7 @@ void Scene::set_particle_friction(double friction) {
 }
 
 Json Scene::save_state() const {
+  settle_body_sums();
   settle_contact_sums();
   Json b;
   b["aspect_ratio"] = column(bodies.shape, [](const ShapeParameters& s) { return s.aspect_ratio; });
@@ -549,6 +551,7 @@ void Scene::restore_state(const Json& state) {
     passes_ = passes;
     table_.set_retired_energies(retired_dashpot, retired_slip);
     body_force_sum_ = body_force_sum;
+    body_sums_pending_ = false;
     contact_force_sum_ = contact_force_sum;
     contact_sums_pending_ = false;
     free_bodies_ = free_bodies;
