@@ -98,6 +98,7 @@ TEST_CASE("fast kernel: the unbalanced-force ratio is its definition, on one thr
     engine::Scene scene(*prototype, Material{}, Convention::paper);
     build(scene, p);
     REQUIRE(scene.settings.local_damping == 0.0);
+    scene.bodies.fixity[3] = engine::kFixAll;  // one held body: not among the free ones
     scene.initialise(2e-7);
     for (int k = 0; k < p.steps; ++k) scene.step(2e-7);
     // Asked for before anything else settles the deferred sums (save_state does too).
@@ -115,7 +116,7 @@ TEST_CASE("fast kernel: the unbalanced-force ratio is its definition, on one thr
       contacts_sum += c.force.norm();
       ++contacts;
     }
-    REQUIRE(free_bodies == scene.bodies.size());
+    REQUIRE(free_bodies == scene.bodies.size() - 1);
     REQUIRE(contacts > 50);
     const double by_hand = (bodies_sum / static_cast<double>(free_bodies)) / (contacts_sum / static_cast<double>(contacts));
     REQUIRE(by_hand > 1e-3);  // a pack still moving: the ratio is no trivial 0

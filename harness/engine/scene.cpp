@@ -263,11 +263,7 @@ void Scene::compute_forces(double dt, bool in_step) {
   accumulate(threads, in_step ? 0.5 * dt : 0.0, added);
   remove_stale();
   ++passes_;
-  // The free bodies counted by accumulate's threads (an integer sum: exact in any order); the sum of
-  // their |F| in body order when first asked for (settle_body_sums).
-  free_bodies_ = 0;
-  for (const BodyCount& count : free_per_thread_) free_bodies_ += count.count;
-  body_sums_pending_ = true;
+  body_sums_pending_ = true;  // the bodies' sums when asked (settle_body_sums)
   stage_seconds_.accumulate += lap(clock);
 }
 

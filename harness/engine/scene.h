@@ -368,7 +368,7 @@ class Scene {
   // Each share's |force| (N, 0 where the share does not apply) and whether it applies, apart from the
   // shares: the ordered sum of the magnitudes (the unbalanced-force ratio) reads only these.
   std::vector<double> share_magnitude_;
-  std::vector<double> body_force_norm_;  // |F| of each free body after accumulate (0: fixed), for the ratio
+  std::vector<double> body_force_norm_;  // |F| of each free body after accumulate (-0.0: fixed), for the ratio
   std::vector<std::uint8_t> share_applies_;
   // Each body's contacts, for accumulating in parallel by body: body i's are
   // body_contact_entries_[body_contact_start_[i] .. body_contact_start_[i + 1]), each
@@ -429,19 +429,14 @@ class Scene {
   // Unbalanced-force bookkeeping of the last force computation.
   StageSeconds stage_seconds_;
   bool measure_thread_times_ = false;
-  // The bodies' part, summed when first asked for after a pass (settle_body_sums); the free bodies
-  // counted by accumulate's threads.
+  // The bodies' part and the free bodies, summed when first asked for after a pass (settle_body_sums).
   mutable double body_force_sum_ = 0.0;
   mutable bool body_sums_pending_ = false;
-  struct alignas(64) BodyCount {
-    std::size_t count = 0;
-  };
-  std::vector<BodyCount> free_per_thread_;
   void settle_body_sums() const;
   // The contacts' part, summed serially over the shares when first asked for after a pass on many
   // threads (settle_contact_sums; a pass on one thread adds it as it goes: add_share).
   mutable double contact_force_sum_ = 0.0;
-  std::size_t free_bodies_ = 0;
+  mutable std::size_t free_bodies_ = 0;
   mutable std::size_t forced_contacts_ = 0;
   mutable bool contact_sums_pending_ = false;
   void settle_contact_sums() const;

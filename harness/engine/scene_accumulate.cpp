@@ -5,6 +5,7 @@
 // same on any thread count: that is what makes the result independent of it. On one thread the fast
 // kernel adds each contact's share as it is updated (add_share): in contact order, every body, wall
 // and sum then receives the same terms in the same order, with no shares stored.
+#include <cmath>
 #include <fmt/format.h>
 
 #include "engine/integrator.h"
@@ -121,7 +122,6 @@ void Scene::accumulate(int threads, double last_half_step, bool added) {
   const std::vector<ContactRecord>& records = table_.records();
   if (!added) index_body_contacts();
   body_force_norm_.resize(bodies.size());
-  free_per_thread_.assign(static_cast<std::size_t>(std::max(1, threads)), BodyCount{});
   parallel_for(bodies.size(), threads, [&](std::size_t i) {
     Eigen::Vector3d& force = bodies.force[i];
     Eigen::Vector3d& torque = bodies.torque[i];
@@ -139,9 +139,8 @@ void Scene::accumulate(int threads, double last_half_step, bool added) {
         }
       }
     }
-    const bool free = bodies.fixity[i] == 0;
-    body_force_norm_[i] = free ? force.norm() : 0.0;
-    free_per_thread_[static_cast<std::size_t>(thread_index())].count += free ? 1 : 0;
+    // -0.0 marks a fixed body (settle_body_sums); a free one's norm is never negative zero.
+    body_force_norm_[i] = bodies.fixity[i] == 0 ? force.norm() : -0.0;
     // Cundall's local damping: each force component reduced by alpha |F| against the velocity.
     if (settings.local_damping > 0.0) {
       const Eigen::Vector3d& omega = omega_[i];
@@ -172,13 +171,18 @@ void Scene::accumulate(int threads, double last_half_step, bool added) {
   }
 }
 
-// The bodies' |F| summed in body order (each 0.0 for a fixed body: the same bits), from the norms
-// accumulate took, which stay as they are until the next pass.
+// The free bodies' |F| summed in body order, and their count, from the norms accumulate took (-0.0
+// for a fixed body), which stay as they are until the next pass. A fixed body adds -0.0, which leaves
+// a sum from +0.0 as it was (x + -0 = x; +0 + -0 = +0): the bits of a sum that skips it.
 void Scene::settle_body_sums() const {
   if (!body_sums_pending_) return;
   body_sums_pending_ = false;
   body_force_sum_ = 0.0;
-  for (const double norm : body_force_norm_) body_force_sum_ += norm;
+  free_bodies_ = 0;
+  for (const double norm : body_force_norm_) {
+    body_force_sum_ += norm;
+    free_bodies_ += std::signbit(norm) ? 0 : 1;
+  }
 }
 
 // The unbalanced-force sums over the last pass's contacts, from its shares' magnitudes, which stay
