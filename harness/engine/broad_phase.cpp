@@ -59,13 +59,10 @@ bool BroadPhase::update(const std::vector<Eigen::Vector3d>& positions, const std
   check(positions, radii);
   const std::size_t n = positions.size();
   bool stale = !valid_ || n != built_positions_.size() || periodic_;
-  // Drift of body i: |x_i - x_i(build)| + max(0, r_i - r_i(build)); stale once one exceeds skin/2.
-  const double half = 0.5 * skin_;
-  for (std::size_t i = 0; i < n && !stale; ++i) {
-    const double d2 = (positions[i] - built_positions_[i]).squaredNorm();
-    const double growth = radii[i] - built_radii_[i];
-    stale = growth > 0.0 ? std::sqrt(d2) + growth > half : d2 > half * half;
-  }
+  // Drift of body i: |x_i - x_i(build)| + max(0, r_i - r_i(build)); stale once one exceeds skin/2
+  // (moved(), which the checks above leave with the drift alone to test).
+  const DriftLimit limit{true, 0.5 * skin_};
+  for (std::size_t i = 0; i < n && !stale; ++i) stale = moved(limit, i, positions[i], radii[i], nullptr);
   if (stale) rebuild(positions, radii);
   return stale;
 }
@@ -214,12 +211,10 @@ bool BroadPhase::update(const std::vector<Eigen::Vector3d>& positions, const std
   if (!stale) check_cell_length(cell, max_radius_, skin_);  // the cell may have shrunk since the build
   // Drift of body i: |min_image(x_i - x_i(build))| + max(0, r_i - r_i(build)); stale once one
   // exceeds (skin - |L - L(build)|) / 2.
-  const double allowed = stale ? 0.0 : 0.5 * (skin_ - (cell.lengths - built_cell_.lengths).norm());
-  stale = stale || !(allowed > 0.0);
-  for (std::size_t i = 0; i < n && !stale; ++i) {
-    const double drift = minimum_image(cell, positions[i] - built_positions_[i]).norm();
-    stale = drift + std::max(0.0, radii[i] - built_radii_[i]) > allowed;
-  }
+  // (moved(), as above.)
+  const DriftLimit limit{true, stale ? 0.0 : 0.5 * (skin_ - (cell.lengths - built_cell_.lengths).norm())};
+  stale = stale || !(limit.allowed > 0.0);
+  for (std::size_t i = 0; i < n && !stale; ++i) stale = moved(limit, i, positions[i], radii[i], &cell);
   if (stale) rebuild_periodic(positions, radii, cell);
   return stale;
 }

@@ -243,9 +243,6 @@ void parallel_for_owned(std::size_t count, int threads, const std::uint16_t* own
   parallel_for(count, threads, std::forward<Body>(body));
 }
 
-// for (i = begin[0]; i < begin.back(); ++i) body(i), thread t taking [begin[t], begin[t + 1])
-// (begin: threads + 1 increasing bounds, set by the caller to balance its items' work; a smaller
-// team takes parallel_for's blocks of the whole range). Results as parallel_for's.
 // Thread t's part [first, second) of the items [begin.front(), begin.back()) in a team of `team`:
 // begin's own bounds in the team of `threads` they were set for, parallel_for's blocks of the
 // range in a smaller one.
@@ -256,6 +253,9 @@ inline std::pair<std::size_t, std::size_t> weighted_block(const std::vector<std:
   return {begin.front() + block_begin(count, team, t), begin.front() + block_begin(count, team, t + 1)};
 }
 
+// for (i = begin[0]; i < begin.back(); ++i) body(i), thread t taking [begin[t], begin[t + 1])
+// (begin: threads + 1 increasing bounds, set by the caller to balance its items' work; a smaller
+// team takes parallel_for's blocks of the whole range). Results as parallel_for's.
 template <class Body>
 void parallel_for_blocks(const std::vector<std::size_t>& begin, int threads, Body&& body) {
   const std::size_t count = begin.back() - begin.front();
