@@ -540,3 +540,47 @@ TEST_CASE("a body moved by hand between steps is found: the broad phase rebuilds
     CHECK_THROWS_WITH(scene.step(dt), Catch::Contains("body 0") && Catch::Contains("non-finite position"));
   }
 }
+
+TEST_CASE("a contact near but apart stays inactive; active from the model's reference gap, on every kernel") {
+  // The model's reference gap: a contact is active while gap <= reference_gap, its overlap then
+  // reference_gap - gap (the model's checkActivity). Two spheres of 20 mm, held 30 um apart (inside
+  // the detection margin, 0.05 x 10 mm, beyond the reference gap of 20 um), then 10 um, then 30 um.
+  const Material material = elastic(48e9, 0.20, 2800);
+  const double reference_gap = 2e-5, dt = 1e-7;
+  const double e_star = 48e9 / (2.0 * (1.0 - 0.2 * 0.2)), r_star = 0.005;
+  for (const engine::ContactKernel kernel :
+       {engine::ContactKernel::fast, engine::ContactKernel::batch, engine::ContactKernel::pfc}) {
+    for (const int threads : {1, 2}) {
+      INFO(engine::kernel_name(kernel) << ", threads " << threads);
+      const host::ModelPtr prototype = library().create_checked_instance();  // the batch and fast laws too
+      prototype->setProperty(prototype->getPropertyIndex("reference_gap"), reference_gap);
+      engine::Scene scene(*prototype, material, Convention::hertz);
+      scene.settings.threads = threads;
+      scene.settings.kernel = kernel;
+      scene.bodies.add(ShapeParameters{1.0, 1.0, 0.02}, material.density, Eigen::Vector3d(0.0, 0.0, 0.0));
+      scene.bodies.add(ShapeParameters{1.0, 1.0, 0.02}, material.density, Eigen::Vector3d(0.02003, 0.0, 0.0));
+      scene.initialise(dt);
+      for (int k = 0; k < 3; ++k) scene.step(dt);
+      REQUIRE(scene.kernel() == kernel);
+      REQUIRE(scene.contacts().size() == 1);
+      CHECK(scene.active_contacts() == 0);
+      CHECK(scene.contacts().front().gap == Approx(3e-5).epsilon(1e-6));
+      CHECK(scene.bodies.force[1].norm() == 0.0);
+      // Inside the reference gap, though not touching: Hertz on reference_gap - gap.
+      scene.bodies.position[1] = Eigen::Vector3d(0.02001, 0.0, 0.0);
+      scene.step(dt);
+      REQUIRE(scene.active_contacts() == 1);
+      const double gap = scene.contacts().front().gap;
+      CHECK(gap == Approx(1e-5).epsilon(1e-6));
+      const double hertz = 4.0 / 3.0 * e_star * std::sqrt(r_star) * std::pow(reference_gap - gap, 1.5);
+      CHECK(scene.contacts().front().force.norm() == Approx(hertz).epsilon(1e-9));
+      CHECK(scene.bodies.force[1].x() == Approx(hertz).epsilon(1e-9));
+      // Apart again beyond it: the contact goes inactive and pushes no more.
+      scene.bodies.position[1] = Eigen::Vector3d(0.02003, 0.0, 0.0);
+      scene.step(dt);
+      CHECK(scene.contacts().size() == 1);
+      CHECK(scene.active_contacts() == 0);
+      CHECK(scene.bodies.force[1].norm() == 0.0);  // (the record keeps its last force: unread while inactive)
+    }
+  }
+}

@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -56,6 +57,9 @@ struct alignas(64) ContactRecord {
   bool needs_validate = true;
   bool staged = false;         // has this step's geometry (ContactTable::stage), until the update
   bool axes_replaced = false;  // this update handed the contact to a new model on new axes
+  // Fast kernel: staged as staying inactive (ContactTable::stays_inactive): its new normal is in
+  // `axes`, and its update only clears the flags.
+  bool idle = false;
   std::uint64_t seen = 0;  // last pass this contact's pair was near
   // The last update's results in global axes, summed into bodies and walls in contact order.
   Eigen::Vector3d force = Eigen::Vector3d::Zero();     // N, on end 2
@@ -181,6 +185,24 @@ class ContactTable {
     c.gap = gap;
     c.contact_point = point;
     return staged_[index];
+  }
+  // The fast kernel: whether contact `index`, inactive since its last update and validated, stays
+  // inactive at this (finite) gap beyond its reference gap. Its law would then change nothing of its
+  // state (the shear history of an inactive contact is zero and is not turned: kernel::prepare), so
+  // the scene stages only its normal (stage_idle) and skips its motion, its inputs and the law.
+  bool stays_inactive(std::size_t index, double gap) const {
+    const ContactRecord& c = records_[index];
+    return fast_law_ != nullptr && !c.active && !c.needs_validate && gap <= std::numeric_limits<double>::max() &&
+           gap > store_.sets()[fast_[index].coefficient_set].reference_gap;
+  }
+  // Contact `index` staged as staying inactive (stays_inactive): this step's gap, point and normal.
+  void stage_idle(std::size_t index, double gap, const Eigen::Vector3d& point, const Eigen::Vector3d& normal) {
+    ContactRecord& c = records_[index];
+    c.staged = true;
+    c.idle = true;
+    c.gap = gap;
+    c.contact_point = point;
+    c.axes.normal = normal;
   }
   // The update stage: every staged contact's axes carried to its new normal and twisted (or
   // replaced past kAxesReplacementCosine, in contact order), validate when due, checkActivity,

@@ -40,6 +40,12 @@ void ContactTable::update_staged_fast(double dt, bool energy_tracking, std::uint
     c.staged = false;
     FastTally& tally = fast_tallies_[static_cast<std::size_t>(thread_index())];
     ++tally.updates;
+    if (c.idle) {  // staying inactive: its normal is staged already (stage_idle), its state stays
+      c.idle = false;
+      c.axes_replaced = false;
+      if (after) after(i);
+      return;
+    }
     const Eigen::Vector3d& normal = staged_[i].motion.normal;
     c.axes_replaced = kernel::hands_over(c.active, c.axes.normal, normal);
     if (c.axes_replaced) {

@@ -188,7 +188,8 @@ void Scene::order_contacts() {
 // One exact pair's contact from its narrow-phase result.
 void Scene::pair_update(ContactRecord& c, const geometry::EllipsoidContact& g) {
   c.lambda = g.lambda;
-  if (spheres_only_) {
+  // (A contact that stays inactive needs no surface points either: stage_contact stages its normal.)
+  if (spheres_only_ || table_.stays_inactive(static_cast<std::size_t>(&c - table_.records().data()), g.gap)) {
     stage_contact(c, g.gap, g.normal, g.contact_point, nullptr, Eigen::Vector3d::Zero());
     return;
   }
@@ -276,8 +277,14 @@ void Scene::stage_contact(ContactRecord& c, double gap, const Eigen::Vector3d& n
                           const Eigen::Vector3d* surface_a, const Eigen::Vector3d& surface_b, double pebble_radius_a,
                           double pebble_radius_b, double mass_share) {
   c.seen = passes_ + 1;
+  const std::size_t index = static_cast<std::size_t>(&c - table_.records().data());
+  // Fast kernel: a contact that stays inactive needs no motion (ContactTable::stays_inactive).
+  if (table_.stays_inactive(index, gap)) {
+    table_.stage_idle(index, gap, point, normal);
+    return;
+  }
   const std::size_t b = c.b;
-  ContactGeometry& g = table_.staging(static_cast<std::size_t>(&c - table_.records().data()), gap, point);
+  ContactGeometry& g = table_.staging(index, gap, point);
   ContactMotion& motion = g.motion;
   motion.normal = normal;
   // The pair's mean spin about the normal twists the shear axes (PFC's second turn of the frame).

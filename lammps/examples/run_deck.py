@@ -24,7 +24,8 @@ def main(argv):
     lmp.file(argv[1])
     if lmp.extract_setting("world_rank") == 0:
         print(f"HM_PYTHON atoms {lmp.get_natoms()} ke {lmp.get_thermo('ke'):.17g}")
-    lmp.close()
+    # close() and MPI_Finalize: without the latter mpirun reports rank 0 as ending improperly.
+    lmp.finalize()
 
 
 if __name__ == "__main__":
