@@ -3,7 +3,7 @@
 # strain) meets what MODE names (docs/reliability.md, run directories):
 #   two        a second campaign into DIR (to 5 %) while the first runs: refused (exit 2, "a campaign
 #              is running in it (process PID)"); the first's outputs are all the 10 % campaign's
-#   sigkill    the campaign (two runs at once) is killed with SIGKILL: each of its runs stops with a
+#   sigkill    the campaign (two runs at once, to 50 %) is killed with SIGKILL: each of its runs stops with a
 #              checkpoint (no run is left running, none finishes on its own), and the same command
 #              again finishes both
 #   replicate  a triaxial run started by hand into DIR/Shape1/rep1: the campaign refuses, naming the
@@ -38,7 +38,9 @@ two)
   grep -q '"final_axial_strain": 0.1,' "$d/Shape1/rep1/run.json" || fail "the run's run.json is not a 10 % run's"
   ;;
 sigkill)
-  "$h" "$@" --replicates 2 --jobs 2 --strain 0.1 >"$log" 2>&1 &
+  # To 50 % strain: each run takes seconds, not the 0.6 s of a 10 % run, which a loaded host could
+  # let finish between its first log line and the kill.
+  "$h" "$@" --replicates 2 --jobs 2 --strain 0.5 >"$log" 2>&1 &
   cpid=$!
   for r in 1 2; do wait_for_log "$d/Shape1/rep$r/log.txt" "$cpid" "output in" || exit 1; done
   runs=""
@@ -57,7 +59,7 @@ sigkill)
     test -s "$d/Shape1/rep$r/checkpoint.hmc" || fail "replicate $r has no checkpoint: its run did not stop with the campaign"
     test ! -e "$d/Shape1/rep$r/summary.json" || fail "replicate $r finished: its run went on after the campaign was killed"
   done
-  "$h" "$@" --replicates 2 --jobs 2 --strain 0.1 >"$log" 2>&1 || { cat "$log"; fail "the same campaign again failed"; }
+  "$h" "$@" --replicates 2 --jobs 2 --strain 0.5 >"$log" 2>&1 || { cat "$log"; fail "the same campaign again failed"; }
   grep -q "2 of 2 runs completed" "$d/campaign.md" || fail "campaign.md does not show both runs completed"
   for r in 1 2; do test ! -e "$d/Shape1/rep$r/checkpoint.hmc" || fail "replicate $r kept its checkpoint"; done
   ;;

@@ -74,3 +74,60 @@ TEST_CASE("two spheres head-on: the classical Hertz force, then a slide opposed 
   CHECK(entry.shear_force == slid.shear_elastic);
   CHECK(entry.normal == normal);
 }
+
+TEST_CASE("a pair apart stays inactive, its normal followed; touching again, its history starts afresh", "[lammps]") {
+  const double radius = 0.003, E = 7e10, nu = 0.25, overlap = 4e-6;
+  ModelCache models(Convention::hertz, 2, false);
+  REQUIRE(models.fast_law() != nullptr);
+  lmp::Material m;
+  m.young_modulus = E;
+  m.poisson_ratio = nu;
+  m.friction = 0.5;
+  const ShapeParameters shape{1.0, 1.0, 2.0 * radius};
+  const ModelCache::Configured& configured = models.configured(m, m, &shape, &shape, false);
+  const SemiAxes axes{radius, radius, radius};
+  const Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  EndState a, b;
+  a.axes = b.axes = &axes;
+  a.shape = b.shape = &shape;
+  a.rotation = b.rotation = &rotation;
+  a.mass = b.mass = 1e-3;
+  const auto place = [&](const Eigen::Vector3d& n, double gap) {
+    a.point_body = radius * n;
+    b.point_body = -radius * n;
+    a.arm = (radius + 0.5 * gap) * n;
+    b.arm = -(radius + 0.5 * gap) * n;
+  };
+  // F = (4/3) E* sqrt(R*) delta^(3/2), E* = E / (2 (1 - nu^2)), R* = R / 2.
+  const double hertz = 4.0 / 3.0 * (E / (2.0 * (1.0 - nu * nu))) * std::sqrt(0.5 * radius) * std::pow(overlap, 1.5);
+  const Eigen::Vector3d n1(0.0, 0.0, 1.0), n2 = Eigen::Vector3d(0.0, 0.6, 0.8);
+  ContactEntry entry;
+  place(n1, 1e-6);  // apart, 1 um: no force, not active
+  ContactOutput out = update_contact(entry, true, 1e-6, n1, a, b, models, configured, 1e-7, false);
+  CHECK_FALSE(out.active);
+  CHECK_FALSE(entry.active);
+  CHECK(out.force == Eigen::Vector3d::Zero());
+  place(n1, -overlap);  // touching, sliding along +x: Hertz along n1 and a shear history
+  b.velocity = Eigen::Vector3d(1e-3, 0.0, 0.0);
+  out = update_contact(entry, false, -overlap, n1, a, b, models, configured, 1e-7, false);
+  REQUIRE(out.active);
+  CHECK(out.hertz_force == Approx(hertz).epsilon(1e-12));
+  CHECK(entry.shear_force.x() < 0.0);
+  // Apart along another normal: inactive, the history gone, the normal followed.
+  place(n2, 1e-6);
+  out = update_contact(entry, false, 1e-6, n2, a, b, models, configured, 1e-7, false);
+  CHECK_FALSE(out.active);
+  CHECK_FALSE(entry.active);
+  CHECK(entry.shear_force == Eigen::Vector3d::Zero());
+  CHECK(entry.normal == n2);
+  place(n2, 2e-6);  // still apart: the same
+  out = update_contact(entry, false, 2e-6, n2, a, b, models, configured, 1e-7, false);
+  CHECK_FALSE(out.active);
+  CHECK(entry.normal == n2);
+  // Touching again, at rest: Hertz along n2 alone (no shear left over from the slide).
+  place(n2, -overlap);
+  b.velocity.setZero();
+  out = update_contact(entry, false, -overlap, n2, a, b, models, configured, 1e-7, false);
+  REQUIRE(out.active);
+  CHECK((out.force - hertz * n2).norm() < 1e-12 * hertz);
+}

@@ -139,6 +139,8 @@ class HERTZMORPH_INTERFACE_VISIBLE BatchLaw {
   // The law of contacts[0..count), as update() does it, in global axes: checkActivity, then the
   // law or the reset. Throws InputError for a state the law refuses, after writing the failed
   // contact's position to *failed (those before it updated, it and those after unchanged).
+  // A contact that was inactive (active == 0) and whose finite gap is beyond its set's reference_gap
+  // stays so and keeps its state: the law changes nothing of it, and a host may leave it out.
   virtual void update_global(const LawCoefficients* sets, FastContact* contacts, std::size_t count, double timestep,
                              bool energy_tracking, std::size_t* failed) const = 0;
 

@@ -219,6 +219,15 @@ ContactOutput update_contact(ContactEntry& entry, bool fresh, double gap, const 
     entry.shear_force.setZero();
     entry.active = false;
   }
+  // A contact inactive since its last step that stays so (a finite gap beyond its reference gap): the
+  // fast law would change nothing of it (batch_law.h, update_global), so neither its motion nor the
+  // law is computed; its last normal follows, as after a law call.
+  if (!entry.active && models.fast_law() != nullptr && gap <= std::numeric_limits<double>::max() &&
+      gap > models.sets()[configured.coefficient_set].reference_gap) {
+    entry.normal = normal;
+    entry.shear_force.setZero();
+    return ContactOutput{};
+  }
   // The relative velocity of the contact point and the pair's mean spin (PFC's second turn of the
   // contact frame); none at set-up (a force evaluation, no step).
   Eigen::Vector3d relative = end2.velocity + end2.omega.cross(end2.arm);
