@@ -182,6 +182,7 @@ class ContactTable {
   ContactGeometry& staging(std::size_t index, double gap, const Eigen::Vector3d& point) {
     ContactRecord& c = records_[index];
     c.staged = true;
+    c.idle = false;  // (a pass that threw before its update may have left it set)
     c.gap = gap;
     c.contact_point = point;
     return staged_[index];
