@@ -11,7 +11,6 @@
 
 #include <cstdint>
 #include <functional>
-#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -187,14 +186,13 @@ class ContactTable {
     c.contact_point = point;
     return staged_[index];
   }
-  // The fast kernel: whether contact `index`, inactive since its last update and validated, stays
-  // inactive at this (finite) gap beyond its reference gap. Its law would then change nothing of its
-  // state (the shear history of an inactive contact is zero and is not turned: kernel::prepare), so
-  // the scene stages only its normal (stage_idle) and skips its motion, its inputs and the law.
+  // The fast kernel: whether contact `index`, validated, stays inactive at this gap
+  // (kernel::stays_inactive), so that the scene stages only its normal (stage_idle) and skips its
+  // motion, its inputs and the law.
   bool stays_inactive(std::size_t index, double gap) const {
     const ContactRecord& c = records_[index];
-    return fast_law_ != nullptr && !c.active && !c.needs_validate && gap <= std::numeric_limits<double>::max() &&
-           gap > store_.sets()[fast_[index].coefficient_set].reference_gap;
+    return fast_law_ != nullptr && !c.needs_validate &&
+           kernel::stays_inactive(c.active, gap, store_.sets()[fast_[index].coefficient_set]);
   }
   // Contact `index` staged as staying inactive (stays_inactive): this step's gap, point and normal.
   void stage_idle(std::size_t index, double gap, const Eigen::Vector3d& point, const Eigen::Vector3d& normal) {

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 
 #include "hertzmorph/batch_law.h"
 
@@ -25,6 +26,14 @@ inline constexpr double kAxesReplacementCosine = 0.5;
 // Whether an active contact whose last normal was `last_normal` hands its state over this step.
 inline bool hands_over(bool active, const Eigen::Vector3d& last_normal, const Eigen::Vector3d& normal) {
   return active && last_normal.dot(normal) < kAxesReplacementCosine;
+}
+
+// Whether a contact that was inactive at its last step stays so at this gap (m): a finite gap beyond
+// its coefficient set's reference gap. The fast law then changes nothing of it (batch_law.h,
+// update_global; its shear history is zero and prepare does not turn it), so a host may skip its
+// motion and the law and keep only its new normal.
+inline bool stays_inactive(bool was_active, double gap, const plugin::LawCoefficients& coefficients) {
+  return !was_active && std::isfinite(gap) && gap > coefficients.reference_gap;
 }
 
 // PFC's hand-over as the fast state sees it: a fresh model's results (zero), the old shear force

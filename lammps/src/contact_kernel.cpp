@@ -219,11 +219,10 @@ ContactOutput update_contact(ContactEntry& entry, bool fresh, double gap, const 
     entry.shear_force.setZero();
     entry.active = false;
   }
-  // A contact inactive since its last step that stays so (a finite gap beyond its reference gap): the
-  // fast law would change nothing of it (batch_law.h, update_global), so neither its motion nor the
-  // law is computed; its last normal follows, as after a law call.
-  if (!entry.active && models.fast_law() != nullptr && gap <= std::numeric_limits<double>::max() &&
-      gap > models.sets()[configured.coefficient_set].reference_gap) {
+  // A contact inactive since its last step that stays so (kernel::stays_inactive): neither its motion
+  // nor the law is computed; its last normal follows, as after a law call.
+  if (models.fast_law() != nullptr &&
+      kernel::stays_inactive(entry.active, gap, models.sets()[configured.coefficient_set])) {
     entry.normal = normal;
     entry.shear_force.setZero();
     return ContactOutput{};
